@@ -1,0 +1,1 @@
+"""Subcommands of ``review-app``; each module has ``register(subparsers)``."""

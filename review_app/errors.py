@@ -1,0 +1,60 @@
+"""One root exception for everything the user can get wrong.
+
+Each subclass names the problem (file, field, valid choices) in its message, so
+the CLI prints it as-is and exits non-zero instead of showing a traceback.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ReviewAppError",
+    "DataFileError",
+    "EpisodeFileError",
+    "RobotModelError",
+    "UnknownNameError",
+    "MemoryStoreError",
+    "QueryError",
+    "TemplateError",
+]
+
+
+class ReviewAppError(Exception):
+    """Root of all errors raised for bad input; the CLI shows the message only."""
+
+
+class DataFileError(ReviewAppError):
+    """A data file (map, scene, scenario, template table) is missing or malformed."""
+
+
+class EpisodeFileError(ReviewAppError):
+    """A file cannot be read as an episode (not MCAP, missing channels, NaN, ...)."""
+
+
+class RobotModelError(ReviewAppError):
+    """A URDF cannot be loaded, or a joint, frame or hand it lacks was asked for."""
+
+
+class UnknownNameError(ReviewAppError):
+    """A name (object, scenario, facility, frame, ...) that is not known.
+
+    The message lists the known names so the user can pick one.
+    """
+
+    def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...]) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = tuple(sorted(known))
+        shown = ", ".join(self.known) if self.known else "(none)"
+        super().__init__(f"unknown {kind} {name!r}; known {kind}s: {shown}")
+
+
+class MemoryStoreError(ReviewAppError):
+    """The episodic memory file is unusable, or an ingest was refused."""
+
+
+class QueryError(ReviewAppError):
+    """A query (time range, record type, level) is malformed."""
+
+
+class TemplateError(ReviewAppError):
+    """A narration template is missing, has an unknown slot, or a slot is unfilled."""

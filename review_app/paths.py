@@ -1,0 +1,26 @@
+"""Where the bundled data folders live: robots/, scenes/, maps/, templates/.
+
+In a source checkout they sit at the repository root; in an installed wheel
+they are packed as ``review_app/_data/<name>``. Users point the CLI at their
+own folders with options; these are only the defaults.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["DATA_FOLDERS", "data_dir"]
+
+DATA_FOLDERS = ("robots", "scenes", "maps", "templates", "data")
+
+_PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def data_dir(name: str) -> Path:
+    """Return the bundled data folder ``name`` (one of :data:`DATA_FOLDERS`)."""
+    if name not in DATA_FOLDERS:
+        raise ValueError(f"unknown data folder {name!r}; valid: {', '.join(DATA_FOLDERS)}")
+    packed = _PACKAGE_DIR / "_data" / name
+    if packed.is_dir():
+        return packed
+    return _PACKAGE_DIR.parent / name
