@@ -17,9 +17,6 @@ __all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMAND_MODULES = (
-    "scenarios",
-    "simulate",
-    "info",
     "bench",
 )
 

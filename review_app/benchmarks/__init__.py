@@ -1,0 +1,12 @@
+"""Benchmarks run by ``review-app bench``.
+
+Each module listed in :data:`BENCH_MODULES` has ``run(*, quick: bool) -> dict``
+returning named figures (numbers with the unit in the key, e.g. ``fk_us_per_frame``,
+plus ``budget_*`` keys and strings for notes). ``quick`` shrinks the workload so
+the suite can smoke-test every benchmark; the printed figures come from full runs.
+"""
+
+__all__ = ["BENCH_MODULES"]
+
+#: Benchmark modules, in the order they run.
+BENCH_MODULES: tuple[str, ...] = ("robot_fk",)
