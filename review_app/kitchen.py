@@ -148,7 +148,11 @@ def _field(table: dict[str, Any], key: str, where: str) -> Any:
 def available_kitchens(maps_dir: Path | None = None) -> list[str]:
     """Names of the kitchens that have a map folder."""
     root = maps_dir or data_dir("maps")
-    return sorted(p.name for p in root.iterdir() if (p / "static_kitchen.toml").is_file()) if root.is_dir() else []
+    return (
+        sorted(p.name for p in root.iterdir() if (p / "static_kitchen.toml").is_file())
+        if root.is_dir()
+        else []
+    )
 
 
 def load_kitchen(

@@ -138,9 +138,7 @@ class Robot:
             raise ValueError(f"base_poses must be ({n}, 3), got {bases.shape}")
         unknown = [j for j in joint_names if j not in self._columns]
         if unknown:
-            raise RobotModelError(
-                f"joints not in the URDF {self.urdf_path.name}: {', '.join(unknown)}"
-            )
+            raise RobotModelError(f"joints not in the URDF {self.urdf_path.name}: {', '.join(unknown)}")
         q = np.tile(pin.neutral(self.model), (n, 1))
         q[:, 0] = bases[:, 0]
         q[:, 1] = bases[:, 1]
@@ -165,6 +163,10 @@ class Robot:
         else:  # continuous joint stored as (cos, sin)
             q[:, iq] = np.cos(value)
             q[:, iq + 1] = np.sin(value)
+
+    def configuration_builder(self, joint_names: tuple[str, ...] | list[str]) -> ConfigurationBuilder:
+        """A fast per-sample mapping from a log row to a configuration (for replay)."""
+        return ConfigurationBuilder(self, tuple(joint_names))
 
     def configuration(self, joints: dict[str, float], base_pose: tuple[float, float, float]) -> np.ndarray:
         """One configuration from a joint-name dict and a base pose."""
@@ -214,7 +216,9 @@ class Robot:
             out[k] = t_world_base.actInv(t_world_tcp).translation
         return out
 
-    def gripper_opening(self, joint_names: tuple[str, ...] | list[str], joint_positions: np.ndarray, hand: str) -> np.ndarray:
+    def gripper_opening(
+        self, joint_names: tuple[str, ...] | list[str], joint_positions: np.ndarray, hand: str
+    ) -> np.ndarray:
         """Gripper opening of ``hand`` as a fraction 0 (closed) to 1 (open), per sample."""
         joint = self.hand(hand).gripper_joint
         names = list(joint_names)
@@ -276,9 +280,10 @@ def load_robot(config_or_urdf: str | Path | None = None) -> Robot:
             config = tomllib.loads(config_path.read_text())
     if not urdf_path.exists():
         raise RobotModelError(f"URDF not found: {urdf_path} (named by {config_path})")
-    package_dirs = tuple(
-        (config_path.parent / d).resolve() for d in config.get("package_dirs", ["."])
-    ) + (urdf_path.parent, urdf_path.parent.parent)
+    package_dirs = tuple((config_path.parent / d).resolve() for d in config.get("package_dirs", ["."])) + (
+        urdf_path.parent,
+        urdf_path.parent.parent,
+    )
     mimics = _parse_mimics(urdf_path)
     try:
         model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelPlanar())
@@ -317,3 +322,60 @@ def load_robot(config_or_urdf: str | Path | None = None) -> Robot:
         robot._frame_id(spec.arm_base_frame)
         robot._joint_id(spec.gripper_joint)
     return robot
+
+
+class ConfigurationBuilder:
+    """Builds one configuration per log row with precomputed index arrays.
+
+    Equivalent to :meth:`Robot.configurations` for a single row, but with no
+    Python loop over joints: about a microsecond a row instead of tens.
+    """
+
+    def __init__(self, robot: Robot, joint_names: tuple[str, ...]) -> None:
+        # Columns of q as linear functions of the row: q = neutral + A @ row for 1-DoF
+        # joints; continuous joints need cos/sin of one column.
+        unknown = [j for j in joint_names if j not in robot._columns]
+        if unknown:
+            raise RobotModelError(f"joints not in the URDF {robot.urdf_path.name}: {', '.join(unknown)}")
+        self._neutral = pin.neutral(robot.model)
+        nq = robot.model.nq
+        linear = np.zeros((nq, len(joint_names)))
+        offset = self._neutral.copy()
+        cos_q, sin_q, cont_col = [], [], []
+        col = {name: k for k, name in enumerate(joint_names)}
+        for name in robot.joint_names:
+            iq, n = robot._columns[name]
+            if name in col:
+                source, mult, off = col[name], 1.0, 0.0
+            elif name in robot.mimics and robot.mimics[name].source in col:
+                m = robot.mimics[name]
+                source, mult, off = col[m.source], m.multiplier, m.offset
+            else:
+                continue
+            if n == 1:
+                linear[iq, source] = mult
+                offset[iq] = off
+            else:
+                cos_q.append(iq)
+                sin_q.append(iq + 1)
+                cont_col.append(source)
+        self._linear = linear
+        self._offset = offset
+        self._cos_q = np.array(cos_q, dtype=int)
+        self._sin_q = np.array(sin_q, dtype=int)
+        self._cont_col = np.array(cont_col, dtype=int)
+        self._mask = linear.any(axis=1)
+
+    def __call__(
+        self, row: np.ndarray, base_pose: np.ndarray | tuple[float, float, float] = (0.0, 0.0, 0.0)
+    ) -> np.ndarray:
+        """Configuration for one log row and base pose ``x, y, theta``."""
+        q = self._offset.copy()
+        q[self._mask] += self._linear[self._mask] @ row
+        if self._cont_col.size:
+            angles = row[self._cont_col]
+            q[self._cos_q] = np.cos(angles)
+            q[self._sin_q] = np.sin(angles)
+        x, y, theta = base_pose
+        q[0], q[1], q[2], q[3] = x, y, np.cos(theta), np.sin(theta)
+        return q
