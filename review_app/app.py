@@ -1,0 +1,489 @@
+"""The 3D review app: a viser server, one :class:`Session` per browser tab.
+
+The kitchen is drawn once for everyone (``server.scene``). Each tab gets its
+own robot, objects, highlights and GUI in ``client.scene``/``client.gui``, so
+one reviewer's scrubbing never moves another's robot. Callbacks are glue:
+they call :mod:`review_app.replay`, :mod:`review_app.narrate` and friends, and
+set handles. Only this module (and :mod:`review_app.app_robot`) imports viser.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import socket
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from datetime import datetime
+from zoneinfo import ZoneInfo
+
+import numpy as np
+import viser
+import viser.uplot
+
+from .app_robot import RobotDrawing
+from .errors import ReviewAppError
+from .kitchen import Kitchen
+from .replay import Replay
+
+__all__ = [
+    "EPISODE_STATE_FORMATS",
+    "PLAY_SPEEDS",
+    "ReviewApp",
+    "Session",
+    "check_port",
+    "start_error_page",
+]
+
+PLAY_SPEEDS = ("0.25x", "0.5x", "1x", "2x", "4x", "8x")
+EPISODE_STATE_FORMATS = ("txt", "md", "json", "srt", "vtt")
+ALL_OBJECTS = "(all objects)"
+FPS = 30.0
+
+
+def _rgb(color: str) -> tuple[int, int, int]:
+    color = color.lstrip("#")
+    return int(color[0:2], 16), int(color[2:4], 16), int(color[4:6], 16)
+
+
+def check_port(host: str, port: int) -> None:
+    """Raise a clear error when ``host:port`` is taken, suggesting a free port."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind((host, port))
+            return
+        except OSError:
+            pass
+    suggestion = None
+    for candidate in range(port + 1, port + 50):
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            with contextlib.suppress(OSError):
+                probe.bind((host, candidate))
+                suggestion = candidate
+                break
+    hint = f"; try --port {suggestion}" if suggestion else ""
+    raise ReviewAppError(f"port {port} on {host} is already in use{hint}")
+
+
+def start_error_page(host: str, port: int, title: str, message: str) -> viser.ViserServer:
+    """Serve a page that shows why the episode could not be opened."""
+    server = viser.ViserServer(host=host, port=port, verbose=False)
+    server.gui.configure_theme(titlebar_content=None, control_width="large")
+    server.gui.add_markdown(f"## Cannot open the episode\n\n**{title}**\n\n{message}")
+    return server
+
+
+@dataclass
+class NarrationSource:
+    """How the app gets narration: functions from the narrator, bound to one memory."""
+
+    #: (t_from, t_to, objects, levels tuple) -> list of segments
+    narrate: Callable[[float, float, tuple[str, ...], tuple[int, int, int]], list]
+    #: (segments, fmt) -> bytes, the same bytes ``review-app narrate --format fmt`` writes
+    transcript: Callable[[list, str, float, float, tuple[str, ...], tuple[int, int, int]], bytes]
+    #: question -> answer object with .text and .provenance (or None when unavailable)
+    ask: Callable[[str], object] | None = None
+
+
+@dataclass
+class ReviewApp:
+    """The server side: one episode, its replay data, and the sessions."""
+
+    server: viser.ViserServer
+    replay: Replay
+    kitchen: Kitchen
+    narration: NarrationSource | None
+    title: str
+    timezone: str = "UTC"
+    sessions: dict[int, Session] = field(default_factory=dict)
+    _stop: threading.Event = field(default_factory=threading.Event)
+
+    def start(self) -> None:
+        """Draw the shared scene, accept clients, and run playback."""
+        self.server.gui.configure_theme(titlebar_content=None, control_width="large")
+        draw_kitchen(self.server.scene, self.kitchen)
+        x0, y0, x1, y1 = self.kitchen.floor
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        self.server.initial_camera.position = (cx - 0.35 * (x1 - x0), y0 - 0.45 * (y1 - y0), 0.9 * max(x1 - x0, y1 - y0))
+        self.server.initial_camera.look_at = (cx, cy, 0.4)
+        self.server.initial_camera.up = (0.0, 0.0, 1.0)
+        path = self.replay.base_path
+        self.server.scene.add_line_segments(
+            "/kitchen/base_path",
+            np.stack([path[:-1], path[1:]], axis=1),
+            colors=(120, 120, 200),
+            thickness=2.0,
+            thickness_units="screen",
+        )
+        self.server.on_client_connect(self._connect)
+        self.server.on_client_disconnect(lambda client: self.sessions.pop(client.client_id, None))
+        threading.Thread(target=self._playback_loop, name="review-app-playback", daemon=True).start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        self.server.stop()
+
+    def _connect(self, client: viser.ClientHandle) -> None:
+        self.sessions[client.client_id] = Session(self, client)
+
+    def _playback_loop(self) -> None:
+        last = time.perf_counter()
+        while not self._stop.is_set():
+            now = time.perf_counter()
+            dt, last = now - last, now
+            for session in list(self.sessions.values()):
+                if session.playing:
+                    session.advance(dt)
+            time.sleep(max(0.0, 1.0 / FPS - (time.perf_counter() - now)))
+
+
+def draw_kitchen(scene: viser.SceneApi, kitchen: Kitchen) -> None:
+    """Facilities as labelled boxes, static marks as small labelled spheres."""
+    for f in kitchen.facilities.values():
+        dx, dy, h = f.size
+        scene.add_box(
+            f"/kitchen/facilities/{f.name}",
+            color=_rgb(f.color),
+            dimensions=(dx, dy, h),
+            position=(f.center[0], f.center[1], h / 2),
+            wxyz=(np.cos(f.yaw / 2), 0.0, 0.0, np.sin(f.yaw / 2)),
+            opacity=0.85,
+        )
+        scene.add_label(
+            f"/kitchen/labels/{f.name}",
+            f.name,
+            position=(f.center[0], f.center[1], h + 0.15),
+            anchor="bottom-center",
+        )
+    for m in kitchen.marks.values():
+        scene.add_icosphere(f"/kitchen/marks/{m.name}", radius=0.02, color=(240, 160, 0), position=m.position)
+        scene.add_label(
+            f"/kitchen/marks/{m.name}/label",
+            m.name,
+            position=(0.0, 0.0, 0.04),
+            font_screen_scale=0.7,
+            anchor="bottom-center",
+        )
+    x0, y0, x1, y1 = kitchen.floor
+    scene.add_box(
+        "/kitchen/floor",
+        color=(235, 235, 228),
+        dimensions=(x1 - x0, y1 - y0, 0.01),
+        position=((x0 + x1) / 2, (y0 + y1) / 2, -0.006),
+        receive_shadow=True,
+    )
+
+
+class Session:
+    """One browser tab: its own timeline, query, levels, robot and highlights."""
+
+    def __init__(self, app: ReviewApp, client: viser.ClientHandle) -> None:
+        self.app = app
+        self.client = client
+        self.replay = app.replay
+        self.t = self.replay.t_start
+        self.playing = False
+        self.speed = 1.0
+        self.segments: list = []
+        self.chosen: int | None = None
+        self.current: int | None = None
+        self._last_plot = 0.0
+        self._lock = threading.RLock()
+        self._build_scene()
+        self._build_gui()
+        self.renarrate()
+        self.seek(self.replay.t_start)
+
+    # ----------------------------------------------------------------- scene
+    def _build_scene(self) -> None:
+        scene = self.client.scene
+        self.robot = RobotDrawing(scene, self.replay.robot, self.replay.joint_ids)
+        self.objects = {}
+        for name in self.replay.object_names:
+            spec = self.app.kitchen.objects.get(name)
+            size = spec.size if spec else (0.08, 0.08, 0.1)
+            color = _rgb(spec.color) if spec else (200, 200, 200)
+            self.objects[name] = scene.add_box(f"/objects/{name}", color=color, dimensions=size)
+        self.object_marks = {
+            name: scene.add_icosphere(
+                f"/highlight/objects/{name}", radius=0.12, color=(255, 200, 0), opacity=0.35, visible=False
+            )
+            for name in self.replay.object_names
+        }
+        empty = np.zeros((1, 2, 3))
+        self.hl_base = scene.add_line_segments(
+            "/highlight/base",
+            empty,
+            colors=(30, 60, 230),
+            thickness=7.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        self.hl_tcp = scene.add_line_segments(
+            "/highlight/tcp",
+            empty,
+            colors=(230, 40, 40),
+            thickness=5.0,
+            thickness_units="screen",
+            visible=False,
+        )
+
+    # ------------------------------------------------------------------- gui
+    def _build_gui(self) -> None:
+        gui = self.client.gui
+        r = self.replay
+        duration = r.t_stop - r.t_start
+        gui.add_markdown(f"**{self.app.title}**")
+        with gui.add_folder("Timeline"):
+            marks = tuple((round(m.t - r.t_start, 2), m.label) for m in r.timeline_marks()[:40])
+            self.time_slider = gui.add_slider(
+                "time (s)", min=0.0, max=round(duration, 2), step=0.01, initial_value=0.0, marks=marks or None
+            )
+            self.clock = gui.add_markdown("")
+            self.play_button = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
+            self.step_buttons = gui.add_button_group("step", ("◀ step back", "step forward ▶"))
+            self.speed_dropdown = gui.add_dropdown("speed", PLAY_SPEEDS, initial_value="1x")
+            self.loop_checkbox = gui.add_checkbox("loop", False)
+            self.events_md = gui.add_markdown(self._events_markdown())
+        with gui.add_folder("Query"):
+            self.range_slider = gui.add_multi_slider(
+                "from / to (s)",
+                min=0.0,
+                max=round(duration, 2),
+                step=0.1,
+                initial_value=(0.0, round(duration, 2)),
+            )
+            self.object_dropdown = gui.add_dropdown(
+                "object", (ALL_OBJECTS, *r.object_names), initial_value=ALL_OBJECTS
+            )
+            self.e_slider = gui.add_slider("semantic E", min=1, max=3, step=1, initial_value=3)
+            self.a_slider = gui.add_slider("abstraction A", min=1, max=3, step=1, initial_value=2)
+            self.s_slider = gui.add_slider("specificity S", min=1, max=3, step=1, initial_value=2)
+        with gui.add_folder("Narration"):
+            self.narration_status = gui.add_markdown("")
+            self.segment_folder = gui.add_folder("segments")
+            self.segment_buttons: list = []
+        with gui.add_folder("Plots", expand_by_default=False):
+            self.plot = gui.add_uplot(
+                self._plot_data(),
+                series=(
+                    viser.uplot.Series(label="t (s)"),
+                    viser.uplot.Series(label="base m/s", stroke="#3050e0", width=1.5, spanGaps=True),
+                    *(
+                        viser.uplot.Series(label=f"TCP {h} m/s", stroke=c, width=1.5, spanGaps=True)
+                        for h, c in zip(r.tcp_paths, ("#e03030", "#20a040"), strict=False)
+                    ),
+                    viser.uplot.Series(label="playhead", stroke="#000000", width=2),
+                ),
+                aspect=2.0,
+            )
+        with gui.add_folder("Export"):
+            self.format_dropdown = gui.add_dropdown("format", EPISODE_STATE_FORMATS, initial_value="txt")
+            self.export_button = gui.add_button("Download transcript", icon=viser.Icon.DOWNLOAD)
+        if self.app.narration is not None and self.app.narration.ask is not None:
+            with gui.add_folder("Ask"):
+                self.ask_text = gui.add_text("question", "")
+                self.ask_button = gui.add_button("Ask")
+                self.ask_answer = gui.add_markdown("")
+                self.ask_button.on_click(lambda _: self.ask(self.ask_text.value))
+
+        self.time_slider.on_update(lambda _: self._on_time_slider())
+        self.play_button.on_click(lambda _: self.toggle_play())
+        self.step_buttons.on_click(lambda event: self.step(-1 if "back" in event.target.value else 1))
+        self.speed_dropdown.on_update(lambda _: self._set_speed(self.speed_dropdown.value))
+        for handle in (self.range_slider, self.object_dropdown, self.e_slider, self.a_slider, self.s_slider):
+            handle.on_update(lambda _: self.renarrate())
+        self.export_button.on_click(lambda _: self.export(self.format_dropdown.value))
+
+    def _events_markdown(self) -> str:
+        r = self.replay
+        lines = [f"- `{m.t - r.t_start:7.2f} s` {m.kind}: {m.label}" for m in r.timeline_marks()]
+        return "**Events**\n\n" + ("\n".join(lines) if lines else "(none)")
+
+    # -------------------------------------------------------------- timeline
+    def _on_time_slider(self) -> None:
+        t = self.replay.t_start + float(self.time_slider.value)
+        if abs(t - self.t) > 1e-6:
+            self.seek(t, from_slider=True)
+
+    def seek(self, t: float, *, from_slider: bool = False) -> None:
+        """Move this tab's playhead to ``t`` (epoch s) and redraw."""
+        r = self.replay
+        with self._lock:
+            self.t = min(max(t, r.t_start), r.t_stop)
+            with self.client.atomic():
+                self.robot.show(r.link_poses(self.t))
+                for name, position in r.object_positions(self.t).items():
+                    self.objects[name].position = position
+                if not from_slider:
+                    self.time_slider.value = round(self.t - r.t_start, 2)
+                self.clock.content = self._clock_text()
+                self._mark_current()
+            now = time.perf_counter()
+            if not self.playing or now - self._last_plot > 0.25:
+                self._last_plot = now
+                self.plot.data = self._plot_data()
+
+    def advance(self, dt: float) -> None:
+        r = self.replay
+        t = self.t + dt * self.speed
+        if t >= r.t_stop:
+            if self.loop_checkbox.value:
+                t = r.t_start
+            else:
+                t = r.t_stop
+                self.toggle_play(False)
+        self.seek(t)
+
+    def toggle_play(self, playing: bool | None = None) -> None:
+        self.playing = (not self.playing) if playing is None else playing
+        if self.playing and self.t >= self.replay.t_stop:
+            self.t = self.replay.t_start
+        self.play_button.label = "Pause" if self.playing else "Play"
+        self.play_button.icon = viser.Icon.PLAYER_PAUSE if self.playing else viser.Icon.PLAYER_PLAY
+
+    def step(self, direction: int) -> None:
+        """Step one tenth of a second (at 1x) back or forward."""
+        self.seek(self.t + direction * 0.1 * self.speed)
+
+    def _set_speed(self, label: str) -> None:
+        self.speed = float(label.rstrip("x"))
+
+    def _clock_text(self) -> str:
+        tz = ZoneInfo(self.app.timezone)
+        wall = datetime.fromtimestamp(self.t, tz).strftime("%Y-%m-%d %H:%M:%S.%f")[:-3]
+        return f"`{self.t - self.replay.t_start:8.2f} s` · {wall} {self.app.timezone}"
+
+    def _plot_data(self) -> tuple[np.ndarray, ...]:
+        series = self.replay.speed_series()
+        t = series["t"]
+        stride = max(1, len(t) // 600)
+        t = t[::stride]
+        ys = [series["base"][::stride]] + [series[f"tcp_{h}"][::stride] for h in self.replay.tcp_paths]
+        top = max(float(np.nanmax(y)) if y.size else 0.0 for y in ys) or 1.0
+        playhead_t = self.t - self.replay.t_start
+        k = int(np.searchsorted(t, playhead_t))
+        t_out = np.insert(t, [k, k], [playhead_t, playhead_t])
+        ys_out = [np.insert(y.astype(float), [k, k], [np.nan, np.nan]) for y in ys]
+        head = np.full(t_out.shape, np.nan)
+        head[k], head[k + 1] = 0.0, top
+        return (t_out, *ys_out, head)
+
+    # ------------------------------------------------------------- narration
+    def query(self) -> tuple[float, float, tuple[str, ...], tuple[int, int, int]]:
+        r = self.replay
+        lo, hi = self.range_slider.value
+        obj = self.object_dropdown.value
+        objects = () if obj == ALL_OBJECTS else (obj,)
+        levels = (int(self.e_slider.value), int(self.a_slider.value), int(self.s_slider.value))
+        return r.t_start + float(lo), r.t_start + float(hi), objects, levels
+
+    def renarrate(self) -> None:
+        """Narrate the current query and levels and show the segments."""
+        narration = self.app.narration
+        if narration is None:
+            self.narration_status.content = "_Narration is unavailable for this episode._"
+            return
+        t_from, t_to, objects, levels = self.query()
+        try:
+            segments = narration.narrate(t_from, t_to, objects, levels)
+            status = f"E={levels[0]} A={levels[1]} S={levels[2]} · {len(segments)} segments"
+        except ReviewAppError as exc:
+            segments, status = [], f"**{exc}**"
+        with self.client.atomic():
+            for button in self.segment_buttons:
+                button.remove()
+            self.segment_buttons = []
+            self.segments = segments
+            self.chosen = None
+            self.current = None
+            self.narration_status.content = status
+            with self.segment_folder:
+                for k, seg in enumerate(segments):
+                    button = self.client.gui.add_button(
+                        f"{seg.t_start - self.replay.t_start:6.1f} s  {seg.text}"
+                    )
+                    button.on_click(lambda _, k=k: self.choose(k))
+                    self.segment_buttons.append(button)
+            self._show_highlight(None)
+            self._mark_current()
+
+    def choose(self, index: int) -> None:
+        """Choose narration segment ``index``: seek to its start and highlight it."""
+        self.chosen = index
+        self.seek(self.segments[index].t_start)
+        self._show_highlight(index)
+
+    def _mark_current(self) -> None:
+        current = None
+        for k, seg in enumerate(self.segments):
+            if seg.t_start <= self.t <= max(seg.t_stop, seg.t_start + 0.05):
+                current = k
+        if current == self.current:
+            return
+        if self.current is not None and self.current < len(self.segment_buttons):
+            self.segment_buttons[self.current].color = None
+        if current is not None:
+            self.segment_buttons[current].color = "blue"
+        self.current = current
+        if self.chosen is None:
+            self._show_highlight(current)
+
+    def _show_highlight(self, index: int | None) -> None:
+        for mark in self.object_marks.values():
+            mark.visible = False
+        if index is None:
+            self.hl_base.visible = False
+            self.hl_tcp.visible = False
+            return
+        hl = self.segments[index].highlight
+        if hl.base_span is not None:
+            pts = self.replay.base_span(*hl.base_span)
+            if len(pts) >= 2:
+                self.hl_base.points = np.stack([pts[:-1], pts[1:]], axis=1)
+                self.hl_base.visible = True
+        else:
+            self.hl_base.visible = False
+        if hl.tcp_span is not None and hl.hand:
+            pts = self.replay.tcp_span(hl.hand, *hl.tcp_span)
+            if len(pts) >= 2:
+                self.hl_tcp.points = np.stack([pts[:-1], pts[1:]], axis=1)
+                self.hl_tcp.visible = True
+        else:
+            self.hl_tcp.visible = False
+        positions = self.replay.object_positions(self.t)
+        for name in hl.objects:
+            if name in self.object_marks:
+                self.object_marks[name].position = positions[name]
+                self.object_marks[name].visible = True
+
+    # ---------------------------------------------------------------- export
+    def transcript(self, fmt: str) -> bytes:
+        narration = self.app.narration
+        if narration is None:
+            raise ReviewAppError("narration is unavailable for this episode")
+        t_from, t_to, objects, levels = self.query()
+        return narration.transcript(self.segments, fmt, t_from, t_to, objects, levels)
+
+    def export(self, fmt: str) -> None:
+        try:
+            content = self.transcript(fmt)
+        except ReviewAppError as exc:
+            self.client.add_notification("Export failed", str(exc), color="red")
+            return
+        self.client.send_file_download(f"narration.{fmt}", content, save_immediately=True)
+
+    # ------------------------------------------------------------------- ask
+    def ask(self, question: str) -> None:
+        narration = self.app.narration
+        if narration is None or narration.ask is None or not question.strip():
+            return
+        try:
+            answer = narration.ask(question)
+        except ReviewAppError as exc:
+            self.ask_answer.content = f"**{exc}**"
+            return
+        self.ask_answer.content = str(getattr(answer, "text", answer))
