@@ -1,0 +1,92 @@
+"""``review-app ingest``: segment episode files and store them in the episodic memory."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from review_app.errors import ReviewAppError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "ingest",
+        help="segment episode files into memory records and store them in an episodic memory",
+        description="Read each episode file, run the log-file generator (platform, endEffector, grasp/release "
+        "and action records) and store the records, causal events and object states in the memory, one "
+        "transaction per episode: a bad file or Ctrl-C leaves the memory as it was. The robot and map come "
+        "from each episode's metadata unless --robot/--map say otherwise.",
+    )
+    p.add_argument("files", nargs="+", type=Path, metavar="FILE.mcap", help="episode files")
+    p.add_argument(
+        "--memory", type=Path, required=True, help="episodic memory file (SQLite; created if missing)"
+    )
+    p.add_argument("--replace", action="store_true", help="replace episodes already in the memory")
+    p.add_argument(
+        "--robot", default=None, help="robot description (.toml or .urdf) instead of the episode's"
+    )
+    p.add_argument("--map", default=None, help="kitchen map name or folder instead of the episode's")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _read(path: Path):  # noqa: ANN202 - the reader's Episode
+    try:
+        from review_app.episode_io import read_episode
+    except ImportError as exc:  # pragma: no cover - the reader lands in another issue
+        raise ReviewAppError(f"cannot read episode files: {exc}") from None
+    return read_episode(path)
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from review_app.kitchen import load_kitchen
+    from review_app.memory import Memory
+    from review_app.robot import load_robot
+
+    robot = load_robot(args.robot) if args.robot else None
+    kitchen = load_kitchen(args.map) if args.map else None
+    missing = [str(f) for f in args.files if not f.is_file()]
+    if missing:
+        raise ReviewAppError(f"episode file not found: {', '.join(missing)}")
+    failed = 0
+    with Memory.open(args.memory) as memory:
+        for path in args.files:
+            bar = tqdm(total=100, desc=path.name, unit="%", file=sys.stderr, disable=args.quiet, leave=False)
+            spans = {"segment": (10, 60), "write": (60, 100)}
+
+            def progress(stage: str, done: int, total: int, bar=bar, spans=spans) -> None:
+                lo, hi = spans.get(stage, (0, 100))
+                bar.set_postfix_str(stage)
+                bar.n = int(lo + (hi - lo) * (done / total if total else 1.0))
+                bar.refresh()
+
+            try:
+                bar.set_postfix_str("read")
+                episode = _read(path)
+                report = memory.ingest(
+                    episode,
+                    robot=robot,
+                    kitchen=kitchen,
+                    replace=args.replace,
+                    source_path=path.resolve(),
+                    progress=progress,
+                )
+            except ReviewAppError as exc:
+                bar.close()
+                print(f"review-app ingest: {path}: {exc}", file=sys.stderr)
+                failed += 1
+                continue
+            bar.close()
+            counts = ", ".join(f"{n} {t}" for t, n in sorted(report.record_counts.items()))
+            verb = "replaced" if report.replaced else "stored"
+            print(
+                f"{path}: {verb} episode {report.episode_id}: {report.n_records} records ({counts or 'none'}), "
+                f"{report.n_causal} causal events, {report.n_object_states} object states "
+                f"[segment {report.segment_s:.2f} s, write {report.write_s:.2f} s]"
+            )
+            for w in report.warnings:
+                print(f"{path}: warning: {w}", file=sys.stderr)
+    return 2 if failed else 0

@@ -1,0 +1,1015 @@
+"""The episodic memory: many episodes over many days in one SQLite file.
+
+The robot's lifelong memory (narration paper, section III). Each ingested
+episode adds its memory records (the segmenter's output), its causal events
+and its object states. Ingestion is one transaction: a bad file, a crash or
+Ctrl-C leaves the memory exactly as it was. Queries select by day (in the
+episode's own timezone), time window, episode, object and record type, and
+return records in time order with their ids.
+
+Schema version lives in ``PRAGMA user_version``; ``PRAGMA application_id``
+marks the file as a review-app memory, so another program's SQLite file is
+refused instead of being written into.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import sqlite3
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
+
+from .episode import CausalEvent, Episode, EpisodeMeta, ObjectState
+from .errors import MemoryStoreError, QueryError, UnknownNameError
+from .kitchen import Kitchen
+from .records import (
+    RECORD_TYPES,
+    ActionRecord,
+    EndEffectorRecord,
+    GraspRecord,
+    PlatformRecord,
+    Record,
+)
+from .robot import Robot
+
+__all__ = [
+    "APPLICATION_ID",
+    "SCHEMA_VERSION",
+    "EpisodeInfo",
+    "IngestReport",
+    "Memory",
+    "StoredCausalEvent",
+    "object_links",
+    "record_from_dict",
+    "record_to_dict",
+]
+
+#: ``PRAGMA application_id`` of a review-app memory ("RAPM").
+APPLICATION_ID = 0x5241504D
+#: Current schema version (``PRAGMA user_version``).
+SCHEMA_VERSION = 2
+
+#: Progress callback: (stage, done, total).
+Progress = Callable[[str, int, int], None]
+
+_SCHEMA_V1 = """
+CREATE TABLE episodes (
+    episode_id TEXT PRIMARY KEY,
+    robot TEXT NOT NULL, map TEXT NOT NULL, scene TEXT NOT NULL, task TEXT NOT NULL,
+    start_time REAL NOT NULL, t_start REAL NOT NULL, t_stop REAL NOT NULL,
+    timezone TEXT NOT NULL, source TEXT NOT NULL, source_path TEXT NOT NULL,
+    n_samples INTEGER NOT NULL, max_record_s REAL NOT NULL, ingested_at REAL NOT NULL
+);
+CREATE TABLE records (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    episode_id TEXT NOT NULL REFERENCES episodes(episode_id) ON DELETE CASCADE,
+    type TEXT NOT NULL, t_start REAL NOT NULL, t_stop REAL NOT NULL,
+    name TEXT, hand TEXT, object TEXT, range TEXT, outcome TEXT,
+    parameters TEXT, roles TEXT,
+    p0 REAL, p1 REAL, p2 REAL, p3 REAL, p4 REAL, p5 REAL,
+    p6 REAL, p7 REAL, p8 REAL, p9 REAL, p10 REAL, p11 REAL
+);
+CREATE INDEX records_time ON records(t_start, t_stop);
+CREATE INDEX records_type_time ON records(type, t_start);
+CREATE INDEX records_episode ON records(episode_id, t_start);
+CREATE INDEX records_object ON records(object);
+CREATE TABLE causal_events (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    episode_id TEXT NOT NULL REFERENCES episodes(episode_id) ON DELETE CASCADE,
+    t REAL NOT NULL, event TEXT NOT NULL, causes TEXT NOT NULL
+);
+CREATE INDEX causal_time ON causal_events(t);
+CREATE TABLE object_states (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    episode_id TEXT NOT NULL REFERENCES episodes(episode_id) ON DELETE CASCADE,
+    t REAL NOT NULL, name TEXT NOT NULL, x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+    facility TEXT NOT NULL, characteristic TEXT NOT NULL, held_by TEXT NOT NULL, kind TEXT NOT NULL
+);
+CREATE INDEX object_states_name_time ON object_states(name, t);
+CREATE INDEX object_states_time ON object_states(t);
+"""
+
+# v2: which records involve which object (the grasp, the carry, the approach and
+# the retreat), so an object query is one index look-up.
+_SCHEMA_V2 = """
+CREATE TABLE record_objects (
+    record_id INTEGER NOT NULL REFERENCES records(id) ON DELETE CASCADE,
+    object TEXT NOT NULL,
+    role TEXT NOT NULL,
+    PRIMARY KEY (object, record_id)
+) WITHOUT ROWID;
+CREATE INDEX record_objects_record ON record_objects(record_id);
+"""
+
+_COLUMNS = (
+    "id, episode_id, type, t_start, t_stop, name, hand, object, range, outcome, parameters, roles, "
+    "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11"
+)
+
+
+# ----------------------------------------------------------------- row types
+@dataclass(frozen=True)
+class EpisodeInfo:
+    """One episode in the memory."""
+
+    episode_id: str
+    robot: str
+    map: str
+    scene: str
+    task: str
+    start_time: float
+    t_start: float
+    t_stop: float
+    timezone: str
+    source: str
+    source_path: str
+    n_samples: int
+    #: Record counts by type.
+    record_counts: dict[str, int]
+    ingested_at: float
+
+    @property
+    def n_records(self) -> int:
+        return sum(self.record_counts.values())
+
+    @property
+    def duration_s(self) -> float:
+        return self.t_stop - self.t_start
+
+
+@dataclass(frozen=True)
+class StoredCausalEvent:
+    """A causal-log entry as stored, with its id and episode."""
+
+    id: int
+    episode_id: str
+    t: float
+    event: str
+    causes: tuple[str, ...] = ()
+
+    def as_event(self) -> CausalEvent:
+        return CausalEvent(self.t, self.event, self.causes)
+
+
+@dataclass(frozen=True)
+class IngestReport:
+    """What one ingest did."""
+
+    episode_id: str
+    record_counts: dict[str, int]
+    n_causal: int
+    n_object_states: int
+    replaced: bool
+    segment_s: float
+    write_s: float
+    warnings: tuple[str, ...] = field(default=())
+
+    @property
+    def n_records(self) -> int:
+        return sum(self.record_counts.values())
+
+
+# ------------------------------------------------------------ record <-> row
+def _record_row(r: Record) -> tuple[Any, ...]:
+    p: list[float | None] = [None] * 12
+    name = hand = obj = rng = outcome = parameters = roles = None
+    if isinstance(r, ActionRecord):
+        name, outcome = r.name, r.outcome
+        parameters, roles = json.dumps(list(r.parameters)), json.dumps(list(r.parameter_roles))
+        hand, obj = r.parameter("hand"), r.parameter("object")
+    elif isinstance(r, PlatformRecord):
+        p[0:6] = [*r.pose_start, *r.pose_stop]
+    elif isinstance(r, EndEffectorRecord):
+        rng, hand = r.range, r.hand
+        p[0:12] = [
+            *r.position_start_world,
+            *r.position_start_base,
+            *r.position_stop_world,
+            *r.position_stop_base,
+        ]
+    elif isinstance(r, GraspRecord):
+        obj, hand = r.object, r.hand
+    else:  # pragma: no cover - the Record union is closed
+        raise TypeError(f"not a record: {r!r}")
+    return (r.episode_id, r.type, r.t_start, r.t_stop, name, hand, obj, rng, outcome, parameters, roles, *p)
+
+
+def _row_record(row: tuple[Any, ...]) -> Record:
+    rid, eid, rtype, t0, t1, name, hand, obj, rng, outcome, parameters, roles = row[:12]
+    p = row[12:]
+    if rtype == "action":
+        return ActionRecord(
+            name=name,
+            parameters=tuple(json.loads(parameters)),
+            parameter_roles=tuple(json.loads(roles)),
+            t_start=t0,
+            t_stop=t1,
+            outcome=outcome,
+            episode_id=eid,
+            id=rid,
+        )
+    if rtype == "platform":
+        return PlatformRecord((p[0], p[1], p[2]), (p[3], p[4], p[5]), t0, t1, episode_id=eid, id=rid)
+    if rtype == "endEffector":
+        return EndEffectorRecord(
+            range=rng or "",
+            hand=hand or "",
+            position_start_world=(p[0], p[1], p[2]),
+            position_start_base=(p[3], p[4], p[5]),
+            position_stop_world=(p[6], p[7], p[8]),
+            position_stop_base=(p[9], p[10], p[11]),
+            t_start=t0,
+            t_stop=t1,
+            episode_id=eid,
+            id=rid,
+        )
+    return GraspRecord(kind=rtype, object=obj, t_happen=t0, hand=hand or "", episode_id=eid, id=rid)
+
+
+def record_to_dict(r: Record) -> dict[str, Any]:
+    """A record as a JSON-ready dict (``type`` first, tuples as lists)."""
+    out: dict[str, Any] = {"type": r.type, "id": r.id, "episode_id": r.episode_id}
+    if isinstance(r, GraspRecord):
+        out.update(object=r.object, hand=r.hand, t_happen=r.t_happen)
+        return out
+    for key, value in vars(r).items():
+        if key in out:
+            continue
+        out[key] = list(value) if isinstance(value, tuple) else value
+    return out
+
+
+def record_from_dict(d: dict[str, Any]) -> Record:
+    """Inverse of :func:`record_to_dict`."""
+    try:
+        rtype = d["type"]
+        common = {"episode_id": d.get("episode_id", ""), "id": int(d.get("id", 0))}
+        if rtype == "action":
+            return ActionRecord(
+                name=d["name"],
+                parameters=tuple(d["parameters"]),
+                parameter_roles=tuple(d["parameter_roles"]),
+                t_start=float(d["t_start"]),
+                t_stop=float(d["t_stop"]),
+                outcome=d.get("outcome", "success"),
+                **common,
+            )
+        if rtype == "platform":
+            return PlatformRecord(
+                tuple(d["pose_start"]),
+                tuple(d["pose_stop"]),
+                float(d["t_start"]),
+                float(d["t_stop"]),
+                **common,
+            )
+        if rtype == "endEffector":
+            return EndEffectorRecord(
+                range=d["range"],
+                hand=d["hand"],
+                position_start_world=tuple(d["position_start_world"]),
+                position_start_base=tuple(d["position_start_base"]),
+                position_stop_world=tuple(d["position_stop_world"]),
+                position_stop_base=tuple(d["position_stop_base"]),
+                t_start=float(d["t_start"]),
+                t_stop=float(d["t_stop"]),
+                **common,
+            )
+        if rtype in ("grasp", "release"):
+            return GraspRecord(rtype, d["object"], float(d["t_happen"]), d.get("hand", ""), **common)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise QueryError(f"not a record: {d!r} ({exc})") from None
+    raise UnknownNameError("record type", str(d.get("type")), RECORD_TYPES)
+
+
+# ---------------------------------------------------------------- object links
+def object_links(records: Sequence[Record], *, t_end: float | None = None) -> list[tuple[int, str, str]]:
+    """Which records involve which object: ``(index into records, object, role)``.
+
+    Roles: ``direct`` (its grasp and release, plan steps naming it),
+    ``approach`` (the hand's motion that ends at the grasp and the platform
+    move before it), ``carry`` (platform and holding-hand motions between grasp
+    and release) and ``retreat`` (the hand's motion after the release and the
+    platform move that leaves). ``records`` must be one episode, in time order.
+    """
+    links: dict[tuple[int, str], str] = {}
+
+    def add(k: int, obj: str, role: str) -> None:
+        links.setdefault((k, obj), role)
+
+    platform = [k for k, r in enumerate(records) if r.type == "platform"]
+    hand_moves: dict[str, list[int]] = {}
+    for k, r in enumerate(records):
+        if isinstance(r, EndEffectorRecord):
+            hand_moves.setdefault(r.hand, []).append(k)
+        elif isinstance(r, ActionRecord):
+            for role, value in zip(r.parameter_roles, r.parameters, strict=False):
+                if role in ("object", "target") and value:
+                    add(k, value, "direct")
+    end = t_end if t_end is not None else max((r.t_stop for r in records), default=0.0)
+    eps = 1e-6
+
+    def motion(moves: list[int], k_edge: int, forward: bool) -> list[int]:
+        """The chain of touching segments starting (or ending) at moves[k_edge]."""
+        out = [moves[k_edge]]
+        k = k_edge
+        while True:
+            k2 = k + (1 if forward else -1)
+            if not 0 <= k2 < len(moves):
+                return out
+            a, b = (
+                (records[moves[k]], records[moves[k2]])
+                if forward
+                else (records[moves[k2]], records[moves[k]])
+            )
+            if b.t_start - a.t_stop > eps:
+                return out
+            out.append(moves[k2])
+            k = k2
+
+    open_grasps: dict[str, tuple[str, float]] = {}  # hand -> (object, t)
+    spans: list[tuple[str, str, float, float]] = []  # object, hand, grasp t, release t
+    for k, r in enumerate(records):
+        if isinstance(r, GraspRecord):
+            add(k, r.object, "direct")
+            if r.kind == "grasp":
+                open_grasps[r.hand] = (r.object, r.t_happen)
+            else:
+                obj, t0 = open_grasps.pop(r.hand, (r.object, records[0].t_start if records else r.t_happen))
+                spans.append((obj, r.hand, t0, r.t_happen))
+    for hand, (obj, t0) in open_grasps.items():
+        spans.append((obj, hand, t0, end))
+    for obj, hand, t0, t1 in spans:
+        moves = hand_moves.get(hand, [])
+        for k in moves:
+            r = records[k]
+            if r.t_start >= t0 - eps and r.t_stop <= t1 + eps:
+                add(k, obj, "carry")
+        before = [i for i, k in enumerate(moves) if records[k].t_stop <= t0 + eps]
+        if before:
+            for k in motion(moves, before[-1], forward=False):
+                add(k, obj, "approach")
+        after = [i for i, k in enumerate(moves) if records[k].t_start >= t1 - eps]
+        if after:
+            for k in motion(moves, after[0], forward=True):
+                add(k, obj, "retreat")
+        for k in platform:
+            r = records[k]
+            if r.t_stop > t0 and r.t_start < t1:
+                add(k, obj, "carry")
+        p_before = [k for k in platform if records[k].t_stop <= t0 + eps]
+        if p_before:
+            add(p_before[-1], obj, "approach")
+        p_after = [k for k in platform if records[k].t_start >= t1 - eps]
+        if p_after:
+            add(p_after[0], obj, "retreat")
+    return sorted((k, obj, role) for (k, obj), role in links.items())
+
+
+# ----------------------------------------------------------------- migrations
+def _run_script(conn: sqlite3.Connection, script: str) -> None:
+    """Run DDL statements one by one (``executescript`` would commit the open transaction)."""
+    for statement in script.split(";"):
+        if statement.strip():
+            conn.execute(statement)
+
+
+def _migrate_to_1(conn: sqlite3.Connection) -> None:
+    _run_script(conn, _SCHEMA_V1)
+
+
+def _migrate_to_2(conn: sqlite3.Connection) -> None:
+    _run_script(conn, _SCHEMA_V2)
+    # backfill the links of episodes stored by version 1
+    for (eid,) in conn.execute("SELECT episode_id FROM episodes").fetchall():
+        rows = conn.execute(
+            f"SELECT {_COLUMNS} FROM records WHERE episode_id = ? ORDER BY t_start, id", (eid,)
+        )
+        recs = [_row_record(row) for row in rows.fetchall()]
+        t_stop = conn.execute("SELECT t_stop FROM episodes WHERE episode_id = ?", (eid,)).fetchone()[0]
+        conn.executemany(
+            "INSERT OR IGNORE INTO record_objects(record_id, object, role) VALUES (?, ?, ?)",
+            [(recs[k].id, obj, role) for k, obj, role in object_links(recs, t_end=t_stop)],
+        )
+
+
+#: version -> step that brings a memory from version - 1 to it.
+_MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {1: _migrate_to_1, 2: _migrate_to_2}
+
+
+def _zone(name: str) -> dt.tzinfo:
+    try:
+        return ZoneInfo(name)
+    except (ZoneInfoNotFoundError, ValueError):
+        return dt.UTC
+
+
+# --------------------------------------------------------------------- memory
+class Memory:
+    """One memory file. Open with :meth:`open`; use as a context manager."""
+
+    def __init__(self, conn: sqlite3.Connection, path: Path) -> None:
+        self._conn = conn
+        self.path = path
+
+    # --------------------------------------------------------------- opening
+    @classmethod
+    def open(cls, path: str | Path, *, create: bool = True, target_version: int = SCHEMA_VERSION) -> Memory:
+        """Open (or create) the memory at ``path``, migrating an older schema.
+
+        ``target_version`` is for tests of the migration path only.
+
+        Raises:
+            MemoryStoreError: the file is missing (with ``create=False``), is not
+                SQLite, is another program's database, or is from a newer version.
+        """
+        path = Path(path)
+        if not path.exists() and not create:
+            raise MemoryStoreError(
+                f"no memory at {path} (ingest an episode first: review-app ingest FILE --memory {path})"
+            )
+        if path.is_dir():
+            raise MemoryStoreError(f"{path} is a folder, not a memory file")
+        try:
+            conn = sqlite3.connect(str(path), isolation_level=None, check_same_thread=False)
+        except sqlite3.Error as exc:
+            raise MemoryStoreError(f"cannot open memory {path}: {exc}") from None
+        try:
+            conn.execute("PRAGMA foreign_keys = ON")
+            version = int(conn.execute("PRAGMA user_version").fetchone()[0])
+            app_id = int(conn.execute("PRAGMA application_id").fetchone()[0])
+            n_tables = conn.execute("SELECT count(*) FROM sqlite_master").fetchone()[0]
+        except sqlite3.DatabaseError as exc:
+            conn.close()
+            raise MemoryStoreError(
+                f"{path} is not a review-app memory: not an SQLite database ({exc})"
+            ) from None
+        try:
+            if version == 0 and n_tables == 0:
+                conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
+            elif app_id != APPLICATION_ID:
+                raise MemoryStoreError(
+                    f"{path} is an SQLite database of another program (application_id {app_id:#x}), "
+                    "not a review-app memory; give a new file name"
+                )
+            if version > SCHEMA_VERSION:
+                raise MemoryStoreError(
+                    f"{path} was written by a newer review-app (memory schema {version}); "
+                    f"this one reads schema {SCHEMA_VERSION} and older: upgrade review-app"
+                )
+            if version < target_version:
+                cls._migrate(conn, path, version, target_version)
+        except BaseException:
+            conn.close()
+            raise
+        return cls(conn, path)
+
+    @staticmethod
+    def _migrate(conn: sqlite3.Connection, path: Path, version: int, target: int) -> None:
+        missing = [v for v in range(version + 1, target + 1) if v not in _MIGRATIONS]
+        if missing:
+            raise MemoryStoreError(f"{path}: no migration from memory schema {version} to {target}")
+        try:
+            conn.execute("BEGIN IMMEDIATE")
+            for v in range(version + 1, target + 1):
+                _MIGRATIONS[v](conn)
+                conn.execute(f"PRAGMA user_version = {v}")
+            conn.execute("COMMIT")
+        except sqlite3.Error as exc:
+            conn.execute("ROLLBACK")
+            raise MemoryStoreError(
+                f"{path}: migrating memory schema {version} -> {target} failed: {exc}"
+            ) from None
+        except BaseException:
+            conn.execute("ROLLBACK")
+            raise
+
+    @property
+    def schema_version(self) -> int:
+        return int(self._conn.execute("PRAGMA user_version").fetchone()[0])
+
+    def close(self) -> None:
+        self._conn.close()
+
+    def __enter__(self) -> Memory:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+    # ------------------------------------------------------------- ingesting
+    def ingest(
+        self,
+        episode: Episode,
+        *,
+        robot: Robot | None = None,
+        kitchen: Kitchen | None = None,
+        replace: bool = False,
+        source_path: str | Path | None = None,
+        progress: Progress | None = None,
+    ) -> IngestReport:
+        """Segment ``episode`` and store it with its causal events and object states.
+
+        The robot and kitchen default to those the episode's metadata names.
+        One transaction: on any error or interrupt the memory stays as it was.
+
+        Raises:
+            MemoryStoreError: the episode is already stored and ``replace`` is False.
+        """
+        from .segment import segment_episode
+
+        eid = episode.meta.episode_id
+        if not replace and self._has_episode(eid):
+            raise self._already(eid)
+        if robot is None:
+            robot = _robot_for(episode.meta)
+        if kitchen is None:
+            kitchen = _kitchen_for(episode.meta)
+        if progress:
+            progress("segment", 0, 1)
+        t0 = time.perf_counter()
+        records = segment_episode(episode, robot, kitchen)
+        segment_s = time.perf_counter() - t0
+        if progress:
+            progress("segment", 1, 1)
+        report = self.ingest_records(
+            episode.meta,
+            records,
+            causal=episode.causal,
+            objects=episode.objects,
+            t_start=episode.t_start,
+            t_stop=episode.t_stop,
+            n_samples=episode.n_samples,
+            replace=replace,
+            source_path=source_path,
+            progress=progress,
+        )
+        return IngestReport(
+            episode_id=eid,
+            record_counts=report.record_counts,
+            n_causal=report.n_causal,
+            n_object_states=report.n_object_states,
+            replaced=report.replaced,
+            segment_s=segment_s,
+            write_s=report.write_s,
+            warnings=tuple(episode.warnings),
+        )
+
+    def _has_episode(self, episode_id: str) -> bool:
+        row = self._conn.execute("SELECT 1 FROM episodes WHERE episode_id = ?", (episode_id,)).fetchone()
+        return row is not None
+
+    def _already(self, episode_id: str) -> MemoryStoreError:
+        row = self._conn.execute(
+            "SELECT source_path, ingested_at FROM episodes WHERE episode_id = ?", (episode_id,)
+        ).fetchone()
+        when = dt.datetime.fromtimestamp(row[1], dt.UTC).strftime("%Y-%m-%d %H:%M:%S UTC") if row else "?"
+        source = f" from {row[0]}" if row and row[0] else ""
+        return MemoryStoreError(
+            f"episode {episode_id!r} is already in the memory {self.path} (ingested {when}{source}); "
+            "use --replace (replace=True) to replace it"
+        )
+
+    def ingest_records(
+        self,
+        meta: EpisodeMeta,
+        records: Sequence[Record],
+        *,
+        causal: Iterable[CausalEvent] = (),
+        objects: Iterable[ObjectState] = (),
+        t_start: float | None = None,
+        t_stop: float | None = None,
+        n_samples: int = 0,
+        replace: bool = False,
+        source_path: str | Path | None = None,
+        progress: Progress | None = None,
+    ) -> IngestReport:
+        """Store already segmented records of one episode (one transaction).
+
+        Use for records read back from a paper-format log file, or made elsewhere.
+        """
+        eid = meta.episode_id
+        if not eid:
+            raise MemoryStoreError("the episode has no episode_id; cannot store it")
+        ordered = sorted(records, key=lambda r: (r.t_start, r.t_stop, RECORD_TYPES.index(r.type)))
+        ordered = [_with_episode(r, eid) for r in ordered]
+        causal = list(causal)
+        objects = list(objects)
+        times = [r.t_start for r in ordered] + [r.t_stop for r in ordered]
+        lo = t_start if t_start is not None else min(times, default=meta.start_time)
+        hi = t_stop if t_stop is not None else max(times, default=meta.start_time)
+        max_record_s = max((r.t_stop - r.t_start for r in ordered), default=0.0)
+        links = object_links(ordered, t_end=hi)
+        conn = self._conn
+        t0 = time.perf_counter()
+        replaced = False
+        total = len(ordered)
+        try:
+            conn.execute("BEGIN IMMEDIATE")
+            if self._has_episode(eid):
+                if not replace:
+                    raise self._already(eid)
+                conn.execute("DELETE FROM episodes WHERE episode_id = ?", (eid,))
+                replaced = True
+            conn.execute(
+                "INSERT INTO episodes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (
+                    eid,
+                    meta.robot,
+                    meta.map,
+                    meta.scene,
+                    meta.task,
+                    meta.start_time,
+                    lo,
+                    hi,
+                    meta.timezone,
+                    meta.source,
+                    str(source_path or ""),
+                    int(n_samples),
+                    max_record_s,
+                    time.time(),
+                ),
+            )
+            chunk = 5000
+            insert = (
+                "INSERT INTO records(episode_id, type, t_start, t_stop, name, hand, object, range, outcome, "
+                "parameters, roles, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+            )
+            for k in range(0, total, chunk):
+                rows = [_record_row(r) for r in ordered[k : k + chunk]]
+                conn.executemany(insert, rows)
+                if progress:
+                    progress("write", min(k + chunk, total), total)
+            # ids are consecutive: one connection, AUTOINCREMENT, no concurrent writer inside the transaction
+            first = int(
+                conn.execute("SELECT MIN(id) FROM records WHERE episode_id = ?", (eid,)).fetchone()[0] or 0
+            )
+            ids = list(range(first, first + total))
+            conn.executemany(
+                "INSERT INTO record_objects(record_id, object, role) VALUES (?, ?, ?)",
+                [(ids[k], obj, role) for k, obj, role in links],
+            )
+            conn.executemany(
+                "INSERT INTO causal_events(episode_id, t, event, causes) VALUES (?, ?, ?, ?)",
+                [(eid, c.t, c.event, json.dumps(list(c.causes))) for c in causal],
+            )
+            conn.executemany(
+                "INSERT INTO object_states(episode_id, t, name, x, y, z, facility, characteristic, held_by, kind) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                [
+                    (eid, s.t, s.name, *s.position, s.facility, s.characteristic, s.held_by, s.kind)
+                    for s in objects
+                ],
+            )
+            conn.execute("COMMIT")
+        except sqlite3.Error as exc:
+            if conn.in_transaction:
+                conn.execute("ROLLBACK")
+            raise MemoryStoreError(
+                f"storing episode {eid!r} in {self.path} failed, memory unchanged: {exc}"
+            ) from None
+        except BaseException:
+            if conn.in_transaction:
+                conn.execute("ROLLBACK")
+            raise
+        counts: dict[str, int] = {}
+        for r in ordered:
+            counts[r.type] = counts.get(r.type, 0) + 1
+        return IngestReport(
+            episode_id=eid,
+            record_counts=counts,
+            n_causal=len(causal),
+            n_object_states=len(objects),
+            replaced=replaced,
+            segment_s=0.0,
+            write_s=time.perf_counter() - t0,
+        )
+
+    def remove(self, episode_id: str) -> None:
+        """Forget one episode (its records, causal events and object states)."""
+        if not self._has_episode(episode_id):
+            raise UnknownNameError("episode", episode_id, [e.episode_id for e in self.episodes()])
+        with self._transaction():
+            self._conn.execute("DELETE FROM episodes WHERE episode_id = ?", (episode_id,))
+
+    def _transaction(self) -> _Transaction:
+        return _Transaction(self._conn)
+
+    # -------------------------------------------------------------- episodes
+    def episodes(self) -> list[EpisodeInfo]:
+        """Every stored episode, by start time."""
+        counts: dict[str, dict[str, int]] = {}
+        for eid, rtype, n in self._conn.execute(
+            "SELECT episode_id, type, count(*) FROM records GROUP BY episode_id, type"
+        ):
+            counts.setdefault(eid, {})[rtype] = n
+        rows = self._conn.execute(
+            "SELECT episode_id, robot, map, scene, task, start_time, t_start, t_stop, timezone, source, "
+            "source_path, n_samples, ingested_at FROM episodes ORDER BY t_start, episode_id"
+        ).fetchall()
+        return [
+            EpisodeInfo(
+                episode_id=r[0],
+                robot=r[1],
+                map=r[2],
+                scene=r[3],
+                task=r[4],
+                start_time=r[5],
+                t_start=r[6],
+                t_stop=r[7],
+                timezone=r[8],
+                source=r[9],
+                source_path=r[10],
+                n_samples=r[11],
+                record_counts=counts.get(r[0], {}),
+                ingested_at=r[12],
+            )
+            for r in rows
+        ]
+
+    def episode_meta(self, episode_id: str) -> EpisodeMeta:
+        """The metadata the episode was stored with."""
+        row = self._conn.execute(
+            "SELECT episode_id, robot, map, scene, task, start_time, timezone, source FROM episodes "
+            "WHERE episode_id = ?",
+            (episode_id,),
+        ).fetchone()
+        if row is None:
+            raise UnknownNameError("episode", episode_id, self._episode_ids())
+        return EpisodeMeta(*row)
+
+    def _episode_ids(self) -> list[str]:
+        return [r[0] for r in self._conn.execute("SELECT episode_id FROM episodes")]
+
+    def timezones(self) -> list[str]:
+        """Timezones of the stored episodes."""
+        return sorted(r[0] for r in self._conn.execute("SELECT DISTINCT timezone FROM episodes"))
+
+    # --------------------------------------------------------------- queries
+    def _day_windows(self, day: dt.date) -> list[tuple[str, float, float]]:
+        """(timezone, start, stop) of ``day`` in each timezone the memory uses."""
+        out = []
+        for tz in self.timezones():
+            zone = _zone(tz)
+            start = dt.datetime.combine(day, dt.time(), zone).timestamp()
+            stop = dt.datetime.combine(day + dt.timedelta(days=1), dt.time(), zone).timestamp()
+            out.append((tz, start, stop))
+        return out
+
+    def _window_clause(
+        self,
+        *,
+        day: dt.date | None,
+        t_from: float | None,
+        t_to: float | None,
+        episode_id: str | None,
+        t_start_col: str,
+        t_stop_col: str,
+        prefix: str = "",
+    ) -> tuple[list[str], list[Any]]:
+        where: list[str] = []
+        args: list[Any] = []
+        if t_from is not None and t_to is not None and t_to < t_from:
+            raise QueryError(f"empty time window: --to ({t_to}) is before --from ({t_from})")
+        if episode_id is not None:
+            if not self._has_episode(episode_id):
+                raise UnknownNameError("episode", episode_id, self._episode_ids())
+            where.append(f"{prefix}episode_id = ?")
+            args.append(episode_id)
+        if t_to is not None:
+            where.append(f"{t_start_col} <= ?")
+            args.append(float(t_to))
+        if t_from is not None:
+            where.append(f"{t_stop_col} >= ?")
+            args.append(float(t_from))
+            # bound the index scan: no record lasts longer than the longest stored one
+            where.append(f"{t_start_col} >= ?")
+            args.append(float(t_from) - self._max_record_s())
+        if day is not None:
+            parts = []
+            for tz, start, stop in self._day_windows(day):
+                parts.append(
+                    f"({t_start_col} < ? AND {t_stop_col} >= ? AND {t_start_col} >= ? AND "
+                    f"{prefix}episode_id IN (SELECT episode_id FROM episodes WHERE timezone = ?))"
+                )
+                args.extend([stop, start, start - self._max_record_s(), tz])
+            where.append("(" + (" OR ".join(parts) or "0") + ")")
+        return where, args
+
+    def _max_record_s(self) -> float:
+        row = self._conn.execute("SELECT MAX(max_record_s) FROM episodes").fetchone()
+        return float(row[0] or 0.0)
+
+    def query(
+        self,
+        *,
+        day: dt.date | None = None,
+        t_from: float | None = None,
+        t_to: float | None = None,
+        episode_id: str | None = None,
+        objects: Sequence[str] = (),
+        types: Sequence[str] = (),
+    ) -> list[Record]:
+        """Records matching every given filter, in time order, each with its id.
+
+        Args:
+            day: a calendar date in each episode's own timezone; records that
+                intersect it.
+            t_from, t_to: a window in epoch seconds; records that intersect it
+                (touching counts).
+            episode_id: one episode only.
+            objects: records that involve any of these objects, plus the moves
+                that lead to and away from them.
+            types: record types (``action``, ``platform``, ``endEffector``,
+                ``grasp``, ``release``).
+
+        Raises:
+            UnknownNameError: an unknown object, type or episode (lists the known ones).
+            QueryError: a window whose end is before its start.
+        """
+        for t in types:
+            if t not in RECORD_TYPES:
+                raise UnknownNameError("record type", t, RECORD_TYPES)
+        if objects:
+            known = self.object_names()
+            for o in objects:
+                if o not in known:
+                    raise UnknownNameError("object", o, known)
+        where, args = self._window_clause(
+            day=day,
+            t_from=t_from,
+            t_to=t_to,
+            episode_id=episode_id,
+            t_start_col="r.t_start",
+            t_stop_col="r.t_stop",
+            prefix="r.",
+        )
+        if types:
+            where.append(f"r.type IN ({', '.join('?' * len(types))})")
+            args.extend(types)
+        if objects:
+            where.append(
+                f"r.id IN (SELECT record_id FROM record_objects WHERE object IN ({', '.join('?' * len(objects))}))"
+            )
+            args.extend(objects)
+        columns = ", ".join(f"r.{c.strip()}" for c in _COLUMNS.split(","))
+        sql = f"SELECT {columns} FROM records r"
+        if where:
+            sql += " WHERE " + " AND ".join(where)
+        sql += " ORDER BY r.t_start, r.t_stop, r.id"
+        return [_row_record(row) for row in self._conn.execute(sql, args)]
+
+    def record(self, record_id: int) -> Record:
+        """One record by id."""
+        row = self._conn.execute(f"SELECT {_COLUMNS} FROM records WHERE id = ?", (int(record_id),)).fetchone()
+        if row is None:
+            raise MemoryStoreError(f"no record with id {record_id} in {self.path}")
+        return _row_record(row)
+
+    def object_roles(self, record_ids: Sequence[int]) -> dict[int, list[tuple[str, str]]]:
+        """For each record id, the (object, role) pairs that link it to objects."""
+        out: dict[int, list[tuple[str, str]]] = {}
+        ids = list(record_ids)
+        for k in range(0, len(ids), 900):
+            part = ids[k : k + 900]
+            for rid, obj, role in self._conn.execute(
+                f"SELECT record_id, object, role FROM record_objects WHERE record_id IN ({', '.join('?' * len(part))})",
+                part,
+            ):
+                out.setdefault(rid, []).append((obj, role))
+        return out
+
+    def object_names(self) -> list[str]:
+        """Every object the memory knows: from records and from object states."""
+        names = {r[0] for r in self._conn.execute("SELECT DISTINCT object FROM record_objects")}
+        names |= {r[0] for r in self._conn.execute("SELECT DISTINCT name FROM object_states")}
+        return sorted(n for n in names if n)
+
+    def causal_events(
+        self,
+        *,
+        day: dt.date | None = None,
+        t_from: float | None = None,
+        t_to: float | None = None,
+        episode_id: str | None = None,
+    ) -> list[StoredCausalEvent]:
+        """Causal-log entries in time order, each with its id."""
+        where, args = self._window_clause(
+            day=day, t_from=t_from, t_to=t_to, episode_id=episode_id, t_start_col="t", t_stop_col="t"
+        )
+        sql = "SELECT id, episode_id, t, event, causes FROM causal_events"
+        if where:
+            sql += " WHERE " + " AND ".join(where)
+        sql += " ORDER BY t, id"
+        return [
+            StoredCausalEvent(r[0], r[1], r[2], r[3], tuple(json.loads(r[4])))
+            for r in self._conn.execute(sql, args)
+        ]
+
+    def object_states(
+        self,
+        *,
+        name: str | None = None,
+        t_from: float | None = None,
+        t_to: float | None = None,
+        episode_id: str | None = None,
+    ) -> list[ObjectState]:
+        """Instances of the dynamic objects map, in time order.
+
+        With ``t_from``, the instance in force at ``t_from`` (the latest
+        earlier one of each object in the episode) is included too.
+        """
+        if name is not None:
+            known = self.object_names()
+            if name not in known:
+                raise UnknownNameError("object", name, known)
+        where: list[str] = []
+        args: list[Any] = []
+        if name is not None:
+            where.append("name = ?")
+            args.append(name)
+        if episode_id is not None:
+            if not self._has_episode(episode_id):
+                raise UnknownNameError("episode", episode_id, self._episode_ids())
+            where.append("episode_id = ?")
+            args.append(episode_id)
+        if t_to is not None:
+            where.append("t <= ?")
+            args.append(float(t_to))
+        cols = "t, name, x, y, z, facility, characteristic, held_by, kind"
+        rows = []
+        if t_from is not None:
+            base = " AND ".join(where) if where else "1"
+            rows += self._conn.execute(
+                f"SELECT {cols} FROM object_states o WHERE {base} AND t < ? AND t = "
+                "(SELECT MAX(t) FROM object_states p WHERE p.name = o.name AND p.episode_id = o.episode_id "
+                "AND p.t < ?)",
+                [*args, float(t_from), float(t_from)],
+            ).fetchall()
+            where.append("t >= ?")
+            args.append(float(t_from))
+        sql = f"SELECT {cols} FROM object_states"
+        if where:
+            sql += " WHERE " + " AND ".join(where)
+        rows += self._conn.execute(sql, args).fetchall()
+        rows.sort(key=lambda r: (r[0], r[1]))
+        return [ObjectState(r[0], r[1], (r[2], r[3], r[4]), r[5], r[6], r[7], r[8]) for r in rows]
+
+    def plan_steps(
+        self,
+        *,
+        day: dt.date | None = None,
+        t_from: float | None = None,
+        t_to: float | None = None,
+        episode_id: str | None = None,
+    ) -> list[ActionRecord]:
+        """The executed plan steps (action records) in time order."""
+        out = self.query(day=day, t_from=t_from, t_to=t_to, episode_id=episode_id, types=("action",))
+        return [r for r in out if isinstance(r, ActionRecord)]
+
+    def count(self) -> int:
+        """Number of records in the memory."""
+        return int(self._conn.execute("SELECT count(*) FROM records").fetchone()[0])
+
+
+class _Transaction:
+    def __init__(self, conn: sqlite3.Connection) -> None:
+        self._conn = conn
+
+    def __enter__(self) -> None:
+        self._conn.execute("BEGIN IMMEDIATE")
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: object) -> None:
+        self._conn.execute("COMMIT" if exc_type is None else "ROLLBACK")
+
+
+def _with_episode(r: Record, episode_id: str) -> Record:
+    if r.episode_id == episode_id:
+        return r
+    import dataclasses
+
+    return dataclasses.replace(r, episode_id=episode_id)
+
+
+def _robot_for(meta: EpisodeMeta) -> Robot:
+    from .robot import load_robot
+
+    if meta.robot in ("", "pr2"):
+        return load_robot()
+    return load_robot(meta.robot)
+
+
+def _kitchen_for(meta: EpisodeMeta) -> Kitchen | None:
+    from .kitchen import load_kitchen
+
+    if not meta.map:
+        return None
+    return load_kitchen(meta.map)
