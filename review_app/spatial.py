@@ -1129,10 +1129,14 @@ def _episode_field(episode: Any, key: str) -> Any:
     return getattr(episode, key, None)
 
 
-def _kitchen_of(memory: Any, episode_id: str | None) -> Kitchen:
+def _kitchen_of(memory: Any, episode_id: str | None, at: float | None) -> Kitchen:
+    """The kitchen of the episode asked about (or running at ``at``, or the latest one)."""
     episodes = list(memory.episodes()) if hasattr(memory, "episodes") else []
     if episode_id is not None:
         episodes = [e for e in episodes if _episode_field(e, "episode_id") == episode_id] or episodes
+    if at is not None:
+        started = [e for e in episodes if (_episode_field(e, "t_start") or -math.inf) <= at]
+        episodes = started or episodes
     maps = [m for m in (_episode_field(e, "map") for e in reversed(episodes)) if m]
     return load_kitchen(str(maps[0]) if maps else "armar3")
 
@@ -1157,7 +1161,7 @@ def where(
         UnknownNameError: the memory and the kitchen know no such object (lists the known ones).
     """
     known = set(memory.object_names())
-    kitchen = kitchen or _kitchen_of(memory, episode_id)
+    kitchen = kitchen or _kitchen_of(memory, episode_id, at)
     if object_name not in known and object_name not in kitchen.objects:
         raise UnknownNameError("object", object_name, sorted(known | set(kitchen.objects)))
     states = objects_at(memory, at, episode_id)
@@ -1177,15 +1181,30 @@ def where(
         raise QueryError(f"no state of object {object_name!r} at or before t={at}{when}")
     if viewpoint == "robot" and robot_pose is None:
         robot_pose = _robot_pose(memory, at, episode_id)
+        if robot_pose is None:
+            raise QueryError(
+                f"the memory has no base move (platform record) up to t={at}, so the robot's viewpoint is unknown"
+            )
     return describe_location(
         kitchen, states, object_name, viewpoint=viewpoint, robot_pose=robot_pose, listener_pose=listener_pose
     )
 
 
 def _robot_pose(memory: Any, at: float | None, episode_id: str | None) -> tuple[float, float, float] | None:
-    """The robot's base pose at ``at`` when the memory can tell it."""
-    fn = getattr(memory, "base_pose_at", None)
-    if fn is None:
+    """The robot's base pose at ``at`` from the memory's platform records (None when it has none)."""
+    query = getattr(memory, "query", None)
+    if query is None:
         return None
-    pose = fn(at, episode_id=episode_id)
-    return None if pose is None else (float(pose[0]), float(pose[1]), float(pose[2]))
+    moves = [
+        r for r in query(t_to=at, episode_id=episode_id, types=("platform",)) if at is None or r.t_start <= at
+    ]
+    if not moves:
+        return None
+    last = max(moves, key=lambda r: r.t_start)
+    if at is not None and at < last.t_stop and last.t_stop > last.t_start:
+        f = (at - last.t_start) / (last.t_stop - last.t_start)
+        (x0, y0, a0), (x1, y1, a1) = last.pose_start, last.pose_stop
+        da = math.atan2(math.sin(a1 - a0), math.cos(a1 - a0))
+        return (x0 + f * (x1 - x0), y0 + f * (y1 - y0), a0 + f * da)
+    x, y, a = last.pose_stop
+    return (float(x), float(y), float(a))

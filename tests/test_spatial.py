@@ -429,3 +429,55 @@ def test_benchmark_smoke():
     assert figures["entities"] == 50.0
     assert figures["describe_ms_per_description"] > 0
     assert "budget_describe_ms_per_description" in figures
+
+
+def _memory_file(tmp_path):
+    from review_app.episode import EpisodeMeta
+    from review_app.memory import Memory
+    from review_app.records import PlatformRecord
+
+    k = load_kitchen("armar3")
+    t0 = 1_490_757_888.0
+    states = [replace(s, t=t0) for s in initial_states(k).values()]
+    states.append(ObjectState(t0 + 30, "greencup", (3.25, 4.85, 0.80), "controltable", "green", "", "cup"))
+    states.append(ObjectState(t0 + 30, "redcup", (2.55, 4.85, 0.80), "controltable", "red", "", "cup"))
+    meta = EpisodeMeta("ep1", "pr2", "armar3", "", "breakfast", t0)
+    # The robot drives to the south side of the control table and faces north.
+    move = PlatformRecord((2.6, 8.0, -1.57), (2.9, 3.95, 1.5708), t0 + 1, t0 + 10)
+    path = tmp_path / "mem.sqlite"
+    with Memory.open(path) as memory:
+        memory.ingest_records(meta, [move], objects=states, t_start=t0, t_stop=t0 + 60)
+    return path, t0
+
+
+def test_where_command_reads_the_memory(tmp_path, capsys):
+    from review_app.cli import main
+
+    path, t0 = _memory_file(tmp_path)
+    assert main(["where", "--memory", str(path), "greencup", "--at", str(t0 + 5)]) == 0
+    assert capsys.readouterr().out == "The green cup is on the sink.\n"
+    assert main(["where", "--memory", str(path), "greencup"]) == 0
+    listener_text = capsys.readouterr().out
+    assert listener_text.startswith("The green cup is on the control table, ")
+    assert main(["where", "--memory", str(path), "greencup", "--viewpoint", "robot", "--json"]) == 0
+    import json
+
+    out = json.loads(capsys.readouterr().out)
+    # From the south facing north, the green cup (east of the red cup and of the bowl) is on the right.
+    assert out["text"].startswith("The green cup is on the control table, to the right of the ")
+    assert out["text"].endswith(" from where I stand.")
+    assert out["viewpoint"] == "robot" and out["chain"][0]["reference"] == "controltable"
+    assert main(["where", "--memory", str(path), "teapot"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown object 'teapot'" in err and "greencup" in err and "Traceback" not in err
+
+
+def test_where_robot_viewpoint_before_any_move_is_a_clear_error(tmp_path):
+    from review_app.memory import Memory
+
+    path, t0 = _memory_file(tmp_path)
+    with Memory.open(path, create=False) as memory:
+        with pytest.raises(QueryError, match="no base move"):
+            where(memory, "greencup", at=t0 + 0.5, viewpoint="robot")
+        # Half way through the move the pose is interpolated: no error.
+        assert where(memory, "greencup", at=t0 + 5, viewpoint="robot").text == "The green cup is on the sink."
