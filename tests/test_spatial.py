@@ -481,3 +481,29 @@ def test_where_robot_viewpoint_before_any_move_is_a_clear_error(tmp_path):
             where(memory, "greencup", at=t0 + 0.5, viewpoint="robot")
         # Half way through the move the pose is interpolated: no error.
         assert where(memory, "greencup", at=t0 + 5, viewpoint="robot").text == "The green cup is on the sink."
+
+
+def test_relation_words_are_counted_as_people_use_them():
+    from review_app.benchmarks.spatial_usage import count_relations
+
+    assert count_relations("Place the kettle on the middle shelf, to the left of the glove.") == {
+        "on": 1,
+        "left": 1,
+    }
+    assert count_relations("Turn left and walk towards the large pot on the counter.") == {
+        "navigation": 1,
+        "on": 1,
+    }
+    assert count_relations("The mug is in front of the couch, in the living room.") == {"front": 1, "in": 1}
+
+
+def test_usage_benchmark_compares_with_alfred():
+    from review_app.benchmarks import spatial_usage
+
+    figures = spatial_usage.run(quick=True)
+    assert figures["ours_descriptions"] > 10
+    shares = [v for k, v in figures.items() if k.startswith("ours_share_")]
+    assert sum(shares) == pytest.approx(100.0)
+    if "alfred_note" not in figures:
+        assert figures["alfred_sentences"] >= 30
+        assert figures["alfred_share_on_pct"] > 0 and figures["alfred_share_left_pct"] > 0
