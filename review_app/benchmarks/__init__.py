@@ -9,4 +9,12 @@ the suite can smoke-test every benchmark; the printed figures come from full run
 __all__ = ["BENCH_MODULES"]
 
 #: Benchmark modules, in the order they run.
-BENCH_MODULES: tuple[str, ...] = ("robot_fk", "app_step", "segmentation", "memory_query", "spatial_speed", "spatial_usage")
+BENCH_MODULES: tuple[str, ...] = (
+    "robot_fk",
+    "mcap_read",
+    "app_step",
+    "segmentation",
+    "memory_query",
+    "spatial_speed",
+    "spatial_usage",
+)

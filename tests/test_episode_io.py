@@ -1,0 +1,514 @@
+"""The native episode file: round trip, standard readers, bad files, truncation, info."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from mcap.reader import make_reader
+from mcap.well_known import SchemaEncoding
+from mcap.writer import CompressionType
+from mcap_ros2.decoder import DecoderFactory
+from mcap_ros2.writer import Writer as Ros2Writer
+
+import review_app.episode_io as episode_io
+from review_app.cli import main
+from review_app.episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
+from review_app.episode_io import (
+    JOINT_STATE_MSGDEF,
+    TF_MESSAGE_MSGDEF,
+    YAW_STEP_RAD,
+    episode_summary,
+    ns_to_seconds,
+    read_episode,
+    seconds_to_ns,
+    write_episode,
+)
+from review_app.errors import EpisodeFileError
+from review_app.robot import load_robot
+
+T0 = 1_490_757_888.011  # the paper's grasp time, 2017-03-29 03:24:48 UTC
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot()
+
+
+def make_episode(robot, n: int = 300, *, seed: int = 0, t0: float = T0, theta0: float = 2.5) -> Episode:
+    """A few seconds of smooth PR2 motion with plan steps, objects, causal events, targets."""
+    names = robot.required_joints
+    rng = np.random.default_rng(seed)
+    t = t0 + np.arange(n) * 0.01
+    positions = np.cumsum(rng.normal(scale=0.01, size=(n, len(names))), axis=0)
+    # The base turns through +-pi (yaw must unwrap) and drives a curve.
+    theta = theta0 + np.linspace(0.0, 1.5, n)
+    base = np.column_stack([2.0 + np.cos(theta), 7.0 + np.sin(theta), theta])
+    plan = (
+        PlanStep("move", ("sideboard",), float(t[0]), float(t[n // 3])),
+        PlanStep("grasp", ("vitaliscereal", "right"), float(t[n // 3]), float(t[n // 2]), "failure"),
+        PlanStep("grasp", ("vitaliscereal", "right"), float(t[n // 2]), float(t[-1])),
+    )
+    objects = (
+        ObjectState(float(t[0]), "vitaliscereal", (3.4, 7.0, 0.95), "sideboard", "vitalis", "", "cereal"),
+        ObjectState(float(t[n // 2]), "vitaliscereal", (3.31, 7.02, 1.01), "", "vitalis", "right", "cereal"),
+    )
+    causal = (
+        CausalEvent(float(t[n // 30]), "battery low", ("battery level 14 %",)),
+        CausalEvent(float(t[n // 15]), "alarm"),
+    )
+    targets = (BaseTarget(float(t[0]), 3.0, 6.5, math.pi / 2), BaseTarget(float(t[n // 4]), 3.2, 6.6, -0.25))
+    meta = EpisodeMeta(
+        "ep-001", "pr2", "armar3", "pick_and_place", "bring the cereal", float(t[0]), "Europe/Berlin"
+    )
+    return Episode(meta, t, names, positions, base, plan, objects, causal, targets)
+
+
+def on_yaw_grid(theta: np.ndarray) -> np.ndarray:
+    return np.rint(theta / YAW_STEP_RAD) * YAW_STEP_RAD
+
+
+def assert_same(a: Episode, b: Episode) -> None:
+    assert a.meta == b.meta
+    assert a.joint_names == b.joint_names
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_array_equal(a.joint_positions, b.joint_positions)
+    np.testing.assert_array_equal(a.base_poses, b.base_poses)
+    assert a.plan == b.plan
+    assert a.objects == b.objects
+    assert a.causal == b.causal
+    assert a.base_targets == b.base_targets
+
+
+# ------------------------------------------------------------- round trip
+def test_round_trip_is_exact_up_to_one_rounding_and_idempotent(robot, tmp_path):
+    ep = make_episode(robot)
+    write_episode(ep, tmp_path / "a.mcap")
+    back = read_episode(tmp_path / "a.mcap", robot=robot)
+    assert back.warnings == ()
+    assert back.meta == ep.meta
+    # Epoch times and joint values come back bit for bit.
+    np.testing.assert_array_equal(back.t, ep.t)
+    np.testing.assert_array_equal(back.joint_positions, ep.joint_positions)
+    np.testing.assert_array_equal(back.base_poses[:, :2], ep.base_poses[:, :2])
+    # Yaw goes through a quaternion: on the 2*pi/2**34 grid, still unwrapped past +pi.
+    assert np.max(np.abs(back.base_poses[:, 2] - ep.base_poses[:, 2])) <= YAW_STEP_RAD / 2 + 1e-15
+    assert back.base_poses[-1, 2] > math.pi
+    assert back.plan == ep.plan
+    assert back.objects == ep.objects
+    assert back.causal == ep.causal
+    assert back.base_targets == ep.base_targets
+    # A second round trip changes nothing, down to the bytes of the file.
+    write_episode(back, tmp_path / "b.mcap")
+    assert (tmp_path / "a.mcap").read_bytes() == (tmp_path / "b.mcap").read_bytes()
+    assert_same(read_episode(tmp_path / "b.mcap"), back)
+
+
+def test_round_trip_of_small_times_and_yaw_outside_pi(robot, tmp_path):
+    """Times near 0 (a relative clock) and a first yaw beyond pi still reach a fixed point."""
+    ep = make_episode(robot, n=50, t0=0.123456789123, theta0=7.0)
+    write_episode(ep, tmp_path / "a.mcap")
+    once = read_episode(tmp_path / "a.mcap")
+    assert np.max(np.abs(once.t - ep.t)) <= 0.5e-9
+    # yaw is read back with its first sample in [-pi, pi): the same heading, a whole turn less
+    np.testing.assert_allclose(once.base_poses[:, 2], ep.base_poses[:, 2] - 2 * math.pi, atol=1e-9)
+    write_episode(once, tmp_path / "b.mcap")
+    assert (tmp_path / "a.mcap").read_bytes() == (tmp_path / "b.mcap").read_bytes()
+    assert_same(read_episode(tmp_path / "b.mcap"), once)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(min_value=-4e9, max_value=4e9, allow_nan=False))
+def test_time_rounding_is_idempotent(t):
+    ns = seconds_to_ns(t)
+    assert abs(int(ns) - t * 1e9) <= 0.5 + abs(t) * 1e9 * 2**-52
+    assert seconds_to_ns(ns_to_seconds(ns)) == ns
+    if abs(t) > 1e7:  # float64 spacing > 1 ns: epoch times come back exactly
+        assert float(ns_to_seconds(ns)) == t
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.floats(min_value=-50.0, max_value=50.0, allow_nan=False), st.floats(min_value=-1e-2, max_value=1e-2)
+)
+def test_yaw_grid_is_a_fixed_point(theta0, dtheta):
+    theta = np.array([theta0, theta0 + dtheta, theta0 + 2 * dtheta])
+    steps = episode_io._wrap_steps(episode_io._yaw_steps(theta))
+    half = steps * (YAW_STEP_RAD / 2)
+    yaw = episode_io._yaw_from_quaternion(np.zeros(3), np.zeros(3), np.sin(half), np.cos(half))
+    # read back: same heading on the grid, unwrapped, first sample in [-pi, pi)
+    assert -math.pi <= yaw[0] < math.pi
+    np.testing.assert_allclose(np.diff(yaw), np.diff(theta), atol=2 * YAW_STEP_RAD)
+    assert abs(math.remainder(yaw[0] - theta0, 2 * math.pi)) <= YAW_STEP_RAD
+    again = episode_io._wrap_steps(episode_io._yaw_steps(yaw))
+    np.testing.assert_array_equal(again, steps)
+
+
+# ----------------------------------------------------- standard readers
+def test_file_opens_with_the_plain_mcap_reader_and_standard_ros2_decoder(robot, tmp_path):
+    ep = make_episode(robot)
+    path = tmp_path / "ep.mcap"
+    write_episode(ep, path)
+    with path.open("rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        header = reader.get_header()
+        assert header.profile == "ros2"
+        summary = reader.get_summary()
+        assert summary is not None
+        topics = {c.topic: c for c in summary.channels.values()}
+        assert set(topics) == {"/joint_states", "/tf", "/plan", "/objects", "/causal", "/base_target"}
+        schemas = summary.schemas
+        assert schemas[topics["/joint_states"].schema_id].name == "sensor_msgs/msg/JointState"
+        assert schemas[topics["/joint_states"].schema_id].encoding == SchemaEncoding.ROS2
+        assert schemas[topics["/tf"].schema_id].name == "tf2_msgs/msg/TFMessage"
+        for topic in ("/plan", "/objects", "/causal", "/base_target"):
+            schema = schemas[topics[topic].schema_id]
+            assert schema.encoding == "jsonschema" and topics[topic].message_encoding == "json"
+            assert json.loads(schema.data)["type"] == "object"
+        counts = summary.statistics.channel_message_counts
+        assert counts[topics["/joint_states"].id] == ep.n_samples
+        assert counts[topics["/plan"].id] == len(ep.plan)
+        (meta,) = list(reader.iter_metadata())
+        assert meta.name == "review_app.episode"
+        assert meta.metadata["robot"] == "pr2" and meta.metadata["map"] == "armar3"
+        assert meta.metadata["format_version"] == "1"
+        assert int(meta.metadata["start_time_ns"]) == seconds_to_ns(ep.meta.start_time)
+
+        joints, tfs = [], []
+        for _, channel, message, decoded in reader.iter_decoded_messages(topics=["/joint_states", "/tf"]):
+            if channel.topic == "/joint_states":
+                stamp = decoded.header.stamp.sec * 10**9 + decoded.header.stamp.nanosec
+                assert stamp == message.log_time
+                assert tuple(decoded.name) == ep.joint_names
+                joints.append((stamp, list(decoded.position)))
+            else:
+                (tr,) = decoded.transforms
+                assert tr.header.frame_id == "map" and tr.child_frame_id == "base_footprint"
+                q = tr.transform.rotation
+                tfs.append((tr.transform.translation.x, tr.transform.translation.y, 2 * math.atan2(q.z, q.w)))
+        stamps = np.array([s for s, _ in joints])
+        np.testing.assert_array_equal(stamps, seconds_to_ns(ep.t))
+        np.testing.assert_array_equal(np.array([p for _, p in joints]), ep.joint_positions)
+        tf = np.array(tfs)
+        np.testing.assert_array_equal(tf[:, :2], ep.base_poses[:, :2])
+        np.testing.assert_allclose(np.unwrap(tf[:, 2]), ep.base_poses[:, 2], atol=1e-9)
+
+        plan = [json.loads(m.data) for _, _, m in reader.iter_messages(topics=["/plan"])]
+        assert [p["name"] for p in plan] == ["move", "grasp", "grasp"]
+        assert plan[1]["parameters"] == ["vitaliscereal", "right"] and plan[1]["outcome"] == "failure"
+        assert plan[1]["t_stop_ns"] == seconds_to_ns(ep.plan[1].t_stop)
+        objects = [json.loads(m.data) for _, _, m in reader.iter_messages(topics=["/objects"])]
+        assert objects[1]["held_by"] == "right" and objects[1]["position"]["z"] == 1.01
+        causal = [json.loads(m.data) for _, _, m in reader.iter_messages(topics=["/causal"])]
+        assert causal[0] == {
+            "t_ns": seconds_to_ns(ep.causal[0].t),
+            "event": "battery low",
+            "causes": ["battery level 14 %"],
+        }
+
+
+def _ros2_file(path: Path, frames, *, compression=CompressionType.ZSTD, topics=("/joint_states", "/tf")):
+    """Write a file with the standard mcap_ros2 writer: frames = (stamp_ns, names, positions, tf_stamp, pose)."""
+    with path.open("wb") as f:
+        w = Ros2Writer(f, compression=compression)
+        js = w.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE_MSGDEF)
+        tf = w.register_msgdef("tf2_msgs/msg/TFMessage", TF_MESSAGE_MSGDEF)
+        for stamp, names, positions, tf_stamp, pose in frames:
+            if "/joint_states" in topics:
+                msg = {
+                    "header": {"stamp": {"sec": stamp // 10**9, "nanosec": stamp % 10**9}, "frame_id": ""},
+                    "name": list(names),
+                    "position": list(positions),
+                    "velocity": [],
+                    "effort": [],
+                }
+                w.write_message("/joint_states", js, msg, log_time=stamp)
+            if "/tf" in topics and tf_stamp is not None:
+                x, y, th = pose
+                tr = {
+                    "header": {
+                        "stamp": {"sec": tf_stamp // 10**9, "nanosec": tf_stamp % 10**9},
+                        "frame_id": "map",
+                    },
+                    "child_frame_id": "base_footprint",
+                    "transform": {
+                        "translation": {"x": x, "y": y, "z": 0.0},
+                        "rotation": {"x": 0.0, "y": 0.0, "z": math.sin(th / 2), "w": math.cos(th / 2)},
+                    },
+                }
+                w.write_message("/tf", tf, {"transforms": [tr]}, log_time=tf_stamp)
+        w.finish()
+
+
+def _frames(robot, n=40, *, tf_offset_ns=0):
+    names = robot.required_joints
+    out = []
+    for i in range(n):
+        stamp = 1_700_000_000 * 10**9 + i * 10_000_000
+        out.append((stamp, names, [0.01 * i] * len(names), stamp + tf_offset_ns, (0.1 * i, 0.0, 0.05 * i)))
+    return out
+
+
+def test_reads_a_file_written_by_the_standard_ros2_writer(robot, tmp_path):
+    path = tmp_path / "ros2.mcap"
+    _ros2_file(path, _frames(robot), compression=CompressionType.NONE)
+    ep = read_episode(path, robot=robot)
+    assert ep.n_samples == 40 and ep.joint_names == robot.required_joints
+    np.testing.assert_allclose(ep.joint_positions[:, 0], 0.01 * np.arange(40))
+    np.testing.assert_allclose(ep.base_poses[:, 2], 0.05 * np.arange(40), atol=1e-9)
+    assert ep.meta.robot == "pr2" and ep.meta.source == "mcap" and ep.meta.episode_id == "ros2"
+    assert ep.plan == ()
+
+
+def test_base_pose_on_other_stamps_is_interpolated_onto_joint_times(robot, tmp_path):
+    path = tmp_path / "offset.mcap"
+    _ros2_file(path, _frames(robot, tf_offset_ns=5_000_000))  # tf 5 ms after each joint state
+    ep = read_episode(path)
+    # x = 10 m/s * (t - 5 ms) between tf samples; held at the first tf pose before it
+    expected_x = np.maximum(0.0, 0.1 * np.arange(40) - 0.05)
+    np.testing.assert_allclose(ep.base_poses[:, 0], expected_x, atol=1e-12)
+    np.testing.assert_allclose(ep.base_poses[1:, 2], 0.05 * np.arange(1, 40) - 0.025, atol=1e-9)
+
+
+def test_joint_states_naming_different_joints_are_merged(robot, tmp_path):
+    names = robot.required_joints
+    frames = []
+    for i in range(10):
+        stamp = 1_700_000_000 * 10**9 + i * 10_000_000
+        sub = names[:10] if i % 2 == 0 else names[10:]
+        frames.append((stamp, sub, [float(i)] * len(sub), stamp, (0.0, 0.0, 0.0)))
+    path = tmp_path / "split.mcap"
+    _ros2_file(path, frames)
+    ep = read_episode(path)
+    assert set(ep.joint_names) == set(names)
+    # each joint holds its last published value; leading gaps take the first
+    np.testing.assert_array_equal(ep.joint(names[0]), [0, 0, 2, 2, 4, 4, 6, 6, 8, 8])
+    np.testing.assert_array_equal(ep.joint(names[15]), [1, 1, 1, 3, 3, 5, 5, 7, 7, 9])
+
+
+# ------------------------------------------------------------- bad files
+def test_not_mcap_is_refused(tmp_path):
+    path = tmp_path / "notes.mcap"
+    path.write_text("grasp vitaliscereal 1490757888 03/28/17 23:24:48.011\n")
+    with pytest.raises(EpisodeFileError, match=r"notes\.mcap is not an MCAP file"):
+        read_episode(path)
+
+
+def test_empty_file_is_refused(tmp_path):
+    path = tmp_path / "empty.mcap"
+    path.write_bytes(b"")
+    with pytest.raises(EpisodeFileError, match=r"empty\.mcap is empty \(0 bytes\)"):
+        read_episode(path)
+
+
+def test_missing_file_is_refused(tmp_path):
+    with pytest.raises(EpisodeFileError, match="cannot open episode file .*nope.mcap"):
+        read_episode(tmp_path / "nope.mcap")
+
+
+def test_missing_required_channel_is_named(robot, tmp_path):
+    path = tmp_path / "no_tf.mcap"
+    _ros2_file(path, _frames(robot), topics=("/joint_states",))
+    with pytest.raises(
+        EpisodeFileError, match=r"required channels missing: /tf \(channels present: /joint_states\)"
+    ):
+        read_episode(path)
+
+
+def test_nan_position_is_refused_with_joint_and_sample(robot, tmp_path):
+    frames = _frames(robot)
+    stamp, names, positions, tf_stamp, pose = frames[7]
+    positions = list(positions)
+    positions[3] = float("nan")
+    frames[7] = (stamp, names, positions, tf_stamp, pose)
+    path = tmp_path / "nan.mcap"
+    _ros2_file(path, frames)
+    with pytest.raises(EpisodeFileError, match=rf"NaN in /joint_states: joint '{names[3]}' at message 7 "):
+        read_episode(path)
+
+
+def test_time_going_backwards_is_refused_and_located(robot, tmp_path):
+    frames = _frames(robot)
+    frames[12], frames[13] = frames[13], frames[12]
+    path = tmp_path / "back.mcap"
+    _ros2_file(path, frames)
+    with pytest.raises(
+        EpisodeFileError,
+        match=r"time going backwards in /joint_states: message 13 \(.*\+0\.120 s.*\) goes back in time",
+    ):
+        read_episode(path)
+
+
+def test_repeated_time_is_refused(robot, tmp_path):
+    frames = _frames(robot)
+    frames[5] = (frames[4][0],) + frames[5][1:]
+    path = tmp_path / "repeat.mcap"
+    _ros2_file(path, frames)
+    with pytest.raises(EpisodeFileError, match=r"message 5 .* repeats the time of the message before"):
+        read_episode(path)
+
+
+def test_joint_names_the_urdf_lacks_are_named(robot, tmp_path):
+    ep = make_episode(robot, n=20)
+    names = ("torso_lift_joint", "wing_flap_joint", "tail_joint") + ep.joint_names[1:]
+    odd = Episode(ep.meta, ep.t, names, np.zeros((20, len(names))), ep.base_poses)
+    path = tmp_path / "odd.mcap"
+    write_episode(odd, path)
+    read_episode(path)  # without a robot there is nothing to check against
+    with pytest.raises(
+        EpisodeFileError, match=r"joints not in the URDF pr2\.urdf: wing_flap_joint, tail_joint"
+    ):
+        read_episode(path, robot=robot)
+
+
+def test_writer_refuses_what_the_reader_would_refuse(robot, tmp_path):
+    ep = make_episode(robot, n=10)
+    bad = np.array(ep.joint_positions)
+    bad[4, 2] = np.nan
+    with pytest.raises(EpisodeFileError, match="NaN"):
+        write_episode(Episode(ep.meta, ep.t, ep.joint_names, bad, ep.base_poses), tmp_path / "x.mcap")
+    t = np.array(ep.t)
+    t[6] = t[5]
+    with pytest.raises(EpisodeFileError, match="sample 6"):
+        write_episode(
+            Episode(ep.meta, t, ep.joint_names, ep.joint_positions, ep.base_poses), tmp_path / "x.mcap"
+        )
+    with pytest.raises(EpisodeFileError, match="without samples"):
+        write_episode(
+            Episode(ep.meta, t[:0], ep.joint_names, ep.joint_positions[:0], ep.base_poses[:0]),
+            tmp_path / "x.mcap",
+        )
+    assert not list(tmp_path.iterdir())  # nothing half-written left behind
+
+
+def test_corrupt_chunk_is_refused(robot, tmp_path):
+    path = tmp_path / "ep.mcap"
+    write_episode(make_episode(robot), path)
+    data = bytearray(path.read_bytes())
+    data[len(data) // 3] ^= 0xFF  # inside the compressed chunk
+    path.write_bytes(bytes(data))
+    with pytest.raises(
+        EpisodeFileError, match=r"ep\.mcap: chunk at byte [\d,]+ (is corrupt|does not decompress)"
+    ):
+        read_episode(path)
+
+
+# ------------------------------------------------------------ truncation
+def test_every_prefix_opens_or_is_refused_cleanly(robot, tmp_path, monkeypatch):
+    """A crash can cut the file anywhere: each prefix opens (with a warning) or raises EpisodeFileError."""
+    monkeypatch.setattr(episode_io, "_CHUNK_BYTES", 16 * 1024)  # several chunks in 3 s
+    ep = make_episode(robot)
+    full = tmp_path / "full.mcap"
+    write_episode(ep, full)
+    data = full.read_bytes()
+    cuts = sorted(set(np.linspace(0, len(data) - 1, 200).astype(int)) | set(range(0, 64)) | {len(data) - 8})
+    cut = tmp_path / "cut.mcap"
+    opened = refused = 0
+    best = 0
+    for n in cuts:
+        cut.write_bytes(data[:n])
+        try:
+            got = read_episode(cut)
+        except EpisodeFileError as exc:
+            refused += 1
+            assert "cut.mcap" in str(exc)
+            continue
+        opened += 1
+        k = got.n_samples
+        best = max(best, k)
+        # what opens is a prefix of the recording, with an honest warning
+        np.testing.assert_array_equal(got.t, ep.t[:k])
+        np.testing.assert_array_equal(got.joint_positions, ep.joint_positions[:k])
+        np.testing.assert_array_equal(got.base_poses[:, :2], ep.base_poses[:k, :2])
+        assert got.plan == ep.plan[: len(got.plan)]
+        assert got.objects == ep.objects[: len(got.objects)]
+        assert got.causal == ep.causal[: len(got.causal)]
+        assert got.meta == ep.meta
+        (warning,) = got.warnings
+        assert "cut.mcap is truncated" in warning and f"{k:,} joint-state samples" in warning
+        assert "recovered" in warning and " s, up to 20" in warning
+    assert opened > 100 and refused > 10
+    assert best == ep.n_samples  # a file cut only in its summary loses no sample
+
+
+def test_half_written_chunk_recovers_its_complete_messages(robot, tmp_path):
+    ep = make_episode(robot)
+    full = tmp_path / "full.mcap"
+    write_episode(ep, full)
+    data = full.read_bytes()
+    # one chunk only: cut in its middle, there is no complete chunk at all
+    cut = tmp_path / "crash.mcap"
+    cut.write_bytes(data[: int(len(data) * 0.6)])
+    got = read_episode(cut)
+    assert 0 < got.n_samples < ep.n_samples
+    assert "its last chunk is cut off" in got.warnings[0]
+    np.testing.assert_array_equal(got.joint_positions, ep.joint_positions[: got.n_samples])
+
+
+# ------------------------------------------------------------------ info
+def test_summary_names_what_info_needs(robot, tmp_path):
+    ep = make_episode(robot)
+    path = tmp_path / "ep.mcap"
+    write_episode(ep, path)
+    info = episode_summary(path)
+    assert info["robot"] == "pr2" and info["map"] == "armar3" and info["scene"] == "pick_and_place"
+    assert info["samples"] == 300 and info["rate_hz"] == pytest.approx(100.0, rel=1e-6)
+    assert info["duration_s"] == pytest.approx(2.99, abs=1e-6)
+    assert info["start_time_iso"] == "2017-03-29T05:24:48.011+02:00"
+    assert info["joints"] == list(robot.required_joints)
+    counts = {c["topic"]: c["messages"] for c in info["channels"]}
+    assert counts == {
+        "/joint_states": 300,
+        "/tf": 300,
+        "/plan": 3,
+        "/objects": 2,
+        "/causal": 2,
+        "/base_target": 2,
+    }
+    assert [s["name"] for s in info["plan"]] == ["move", "grasp", "grasp"]
+    assert info["plan"][1]["t_start_s"] == pytest.approx(1.0, abs=1e-6)
+    assert info["plan"][1]["outcome"] == "failure"
+    assert info["warnings"] == [] and not info["truncated"]
+
+
+def test_info_command_prints_the_episode(robot, tmp_path, capsys):
+    path = tmp_path / "ep.mcap"
+    write_episode(make_episode(robot), path)
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "robot       pr2" in out and "map         armar3" in out and "task        bring the cereal" in out
+    assert "start       2017-03-29T05:24:48.011+02:00  (Europe/Berlin)" in out
+    assert "samples     300 at 100.0 Hz" in out
+    assert "duration    2.990 s" in out
+    assert "/joint_states         300  sensor_msgs/msg/JointState [cdr]" in out
+    assert "2. grasp(vitaliscereal, right)" in out and "failure" in out
+    assert "warnings" not in out
+
+
+def test_info_command_shows_truncation_and_refuses_bad_files(robot, tmp_path, capsys):
+    path = tmp_path / "ep.mcap"
+    write_episode(make_episode(robot), path)
+    data = path.read_bytes()
+    (tmp_path / "cut.mcap").write_bytes(data[: len(data) - 40])
+    assert main(["info", str(tmp_path / "cut.mcap")]) == 0
+    out = capsys.readouterr().out
+    assert "warnings" in out and "cut.mcap is truncated" in out
+    (tmp_path / "junk.mcap").write_bytes(b"not an episode")
+    assert main(["info", str(tmp_path / "junk.mcap")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("review-app info: error: junk.mcap is not an MCAP file")
+    assert main(["info", "--json", str(path)]) == 0
+    assert json.loads(capsys.readouterr().out)["samples"] == 300
+
+
+def test_benchmark_smoke():
+    from review_app.benchmarks import mcap_read
+
+    figures = mcap_read.run(quick=True)
+    assert figures["read_samples_per_s"] > 0 and figures["write_samples_per_s"] > 0
+    assert figures["file_bytes_per_sample"] > 0
