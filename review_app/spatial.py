@@ -446,25 +446,31 @@ def _ramp(x: np.ndarray, full: float, zero: float) -> np.ndarray:
     return np.clip((zero - x) / (zero - full), 0.0, 1.0)
 
 
-def _point_polygon(points: np.ndarray, polygons: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Distance, closest point and inside flag of points (M, P, 2) to polygons (N, K, 2).
+def _point_polygon(
+    px: np.ndarray, py: np.ndarray, polygons: np.ndarray, *, closest: bool = False
+) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+    """Distance, closest point and inside flag of points (M, P) to convex polygons (N, K, 2).
 
-    Returns arrays of shape (M, N, P), (M, N, P, 2), (M, N, P).
+    Returns (M, N, P) distances (0 inside), (M, N, P, 2) closest points when
+    asked for, and (M, N, P) inside flags.
     """
-    a = polygons[None, :, None, :, :]  # (1, N, 1, K, 2)
-    b = np.roll(polygons, -1, axis=1)[None, :, None, :, :]
-    p = points[:, None, :, None, :]  # (M, 1, P, 1, 2)
-    ab = b - a
-    denom = np.maximum((ab**2).sum(-1), 1e-12)
-    u = np.clip(((p - a) * ab).sum(-1) / denom, 0.0, 1.0)
-    closest = a + u[..., None] * ab  # (M, N, P, K, 2)
-    d2 = ((p - closest) ** 2).sum(-1)
-    k = d2.argmin(-1)
-    dist = np.sqrt(np.take_along_axis(d2, k[..., None], -1)[..., 0])
-    closest_pt = np.take_along_axis(closest, k[..., None, None], -2)[..., 0, :]
-    cross = ab[..., 0] * (p[..., 1] - a[..., 1]) - ab[..., 1] * (p[..., 0] - a[..., 0])
-    inside = (cross >= -1e-9).all(-1)
-    return np.where(inside, 0.0, dist), closest_pt, inside
+    ax, ay = polygons[None, :, None, :, 0], polygons[None, :, None, :, 1]  # (1, N, 1, K)
+    ex = np.roll(polygons[..., 0], -1, axis=1)[None, :, None, :] - ax
+    ey = np.roll(polygons[..., 1], -1, axis=1)[None, :, None, :] - ay
+    dx = px[:, None, :, None] - ax  # (M, N, P, K)
+    dy = py[:, None, :, None] - ay
+    u = np.clip((dx * ex + dy * ey) / np.maximum(ex * ex + ey * ey, 1e-12), 0.0, 1.0)
+    qx = dx - u * ex
+    qy = dy - u * ey
+    d2 = qx * qx + qy * qy
+    inside = ((ex * dy - ey * dx) >= -1e-9).all(-1)
+    dist = np.where(inside, 0.0, np.sqrt(d2.min(-1)))
+    if not closest:
+        return dist, None, inside
+    k = d2.argmin(-1)[..., None]
+    cx = px[:, None, :] - np.take_along_axis(qx, k, -1)[..., 0]
+    cy = py[:, None, :] - np.take_along_axis(qy, k, -1)[..., 0]
+    return dist, np.stack([cx, cy], axis=-1), inside
 
 
 def _frame_axes(env: Environment, view: _View) -> tuple[np.ndarray, np.ndarray]:
@@ -495,18 +501,20 @@ def _world_state_rows(env: Environment, rows: Sequence[int], view: _View) -> tup
     """Rows of the paper's world state: membership (M, N, D) of entities ``rows`` in every direction of each entity."""
     rows_a = np.asarray(rows, dtype=int)
     polys = env.polygons
+    k = polys.shape[1]
+    # Vertices and centroid of each polygon, as points (the centroid last).
+    pts = np.concatenate([polys, env.centroids[:, None, :]], axis=1)  # (N, K+1, 2)
     # Gaps between footprints: vertex-to-polygon both ways.
-    d_ab, _, in_ab = _point_polygon(polys[rows_a], polys)  # (M, N, K)
-    d_ba, _, _ = _point_polygon(polys, polys[rows_a])  # (N, M, K)
-    gap = np.minimum(d_ab.min(-1), d_ba.min(-1).T)
+    d_ab, closest_all, in_ab = _point_polygon(pts[rows_a, :, 0], pts[rows_a, :, 1], polys, closest=True)
+    d_ba, _, in_ba = _point_polygon(pts[:, :, 0], pts[:, :, 1], polys[rows_a])  # (N, M, K+1)
+    gap = np.minimum(d_ab[..., :k].min(-1), d_ba[..., :k].min(-1).T)
     c = env.centroids[rows_a]
-    _, closest, c_in = _point_polygon(c[:, None, :], polys)
-    closest = closest[:, :, 0]
-    c_in = c_in[:, :, 0]
+    assert closest_all is not None
+    closest = closest_all[:, :, k]
+    c_in = in_ab[:, :, k]
     # Does b's centroid lie inside a (b stands on a)?
-    _, _, b_in_a = _point_polygon(env.centroids[:, None, :], polys[rows_a])
-    b_in_a = b_in_a[:, :, 0].T
-    overlap = c_in | b_in_a | in_ab.any(-1)
+    b_in_a = in_ba[:, :, k].T
+    overlap = c_in | b_in_a | in_ab[..., :k].any(-1)
     gap = np.where(overlap, 0.0, gap)
 
     n = len(env.entities)
@@ -561,12 +569,13 @@ def _blocked(env: Environment, rows_a: np.ndarray) -> np.ndarray:
     n = len(env.entities)
     if len(movers) == 0:
         return np.zeros((len(rows_a), n), dtype=bool)
-    a = env.centroids[rows_a][:, None, None, :]  # (M, 1, 1, 2)
-    seg = env.centroids[None, :, None, :] - a  # (M, N, 1, 2)
-    w = env.centroids[movers][None, None, :, :] - a  # (M, 1, O, 2)
-    length2 = np.maximum((seg**2).sum(-1), 1e-12)
-    u = (w * seg).sum(-1) / length2  # (M, N, O)
-    h = np.abs(seg[..., 0] * w[..., 1] - seg[..., 1] * w[..., 0]) / np.sqrt(length2)
+    cx, cy = env.centroids[:, 0], env.centroids[:, 1]
+    ax, ay = cx[rows_a][:, None, None], cy[rows_a][:, None, None]  # (M, 1, 1)
+    sx, sy = cx[None, :, None] - ax, cy[None, :, None] - ay  # (M, N, 1)
+    wx, wy = cx[movers][None, None, :] - ax, cy[movers][None, None, :] - ay  # (M, 1, O)
+    length2 = np.maximum(sx * sx + sy * sy, 1e-12)
+    u = (wx * sx + wy * sy) / length2  # (M, N, O)
+    h = np.abs(sx * wy - sy * wx) / np.sqrt(length2)
     radius = np.sqrt(env.areas[movers]) / 2
     inner = (u > 0.05) & (u < 0.95) & (h < radius[None, None, :] + 0.02)
     inner &= movers[None, None, :] != rows_a[:, None, None]
@@ -743,21 +752,17 @@ def _identify(
         return None
     rows = [ref, *mates]
     mem, _ = _memberships(env, rows, view)
-    best: tuple[float, tuple[int, str, float]] | None = None
-    for j in range(len(env.entities)):
-        if j in avoid or j == ref or env.noun_shared[j]:
-            continue
-        for d in PAIR_DIRECTIONS:
-            k = _D[d]
-            m = mem[0, j, k]
-            if m < CANDIDATE_MIN:
-                continue
-            others = mem[1:, j, k]
-            if np.all((others < EXCLUDE_MAX) & (others <= RATIO_MAX * m)):
-                score = m * env.salience[j] * tpl.prior[d]
-                if best is None or score > best[0]:
-                    best = (score, (j, d, float(m)))
-    return best[1] if best else None
+    m = mem[0]  # (N, D)
+    others = mem[1:]  # (mates, N, D)
+    ok = (m >= CANDIDATE_MIN) & ((others < EXCLUDE_MAX) & (others <= RATIO_MAX * m[None])).all(0)
+    ok[list(avoid | {ref})] = False
+    ok[env.noun_shared] = False
+    if not ok.any():
+        return None
+    prior = np.array([tpl.prior[d] for d in PAIR_DIRECTIONS])
+    score = np.where(ok, m * env.salience[:, None] * prior[None, :], -1.0)
+    j, k = np.unravel_index(int(np.argmax(score)), score.shape)
+    return int(j), PAIR_DIRECTIONS[int(k)], float(m[j, k])
 
 
 def _candidates(
@@ -806,16 +811,18 @@ def _candidates(
             nested_cache[j] = _identify(env, j, avoid={target, *carried}, view=view, tpl=tpl)
         return nested_cache[j] is not None, nested_cache[j]
 
-    for j in usable:
-        for d in PAIR_DIRECTIONS:
-            m = float(mem[0, j, _D[d]])
-            if m < CANDIDATE_MIN:
-                continue
-            ok, pin = nested_for(j)
-            if not ok:
-                continue
-            cands.append(_Candidate(j, d, m, nested=pin))
-            columns.append(mem[:, j, _D[d]])
+    usable_mask = np.zeros(n, dtype=bool)
+    usable_mask[usable] = True
+    hits = np.argwhere((mem[0] >= CANDIDATE_MIN) & usable_mask[:, None])
+    if nested:
+        # One batch for every row the nested identifications will read.
+        shared = {j for j, _ in hits.tolist() if env.noun_shared[j] and gap[0, j] <= PROJECTIVE_ZERO_M}
+        _memberships(env, sorted({r for j in shared for r in (j, *env.same_noun(j))}), view)
+    for j, k in hits.tolist():
+        ok, pin = nested_for(j)
+        if ok:
+            cands.append(_Candidate(j, PAIR_DIRECTIONS[k], float(mem[0, j, k]), nested=pin))
+            columns.append(mem[:, j, k])
     # "between": pairs of unique, fixed-or-near references around the target.
     unique_near = [j for j in usable if not env.noun_shared[j] and gap[0, j] < 1.5]
     pairs = np.array(list(itertools.combinations(unique_near, 2)), dtype=int).reshape(-1, 2)
@@ -847,6 +854,29 @@ def _combinations(pool: np.ndarray, r: int) -> np.ndarray:
         return np.zeros((0, r), dtype=int)
     picks = np.array(list(itertools.combinations(range(len(pool)), r)), dtype=int).reshape(-1, r)
     return pool[picks]
+
+
+def _far_candidate(
+    env: Environment, target: int, rows: list[int], view: _View
+) -> tuple[list[_Candidate], np.ndarray, np.ndarray]:
+    """Nothing is near: the side of the nearest facility it is on, however far ("in front of the fridge")."""
+    fixed = np.nonzero(env.fixed)[0]
+    if not len(fixed):
+        raise QueryError(f"the scene has no facility to say where {env.entities[target].label} is")
+    _, gap = _memberships(env, rows, view)
+    j = int(fixed[np.argmin(gap[0, fixed])])
+    los, front = _frame_axes(env, view)
+    axes = {
+        "left": los[j] + np.pi / 2,
+        "right": los[j] - np.pi / 2,
+        "front": front[j],
+        "behind": front[j] + np.pi,
+    }
+    v = env.centroids[rows] - env.centroids[j]
+    angle = np.arctan2(v[:, 1], v[:, 0])
+    m = {d: np.maximum(np.cos(angle - a), 0.0) ** 2 for d, a in axes.items()}
+    d = max(m, key=lambda k: m[k][0])
+    return [_Candidate(j, d, float(m[d][0]))], m[d][None, :], np.array([float(m[d][0])])
 
 
 def _select(
@@ -1085,7 +1115,8 @@ def _describe(
         if unambiguous2 or not unambiguous:
             cands, matrix, p, chosen, unambiguous = cands2, matrix2, p2, chosen2, unambiguous2
     if not cands:
-        raise QueryError(f"nothing in the scene is close enough to {t_ent.label} to describe where it is")
+        cands, matrix, p = _far_candidate(env, target, rows, view)
+        chosen, unambiguous = (0,), len(rows) == 1
     ordered = _order(cands, chosen, p)
     chain = _chain(env, target, cands, ordered, matrix[:, 0], view, tpl)
     text, location = realize(chain, target_label=t_ent.label, templates=tpl)

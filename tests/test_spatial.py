@@ -507,3 +507,19 @@ def test_usage_benchmark_compares_with_alfred():
     if "alfred_note" not in figures:
         assert figures["alfred_sentences"] >= 30
         assert figures["alfred_share_on_pct"] > 0 and figures["alfred_share_left_pct"] > 0
+
+
+def test_an_object_far_from_everything_still_gets_a_direction():
+    k = load_kitchen("armar3")
+    states = initial_states(k)
+    # On the floor in the middle of the room, 1.4 m in front of the sideboard (its front faces -x).
+    states["greencup"] = ObjectState(0.0, "greencup", (2.6, 7.1, 0.05), "", "green", "", "cup")
+    d = describe_location(k, states, "greencup")
+    assert d.text == "The green cup is in front of the sideboard."
+    assert d.chain[0].frame == "intrinsic" and d.chain[0].distance_m == pytest.approx(3.8 - 2.64, abs=1e-6)
+    # 2.1 m east of the control table, the nearest facility: seen from the middle of the room
+    # (north of the table, looking south), east is on the left.
+    states["greencup"] = ObjectState(0.0, "greencup", (5.5, 4.2, 0.05), "", "green", "", "cup")
+    far = describe_location(k, states, "greencup")
+    assert far.text == "The green cup is to the left of the control table."
+    assert far.chain[0].frame == "listener" and far.chain[0].distance_m > 2.0
