@@ -312,21 +312,25 @@ def test_every_chain_starts_with_the_support_and_realizes_each_node(seed):
 
 def test_nested_chain_pins_down_a_reference_that_is_not_unique():
     k = load_kitchen("armar3")
-    # Two cups on the control table, two plates: one plate on place setting 1, one on the control table.
+    # Three cups in a row on the control table; a bowl behind the middle one, and a second bowl
+    # on place setting 1, so "the bowl" alone would not do.
     states = {
-        "cupa": ObjectState(0.0, "cupa", (2.50, 4.70, 0.80), "controltable", "green", "", "cup"),
-        "cupb": ObjectState(0.0, "cupb", (3.30, 4.70, 0.80), "controltable", "red", "", "cup"),
-        "cupc": ObjectState(0.0, "cupc", (2.90, 5.05, 0.80), "controltable", "blue", "", "cup"),
-        "plate": ObjectState(0.0, "plate", (2.72, 4.72, 0.76), "controltable", "white", "", "plate"),
-        "plate2": ObjectState(0.0, "plate2", (1.9, 4.9, 0.76), "placesetting1", "white", "", "plate"),
+        "cupa": ObjectState(0.0, "cupa", (2.45, 4.70, 0.80), "controltable", "green", "", "cup"),
+        "cupb": ObjectState(0.0, "cupb", (2.90, 4.70, 0.80), "controltable", "red", "", "cup"),
+        "cupc": ObjectState(0.0, "cupc", (3.35, 4.70, 0.80), "controltable", "blue", "", "cup"),
+        "bowl": ObjectState(0.0, "bowl", (2.90, 4.95, 0.79), "controltable", "white", "", "bowl"),
+        "bowl2": ObjectState(0.0, "bowl2", (1.90, 4.90, 0.79), "placesetting1", "white", "", "bowl"),
     }
-    d = describe_location(k, states, "cupa", listener_pose=(2.9, 7.0))
+    d = describe_location(k, states, "cupb", listener_pose=(2.9, 7.0))
     assert d.unambiguous
-    assert Listener(k, states, listener_xy=(2.9, 7.0)).resolve(d.chain).pick == "cupa"
-    nested = [n for n in d.chain if n.describes >= 0]
-    if nested:
-        assert nested[0].target in ("plate",)
-        assert d.chain[nested[0].describes].reference == "plate"
+    assert d.text == "The red cup is on the control table, next to the bowl on the control table."
+    assert [(n.reference, n.direction, n.describes) for n in d.chain] == [
+        ("controltable", "on", -1),
+        ("bowl", "next_to", -1),
+        ("controltable", "on", 1),
+    ]
+    assert d.chain[2].target == "bowl" and d.chain[2].target_noun == "the bowl"
+    assert Listener(k, states, listener_xy=(2.9, 7.0)).resolve(d.chain).pick == "cupb"
 
 
 def test_held_object_is_in_the_robots_hand():
@@ -523,3 +527,9 @@ def test_an_object_far_from_everything_still_gets_a_direction():
     far = describe_location(k, states, "greencup")
     assert far.text == "The green cup is to the left of the control table."
     assert far.chain[0].frame == "listener" and far.chain[0].distance_m > 2.0
+
+
+def test_where_falls_back_to_the_dynamic_objects_map_for_objects_never_seen():
+    t0 = 1_490_757_888.0
+    memory = FakeMemory([ObjectState(t0, "greencup", (2.45, 10.0, 0.98), "sink", "green", "", "cup")])
+    assert where(memory, "plate", at=t0).text == "The white plate is on place setting 1."
