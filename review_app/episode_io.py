@@ -10,7 +10,9 @@ Layout (MCAP profile ``ros2``):
   (:class:`ObjectState`), ``/causal`` (:class:`CausalEvent`), ``/base_target``
   (:class:`BaseTarget`): JSON messages with JSON-schema schemas.
 * A metadata record ``review_app.episode``: the :class:`EpisodeMeta` fields
-  (``start_time`` as ``start_time_ns``), ``base_frame`` and ``format_version``.
+  (``start_time`` as ``start_time_ns``), ``base_frame``, ``base_yaw``
+  (``wrapped`` or ``continuous``, with ``base_yaw_first_turn``) and
+  ``format_version``.
 
 Both ROS 2 schemas carry the full concatenated message definition, so
 standard decoders (``mcap_ros2``, Foxglove) decode them.
@@ -18,7 +20,9 @@ standard decoders (``mcap_ros2``, Foxglove) decode them.
 **Exactness.** Times are float epoch seconds in an :class:`Episode` and
 integer nanoseconds in the file (each time rounded to the nearest ns). Yaw is
 stored as a quaternion and read back on a grid of ``2*pi / 2**34`` rad
-(3.7e-10 rad), unwrapped, the first sample in [-pi, pi). So
+(3.7e-10 rad); the metadata says whether the episode kept it wrapped into
+[-pi, pi] (read back in [-pi, pi)) or continuous (unwrapped, with the first
+sample's whole turns), so the numbers come back as they were. So
 ``read(write(e))`` equals ``e`` up to that one rounding (exactly, for epoch
 times, which float64 holds to 0.24 us anyway), and it is idempotent:
 ``write(read(write(e)))`` is byte for byte ``write(e)``.
@@ -290,11 +294,29 @@ def _unwrap_steps(wrapped: np.ndarray) -> np.ndarray:
     return wrapped + _YAW_TURN * np.concatenate([[0], np.cumsum(turns)])
 
 
-def _yaw_from_quaternion(qx: np.ndarray, qy: np.ndarray, qz: np.ndarray, qw: np.ndarray) -> np.ndarray:
-    """Continuous yaw (radians) from quaternions, on the file's yaw grid."""
+def _yaw_from_quaternion(
+    qx: np.ndarray, qy: np.ndarray, qz: np.ndarray, qw: np.ndarray, *, first_turn: int = 0
+) -> np.ndarray:
+    """Continuous yaw (radians) from quaternions, on the file's yaw grid.
+
+    The first sample lies in [-pi, pi) plus ``first_turn`` whole turns.
+    """
     yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-    steps = _unwrap_steps(_wrap_steps(_yaw_steps(yaw)))
+    steps = _unwrap_steps(_wrap_steps(_yaw_steps(yaw))) + first_turn * _YAW_TURN
     return steps.astype(np.float64) * YAW_STEP_RAD
+
+
+def _yaw_mode(theta: np.ndarray) -> dict[str, str]:
+    """How the episode keeps its yaw, so that reading gives the same numbers back.
+
+    ``wrapped``: every sample in [-pi, pi] (read back in [-pi, pi)).
+    ``continuous``: unwrapped; the first sample's whole turns are kept too.
+    """
+    steps = _yaw_steps(theta)
+    if steps.size == 0 or np.all(np.abs(steps) <= _YAW_TURN // 2):
+        return {"base_yaw": "wrapped"}
+    turn = (int(steps[0]) - int(_wrap_steps(steps[:1])[0])) // _YAW_TURN
+    return {"base_yaw": "continuous", "base_yaw_first_turn": str(turn)}
 
 
 # -------------------------------------------------------------------- CDR
@@ -577,7 +599,7 @@ def _check_writable(episode: Episode, ns: np.ndarray) -> None:
         raise EpisodeFileError("cannot write: joint names repeat")
 
 
-def _meta_record(meta: EpisodeMeta, base_frame: str) -> dict[str, str]:
+def _meta_record(meta: EpisodeMeta, base_frame: str, yaw_mode: dict[str, str]) -> dict[str, str]:
     return {
         "format_version": FORMAT_VERSION,
         "episode_id": meta.episode_id,
@@ -589,6 +611,7 @@ def _meta_record(meta: EpisodeMeta, base_frame: str) -> dict[str, str]:
         "timezone": meta.timezone,
         "source": meta.source,
         "base_frame": base_frame,
+        **yaw_mode,
     }
 
 
@@ -690,7 +713,9 @@ def _write(f: Any, episode: Episode, ns: np.ndarray, base_frame: str) -> None:
         put(r)
     metadata_offset = pos
     metadata_record = _record(
-        _OP_METADATA, _pack_string(METADATA_NAME) + _pack_map(_meta_record(episode.meta, base_frame))
+        _OP_METADATA,
+        _pack_string(METADATA_NAME)
+        + _pack_map(_meta_record(episode.meta, base_frame, _yaw_mode(episode.base_poses[:, 2]))),
     )
     put(metadata_record)
 
@@ -918,6 +943,8 @@ class _Scan:
     data_end: bool = False
     footer: bool = False
     unit: int = 0  # counts chunks (and top-level messages) for ordering keys
+    #: the base frame in use: the file's metadata, else the robot's, else base_footprint
+    frame: str | None = None
 
 
 _KEY_SHIFT = 36
@@ -1148,11 +1175,11 @@ class _FileWalker:
         try:
             while p < m:
                 if p + 9 > m:
-                    break
+                    raise ValueError(f"record header at {p:,} runs past the end")
                 op, length = unpack(data, p)
                 e = p + 9 + length
                 if e > m:
-                    break
+                    raise ValueError(f"record at {p:,} runs past the end")
                 if op == _OP_MESSAGE:
                     (ch,) = u16(data, p + 9)
                     if fast_length.get(ch) == length:
@@ -1195,11 +1222,12 @@ class _FileWalker:
         if arr[e] != _OP_MESSAGE or s.fast_length.get(ch2) != length2:
             return 0
         first = e - p
-        period = first + 9 + length2
+        single = ch2 == ch  # one channel only: the period is one record
+        period = first if single else first + 9 + length2
         count = (m - p) // period
         if count < 4:
             return 0
-        cols = np.r_[0:11, first : first + 11]
+        cols = np.r_[0:11] if single else np.r_[0:11, first : first + 11]
         ref = arr[p : p + period][cols]
         done = 0
         step = 16
@@ -1219,8 +1247,11 @@ class _FileWalker:
         offsets = p + np.arange(done, dtype=np.int64) * period
         batch = self._batch
         assert batch is not None
-        batch.run(ch, rows[:, :first], offsets)
-        batch.run(ch2, rows[:, first:], offsets + first)
+        if single:
+            batch.run(ch, rows, offsets)
+        else:
+            batch.run(ch, rows[:, :first], offsets)
+            batch.run(ch2, rows[:, first:], offsets + first)
         return p + done * period
 
     def _flush(self, batch: _Batch, unit_key: int) -> None:
@@ -1262,9 +1293,9 @@ class _FileWalker:
 
     def _base_frame(self) -> str:
         s = self.s
-        if s.base_frame is None:
-            s.base_frame = (s.meta or {}).get("base_frame") or DEFAULT_BASE_FRAME
-        return s.base_frame
+        if s.frame is None:
+            s.frame = (s.meta or {}).get("base_frame") or s.base_frame or DEFAULT_BASE_FRAME
+        return s.frame
 
     def _message(self, ch: int, data: bytes, p: int, e: int, key: int) -> None:
         """Decode one message record the slow way (and learn its layout)."""
@@ -1599,7 +1630,7 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
                 f"{name} is truncated ({s.truncation}) before its first joint state: nothing to open"
             )
         raise EpisodeFileError(f"{name}: no messages on {TOPIC_JOINT_STATES}")
-    base_frame = s.base_frame or (s.meta or {}).get("base_frame") or DEFAULT_BASE_FRAME
+    base_frame = s.frame or (s.meta or {}).get("base_frame") or s.base_frame or DEFAULT_BASE_FRAME
     if not s.tf_blocks:
         if s.truncation:
             raise EpisodeFileError(
@@ -1646,9 +1677,19 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
     dropped = 0
     if s.truncation and js_ns[-1] > tf_ns[-1]:
         keep = int(np.searchsorted(js_ns, tf_ns[-1], side="right"))
+        if keep == 0:
+            raise EpisodeFileError(
+                f"{name} is truncated ({s.truncation}) before a joint state with a base pose: nothing to open"
+            )
         dropped = js_ns.shape[0] - keep
         js_ns, positions = js_ns[:keep], positions[:keep]
-    yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6])
+    meta_items = s.meta or {}
+    try:
+        first_turn = int(meta_items.get("base_yaw_first_turn", "0"))
+    except ValueError:
+        raise EpisodeFileError(f"{name}: metadata base_yaw_first_turn is not an integer") from None
+    wrapped = meta_items.get("base_yaw") == "wrapped"
+    yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], first_turn=first_turn)
     if js_ns.shape == tf_ns.shape and np.array_equal(js_ns, tf_ns):
         base = np.column_stack([xf[:, 0], xf[:, 1], yaw])
     else:
@@ -1661,9 +1702,10 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
         theta = np.interp(tq, tp, yaw)
         theta = _yaw_steps(theta).astype(np.float64) * YAW_STEP_RAD
         base = np.column_stack([np.interp(tq, tp, xf[:, 0]), np.interp(tq, tp, xf[:, 1]), theta])
+    if wrapped:
+        base[:, 2] = _wrap_steps(_yaw_steps(base[:, 2])).astype(np.float64) * YAW_STEP_RAD
 
     t = ns_to_seconds(js_ns)
-    meta_items = s.meta or {}
     version = meta_items.get("format_version", FORMAT_VERSION)
     if s.meta is not None and version.split(".")[0] != FORMAT_VERSION.split(".")[0]:
         raise EpisodeFileError(

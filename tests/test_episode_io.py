@@ -96,7 +96,8 @@ def test_round_trip_is_exact_up_to_one_rounding_and_idempotent(robot, tmp_path):
     np.testing.assert_array_equal(back.t, ep.t)
     np.testing.assert_array_equal(back.joint_positions, ep.joint_positions)
     np.testing.assert_array_equal(back.base_poses[:, :2], ep.base_poses[:, :2])
-    # Yaw goes through a quaternion: on the 2*pi/2**34 grid, still unwrapped past +pi.
+    # Yaw goes through a quaternion: it comes back on the 2*pi/2**34 grid, still unwrapped past +pi.
+    np.testing.assert_array_equal(back.base_poses[:, 2], on_yaw_grid(ep.base_poses[:, 2]))
     assert np.max(np.abs(back.base_poses[:, 2] - ep.base_poses[:, 2])) <= YAW_STEP_RAD / 2 + 1e-15
     assert back.base_poses[-1, 2] > math.pi
     assert back.plan == ep.plan
@@ -115,11 +116,25 @@ def test_round_trip_of_small_times_and_yaw_outside_pi(robot, tmp_path):
     write_episode(ep, tmp_path / "a.mcap")
     once = read_episode(tmp_path / "a.mcap")
     assert np.max(np.abs(once.t - ep.t)) <= 0.5e-9
-    # yaw is read back with its first sample in [-pi, pi): the same heading, a whole turn less
-    np.testing.assert_allclose(once.base_poses[:, 2], ep.base_poses[:, 2] - 2 * math.pi, atol=1e-9)
+    # a continuous yaw keeps its whole turns
+    np.testing.assert_array_equal(once.base_poses[:, 2], on_yaw_grid(ep.base_poses[:, 2]))
     write_episode(once, tmp_path / "b.mcap")
     assert (tmp_path / "a.mcap").read_bytes() == (tmp_path / "b.mcap").read_bytes()
     assert_same(read_episode(tmp_path / "b.mcap"), once)
+
+
+def test_wrapped_yaw_stays_wrapped(robot, tmp_path):
+    """The simulator keeps yaw in [-pi, pi): crossing pi must not come back unwrapped."""
+    ep = make_episode(robot, n=100)
+    theta = (ep.base_poses[:, 2] + math.pi) % (2 * math.pi) - math.pi
+    assert np.any(np.diff(theta) < -6)  # it does cross
+    base = np.column_stack([ep.base_poses[:, :2], theta])
+    wrapped = Episode(ep.meta, ep.t, ep.joint_names, ep.joint_positions, base)
+    write_episode(wrapped, tmp_path / "w.mcap")
+    back = read_episode(tmp_path / "w.mcap")
+    np.testing.assert_array_equal(back.base_poses[:, 2], on_yaw_grid(theta))
+    write_episode(back, tmp_path / "w2.mcap")
+    assert (tmp_path / "w.mcap").read_bytes() == (tmp_path / "w2.mcap").read_bytes()
 
 
 @settings(max_examples=300, deadline=None)
