@@ -1,0 +1,473 @@
+"""The simulator's logs obey what it was told (issue 2, item 4)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from review_app.episode import Episode
+from review_app.errors import DataFileError, UnknownNameError
+from review_app.kitchen import Kitchen, load_kitchen
+from review_app.planner import BASE_HALF_EXTENT_M
+from review_app.robot import Robot, load_robot
+from review_app.simulate import (
+    ACTION_PARAMETERS,
+    GRIPPER_MAX_OPENING_M,
+    ScenarioError,
+    available_scenarios,
+    generate_day,
+    load_scenario,
+    simulate,
+    simulate_scenario,
+)
+
+FIXED = ["pick_and_place", "green_cup", "table_setting", "failed_grasp", "cortex_follow", "loft_breakfast"]
+
+
+@pytest.fixture(scope="module")
+def robot() -> Robot:
+    return load_robot()
+
+
+_CACHE: dict[tuple[str, int], Episode] = {}
+
+
+def episode_of(name: str, seed: int = 0) -> Episode:
+    key = (name, seed)
+    if key not in _CACHE:
+        _CACHE[key] = simulate(name, seed=seed, hours=0.08 if name == "day" else None)
+    return _CACHE[key]
+
+
+def kitchen_of(ep: Episode) -> Kitchen:
+    return load_kitchen(ep.meta.map)
+
+
+# ---------------------------------------------------------------- helpers
+def _squares_overlap_box(poses: np.ndarray, box: np.ndarray, half: float) -> np.ndarray:
+    """Separating-axis test of many base squares against one box; True where they overlap."""
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    local = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=float) * half
+    sq = np.stack(
+        [
+            poses[:, None, 0] + c[:, None] * local[:, 0] - s[:, None] * local[:, 1],
+            poses[:, None, 1] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1],
+        ],
+        axis=-1,
+    )  # (N, 4, 2)
+    overlap = np.ones(len(poses), dtype=bool)
+    axes = [np.stack([c, s], -1), np.stack([-s, c], -1)]
+    for k in range(2):
+        e = box[(k + 1) % 4] - box[k]
+        axes.append(np.broadcast_to(np.array([-e[1], e[0]]), (len(poses), 2)))
+    for axis in axes:
+        p_sq = np.einsum("nkd,nd->nk", sq, axis)
+        p_box = box @ axis.T  # (4, N)
+        separated = (p_sq.max(1) <= p_box.min(0) + 1e-9) | (p_box.max(0) <= p_sq.min(1) + 1e-9)
+        overlap &= ~separated
+    return overlap
+
+
+def _held_intervals(ep: Episode) -> list[tuple[str, str, float, float]]:
+    """(object, hand, t_grasp, t_release) from the held_by changes in the object states."""
+    out = []
+    by_obj: dict[str, list] = {}
+    for s in ep.objects:
+        by_obj.setdefault(s.name, []).append(s)
+    for name, states in by_obj.items():
+        holder, since = "", 0.0
+        for s in states:
+            if s.held_by != holder:
+                if holder:
+                    out.append((name, holder, since, s.t))
+                holder, since = s.held_by, s.t
+        if holder:
+            out.append((name, holder, since, ep.t_stop))
+    return sorted(out, key=lambda x: x[2])
+
+
+# ---------------------------------------------------------------- invariants
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_every_plan_step_has_start_before_stop_in_order(name: str) -> None:
+    ep = episode_of(name)
+    assert ep.plan, "no plan steps"
+    for step in ep.plan:
+        assert step.t_start < step.t_stop, step
+        assert ep.t_start <= step.t_start and step.t_stop <= ep.t_stop
+        assert step.outcome in ("success", "failure", "aborted")
+        assert len(step.parameters) == len(ACTION_PARAMETERS[step.name])
+    for a, b in zip(ep.plan, ep.plan[1:], strict=False):
+        assert a.t_stop <= b.t_start + 1e-9, (a, b)
+
+
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_samples_at_100_hz_with_required_joints(name: str, robot: Robot) -> None:
+    ep = episode_of(name)
+    assert ep.joint_names == robot.required_joints
+    assert not set(ep.joint_names) & set(robot.mimics)
+    dt = np.diff(ep.t)
+    assert np.allclose(dt, 0.01, atol=1e-6)
+    assert np.isfinite(ep.joint_positions).all() and np.isfinite(ep.base_poses).all()
+
+
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_joint_limits_respected(name: str, robot: Robot) -> None:
+    ep = episode_of(name)
+    for j, joint in enumerate(ep.joint_names):
+        lo, hi = robot.joint_limits(joint)
+        col = ep.joint_positions[:, j]
+        assert col.min() >= lo - 1e-9 and col.max() <= hi + 1e-9, joint
+
+
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_base_never_enters_a_facility_footprint(name: str) -> None:
+    ep = episode_of(name)
+    kitchen = kitchen_of(ep)
+    poses = ep.base_poses
+    for f in kitchen.facilities.values():
+        hits = _squares_overlap_box(poses, np.array(f.footprint()), BASE_HALF_EXTENT_M)
+        assert not hits.any(), f"base overlaps {f.name} at t={ep.t[np.argmax(hits)] - ep.t_start:.2f} s"
+    xmin, ymin, xmax, ymax = kitchen.floor
+    assert (poses[:, 0] > xmin).all() and (poses[:, 0] < xmax).all()
+    assert (poses[:, 1] > ymin).all() and (poses[:, 1] < ymax).all()
+
+
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_grasped_object_follows_tcp_within_1cm(name: str, robot: Robot) -> None:
+    ep = episode_of(name)
+    intervals = _held_intervals(ep)
+    if name not in ("cortex_follow",):
+        assert intervals, "nothing was ever held"
+    for obj, hand, t0, t1 in intervals:
+        states = [s for s in ep.objects if s.name == obj and t0 <= s.t < t1]
+        assert all(s.held_by == hand and s.facility == "" for s in states)
+        times = np.array([s.t for s in states])
+        # 10 Hz while held
+        assert np.diff(times).max() <= 0.1 + 1e-6
+        idx = np.searchsorted(ep.t, times)
+        assert np.allclose(ep.t[idx], times)
+        q = robot.configurations(ep.joint_names, ep.joint_positions[idx], ep.base_poses[idx])
+        tcp = robot.tcp_positions(q, hand)
+        err = np.linalg.norm(np.array([s.position for s in states]) - tcp, axis=1)
+        assert err.max() < 0.01, f"{obj} is {err.max() * 100:.1f} cm from the {hand} TCP"
+
+
+@pytest.mark.parametrize("name", FIXED)
+def test_an_instance_of_every_object_at_the_start(name: str) -> None:
+    ep = episode_of(name)
+    kitchen = kitchen_of(ep)
+    first = {s.name: s for s in ep.objects if s.t == ep.t_start}
+    assert set(first) == set(kitchen.objects)
+    for name_, s in first.items():
+        spec = kitchen.objects[name_]
+        assert s.facility == spec.facility and s.held_by == "" and s.kind == spec.kind
+        assert s.characteristic == spec.characteristic
+
+
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_grasps_and_releases_match_the_plan_and_the_gripper(name: str, robot: Robot) -> None:
+    ep = episode_of(name)
+    intervals = _held_intervals(ep)
+    grasps = [s for s in ep.plan if s.name == "grasp" and s.outcome == "success"]
+    puts = [s for s in ep.plan if s.name == "put-down"]
+    assert len(intervals) == len(grasps)
+    assert len([i for i in intervals if i[3] < ep.t_stop]) == len(puts)
+    for (obj, hand, t0, t1), g in zip(intervals, grasps, strict=True):
+        assert g.parameters[1] == hand and g.parameters[3] == obj
+        assert g.t_start < t0 < g.t_stop
+        opening = robot.gripper_opening(ep.joint_names, ep.joint_positions, hand)
+        k0 = int(np.searchsorted(ep.t, t0))
+        spec = kitchen_of(ep).objects[obj]
+        expected = min(spec.size[0], spec.size[1]) / GRIPPER_MAX_OPENING_M
+        # closed to the object's width (not fully) while held, open before the approach
+        assert opening[k0] == pytest.approx(expected, abs=0.02)
+        assert opening[np.searchsorted(ep.t, g.t_start) : k0].max() > 0.99
+        if t1 < ep.t_stop:
+            k1 = int(np.searchsorted(ep.t, t1))
+            assert np.allclose(opening[k0:k1], opening[k0], atol=1e-9)
+            assert opening[min(k1 + 40, len(opening) - 1)] > 0.99
+
+
+def test_deterministic_for_a_seed() -> None:
+    a = simulate("green_cup", seed=3)
+    b = simulate("green_cup", seed=3)
+    assert np.array_equal(a.joint_positions, b.joint_positions)
+    assert np.array_equal(a.base_poses, b.base_poses)
+    assert a.plan == b.plan and a.objects == b.objects and a.base_targets == b.base_targets
+
+
+def test_seeds_vary() -> None:
+    a, b = episode_of("green_cup", 0), simulate("green_cup", seed=1)
+    assert a.plan != b.plan
+    assert a.n_samples != b.n_samples or not np.array_equal(a.joint_positions, b.joint_positions)
+
+
+def test_start_time_defaults_to_the_scenario_date_and_can_be_set() -> None:
+    ep = episode_of("pick_and_place")
+    assert ep.t_start == ep.meta.start_time == 1490757880.0
+    assert ep.meta.timezone == "America/New_York"
+    moved = simulate("pick_and_place", start_time=1.7e9)
+    assert moved.t_start == 1.7e9
+    assert [s.t_start - moved.t_start for s in moved.plan] == pytest.approx(
+        [s.t_start - ep.t_start for s in ep.plan]
+    )
+
+
+# ---------------------------------------------------------------- navigation
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_base_targets_are_reached_in_straight_lines(name: str) -> None:
+    ep = episode_of(name)
+    targets = ep.base_targets
+    if not any(s.name == "move" for s in ep.plan):
+        return
+    assert targets
+    times = [t.t for t in targets]
+    assert times == sorted(times)
+    ends = [*times[1:], ep.t_stop]
+    aborted = [s for s in ep.plan if s.outcome == "aborted"]
+    for tgt, t_next in zip(targets, ends, strict=True):
+        if any(s.t_start <= tgt.t and t_next < s.t_stop for s in aborted):
+            continue  # superseded by the braking target when the move was aborted
+        k0, k1 = np.searchsorted(ep.t, [tgt.t, t_next])
+        k1 = min(k1, ep.n_samples - 1)
+        xy = ep.base_poses[k0 : k1 + 1, :2]
+        # reached the target before the next one was set
+        assert np.hypot(*(xy[-1] - [tgt.x, tgt.y])) < 0.01
+        # and drove straight: every pose on the segment from start to target
+        start, end = xy[0], np.array([tgt.x, tgt.y])
+        d = end - start
+        if np.hypot(*d) > 0.01:
+            cross = np.abs(d[0] * (xy[:, 1] - start[1]) - d[1] * (xy[:, 0] - start[0])) / np.hypot(*d)
+            assert cross.max() < 0.005
+
+
+def test_base_stands_in_front_of_the_facility_not_at_its_map_point() -> None:
+    ep = episode_of("table_setting")
+    kitchen = kitchen_of(ep)
+    fridge = kitchen.facility("fridge")
+    # the map point is a landmark: a base standing there would be inside the fridge
+    assert fridge.contains(*fridge.position, margin=BASE_HALF_EXTENT_M)
+    step = next(s for s in ep.plan if s.name == "grasp")
+    k = int(np.searchsorted(ep.t, step.t_start + 0.5))
+    x, y, theta = ep.base_poses[k]
+    assert not fridge.contains(x, y, margin=BASE_HALF_EXTENT_M)
+    assert math.dist((x, y), fridge.position) > 0.1
+    # facing the fridge's front
+    assert abs(math.remainder(theta - (fridge.front + math.pi), 2 * math.pi)) < 0.05
+
+
+def test_speed_profiles_stay_within_limits() -> None:
+    ep = episode_of("green_cup")
+    v = np.hypot(*np.diff(ep.base_poses[:, :2], axis=0).T) / 0.01
+    w = np.abs(np.diff(np.unwrap(ep.base_poses[:, 2]))) / 0.01
+    assert v.max() <= 0.56 and w.max() <= 1.11
+    assert v.max() > 0.3  # it really drives
+
+
+# ---------------------------------------------------------------- scenarios
+def test_pick_and_place_is_the_papers_fig4_sequence() -> None:
+    ep = episode_of("pick_and_place")
+    assert [(s.name, s.parameters) for s in ep.plan] == [
+        ("grasp", ("pr2", "right", "sideboard", "vitaliscereal")),
+        ("move", ("pr2", "sideboard", "controltable")),
+        ("put-down", ("pr2", "right", "controltable", "vitaliscereal")),
+        ("move", ("pr2", "controltable", "sideboard")),
+    ]
+    last = [s for s in ep.objects if s.name == "vitaliscereal"][-1]
+    assert last.facility == "controltable" and last.held_by == ""
+    ct = kitchen_of(ep).facility("controltable")
+    assert ct.contains(last.position[0], last.position[1])
+    assert last.position[2] == pytest.approx(
+        ct.height + kitchen_of(ep).objects["vitaliscereal"].size[2] / 2, abs=2e-3
+    )
+
+
+def test_green_cup_is_the_papers_example_2() -> None:
+    ep = episode_of("green_cup")
+    assert [(s.name, s.parameters[1:]) for s in ep.plan] == [
+        ("move", ("sideboard2", "sink")),
+        ("grasp", ("right", "sink", "greencup")),
+        ("move", ("sink", "placesetting1")),
+        ("put-down", ("right", "placesetting1", "greencup")),
+    ]
+
+
+def test_table_setting_uses_open_close_pour_wipe() -> None:
+    names = {s.name for s in episode_of("table_setting").plan}
+    assert {"open", "close", "pour", "wipe", "grasp", "put-down", "move"} <= names
+
+
+def test_failed_grasp_closes_fully_then_retries() -> None:
+    ep = episode_of("failed_grasp")
+    robot = load_robot()
+    grasps = [s for s in ep.plan if s.name == "grasp"]
+    assert [g.outcome for g in grasps] == ["failure", "success"]
+    assert grasps[0].parameters == grasps[1].parameters
+    opening = robot.gripper_opening(ep.joint_names, ep.joint_positions, "right")
+    k0, k1 = np.searchsorted(ep.t, [grasps[0].t_start, grasps[0].t_stop])
+    assert opening[k0:k1].min() < 0.01  # closed on nothing
+    assert opening[k1 - 1] > 0.99  # and opened again
+    held = [s for s in ep.objects if s.name == "redcup" and s.held_by]
+    assert held and held[0].t > grasps[1].t_start
+
+
+def test_cortex_follow_has_the_papers_causal_chain() -> None:
+    ep = episode_of("cortex_follow")
+    events = {c.event: c for c in ep.causal}
+    abort = events["Robot.task_abort = following"]
+    assert set(abort.causes) == {"Robot.path = unsafe", "Robot.battery = low"}
+    assert events["Robot.task = following"].causes == ("Speech.command = follow",)
+    assert events["Robot.path = unsafe"].causes == ("Persons_in_view = 3",)
+    assert len(events["Persons_in_view = 3"].causes) == 3
+    assert events["Robot.task = alarm"].causes == ("Robot.task_abort = following",)
+    times = [c.t for c in ep.causal]
+    assert times == sorted(times)
+    for c in ep.causal:  # every cause that is an event happened before
+        for cause in c.causes:
+            if cause in events:
+                assert events[cause].t <= c.t
+    aborted = [s for s in ep.plan if s.outcome == "aborted"]
+    assert len(aborted) == 1 and aborted[0].name == "move"
+    assert aborted[0].t_start < abort.t <= aborted[0].t_stop < abort.t + 2.0
+    # the base really stopped short of the sideboard
+    k = int(np.searchsorted(ep.t, aborted[0].t_stop))
+    sideboard = kitchen_of(ep).facility("sideboard")
+    assert math.dist(ep.base_poses[k, :2], sideboard.center) > 1.0
+    assert np.allclose(ep.base_poses[k:, :2], ep.base_poses[k, :2])
+    following = [s for s in ep.plan if events["Robot.task = following"].t <= s.t_start < abort.t]
+    assert following and all(s.name == "move" for s in following)
+
+
+def test_second_kitchen_scenario_uses_other_names() -> None:
+    ep = episode_of("loft_breakfast")
+    assert ep.meta.map != "armar3"
+    used = {p for s in ep.plan for p in s.parameters}
+    assert not used & set(load_kitchen("armar3").facilities)
+    assert {"pour", "stir"} <= {s.name for s in ep.plan}
+
+
+def test_scenarios_listed_with_descriptions() -> None:
+    listed = available_scenarios()
+    for name in FIXED + ["day"]:
+        assert listed[name], name
+
+
+# ---------------------------------------------------------------- day generator
+def test_generated_day_is_long_varied_and_deterministic() -> None:
+    ep = episode_of("day")
+    assert ep.duration_s >= 0.08 * 3600
+    assert len({s.name for s in ep.plan}) >= 3
+    again = simulate("day", seed=0, hours=0.08)
+    assert again.plan == ep.plan
+    other = simulate("day", seed=5, hours=0.08)
+    assert other.plan != ep.plan
+
+
+def test_generated_day_in_the_second_kitchen() -> None:
+    ep = simulate("day", seed=2, hours=0.05, kitchen="loft")
+    assert ep.meta.map == "loft" and ep.duration_s >= 0.05 * 3600
+    scenario = generate_day(0.05, 2, "loft")
+    assert all(s.action in ACTION_PARAMETERS or s.action == "wait" for s in scenario.steps)
+
+
+def test_generate_day_rejects_bad_hours() -> None:
+    with pytest.raises(ScenarioError, match="hours must be a positive number"):
+        generate_day(0, 1)
+
+
+# ---------------------------------------------------------------- bad input
+def _write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    return p
+
+
+_HEAD = 'kitchen = "armar3"\nstart = "sink"\nstart_time = 2017-01-01T00:00:00Z\n'
+
+
+def test_unknown_scenario_lists_the_known_ones() -> None:
+    with pytest.raises(UnknownNameError, match="known scenarios: .*green_cup"):
+        simulate("no_such")
+
+
+def test_unknown_action_lists_the_domain(tmp_path: Path) -> None:
+    p = _write(tmp_path, _HEAD + '[[steps]]\naction = "fly"\n')
+    with pytest.raises(UnknownNameError, match="unknown action 'fly'.*grasp.*wipe"):
+        simulate(p)
+
+
+def test_missing_field_names_step_and_field(tmp_path: Path) -> None:
+    p = _write(tmp_path, _HEAD + '[[steps]]\naction = "grasp"\nhand = "right"\nlocation = "sink"\n')
+    with pytest.raises(ScenarioError, match=r"step 1: missing field 'object'"):
+        simulate(p)
+
+
+def test_object_elsewhere_is_refused(tmp_path: Path) -> None:
+    p = _write(
+        tmp_path,
+        _HEAD + '[[steps]]\naction = "grasp"\nhand = "right"\nlocation = "sink"\nobject = "redcup"\n',
+    )
+    with pytest.raises(ScenarioError, match=r"step 1 \(grasp\): 'redcup' is on 'stove', not 'sink'"):
+        simulate(p)
+
+
+def test_working_away_from_the_robot_is_refused(tmp_path: Path) -> None:
+    p = _write(
+        tmp_path,
+        _HEAD + '[[steps]]\naction = "grasp"\nhand = "right"\nlocation = "stove"\nobject = "redcup"\n',
+    )
+    with pytest.raises(ScenarioError, match="robot is at sink; add a move step to 'stove'"):
+        simulate(p)
+
+
+def test_closed_container_and_unknown_names(tmp_path: Path) -> None:
+    p = _write(
+        tmp_path,
+        _HEAD + '[[steps]]\naction = "move"\nto = "fridge"\n[[steps]]\naction = "grasp"\nhand = "right"\n'
+        'location = "fridge"\nobject = "milk"\n',
+    )
+    with pytest.raises(ScenarioError, match="'fridge' is closed; add an open step first"):
+        simulate(p)
+    p = _write(tmp_path, _HEAD + '[[steps]]\naction = "move"\nto = "attic"\n')
+    with pytest.raises(UnknownNameError, match="unknown facility 'attic'"):
+        simulate(p)
+    p = _write(
+        tmp_path,
+        _HEAD + '[[steps]]\naction = "grasp"\nhand = "third"\nlocation = "sink"\nobject = "sponge"\n',
+    )
+    with pytest.raises(UnknownNameError, match="unknown hand 'third'; known hands: left, right"):
+        simulate(p)
+
+
+def test_not_toml_and_no_steps(tmp_path: Path) -> None:
+    p = _write(tmp_path, "this is [not toml")
+    with pytest.raises(DataFileError, match="not valid TOML"):
+        simulate(p)
+    p = _write(tmp_path, _HEAD)
+    with pytest.raises(ScenarioError, match=r"needs at least one \[\[steps\]\]"):
+        simulate(p)
+    with pytest.raises(ScenarioError, match="only to generated scenarios"):
+        simulate("green_cup", hours=2)
+
+
+def test_bad_start_pose_and_failure(tmp_path: Path) -> None:
+    p = _write(
+        tmp_path,
+        'kitchen = "armar3"\nstart_pose = [2.6, 10.2, 0]\n[[steps]]\naction = "move"\nto = "sink"\n',
+    )
+    with pytest.raises(ScenarioError, match="start_pose .* too close to a facility"):
+        simulate(p)
+    p = _write(
+        tmp_path, _HEAD + '[[steps]]\naction = "move"\nto = "stove"\n[[failures]]\nstep = 1\nkind = "miss"\n'
+    )
+    with pytest.raises(ScenarioError, match="needs a grasp step"):
+        simulate(p)
+
+
+def test_simulate_scenario_accepts_a_parsed_scenario() -> None:
+    scenario = load_scenario("pick_and_place")
+    ep = simulate_scenario(scenario, seed=0)
+    assert ep.plan == episode_of("pick_and_place").plan
