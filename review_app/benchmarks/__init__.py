@@ -11,6 +11,7 @@ __all__ = ["BENCH_MODULES"]
 #: Benchmark modules, in the order they run.
 BENCH_MODULES: tuple[str, ...] = (
     "robot_fk",
+    "simulate_speed",
     "mcap_read",
     "app_step",
     "segmentation",

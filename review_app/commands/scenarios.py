@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..kitchen import read_toml
-from ..simulate import available_scenarios, scenario_dir
+from review_app.kitchen import read_toml
+from review_app.simulate import available_scenarios, scenario_dir
 
 __all__ = ["register", "run"]
 

@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..simulate import simulate
+from review_app.simulate import simulate
 
 __all__ = ["register", "run"]
 
@@ -38,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..episode_io import write_episode
+    from review_app.episode_io import write_episode
 
     t0 = time.perf_counter()
     if args.hours is not None:
