@@ -57,6 +57,7 @@ __all__ = [
     "Relation",
     "SpatialTemplates",
     "Viewpoint",
+    "default_listener_pose",
     "describe_location",
     "environment_model",
     "load_spatial_templates",
@@ -69,10 +70,27 @@ __all__ = [
 Viewpoint = Literal["listener", "robot"]
 
 #: Pairwise directions, in the order of the last axis of the membership arrays.
-PAIR_DIRECTIONS = ("on", "in", "left", "right", "front", "behind", "next_to", "near")
+PAIR_DIRECTIONS = (
+    "on",
+    "in",
+    "left",
+    "right",
+    "front",
+    "behind",
+    "next_to",
+    "near",
+    "left_side",
+    "right_side",
+    "front_side",
+    "back_side",
+)
 #: Every direction a node may have (``between`` takes two references).
 DIRECTIONS = (*PAIR_DIRECTIONS, "between")
 PROJECTIVE = ("left", "right", "front", "behind")
+#: Parts of the support an object stands on: "on the left side of the island".
+PARTS = ("left_side", "right_side", "front_side", "back_side")
+#: A support needs at least this extent (metres) along an axis to have sides on it.
+PART_MIN_EXTENT_M = 0.5
 SUPPORT = ("on", "in")
 _D = {d: i for i, d in enumerate(PAIR_DIRECTIONS)}
 
@@ -268,6 +286,8 @@ class Environment:
     areas: np.ndarray
     #: Floor rectangle of the kitchen (x_min, y_min, x_max, y_max).
     floor: tuple[float, float, float, float]
+    #: Where the listener stands unless told: see :func:`default_listener_pose`.
+    listener_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
     #: Rows of the world state already computed, by viewpoint, then by entity index.
     _world_states: dict[tuple[str, float, float, float], dict[int, tuple[np.ndarray, np.ndarray]]] = field(
         default_factory=dict, compare=False, repr=False
@@ -377,10 +397,51 @@ def environment_model(
                 held_by=s.held_by,
             )
         )
-    return _environment(tuple(entities), kitchen.floor)
+    return _environment(tuple(entities), kitchen.floor, default_listener_pose(kitchen))
 
 
-def _environment(entities: tuple[Entity, ...], floor: tuple[float, float, float, float]) -> Environment:
+_LISTENER_POSES: dict[tuple[Any, ...], tuple[float, float, float]] = {}
+#: The default listener keeps this far from every facility, metres.
+LISTENER_CLEARANCE_M = 0.5
+
+
+def default_listener_pose(kitchen: Kitchen) -> tuple[float, float, float]:
+    """Where a listener stands unless told: the free floor point nearest the floor's centre.
+
+    Free means at least :data:`LISTENER_CLEARANCE_M` from every facility's box
+    (the centre of a kitchen may be an island). The heading faces the middle
+    of the facilities.
+    """
+    boxes = tuple((f.center, f.size, f.yaw) for f in kitchen.facilities.values())
+    key = (kitchen.floor, boxes)
+    if key not in _LISTENER_POSES:
+        x0, y0, x1, y1 = kitchen.floor
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        gx, gy = np.meshgrid(np.arange(x0 + 0.3, x1 - 0.29, 0.1), np.arange(y0 + 0.3, y1 - 0.29, 0.1))
+        px, py = gx.ravel(), gy.ravel()
+        if kitchen.facilities:
+            polys = np.array([f.footprint() for f in kitchen.facilities.values()], dtype=float)
+            dist, _, _ = _point_polygon(px[None, :], py[None, :], polys)
+            clearance = dist[0].min(axis=0)
+            free = clearance >= LISTENER_CLEARANCE_M
+            if not free.any():
+                free = clearance >= clearance.max()
+            centre = polys.reshape(-1, 2).mean(axis=0)
+        else:
+            free = np.ones(px.shape, dtype=bool)
+            centre = np.array([cx, cy + 1.0])
+        d2 = np.where(free, (px - cx) ** 2 + (py - cy) ** 2, np.inf)
+        i = int(np.argmin(d2)) if len(px) else 0
+        x, y = (float(px[i]), float(py[i])) if len(px) else (cx, cy)
+        _LISTENER_POSES[key] = (x, y, math.atan2(centre[1] - y, centre[0] - x))
+    return _LISTENER_POSES[key]
+
+
+def _environment(
+    entities: tuple[Entity, ...],
+    floor: tuple[float, float, float, float],
+    listener_pose: tuple[float, float, float],
+) -> Environment:
     index = {e.name: i for i, e in enumerate(entities)}
     k = max(len(e.footprint) for e in entities) if entities else 4
     polygons = np.zeros((len(entities), k, 2))
@@ -408,7 +469,7 @@ def _environment(entities: tuple[Entity, ...], floor: tuple[float, float, float,
     }
     for a in arrays.values():
         a.setflags(write=False)
-    return Environment(entities=entities, index=index, floor=floor, **arrays)
+    return Environment(entities=entities, index=index, floor=floor, listener_pose=listener_pose, **arrays)
 
 
 # --------------------------------------------------------------------------- relations
@@ -557,6 +618,15 @@ def _world_state_rows(env: Environment, rows: Sequence[int], view: _View) -> tup
     blocked = np.where(_blocked(env, rows_a), NEXT_TO_BLOCKED, 1.0)
     out[..., _D["next_to"]] = _ramp(gap, NEXT_TO_FULL_M, NEXT_TO_ZERO_M) * detached * blocked
     out[..., _D["near"]] = _ramp(gap, NEAR_FULL_M, NEAR_ZERO_M) * detached
+    # Sides of the support: the offset from its centre along an axis, over its half extent.
+    offset = c[:, None, :] - env.centroids[None, :, :]  # (M, N, 2)
+    for name, axis in zip(PARTS, (axes["left"], axes["right"], axes["front"], axes["behind"]), strict=True):
+        ux, uy = np.cos(axis), np.sin(axis)  # (N,)
+        proj = env.polygons[..., 0] * ux[:, None] + env.polygons[..., 1] * uy[:, None]  # (N, K)
+        half = (proj.max(axis=1) - proj.min(axis=1)) / 2
+        t = (offset[..., 0] * ux[None, :] + offset[..., 1] * uy[None, :]) / np.maximum(half[None, :], 1e-9)
+        big = (2 * half >= PART_MIN_EXTENT_M)[None, :]
+        out[..., _D[name]] = np.clip(t / 0.6, 0.0, 1.0) * supported * big * ~same
     return out, gap
 
 
@@ -623,8 +693,8 @@ def _view(env: Environment, viewpoint: str, robot_pose: Any, listener_pose: Any)
         x, y, th = (float(v) for v in robot_pose)
         return _View("robot", (x, y), th)
     if listener_pose is None:
-        x0, y0, x1, y1 = env.floor
-        return _View("listener", ((x0 + x1) / 2, (y0 + y1) / 2), math.pi / 2)
+        x, y, th = env.listener_pose
+        return _View("listener", (x, y), th)
     values = [float(v) for v in listener_pose]
     if len(values) not in (2, 3):
         raise QueryError(f"listener_pose must be (x, y) or (x, y, theta), got {listener_pose!r}")
@@ -632,9 +702,9 @@ def _view(env: Environment, viewpoint: str, robot_pose: Any, listener_pose: Any)
 
 
 def _frame_of(env: Environment, ref: int, direction: str, view: _View) -> str:
-    if direction in ("front", "behind") and not np.isnan(env.fronts[ref]):
+    if direction in ("front", "behind", "front_side", "back_side") and not np.isnan(env.fronts[ref]):
         return "intrinsic"
-    if direction in PROJECTIVE:
+    if direction in PROJECTIVE or direction in PARTS:
         return view.name
     return ""
 
@@ -1019,7 +1089,7 @@ def realize(
 
     def phrase(i: int) -> str:
         node = chain[i]
-        ref = node.reference_noun + "".join(" " + phrase(j) for j, n in enumerate(chain) if n.describes == i)
+        ref = node.reference_noun + "".join(" " + p for p in phrases(i))
         if node.direction not in tpl.direction:
             raise TemplateError(f"{tpl.path}: no template for direction {node.direction!r}")
         text = tpl.render(
@@ -1029,11 +1099,22 @@ def realize(
             ref2=node.reference2_noun,
             distance_m=node.distance_m,
         )
-        if node.direction in PROJECTIVE:
+        if node.direction in PROJECTIVE or node.direction in PARTS:
             text += tpl.frame.get(node.frame, "")
         return text
 
-    location = tpl.join.join(phrase(i) for i, n in enumerate(chain) if n.describes == -1)
+    def said_by_a_side(i: int) -> bool:
+        """A support phrase goes without saying when a side of the same support is named."""
+        node = chain[i]
+        return node.direction in SUPPORT and any(
+            n.direction in PARTS and n.reference == node.reference and n.describes == node.describes
+            for n in chain
+        )
+
+    def phrases(slot: int) -> list[str]:
+        return [phrase(i) for i, n in enumerate(chain) if n.describes == slot and not said_by_a_side(i)]
+
+    location = tpl.join.join(phrases(-1))
     sentence = tpl.render(tpl.sentence["where"], "[sentence].where", target=target_label, location=location)
     return _capitalize(sentence), location
 

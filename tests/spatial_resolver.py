@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 from review_app.kitchen import Kitchen
 from review_app.paths import data_dir
+from review_app.spatial import default_listener_pose
 
 __all__ = ["Listener", "ListenerEntity", "Resolution"]
 
@@ -135,8 +136,8 @@ class Listener:
                 )
             )  # fmt: skip
         self.by_name = {e.name: e for e in self.entities}
-        x0, y0, x1, y1 = kitchen.floor
-        self.listener_xy = listener_xy or ((x0 + x1) / 2, (y0 + y1) / 2)
+        # Where the listener stands when nobody says: the describer's documented default.
+        self.listener_xy = listener_xy or default_listener_pose(kitchen)[:2]
         self.robot_pose = robot_pose
 
     # ------------------------------------------------------------------ relations
@@ -184,6 +185,19 @@ class Listener:
             return float(not b.container and self._stands_on(a, b))
         if direction == "in":
             return float(self._stands_in(a, b))
+        if direction.endswith("_side"):
+            if not (self._stands_on(a, b) or self._stands_in(a, b)):
+                return 0.0
+            side = {"left_side": "left", "right_side": "right", "front_side": "front", "back_side": "behind"}[
+                direction
+            ]
+            axis = self._axis(b, side, frame)
+            ux, uy = math.cos(axis), math.sin(axis)
+            ex, ey = (math.cos(b.yaw), math.sin(b.yaw)), (-math.sin(b.yaw), math.cos(b.yaw))
+            half = b.hx * abs(ux * ex[0] + uy * ex[1]) + b.hy * abs(ux * ey[0] + uy * ey[1])
+            t = ((a.cx - b.cx) * ux + (a.cy - b.cy) * uy) / half
+            # The side is the outer part: beyond 15 % of the half extent from the centre line.
+            return 1.0 if t > 0.15 else 0.0
         touching = (
             self._stands_on(a, b) or self._stands_in(a, b) or self._stands_on(b, a) or b.contains(a.cx, a.cy)
         )

@@ -217,7 +217,7 @@ def test_second_cup_on_the_same_table_lengthens_the_description():
     both = describe_location(k, states, "greencup")
     assert len(both.chain) == 2 and both.unambiguous
     assert both.chain[0].direction == "on" and both.chain[0].reference == "sink"
-    assert both.text.startswith("The green cup is on the sink, ")
+    assert both.text.startswith("The green cup is ") and "the sink" in both.text
     for name in ("greencup", "cup2"):
         d = describe_location(k, states, name)
         assert Listener(k, states).resolve(d.chain).pick == name
@@ -260,11 +260,9 @@ def test_viewpoint_swaps_left_and_right():
 
     mine = describe_location(k, states, "cupb", listener_pose=listener_pose)
     robots = describe_location(k, states, "cupb", viewpoint="robot", robot_pose=robot_pose)
-    assert mine.text == "The red cup is on the control table, to the left of the other cup."
-    assert (
-        robots.text
-        == "The red cup is on the control table, to the right of the other cup from where I stand."
-    )
+    # The table is 1 m long: its sides are the shortest way to tell the cups apart.
+    assert mine.text == "The red cup is on the left side of the control table."
+    assert robots.text == "The red cup is on the right side of the control table from where I stand."
     assert robots.viewpoint == "robot" and robots.chain[1].frame == "robot"
     assert Listener(k, states, robot_pose=robot_pose).resolve(robots.chain).pick == "cupb"
     assert Listener(k, states, listener_xy=listener_pose[:2]).resolve(mine.chain).pick == "cupb"
@@ -422,7 +420,7 @@ def test_narrator_gets_a_location_phrase():
     states["greencup"] = ObjectState(0.0, "greencup", (2.75, 4.85, 0.80), "controltable", "green", "", "cup")
     states["cup2"] = ObjectState(0.0, "cup2", (3.25, 4.85, 0.80), "controltable", "red", "", "cup")
     d = describe_location(k, states, "greencup")
-    assert d.location.startswith("on the control table, ") and not d.location.endswith(".")
+    assert d.location.startswith("on the ") and "control table" in d.location and not d.location.endswith(".")
     assert d.text == f"The green cup is {d.location}."
 
 
@@ -462,13 +460,13 @@ def test_where_command_reads_the_memory(tmp_path, capsys):
     assert capsys.readouterr().out == "The green cup is on the sink.\n"
     assert main(["where", "--memory", str(path), "greencup"]) == 0
     listener_text = capsys.readouterr().out
-    assert listener_text.startswith("The green cup is on the control table, ")
+    assert listener_text.startswith("The green cup is on the ") and "control table" in listener_text
     assert main(["where", "--memory", str(path), "greencup", "--viewpoint", "robot", "--json"]) == 0
     import json
 
     out = json.loads(capsys.readouterr().out)
-    # From the south facing north, the green cup (east of the red cup and of the bowl) is on the right.
-    assert out["text"].startswith("The green cup is on the control table, to the right of the ")
+    # From the south facing north, the green cup (east of the red cup and the table's middle) is on the right.
+    assert out["text"].startswith("The green cup is on the right side of the control table")
     assert out["text"].endswith(" from where I stand.")
     assert out["viewpoint"] == "robot" and out["chain"][0]["reference"] == "controltable"
     assert main(["where", "--memory", str(path), "teapot"]) == 2
