@@ -164,7 +164,8 @@ def load_kitchen(
     """Load kitchen ``name`` from ``maps_dir/name/`` and ``scenes_dir/name.toml``.
 
     ``name`` may also be a path to a map folder; its scene is then looked up
-    by the folder's name in ``scenes_dir`` (default: the bundled scenes).
+    by the folder's name in ``scenes_dir`` (default: ``<root>/scenes/`` beside
+    a ``<root>/maps/<name>`` folder when that has it, else the bundled scenes).
     """
     as_path = Path(name)
     if as_path.is_dir():
@@ -174,6 +175,10 @@ def load_kitchen(
         if not map_dir.is_dir():
             raise UnknownNameError("kitchen", name, available_kitchens(maps_dir))
     scene_path = (scenes_dir or data_dir("scenes")) / f"{map_dir.name}.toml"
+    # A map folder that brings its scene: <root>/maps/<name>/ and <root>/scenes/<name>.toml.
+    beside = map_dir.parent.parent / "scenes" / f"{map_dir.name}.toml"
+    if scenes_dir is None and as_path.is_dir() and beside.is_file():
+        scene_path = beside
 
     kitchen_doc_path = map_dir / "static_kitchen.toml"
     kitchen_doc = read_toml(kitchen_doc_path)

@@ -18,4 +18,5 @@ BENCH_MODULES: tuple[str, ...] = (
     "memory_query",
     "spatial_speed",
     "spatial_usage",
+    "import_speed",
 )

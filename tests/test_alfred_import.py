@@ -1,0 +1,285 @@
+"""Importing ALFRED trajectories: the two real samples, a synthetic one with every interaction, bad input."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import subprocess
+import sys
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from review_app.alfred_import import import_alfred, read_traj_data
+from review_app.errors import EpisodeFileError
+from review_app.kitchen import load_kitchen
+from review_app.robot import load_robot
+
+ALFRED_DIR = Path("/work/shared/realdata/alfred")
+SAMPLES = sorted(ALFRED_DIR.glob("*.traj_data.json")) if ALFRED_DIR.is_dir() else []
+needs_samples = pytest.mark.skipif(len(SAMPLES) < 2, reason="ALFRED samples not present")
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot()
+
+
+def _loc(location: str) -> tuple[float, float, float]:
+    """ALFRED's ``loc|x|z|rotation|horizon`` (grid units, quarter turns) as a map pose x, y, theta."""
+    _, gx, gz, rot, _ = location.split("|")
+    return (int(gx) * 0.25, int(gz) * 0.25, math.radians(90.0 - int(rot) * 90.0))
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+@needs_samples
+@pytest.mark.parametrize("sample", SAMPLES, ids=lambda p: p.name.split("-")[1])
+def test_sample_imports_with_every_plan_step(sample, robot, tmp_path):
+    doc = json.loads(sample.read_text())
+    result = import_alfred(sample, map_root=tmp_path, robot=robot)
+    ep = result.episode
+    high = [h for h in doc["plan"]["high_pddl"] if h["discrete_action"]["action"] != "NoOp"]
+    assert [s.name for s in ep.plan] == ["move", "grasp", "move", "put-down"]
+    assert len(ep.plan) == len(high)
+    obj = doc["pddl_params"]["object_target"].lower()
+    grasp, put = ep.plan[1], ep.plan[3]
+    assert grasp.parameters[0] == "pr2" and grasp.parameters[1] == "right" and grasp.parameters[3] == obj
+    assert put.parameters[3] == obj
+    assert ep.plan[2].parameters[1:] == (grasp.parameters[2], put.parameters[2])  # moved from pickup to put place
+    # steps in order, inside the sample clock, absolute time of the trial id
+    for a, b in zip(ep.plan, ep.plan[1:], strict=False):
+        assert a.t_stop <= b.t_start + 1e-9
+    assert ep.t[0] <= ep.plan[0].t_start and ep.plan[-1].t_stop <= ep.t[-1] + 1e-9
+    started = datetime.fromtimestamp(ep.t[0], UTC)
+    assert (started.year, started.month, started.day) == (2019, 9, 7)
+    assert np.all(np.diff(ep.t) > 0)
+    # the base ends each move where the planner's GotoLocation says
+    gotos = [h for h in high if h["discrete_action"]["action"] == "GotoLocation"]
+    moves = [s for s in ep.plan if s.name == "move"]
+    for goto, move in zip(gotos, moves, strict=True):
+        x, y, theta = _loc(goto["planner_action"]["location"])
+        k = int(np.searchsorted(ep.t, move.t_stop - 1e-6))
+        assert ep.base_poses[k, :2] == pytest.approx([x, y], abs=1e-6)
+        assert _wrap(ep.base_poses[k, 2] - theta) == pytest.approx(0.0, abs=1e-6)
+    # the gripper closes during the grasp and opens during the put-down
+    opening = robot.gripper_opening(ep.joint_names, ep.joint_positions, "right")
+    in_step = lambda s: (ep.t >= s.t_start) & (ep.t <= s.t_stop)  # noqa: E731
+    assert opening[in_step(ep.plan[0])].min() > 0.85
+    assert opening[in_step(ep.plan[2])].max() < 0.6
+    assert opening[-1] > 0.85
+    # object states: on its receptacle, then held, then on the put receptacle
+    states = [s for s in ep.objects if s.name == obj]
+    assert states[0].facility == grasp.parameters[2] and states[0].held_by == ""
+    assert any(s.held_by == "right" for s in states)
+    assert states[-1].facility == put.parameters[2] and states[-1].held_by == ""
+
+
+@needs_samples
+def test_sample_map_is_generated_and_loads(robot, tmp_path):
+    result = import_alfred(SAMPLES[0], map_root=tmp_path, robot=robot)
+    ep = result.episode
+    map_dir = Path(ep.meta.map)
+    assert map_dir.parent == tmp_path / "maps"
+    kitchen = load_kitchen(str(map_dir))
+    assert kitchen.scene_path == tmp_path / "scenes" / f"{map_dir.name}.toml"
+    assert set(kitchen.facilities) == {"stove", "shelf"}
+    assert kitchen.objects["kettle"].facility == "stove"
+    # map points are where the robot stood to use each facility
+    assert kitchen.facilities["stove"].position == pytest.approx((0.0, -1.75))
+    assert kitchen.facilities["shelf"].position == pytest.approx((1.25, -1.5))
+    # the facility boxes hold what was picked from / put on them
+    assert kitchen.facilities["stove"].contains(-0.04, -2.37)
+    x0, y0, x1, y1 = kitchen.floor
+    assert np.all((ep.base_poses[:, 0] > x0) & (ep.base_poses[:, 0] < x1))
+    assert np.all((ep.base_poses[:, 1] > y0) & (ep.base_poses[:, 1] < y1))
+
+
+@needs_samples
+def test_sample_segments_grasp_and_release_of_the_object(robot, tmp_path):
+    segment = pytest.importorskip("review_app.segment")
+    result = import_alfred(SAMPLES[1], map_root=tmp_path, robot=robot)
+    ep = result.episode
+    kitchen = load_kitchen(ep.meta.map)
+    records = segment.segment_episode(ep, robot, kitchen)
+    grasps = [(r.type, r.object, r.hand) for r in records if r.type in ("grasp", "release")]
+    assert grasps == [("grasp", "pot", "right"), ("release", "pot", "right")]
+    assert [r.name for r in records if r.type == "action"] == ["move", "grasp", "move", "put-down"]
+    platform = [r for r in records if r.type == "platform"]
+    assert platform, "the base moves"
+
+
+@needs_samples
+def test_sample_narrates_every_plan_step(robot, tmp_path):
+    segment = pytest.importorskip("review_app.segment")
+    narrate = pytest.importorskip("review_app.narrate")
+    result = import_alfred(SAMPLES[0], map_root=tmp_path, robot=robot)
+    ep = result.episode
+    kitchen = load_kitchen(ep.meta.map)
+    records = segment.segment_episode(ep, robot, kitchen)
+    try:
+        segments = narrate.narrate_records(records, kitchen, narrate.Levels(2, 2, 2), object_states=ep.objects)
+    except Exception as exc:  # narrate is being written in parallel
+        pytest.skip(f"narrate not usable yet: {exc}")
+    assert len(segments) >= len(ep.plan)
+    text = " ".join(s.text for s in segments).lower()
+    for word in ("kettle", "stove", "shelf"):
+        assert word in text, text
+
+
+def test_cli_imports_alfred(tmp_path):
+    if not SAMPLES:
+        pytest.skip("ALFRED samples not present")
+    pytest.importorskip("review_app.episode_io")
+    from review_app.episode_io import read_episode
+
+    out = tmp_path / "ep" / "kettle.mcap"
+    proc = subprocess.run(
+        [sys.executable, "-m", "review_app.cli", "import", str(SAMPLES[0]), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "4 high-level steps, 29 low-level actions -> 4 plan steps" in proc.stdout
+    ep = read_episode(out)
+    assert [s.name for s in ep.plan] == ["move", "grasp", "move", "put-down"]
+    assert Path(ep.meta.map).parent == out.parent / "maps"
+    assert ep.meta.source == "alfred"
+    proc = subprocess.run(
+        [sys.executable, "-m", "review_app.cli", "import", str(SAMPLES[0]), "--out", str(out), "--topics", "x.toml"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2 and "--topics is for ROS logs" in proc.stderr
+
+
+# ----------------------------------------------------------------- every interaction
+def _low(action: str, high_idx: int, **api) -> dict:
+    return {"api_action": {"action": action, **api}, "discrete_action": {"action": action, "args": {}}, "high_idx": high_idx}
+
+
+def synthetic_traj() -> dict:
+    """Slice an apple with a knife, switch the microwave on, cool the apple (open, put, close, ...)."""
+    knife = "ButterKnife|+00.50|+00.91|-01.50"
+    apple = "Apple|+00.30|+00.95|-01.50"
+    counter = "CounterTop|+00.40|+00.90|-01.60"
+    micro = "Microwave|+01.50|+00.90|-01.55"
+    fridge = "Fridge|-01.00|+00.00|-00.50"
+    high = [
+        {"discrete_action": {"action": "GotoLocation", "args": ["countertop"]}, "high_idx": 0, "planner_action": {"action": "GotoLocation", "location": "loc|2|-4|2|30"}},
+        {"discrete_action": {"action": "PickupObject", "args": ["butterknife"]}, "high_idx": 1, "planner_action": {"action": "PickupObject", "coordinateReceptacleObjectId": ["CounterTop", [1.6, 1.6, -6.4, -6.4, 3.6, 3.6]]}},
+        {"discrete_action": {"action": "SliceObject", "args": ["apple"]}, "high_idx": 2, "planner_action": {"action": "SliceObject"}},
+        {"discrete_action": {"action": "GotoLocation", "args": ["microwave"]}, "high_idx": 3, "planner_action": {"action": "GotoLocation", "location": "loc|6|-4|2|30"}},
+        {"discrete_action": {"action": "ToggleObject", "args": ["microwave"]}, "high_idx": 4, "planner_action": {"action": "ToggleObject"}},
+        {"discrete_action": {"action": "GotoLocation", "args": ["fridge"]}, "high_idx": 5, "planner_action": {"action": "GotoLocation", "location": "loc|-4|-2|3|30"}},
+        {"discrete_action": {"action": "CoolObject", "args": ["butterknife"]}, "high_idx": 6, "planner_action": {"action": "CoolObject"}},
+        {"discrete_action": {"action": "NoOp", "args": []}, "high_idx": 7, "planner_action": {"action": "End", "value": 1}},
+    ]
+    lows = [
+        _low("RotateRight", 0),
+        _low("RotateRight", 0),
+        _low("MoveAhead", 0, moveMagnitude=0.25),
+        _low("LookDown", 0),
+        _low("PickupObject", 1, objectId=knife),
+        _low("SliceObject", 2, objectId=apple),
+        _low("RotateLeft", 3),
+        _low("MoveAhead", 3, moveMagnitude=0.25),
+        _low("RotateRight", 3),
+        _low("ToggleObjectOn", 4, objectId=micro),
+        _low("RotateRight", 5),
+        _low("MoveAhead", 5, moveMagnitude=0.25),
+        _low("OpenObject", 6, objectId=fridge),
+        _low("PutObject", 6, objectId=knife, receptacleObjectId=fridge),
+        _low("CloseObject", 6, objectId=fridge),
+    ]
+    del counter
+    return {
+        "task_id": "trial_T20200101_120000_000001",
+        "task_type": "synthetic",
+        "pddl_params": {"object_target": "ButterKnife"},
+        "scene": {"floor_plan": "FloorPlan9", "init_action": {"x": 0.5, "y": 0.9, "z": -1.0, "rotation": 0, "horizon": 30}, "object_poses": []},
+        "plan": {"high_pddl": high, "low_actions": lows},
+        "turk_annotations": {"anns": []},
+    }
+
+
+def test_every_interaction_becomes_a_plan_step(robot, tmp_path):
+    src = tmp_path / "s.traj_data.json"
+    src.write_text(json.dumps(synthetic_traj()))
+    ep = import_alfred(src, map_root=tmp_path, robot=robot).episode
+    names = [(s.name, s.parameters[1:]) for s in ep.plan]
+    assert names == [
+        ("move", ("", "counter")),
+        ("grasp", ("right", "counter", "butterknife")),
+        ("slice", ("right", "counter", "apple")),
+        ("move", ("counter", "microwave")),
+        ("switch-on", ("left", "microwave")),  # the right hand holds the knife
+        ("move", ("microwave", "fridge")),
+        ("open", ("left", "fridge")),
+        ("put-down", ("right", "fridge", "butterknife")),
+        ("close", ("right", "fridge")),
+    ]
+    assert any(s.name == "apple" and s.characteristic == "sliced" for s in ep.objects)
+    kitchen = load_kitchen(ep.meta.map)
+    assert kitchen.facilities["fridge"].container
+    assert set(kitchen.facilities) == {"counter", "microwave", "fridge"}
+    # the head looks down 15 deg on LookDown, from the start horizon of 30 deg
+    tilt = ep.joint("head_tilt_joint")
+    assert tilt[0] == pytest.approx(math.radians(30)) and tilt[-1] == pytest.approx(math.radians(45))
+
+
+def test_plan_outside_the_low_actions_is_reported(robot, tmp_path):
+    doc = synthetic_traj()
+    doc["plan"]["low_actions"].append(_low("MoveAhead", 9, moveMagnitude=0.25))
+    src = tmp_path / "s.traj_data.json"
+    src.write_text(json.dumps(doc))
+    ep = import_alfred(src, map_root=tmp_path, robot=robot).episode
+    assert any("1 low-level actions belong to high-level steps [9] the plan lacks: not executed" in w for w in ep.warnings)
+
+
+# ----------------------------------------------------------------- refusals
+def test_bad_trajectories_are_refused(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    with pytest.raises(EpisodeFileError, match="not valid JSON"):
+        read_traj_data(bad)
+    bad.write_text(json.dumps({"plan": {"high_pddl": []}}))
+    with pytest.raises(EpisodeFileError, match=r"not an ALFRED traj_data.json \(missing plan.low_actions\)"):
+        read_traj_data(bad)
+    with pytest.raises(EpisodeFileError, match="no such file"):
+        read_traj_data(tmp_path / "missing.json")
+
+
+def test_unknown_low_level_action_is_refused(robot, tmp_path):
+    doc = synthetic_traj()
+    doc["plan"]["low_actions"].insert(0, _low("Teleport", 0))
+    src = tmp_path / "s.json"
+    src.write_text(json.dumps(doc))
+    with pytest.raises(EpisodeFileError, match=r"low-level actions this import does not know: Teleport; known: MoveAhead"):
+        import_alfred(src, map_root=tmp_path, robot=robot)
+
+
+def test_put_without_pickup_is_refused(robot, tmp_path):
+    doc = copy.deepcopy(synthetic_traj())
+    doc["plan"]["low_actions"] = [a for a in doc["plan"]["low_actions"] if a["api_action"]["action"] != "PickupObject"]
+    doc["plan"]["low_actions"] = [a for a in doc["plan"]["low_actions"] if a["api_action"]["action"] not in ("SliceObject",)]
+    src = tmp_path / "s.json"
+    src.write_text(json.dumps(doc))
+    with pytest.raises(EpisodeFileError, match="PutObject at step 6 but nothing was picked up"):
+        import_alfred(src, map_root=tmp_path, robot=robot)
+
+
+def test_bad_object_id_is_refused(robot, tmp_path):
+    doc = synthetic_traj()
+    doc["plan"]["low_actions"][4]["api_action"]["objectId"] = "ButterKnife"
+    src = tmp_path / "s.json"
+    src.write_text(json.dumps(doc))
+    with pytest.raises(EpisodeFileError, match=r"object id 'ButterKnife' is not of the form Type\|x\|y\|z"):
+        import_alfred(src, map_root=tmp_path, robot=robot)
