@@ -16,7 +16,18 @@ from .errors import ReviewAppError
 __all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMAND_MODULES = ("bench", "simulate", "scenarios", "info", "ingest", "records", "episodes", "where", "import_cmd")
+COMMAND_MODULES = (
+    "bench",
+    "simulate",
+    "scenarios",
+    "info",
+    "ingest",
+    "records",
+    "episodes",
+    "where",
+    "import_cmd",
+    "narrate",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

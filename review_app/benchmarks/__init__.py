@@ -18,5 +18,6 @@ BENCH_MODULES: tuple[str, ...] = (
     "memory_query",
     "spatial_speed",
     "spatial_usage",
+    "narrate_speed",
     "import_speed",
 )
