@@ -816,8 +816,8 @@ _DOMAIN_CACHE: dict[str, dict[str, tuple[str, ...]]] = {}
 
 
 def _domain_roles() -> dict[str, tuple[str, ...]]:
-    """Parameter meanings by action from ``data/domain.toml`` (for records that lack them)."""
-    path = data_dir("data") / "domain.toml"
+    """Parameter meanings by action from ``data/action_parameters.toml`` (for records that lack them)."""
+    path = data_dir("data") / "action_parameters.toml"
     if str(path) not in _DOMAIN_CACHE:
         roles: dict[str, tuple[str, ...]] = {}
         if path.is_file():
