@@ -267,11 +267,18 @@ def ns_to_seconds(ns: np.ndarray | int) -> np.ndarray:
 
 
 def _ns(t: float) -> int:
-    return int(seconds_to_ns(t))
+    """:func:`seconds_to_ns` for one number (the same operations, no numpy overhead)."""
+    t = float(t)
+    if not math.isfinite(t):
+        raise ValueError(f"time {t} is not finite")
+    whole = math.floor(t)
+    return whole * _NS + round((t - whole) * 1e9)
 
 
 def _sec(ns: int) -> float:
-    return float(ns_to_seconds(ns))
+    """:func:`ns_to_seconds` for one number."""
+    whole, rest = divmod(int(ns), _NS)
+    return float(whole) + rest / 1e9
 
 
 def _yaw_steps(theta: np.ndarray) -> np.ndarray:
@@ -981,9 +988,19 @@ class _Batch:
         self._pieces.append((ch, rows, offsets))
 
     def take(self) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        """Rows and offsets per channel, in file order (pieces of one channel joined)."""
         for ch in list(self._singles):
             self._close(ch)
-        out, self._pieces = self._pieces, []
+        grouped: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
+        for ch, rows, offsets in self._pieces:
+            grouped.setdefault(ch, []).append((rows, offsets))
+        self._pieces = []
+        out = []
+        for ch, parts in grouped.items():
+            if len(parts) == 1:
+                out.append((ch, parts[0][0], parts[0][1]))
+            else:
+                out.append((ch, np.concatenate([r for r, _ in parts]), np.concatenate([o for _, o in parts])))
         return out
 
 
@@ -995,6 +1012,7 @@ class _FileWalker:
         self.s = scan
         self._zstd: Any = None
         self._batch: _Batch | None = None
+        self._run_hint = 16
 
     # ----------------------------------------------------------- top level
     def walk(self) -> None:
@@ -1192,7 +1210,8 @@ class _FileWalker:
                         cooldown -= 1
                         batch.single(ch, p)
                     else:
-                        self._flush(batch, unit_key)
+                        if s.kinds.get(ch) in ("js", "tf"):
+                            self._flush(batch, unit_key)  # keep joint states and transforms in file order
                         self._message(ch, data, p, e, unit_key + p)
                 elif op in (_OP_SCHEMA, _OP_CHANNEL):
                     self._definition(op, data, p + 9)
@@ -1227,20 +1246,24 @@ class _FileWalker:
         count = (m - p) // period
         if count < 4:
             return 0
-        cols = np.r_[0:11] if single else np.r_[0:11, first : first + 11]
-        ref = arr[p : p + period][cols]
+        head0 = arr[p : p + 11]
+        head1 = arr[p + first : p + first + 11]
         done = 0
-        step = 16
+        step = self._run_hint
         while done < count:
             k = min(step, count - done)
             rows = arr[p + done * period : p + (done + k) * period].reshape(k, period)
-            ok = (rows[:, cols] == ref).all(axis=1)
+            ok = (rows[:, :11] == head0).all(axis=1)
+            if not single:
+                ok &= (rows[:, first : first + 11] == head1).all(axis=1)
             if ok.all():
                 done += k
                 step *= 4
                 continue
             done += int(np.argmin(ok))
             break
+        # Runs between events tend to repeat their length: start there next time.
+        self._run_hint = max(16, done + 1)
         if done < 4:
             return 0
         rows = arr[p : p + done * period].reshape(done, period)
@@ -1564,6 +1587,16 @@ def _assemble_events(
         )
     objects = []
     for i, (log_time, obj) in enumerate(ev.get(TOPIC_OBJECTS, [])):
+        try:  # fast path: a well-formed message of our own
+            p = obj["position"]
+            fields = (obj["name"], obj["facility"], obj["characteristic"], obj["held_by"], obj["kind"])
+            t_ns = obj["t_ns"]
+            if type(t_ns) is int and all(type(f) is str for f in fields):
+                position = (float(p["x"]), float(p["y"]), float(p["z"]))
+                objects.append(ObjectState(_sec(t_ns), fields[0], position, *fields[1:]))
+                continue
+        except (KeyError, TypeError, ValueError):
+            pass
         where = f"{s.name}: {TOPIC_OBJECTS} message {i}"
         p = _json_field(obj, "position", dict, where)
         objects.append(

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from mcap.reader import make_reader
+from mcap.reader import SeekingReader, make_reader
+from mcap.stream_reader import StreamReader
 from mcap.well_known import SchemaEncoding
 from mcap.writer import CompressionType
 from mcap_ros2.decoder import DecoderFactory
@@ -141,6 +142,7 @@ def test_wrapped_yaw_stays_wrapped(robot, tmp_path):
 @given(st.floats(min_value=-4e9, max_value=4e9, allow_nan=False))
 def test_time_rounding_is_idempotent(t):
     ns = seconds_to_ns(t)
+    assert episode_io._ns(t) == ns and episode_io._sec(int(ns)) == ns_to_seconds(ns)
     assert abs(int(ns) - t * 1e9) <= 0.5 + abs(t) * 1e9 * 2**-52
     assert seconds_to_ns(ns_to_seconds(ns)) == ns
     if abs(t) > 1e7:  # float64 spacing > 1 ns: epoch times come back exactly
@@ -225,6 +227,27 @@ def test_file_opens_with_the_plain_mcap_reader_and_standard_ros2_decoder(robot, 
             "event": "battery low",
             "causes": ["battery level 14 %"],
         }
+
+
+def test_file_validates_and_its_indexes_work(robot, tmp_path, monkeypatch):
+    """CRCs check out, and a time-window query through the chunk and message indexes finds the samples."""
+    monkeypatch.setattr(episode_io, "_CHUNK_BYTES", 16 * 1024)
+    ep = make_episode(robot)
+    path = tmp_path / "ep.mcap"
+    write_episode(ep, path)
+    with path.open("rb") as f:
+        kinds = [type(r).__name__ for r in StreamReader(f, validate_crcs=True).records]
+    assert kinds.count("Message") == 2 * ep.n_samples + 9 and kinds.count("Chunk") == 0
+    assert kinds[-1] == "Footer" and "DataEnd" in kinds
+    with path.open("rb") as f:
+        reader = SeekingReader(f, validate_crcs=True)
+        assert len(reader.get_summary().chunk_indexes) > 3
+        lo, hi = (int(v) for v in seconds_to_ns(ep.t[[100, 150]]))
+        got = [
+            m.log_time
+            for _, _, m in reader.iter_messages(topics=["/joint_states"], starting_at=lo, ending_before=hi)
+        ]
+    np.testing.assert_array_equal(got, seconds_to_ns(ep.t[100:150]))
 
 
 def _ros2_file(path: Path, frames, *, compression=CompressionType.ZSTD, topics=("/joint_states", "/tf")):
