@@ -200,36 +200,67 @@ def _record_row(r: Record) -> tuple[Any, ...]:
     return (r.episode_id, r.type, r.t_start, r.t_stop, name, hand, obj, rng, outcome, parameters, roles, *p)
 
 
+def _fast(cls: type, fields: dict[str, Any]) -> Any:
+    """Build a frozen record without its ``__init__`` (query hot path: ~3x faster).
+
+    Safe for these plain dataclasses: every field is given, and the
+    ``init=False`` ``type`` field keeps its class-level default.
+    """
+    made: Any = object.__new__(cls)
+    made.__dict__.update(fields)
+    return made
+
+
 def _row_record(row: tuple[Any, ...]) -> Record:
     rid, eid, rtype, t0, t1, name, hand, obj, rng, outcome, parameters, roles = row[:12]
-    p = row[12:]
-    if rtype == "action":
-        return ActionRecord(
-            name=name,
-            parameters=tuple(json.loads(parameters)),
-            parameter_roles=tuple(json.loads(roles)),
-            t_start=t0,
-            t_stop=t1,
-            outcome=outcome,
-            episode_id=eid,
-            id=rid,
+    if rtype == "endEffector":
+        p = row[12:]
+        return _fast(
+            EndEffectorRecord,
+            {
+                "range": rng or "",
+                "hand": hand or "",
+                "position_start_world": (p[0], p[1], p[2]),
+                "position_start_base": (p[3], p[4], p[5]),
+                "position_stop_world": (p[6], p[7], p[8]),
+                "position_stop_base": (p[9], p[10], p[11]),
+                "t_start": t0,
+                "t_stop": t1,
+                "episode_id": eid,
+                "id": rid,
+            },
         )
     if rtype == "platform":
-        return PlatformRecord((p[0], p[1], p[2]), (p[3], p[4], p[5]), t0, t1, episode_id=eid, id=rid)
-    if rtype == "endEffector":
-        return EndEffectorRecord(
-            range=rng or "",
-            hand=hand or "",
-            position_start_world=(p[0], p[1], p[2]),
-            position_start_base=(p[3], p[4], p[5]),
-            position_stop_world=(p[6], p[7], p[8]),
-            position_stop_base=(p[9], p[10], p[11]),
-            t_start=t0,
-            t_stop=t1,
-            episode_id=eid,
-            id=rid,
+        p = row[12:18]
+        return _fast(
+            PlatformRecord,
+            {
+                "pose_start": (p[0], p[1], p[2]),
+                "pose_stop": (p[3], p[4], p[5]),
+                "t_start": t0,
+                "t_stop": t1,
+                "episode_id": eid,
+                "id": rid,
+            },
         )
-    return GraspRecord(kind=rtype, object=obj, t_happen=t0, hand=hand or "", episode_id=eid, id=rid)
+    if rtype == "action":
+        return _fast(
+            ActionRecord,
+            {
+                "name": name,
+                "parameters": tuple(json.loads(parameters)),
+                "parameter_roles": tuple(json.loads(roles)),
+                "t_start": t0,
+                "t_stop": t1,
+                "outcome": outcome,
+                "episode_id": eid,
+                "id": rid,
+            },
+        )
+    return _fast(
+        GraspRecord,
+        {"kind": rtype, "object": obj, "t_happen": t0, "hand": hand or "", "episode_id": eid, "id": rid},
+    )
 
 
 def record_to_dict(r: Record) -> dict[str, Any]:
@@ -838,11 +869,8 @@ class Memory:
         for t in types:
             if t not in RECORD_TYPES:
                 raise UnknownNameError("record type", t, RECORD_TYPES)
-        if objects:
-            known = self.object_names()
-            for o in objects:
-                if o not in known:
-                    raise UnknownNameError("object", o, known)
+        for o in objects:
+            self._check_object(o)
         where, args = self._window_clause(
             day=day,
             t_from=t_from,
@@ -887,6 +915,14 @@ class Memory:
                 out.setdefault(rid, []).append((obj, role))
         return out
 
+    def _check_object(self, name: str) -> None:
+        conn = self._conn
+        if conn.execute("SELECT 1 FROM record_objects WHERE object = ? LIMIT 1", (name,)).fetchone():
+            return
+        if conn.execute("SELECT 1 FROM object_states WHERE name = ? LIMIT 1", (name,)).fetchone():
+            return
+        raise UnknownNameError("object", name, self.object_names())
+
     def object_names(self) -> list[str]:
         """Every object the memory knows: from records and from object states."""
         names = {r[0] for r in self._conn.execute("SELECT DISTINCT object FROM record_objects")}
@@ -928,9 +964,7 @@ class Memory:
         earlier one of each object in the episode) is included too.
         """
         if name is not None:
-            known = self.object_names()
-            if name not in known:
-                raise UnknownNameError("object", name, known)
+            self._check_object(name)
         where: list[str] = []
         args: list[Any] = []
         if name is not None:

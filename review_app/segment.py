@@ -60,13 +60,14 @@ class SegmentParams:
     #: Span of the moving average that smooths joint, gripper and base speeds.
     velocity_window_s: float = 0.1
     # --- TCP motion, found in joint space
-    #: An arm joint (or the torso) faster than this (smoothed): the TCP moves.
+    #: Arm joint velocity (norm over the hand's chain, torso included) above this, smoothed: the TCP moves.
     arm_speed_start_rad_s: float = 0.05
-    #: A motion extends to where every arm joint is slower than this.
+    #: A motion extends to where the arm's joint velocity is below this.
     arm_speed_rest_rad_s: float = 0.002
     #: Pauses shorter than this do not end a TCP motion.
     arm_merge_gap_s: float = 0.05
-    #: Motions whose TCP stays within this distance of its start are noise, not records.
+    #: Motions whose TCP point stays within this distance of its start (noise, or a wrist
+    #: turning in place as in pouring) make no endEffector record: records are TCP positions.
     tcp_min_travel_m: float = 0.01
     #: A new endEffector segment after the TCP travelled about this far.
     tcp_segment_distance_m: float = 0.10
@@ -78,7 +79,7 @@ class SegmentParams:
     range_max_distance_m: float = 2.0
     # --- grasp / release, from the gripper opening (0 closed .. 1 open)
     #: A closing (opening) change larger than this is a grasp (release).
-    gripper_change_threshold: float = 0.15
+    gripper_change_threshold: float = 0.05
     #: The fingers move while the smoothed opening changes faster than this, per second.
     gripper_rate_threshold_per_s: float = 0.05
     #: Pauses of the fingers shorter than this do not end a closing or opening.
@@ -172,38 +173,38 @@ def _smooth(values: np.ndarray, width: int) -> np.ndarray:
 
 def _motion_runs(
     t: np.ndarray,
-    start_rate: np.ndarray,
-    rest_rate: np.ndarray,
+    raw: np.ndarray,
+    smooth: np.ndarray,
     *,
+    start: float,
+    rest: float,
     merge_gap_s: float,
-    width: int,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Sample-index intervals [a, b] where normalised rate signals show motion.
+    """Sample-index intervals [a, b] where a rate signal shows motion.
 
-    ``start_rate[k]`` and ``rest_rate[k]`` describe the step between samples k
-    and k+1, each divided by its threshold (1 = at the threshold). Hysteresis:
-    a run of steps whose (smoothed or raw) rest signal exceeds 1 counts if
-    somewhere its smoothed start signal exceeds 1; its ends are trimmed to the
-    first and last step whose raw rest signal exceeds 1; runs separated by
-    less than ``merge_gap_s`` merge. Returns sample indices (a, b), b > a: the
-    motion spans t[a]..t[b].
+    ``raw[k]`` (and its moving average ``smooth[k]``) describes the step
+    between samples k and k+1. Hysteresis: a run of steps whose raw or smooth
+    rate exceeds ``rest`` counts if somewhere its smooth rate exceeds
+    ``start``; its ends are trimmed to the first and last step whose raw rate
+    exceeds ``rest``; runs separated by less than ``merge_gap_s`` merge.
+    Returns sample indices (a, b), b > a: the motion spans t[a]..t[b].
     """
     empty = np.zeros(0, dtype=np.int64)
-    if start_rate.shape[0] == 0:
+    if raw.shape[0] == 0:
         return empty, empty
-    raw_moving = rest_rate > 1.0
-    weak = raw_moving | (_smooth(rest_rate, width) > 1.0)
-    starts, stops = _runs(weak)
+    raw_moving = raw > rest
+    starts, stops = _runs(raw_moving | (smooth > rest))
     if starts.size == 0:
         return empty, empty
-    strong = np.concatenate(([0], np.cumsum(_smooth(start_rate, width) > 1.0)))
-    keep = strong[stops] > strong[starts]
+    # between runs the smooth rate is at most ``rest`` < ``start``, so the
+    # maximum from one run's start to the next is the run's own maximum
+    keep = np.maximum.reduceat(smooth, starts) > start
     starts, stops = starts[keep], stops[keep]
-    raw = np.flatnonzero(raw_moving)
-    if starts.size == 0 or raw.size == 0:
+    raw_idx = np.flatnonzero(raw_moving)
+    if starts.size == 0 or raw_idx.size == 0:
         return empty, empty
-    first = raw[np.minimum(np.searchsorted(raw, starts), raw.size - 1)]
-    last = raw[np.maximum(np.searchsorted(raw, stops) - 1, 0)]
+    first = raw_idx[np.minimum(np.searchsorted(raw_idx, starts), raw_idx.size - 1)]
+    last = raw_idx[np.maximum(np.searchsorted(raw_idx, stops) - 1, 0)]
     ok = (first >= starts) & (first < stops) & (last >= starts) & (last < stops)
     a, b = first[ok], last[ok] + 1  # steps [first, last] -> samples first .. last + 1
     if a.size > 1 and merge_gap_s > 0:
@@ -336,12 +337,19 @@ def _base_step_rates(episode: Episode) -> tuple[np.ndarray, np.ndarray]:
 def _base_motion(
     episode: Episode, params: SegmentParams, merge_gap_s: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Sample intervals [a, b] where the base translates or turns."""
+    """Sample intervals [a, b] where the base translates or turns.
+
+    Speed and turn rate are each divided by their start threshold and the
+    larger counts; the rest level is the smaller of the two rest/start ratios.
+    """
     lin, ang = _base_step_rates(episode)
-    start = np.maximum(lin / params.base_speed_start_m_s, ang / params.base_turn_start_rad_s)
-    rest = np.maximum(lin / params.base_speed_rest_m_s, ang / params.base_turn_rest_rad_s)
     width = _window_steps(_median_dt(episode.t), params.velocity_window_s)
-    return _motion_runs(episode.t, start, rest, merge_gap_s=merge_gap_s, width=width)
+    raw = np.maximum(lin / params.base_speed_start_m_s, ang / params.base_turn_start_rad_s)
+    rest = min(
+        params.base_speed_rest_m_s / params.base_speed_start_m_s,
+        params.base_turn_rest_rad_s / params.base_turn_start_rad_s,
+    )
+    return _motion_runs(episode.t, raw, _smooth(raw, width), start=1.0, rest=rest, merge_gap_s=merge_gap_s)
 
 
 def _pose(episode: Episode, k: int) -> tuple[float, float, float]:
@@ -494,14 +502,17 @@ def _end_effector_records(
         return []
     dt = np.diff(t)
     dt = np.where(dt > 0, dt, np.inf)
-    step_rate = np.max(np.abs(np.diff(episode.joint_positions[:, cols], axis=0)), axis=1) / dt
+    arm = episode.joint_positions[:, cols]
+    step = arm[1:] - arm[:-1]
+    step_rate = np.sqrt(np.einsum("ij,ij->i", step, step)) / dt  # norm of the arm's joint velocity
     width = _window_steps(_median_dt(t), params.velocity_window_s)
     a, b = _motion_runs(
         t,
-        step_rate / params.arm_speed_start_rad_s,
-        step_rate / params.arm_speed_rest_rad_s,
+        step_rate,
+        _smooth(step_rate, width),
+        start=params.arm_speed_start_rad_s,
+        rest=params.arm_speed_rest_rad_s,
         merge_gap_s=params.arm_merge_gap_s,
-        width=width,
     )
     if a.size == 0:
         return []
@@ -594,10 +605,18 @@ def _gripper_changes(
     dt = np.where(dt > 0, dt, np.inf)
     rate = np.diff(opening) / dt
     width = _window_steps(_median_dt(t), params.velocity_window_s)
+    smooth = _smooth(rate, width)
+    threshold = params.gripper_rate_threshold_per_s
     out = []
     for sign in (-1.0, 1.0):
-        directed = np.maximum(sign * rate, 0.0) / params.gripper_rate_threshold_per_s
-        a, b = _motion_runs(t, directed, directed * 10.0, merge_gap_s=params.gripper_merge_gap_s, width=width)
+        a, b = _motion_runs(
+            t,
+            sign * rate,
+            sign * smooth,
+            start=threshold,
+            rest=threshold / 10,
+            merge_gap_s=params.gripper_merge_gap_s,
+        )
         change = opening[b] - opening[a]
         for s, e, c in zip(a.tolist(), b.tolist(), change.tolist(), strict=True):
             if abs(c) > params.gripper_change_threshold:

@@ -224,7 +224,7 @@ def test_closing_on_nothing_is_no_grasp() -> None:
 def test_small_gripper_twitches_are_no_grasps() -> None:
     b = EpisodeBuilder(robot())
     b.wait(0.5)
-    b.gripper("right", 0.92, 0.3)
+    b.gripper("right", 0.97, 0.3)
     b.gripper("right", 1.0, 0.3)
     b.wait(0.5)
     assert _of(segment_episode(b.build(), robot(), kitchen()), GraspRecord) == []
@@ -338,3 +338,87 @@ def test_a_synthetic_hour_is_segmented_consistently() -> None:
     found = _of(records, GraspRecord)
     assert [(g.kind, g.hand, g.object) for g in found] == [(e.kind, e.hand, e.object) for e in b.events]
     assert all(abs(g.t_happen - e.t) <= 0.1 for g, e in zip(found, b.events, strict=True))
+
+
+# ------------------------------------------------------- against the simulator
+SCENARIOS = ("pick_and_place", "green_cup", "failed_grasp", "table_setting", "cortex_follow")
+
+
+@cache
+def simulated(name: str) -> Episode:
+    simulate = pytest.importorskip("review_app.simulate")
+    try:
+        return simulate.simulate(name, seed=0)
+    except Exception as exc:  # noqa: BLE001 - a scenario file not there yet
+        pytest.skip(f"scenario {name} not available: {exc}")
+
+
+def _held_changes(ep: Episode) -> list[tuple[str, float, str, str]]:
+    """Ground truth: (kind, t, hand, object) wherever an object's held_by changes."""
+    out, last = [], {}
+    for s in sorted(ep.objects, key=lambda s: s.t):
+        before = last.get(s.name, "")
+        if s.held_by != before:
+            out.append(("grasp", s.t, s.held_by, s.name) if s.held_by else ("release", s.t, before, s.name))
+        last[s.name] = s.held_by
+    return sorted(out, key=lambda e: e[1])
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_simulated_grasps_and_releases(name: str) -> None:
+    ep = simulated(name)
+    records = segment_episode(ep, robot(), load_kitchen(ep.meta.map))
+    found = [(g.kind, g.t_happen, g.hand, g.object) for g in _of(records, GraspRecord)]
+    truth = _held_changes(ep)
+    assert [(k, h, o) for k, _, h, o in found] == [(k, h, o) for k, _, h, o in truth]
+    assert all(abs(a[1] - b[1]) <= 0.1 for a, b in zip(found, truth, strict=True))
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_simulated_platform_segments_reach_their_targets(name: str) -> None:
+    ep = simulated(name)
+    platform = _of(segment_episode(ep, robot(), load_kitchen(ep.meta.map)), PlatformRecord)
+    targets = sorted(ep.base_targets, key=lambda b: b.t)
+    assert len(platform) == len(targets)
+    aborted = [(s.t_start, s.t_stop) for s in ep.plan if s.name == "move" and s.outcome != "success"]
+    for rec, target, nxt in zip(platform, targets, [*targets[1:], None], strict=True):
+        assert abs(rec.t_start - target.t) <= 0.011
+        superseded = nxt is not None and any(a <= nxt.t <= b + 0.011 for a, b in aborted)
+        if not superseded:  # an aborted move never reaches its target
+            assert np.hypot(rec.pose_stop[0] - target.x, rec.pose_stop[1] - target.y) <= 0.05
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_simulated_tcp_segments_cover_exactly_the_arm_motion(name: str) -> None:
+    ep = simulated(name)
+    r = robot()
+    records = segment_episode(ep, r, load_kitchen(ep.meta.map))
+    model = r.model
+    for hand in r.hands:
+        joint = model.frames[model.getFrameId(r.hand(hand).tcp_frame)].parentJoint
+        chain = set()
+        while joint > 1:
+            chain.add(model.names[joint])
+            joint = model.parents[joint]
+        cols = [k for k, n in enumerate(ep.joint_names) if n in chain]
+        speed = np.max(np.abs(np.diff(ep.joint_positions[:, cols], axis=0)), axis=1) / np.diff(ep.t)
+        # the TCP point's own motion (relative to the base): a wrist roll while pouring does not move it
+        q = r.configurations(ep.joint_names, ep.joint_positions, ep.base_poses)
+        tcp = r.tcp_in_arm_base(q, hand)
+        tcp_speed = np.linalg.norm(np.diff(tcp, axis=0), axis=1) / np.diff(ep.t)
+        moves = _of(records, EndEffectorRecord, hand=hand)
+        spans = np.array([(m.t_start, m.t_stop) for m in moves]).reshape(-1, 2)
+        mid = (ep.t[1:] + ep.t[:-1]) / 2
+        inside = np.zeros(mid.shape, dtype=bool)
+        for a, b in spans:
+            inside |= (mid >= a - 0.1) & (mid <= b + 0.1)
+        # every step where the TCP moves noticeably lies in a segment ...
+        assert inside[tcp_speed > 0.005].all(), f"{hand}: TCP motion outside the TCP segments"
+        # ... and no segment holds a still stretch longer than 0.3 s
+        for a, b in spans:
+            still = (mid > a) & (mid < b) & (speed < 1e-4)
+            run_starts, run_stops = (
+                np.flatnonzero(np.diff(np.r_[0, still.astype(int), 0]) == 1),
+                np.flatnonzero(np.diff(np.r_[0, still.astype(int), 0]) == -1),
+            )
+            assert all(ep.t[e] - ep.t[s] <= 0.3 for s, e in zip(run_starts, run_stops, strict=True))

@@ -22,7 +22,7 @@ from review_app.memory import Memory
 from review_app.records import GraspRecord, Record
 from review_app.robot import load_robot
 
-from .synthetic import synthetic_day
+from .segmentation import generated_hour
 
 
 def _shift(r: Record, dt_s: float) -> Record:
@@ -36,9 +36,9 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     kitchen = load_kitchen("armar3")
     hour_s = 600.0 if quick else 3600.0
     target = 5_000 if quick else 100_000
-    t0 = 1490688000.0  # 2017-03-28 08:00 UTC
-    builder = synthetic_day(robot, duration_s=hour_s, seed=1, t0=t0, episode_id="hour-0")
-    episode = builder.build()
+    episode, source = generated_hour(robot, 0, hour_s=hour_s)
+    episode = dataclasses.replace(episode, meta=dataclasses.replace(episode.meta, episode_id="hour-0"))
+    t0 = episode.t_start
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "memory.sqlite"
         with Memory.open(path) as memory:
@@ -70,18 +70,20 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
                 start = t0 + day * 86400.0 + hour * hour_s + float(rng.uniform(0, hour_s - 600))
                 windows.append(start)
             memory.query(t_from=windows[0], t_to=windows[0] + 600)  # warm the page cache
-            lat, sizes = [], []
+            lat, cpu, sizes = [], [], []
             for start in windows:
-                q0 = time.perf_counter()
+                q0, c0 = time.perf_counter(), time.process_time()
                 out = memory.query(t_from=start, t_to=start + 600.0)
                 lat.append(time.perf_counter() - q0)
+                cpu.append(time.process_time() - c0)
                 sizes.append(len(out))
-            obj = builder.events[0].object
+            grasps = [r for r in base if isinstance(r, GraspRecord)]
+            obj = grasps[0].object if grasps else memory.object_names()[0]
             q0 = time.perf_counter()
             by_object = memory.query(objects=[obj])
             object_ms = (time.perf_counter() - q0) * 1e3
             q0 = time.perf_counter()
-            by_day = memory.query(day=dt.date(2017, 3, 29))
+            by_day = memory.query(day=dt.datetime.fromtimestamp(t0 + 86400.0, dt.UTC).date())
             day_ms = (time.perf_counter() - q0) * 1e3
             q0 = time.perf_counter()
             window_grasps = memory.query(
@@ -102,6 +104,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         "bulk_store_records_per_s": (n_records - per_hour) / bulk_s if bulk_s > 0 else 0.0,
         "query_10min_window_ms_median": statistics.median(lat_ms),
         "query_10min_window_ms_p95": lat_ms[int(0.95 * (len(lat_ms) - 1))],
+        "query_10min_window_cpu_ms_median": statistics.median(cpu) * 1e3,
         "query_10min_window_records_median": float(statistics.median(sizes)),
         "budget_query_10min_window_ms": 10.0,
         "query_object_ms": object_ms,
@@ -110,4 +113,5 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         "query_day_records": float(len(by_day)),
         "query_window_grasps_ms": typed_ms,
         "query_window_grasps_records": float(len(window_grasps)),
+        "note": f"episodes from {source}, copied by whole hours to 100k+ records; shared 2-core machine",
     }

@@ -1,7 +1,9 @@
 """Segmentation throughput on a generated day of 100 Hz logs (budget: >= 1 M samples/s).
 
-The day is 24 one-hour synthetic PR2 episodes (drive, reach, grasp, carry,
-place), generated one at a time so only one hour is in memory; only
+The day is 24 one-hour episodes of the simulator's day generator
+(``simulate("day")``: pick-and-place, pour, wipe, stir, shift, patrol), or of
+the scripted synthetic builder when the simulator is missing, generated one at
+a time so only one hour is in memory; only
 :func:`review_app.segment.segment_episode` is timed. Peak memory of segmenting
 one hour is measured separately with tracemalloc (numpy allocations included).
 """
@@ -11,11 +13,28 @@ from __future__ import annotations
 import time
 import tracemalloc
 
+from review_app.episode import Episode
 from review_app.kitchen import load_kitchen
-from review_app.robot import load_robot
+from review_app.robot import Robot, load_robot
 from review_app.segment import segment_episode
 
 from .synthetic import synthetic_day
+
+T0 = 1490688000.0  # 2017-03-28 08:00 UTC
+
+
+def generated_hour(robot: Robot, index: int, *, hour_s: float = 3600.0) -> tuple[Episode, str]:
+    """Hour ``index`` of a generated day, and what generated it."""
+    start = T0 + index * hour_s
+    try:
+        from review_app.simulate import simulate
+
+        return simulate(
+            "day", hours=hour_s / 3600.0, seed=index, start_time=start, robot=robot
+        ), "simulate(day)"
+    except Exception:  # noqa: BLE001 - no simulator (or no day scenario): the scripted builder
+        builder = synthetic_day(robot, duration_s=hour_s, seed=index, t0=start, episode_id=f"hour-{index}")
+        return builder.build(), "synthetic builder"
 
 
 def run(*, quick: bool = False) -> dict[str, float | str]:
@@ -25,15 +44,16 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     segment_episode(synthetic_day(robot, duration_s=10.0).build(), robot, kitchen)  # warm up
     wall = cpu = 0.0
     samples = records = 0
+    source = ""
     for h in range(hours):
-        episode = synthetic_day(robot, duration_s=hour_s, seed=h, t0=1490757888.0 + h * hour_s).build()
+        episode, source = generated_hour(robot, h, hour_s=hour_s)
         w0, c0 = time.perf_counter(), time.process_time()
         out = segment_episode(episode, robot, kitchen)
         wall += time.perf_counter() - w0
         cpu += time.process_time() - c0
         samples += episode.n_samples
         records += len(out)
-    episode = synthetic_day(robot, duration_s=hour_s, seed=99).build()
+    episode, _ = generated_hour(robot, 99, hour_s=hour_s)
     tracemalloc.start()
     segment_episode(episode, robot, kitchen)
     _, peak = tracemalloc.get_traced_memory()
@@ -48,5 +68,6 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         "budget_segment_samples_per_s": 1e6,
         "peak_memory_mb_per_hour_episode": peak / 1e6,
         "episode_arrays_mb_per_hour": data_mb,
-        "note": f"{hours} episode(s) of {hour_s:.0f} s at 100 Hz; 2-core shared machine, wall time varies with load",
+        "note": f"{hours} episode(s) of {hour_s:.0f} s at 100 Hz from {source}; shared 2-core machine: "
+        "wall time varies with load, cpu time is the process's own",
     }
