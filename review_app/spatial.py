@@ -1241,6 +1241,19 @@ def _episode_field(episode: Any, key: str) -> Any:
     return getattr(episode, key, None)
 
 
+def _episode_of(memory: Any, object_name: str, at: float | None) -> str | None:
+    """The episode holding the object's latest state up to ``at`` (else its first), when episodes say their times."""
+    seen = memory.object_states(name=object_name, t_to=at) or memory.object_states(name=object_name)
+    if not seen or not hasattr(memory, "episodes"):
+        return None
+    t = seen[-1].t if seen[-1].t <= (math.inf if at is None else at) else seen[0].t
+    for e in memory.episodes():
+        t0, t1 = _episode_field(e, "t_start"), _episode_field(e, "t_stop")
+        if t0 is not None and t1 is not None and t0 - 1e-6 <= t <= t1 + 1e-6:
+            return str(_episode_field(e, "episode_id"))
+    return None
+
+
 def _kitchen_of(memory: Any, episode_id: str | None, at: float | None) -> Kitchen:
     """The kitchen of the episode asked about (or running at ``at``, or the latest one)."""
     episodes = list(memory.episodes()) if hasattr(memory, "episodes") else []
@@ -1266,13 +1279,18 @@ def where(
 ) -> Description:
     """Where is (or was, at time ``at``) ``object_name``, from the episodic memory.
 
-    Objects the memory has no state for before ``at`` are where the kitchen's
-    dynamic objects map first puts them.
+    Without ``episode_id`` the episode is the one of the object's latest state
+    up to ``at`` (a lifelong memory holds episodes in several kitchens: an
+    object is described among the things of its own kitchen, where it was
+    last seen). Objects the memory has no state for before ``at`` are where
+    the kitchen's dynamic objects map first puts them.
 
     Raises:
         UnknownNameError: the memory and the kitchen know no such object (lists the known ones).
     """
     known = set(memory.object_names())
+    if episode_id is None and object_name in known:
+        episode_id = _episode_of(memory, object_name, at)
     kitchen = kitchen or _kitchen_of(memory, episode_id, at)
     if object_name not in known and object_name not in kitchen.objects:
         raise UnknownNameError("object", object_name, sorted(known | set(kitchen.objects)))

@@ -531,3 +531,24 @@ def test_where_falls_back_to_the_dynamic_objects_map_for_objects_never_seen():
     t0 = 1_490_757_888.0
     memory = FakeMemory([ObjectState(t0, "greencup", (2.45, 10.0, 0.98), "sink", "green", "", "cup")])
     assert where(memory, "plate", at=t0).text == "The white plate is on place setting 1."
+
+
+def test_where_describes_an_object_in_its_own_kitchen_in_a_memory_of_two(tmp_path):
+    from review_app.episode import EpisodeMeta
+    from review_app.memory import Memory
+
+    path, t0 = _memory_file(tmp_path)
+    loft = load_kitchen("loft")
+    later = t0 + 86_400
+    with Memory.open(path) as memory:
+        memory.ingest_records(
+            EpisodeMeta("ep2", "pr2", "loft", "", "breakfast", later),
+            [],
+            objects=[replace(s, t=later) for s in initial_states(loft).values()],
+            t_start=later,
+            t_stop=later + 60,
+        )
+        # The green cup was last seen in the armar3 kitchen; the jam lives in the loft.
+        assert where(memory, "greencup").chain[0].reference == "controltable"
+        assert where(memory, "jam").text == "The strawberry jam is in the larder."
+        assert where(memory, "greencup", at=t0 + 5).text == "The green cup is on the sink."
