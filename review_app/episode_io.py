@@ -553,6 +553,13 @@ def _json_bytes(obj: dict[str, Any], what: str) -> bytes:
 
 def _events(episode: Episode) -> list[tuple[int, int, int, bytes]]:
     """JSON messages as (log_time_ns, channel_id, sequence, data), in write order."""
+    try:
+        return _event_records(episode)
+    except ValueError as exc:  # a time that is NaN or infinite
+        raise EpisodeFileError(f"cannot write the episode's events: {exc}") from None
+
+
+def _event_records(episode: Episode) -> list[tuple[int, int, int, bytes]]:
     ch = {topic: i + 1 for i, topic in enumerate(TOPICS)}
     out: list[tuple[int, int, int, bytes]] = []
     for i, s in enumerate(episode.plan):
@@ -918,11 +925,7 @@ class _FastLayout:
     names: tuple[str, ...] = ()
 
 
-class _Reject(Exception):
-    """Internal: a message that cannot be decoded (turned into EpisodeFileError)."""
-
-
-def _jsonable_reject(name: str) -> Any:
+def _reject_constant(name: str) -> Any:
     raise ValueError(f"{name} is not a number JSON allows")
 
 
@@ -1551,7 +1554,7 @@ def _json_events(s: _Scan) -> dict[str, list[tuple[int, dict[str, Any]]]]:
         decoded = []
         for i, (_, log_time, _, data) in enumerate(msgs):
             try:
-                obj = json.loads(data, parse_constant=_jsonable_reject)
+                obj = json.loads(data, parse_constant=_reject_constant)
             except (ValueError, UnicodeDecodeError) as exc:
                 raise EpisodeFileError(f"{s.name}: {topic} message {i} is not valid JSON: {exc}") from None
             decoded.append((log_time, obj))

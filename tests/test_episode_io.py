@@ -421,6 +421,11 @@ def test_writer_refuses_what_the_reader_would_refuse(robot, tmp_path):
             Episode(ep.meta, t[:0], ep.joint_names, ep.joint_positions[:0], ep.base_poses[:0]),
             tmp_path / "x.mcap",
         )
+    late = Episode(
+        ep.meta, ep.t, ep.joint_names, ep.joint_positions, ep.base_poses, causal=(CausalEvent(math.nan, "x"),)
+    )
+    with pytest.raises(EpisodeFileError, match="cannot write the episode's events: time nan is not finite"):
+        write_episode(late, tmp_path / "x.mcap")
     assert not list(tmp_path.iterdir())  # nothing half-written left behind
 
 
@@ -486,6 +491,85 @@ def test_half_written_chunk_recovers_its_complete_messages(robot, tmp_path):
     assert 0 < got.n_samples < ep.n_samples
     assert "its last chunk is cut off" in got.warnings[0]
     np.testing.assert_array_equal(got.joint_positions, ep.joint_positions[: got.n_samples])
+
+
+def _check_prefixes(data: bytes, path: Path, full: Episode, cuts) -> tuple[int, int]:
+    opened = refused = 0
+    for n in cuts:
+        path.write_bytes(data[:n])
+        try:
+            got = read_episode(path)
+        except EpisodeFileError as exc:
+            assert path.name in str(exc)
+            refused += 1
+            continue
+        opened += 1
+        k = got.n_samples
+        np.testing.assert_array_equal(got.t, full.t[:k])
+        np.testing.assert_array_equal(got.joint_positions, full.joint_positions[:k])
+        np.testing.assert_array_equal(got.base_poses, full.base_poses[:k])
+        assert n == len(data) or "is truncated" in got.warnings[0]
+    return opened, refused
+
+
+def _unchunked_file(path: Path, frames) -> None:
+    """Messages at the top level of the file (no chunks), CDR from mcap_ros2's own encoder."""
+    from mcap.writer import Writer
+    from mcap_ros2._dynamic import serialize_dynamic
+
+    enc_js = serialize_dynamic("sensor_msgs/msg/JointState", JOINT_STATE_MSGDEF)["sensor_msgs/msg/JointState"]
+    enc_tf = serialize_dynamic("tf2_msgs/msg/TFMessage", TF_MESSAGE_MSGDEF)["tf2_msgs/msg/TFMessage"]
+    with path.open("wb") as f:
+        w = Writer(f, use_chunking=False)
+        w.start(profile="ros2")
+        sj = w.register_schema("sensor_msgs/msg/JointState", "ros2msg", JOINT_STATE_MSGDEF.encode())
+        st = w.register_schema("tf2_msgs/msg/TFMessage", "ros2msg", TF_MESSAGE_MSGDEF.encode())
+        cj = w.register_channel("/joint_states", "cdr", sj)
+        ct = w.register_channel("/tf", "cdr", st)
+        for stamp, names, positions, _, (x, y, th) in frames:
+            header = {"stamp": {"sec": stamp // 10**9, "nanosec": stamp % 10**9}, "frame_id": ""}
+            js = {
+                "header": header,
+                "name": list(names),
+                "position": list(positions),
+                "velocity": [],
+                "effort": [],
+            }
+            w.add_message(cj, stamp, enc_js(js), stamp)
+            q = {"x": 0.0, "y": 0.0, "z": math.sin(th / 2), "w": math.cos(th / 2)}
+            tr = {
+                "header": dict(header, frame_id="map"),
+                "child_frame_id": "base_footprint",
+                "transform": {"translation": {"x": x, "y": y, "z": 0.0}, "rotation": q},
+            }
+            w.add_message(ct, stamp, enc_tf({"transforms": [tr]}), stamp)
+        w.finish()
+
+
+@pytest.mark.parametrize("layout", ["unchunked", "uncompressed_chunks"])
+def test_prefixes_of_files_from_other_writers(robot, tmp_path, layout):
+    path = tmp_path / f"{layout}.mcap"
+    if layout == "unchunked":
+        _unchunked_file(path, _frames(robot, n=30))
+    else:
+        _ros2_file(path, _frames(robot, n=30), compression=CompressionType.NONE)
+    full = read_episode(path)
+    assert full.n_samples == 30 and full.warnings == ()
+    data = path.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    opened, refused = _check_prefixes(data, cut, full, np.linspace(0, len(data), 120).astype(int))
+    assert opened > 60 and refused > 5
+
+
+def test_standard_decoder_is_the_fallback_for_other_schemas(robot, tmp_path, monkeypatch):
+    path = tmp_path / "ep.mcap"
+    ep = make_episode(robot, n=30)
+    write_episode(ep, path)
+    monkeypatch.setattr(episode_io, "_is_standard", lambda schema, expected: False)
+    back = read_episode(path)
+    np.testing.assert_array_equal(back.joint_positions, ep.joint_positions)
+    np.testing.assert_array_equal(back.t, ep.t)
+    np.testing.assert_array_equal(back.base_poses[:, 2], on_yaw_grid(ep.base_poses[:, 2]))
 
 
 # ------------------------------------------------------------------ info
