@@ -13,7 +13,6 @@ import contextlib
 import socket
 import threading
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import datetime
 from zoneinfo import ZoneInfo
@@ -25,6 +24,7 @@ import viser.uplot
 from .app_robot import RobotDrawing
 from .errors import ReviewAppError
 from .kitchen import Kitchen
+from .narration_bridge import NarrationSource
 from .replay import Replay
 
 __all__ = [
@@ -33,12 +33,14 @@ __all__ = [
     "ReviewApp",
     "Session",
     "check_port",
+    "start_app",
     "start_error_page",
 ]
 
 PLAY_SPEEDS = ("0.25x", "0.5x", "1x", "2x", "4x", "8x")
 EPISODE_STATE_FORMATS = ("txt", "md", "json", "srt", "vtt")
 ALL_OBJECTS = "(all objects)"
+NO_SEGMENTS = "(no segments)"
 FPS = 30.0
 
 
@@ -68,24 +70,32 @@ def check_port(host: str, port: int) -> None:
     raise ReviewAppError(f"port {port} on {host} is already in use{hint}")
 
 
+def start_app(
+    replay: Replay,
+    kitchen: Kitchen,
+    *,
+    narration: NarrationSource | None,
+    title: str,
+    timezone: str = "UTC",
+    host: str = "127.0.0.1",
+    port: int = 8080,
+) -> ReviewApp:
+    """Check the port, start a viser server and the review app on it."""
+    check_port(host, port)
+    server = viser.ViserServer(host=host, port=port, verbose=False)
+    app = ReviewApp(
+        server=server, replay=replay, kitchen=kitchen, narration=narration, title=title, timezone=timezone
+    )
+    app.start()
+    return app
+
+
 def start_error_page(host: str, port: int, title: str, message: str) -> viser.ViserServer:
     """Serve a page that shows why the episode could not be opened."""
     server = viser.ViserServer(host=host, port=port, verbose=False)
     server.gui.configure_theme(titlebar_content=None, control_width="large")
     server.gui.add_markdown(f"## Cannot open the episode\n\n**{title}**\n\n{message}")
     return server
-
-
-@dataclass
-class NarrationSource:
-    """How the app gets narration: functions from the narrator, bound to one memory."""
-
-    #: (t_from, t_to, objects, levels tuple) -> list of segments
-    narrate: Callable[[float, float, tuple[str, ...], tuple[int, int, int]], list]
-    #: (segments, fmt) -> bytes, the same bytes ``review-app narrate --format fmt`` writes
-    transcript: Callable[[list, str, float, float, tuple[str, ...], tuple[int, int, int]], bytes]
-    #: question -> answer object with .text and .provenance (or None when unavailable)
-    ask: Callable[[str], object] | None = None
 
 
 @dataclass
@@ -107,7 +117,11 @@ class ReviewApp:
         draw_kitchen(self.server.scene, self.kitchen)
         x0, y0, x1, y1 = self.kitchen.floor
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-        self.server.initial_camera.position = (cx - 0.35 * (x1 - x0), y0 - 0.45 * (y1 - y0), 0.9 * max(x1 - x0, y1 - y0))
+        self.server.initial_camera.position = (
+            cx - 0.35 * (x1 - x0),
+            y0 - 0.45 * (y1 - y0),
+            0.9 * max(x1 - x0, y1 - y0),
+        )
         self.server.initial_camera.look_at = (cx, cy, 0.4)
         self.server.initial_camera.up = (0.0, 0.0, 1.0)
         path = self.replay.base_path
@@ -191,6 +205,8 @@ class Session:
         self.chosen: int | None = None
         self.current: int | None = None
         self._last_plot = 0.0
+        self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
+        self._updating_dropdown = False
         self._lock = threading.RLock()
         self._build_scene()
         self._build_gui()
@@ -264,8 +280,9 @@ class Session:
             self.s_slider = gui.add_slider("specificity S", min=1, max=3, step=1, initial_value=2)
         with gui.add_folder("Narration"):
             self.narration_status = gui.add_markdown("")
-            self.segment_folder = gui.add_folder("segments")
-            self.segment_buttons: list = []
+            self.segment_dropdown = gui.add_dropdown("segment", (NO_SEGMENTS,), initial_value=NO_SEGMENTS)
+            self.segment_steps = gui.add_button_group("go to", ("◀ previous segment", "next segment ▶"))
+            self.narration_md = gui.add_markdown("")
         with gui.add_folder("Plots", expand_by_default=False):
             self.plot = gui.add_uplot(
                 self._plot_data(),
@@ -297,6 +314,10 @@ class Session:
         for handle in (self.range_slider, self.object_dropdown, self.e_slider, self.a_slider, self.s_slider):
             handle.on_update(lambda _: self.renarrate())
         self.export_button.on_click(lambda _: self.export(self.format_dropdown.value))
+        self.segment_dropdown.on_update(lambda _: self._on_segment_dropdown())
+        self.segment_steps.on_click(
+            lambda event: self._step_segment(-1 if "previous" in event.target.value else 1)
+        )
 
     def _events_markdown(self) -> str:
         r = self.replay
@@ -394,43 +415,77 @@ class Session:
         except ReviewAppError as exc:
             segments, status = [], f"**{exc}**"
         with self.client.atomic():
-            for button in self.segment_buttons:
-                button.remove()
-            self.segment_buttons = []
             self.segments = segments
             self.chosen = None
             self.current = None
             self.narration_status.content = status
-            with self.segment_folder:
-                for k, seg in enumerate(segments):
-                    button = self.client.gui.add_button(
-                        f"{seg.t_start - self.replay.t_start:6.1f} s  {seg.text}"
-                    )
-                    button.on_click(lambda _, k=k: self.choose(k))
-                    self.segment_buttons.append(button)
+            self._segment_options = tuple(self._segment_label(k) for k in range(len(segments))) or (
+                NO_SEGMENTS,
+            )
+            self._updating_dropdown = True
+            self.segment_dropdown.options = self._segment_options
+            self.segment_dropdown.value = self._segment_options[0]
+            self._updating_dropdown = False
             self._show_highlight(None)
-            self._mark_current()
+            self._mark_current(force=True)
+
+    def _segment_label(self, k: int) -> str:
+        seg = self.segments[k]
+        text = seg.text if len(seg.text) <= 70 else seg.text[:69] + "…"
+        return f"{k + 1}. {seg.t_start - self.replay.t_start:.1f} s · {text}"
+
+    def _on_segment_dropdown(self) -> None:
+        if self._updating_dropdown or not self.segments:
+            return
+        value = self.segment_dropdown.value
+        if value in self._segment_options:
+            self.choose(self._segment_options.index(value))
+
+    def _step_segment(self, direction: int) -> None:
+        if not self.segments:
+            return
+        base = self.chosen if self.chosen is not None else (self.current if self.current is not None else -1)
+        self.choose(min(max(base + direction, 0), len(self.segments) - 1))
 
     def choose(self, index: int) -> None:
         """Choose narration segment ``index``: seek to its start and highlight it."""
         self.chosen = index
         self.seek(self.segments[index].t_start)
         self._show_highlight(index)
+        self._mark_current(force=True)
+        if self.segment_dropdown.value != self._segment_options[index]:
+            self._updating_dropdown = True
+            self.segment_dropdown.value = self._segment_options[index]
+            self._updating_dropdown = False
 
-    def _mark_current(self) -> None:
+    def segment_under_playhead(self) -> int | None:
+        """Index of the last segment whose span holds the playhead, or None."""
         current = None
         for k, seg in enumerate(self.segments):
             if seg.t_start <= self.t <= max(seg.t_stop, seg.t_start + 0.05):
                 current = k
-        if current == self.current:
+        return current
+
+    def _mark_current(self, *, force: bool = False) -> None:
+        current = self.segment_under_playhead()
+        if current == self.current and not force:
             return
-        if self.current is not None and self.current < len(self.segment_buttons):
-            self.segment_buttons[self.current].color = None
-        if current is not None:
-            self.segment_buttons[current].color = "blue"
         self.current = current
+        self.narration_md.content = self._narration_markdown()
         if self.chosen is None:
             self._show_highlight(current)
+
+    def _narration_markdown(self) -> str:
+        lines = []
+        for k, seg in enumerate(self.segments):
+            when = f"{seg.t_start - self.replay.t_start:6.1f} s"
+            if k == self.current:
+                lines.append(f"- ▶ **`{when}` {seg.text}**")
+            elif k == self.chosen:
+                lines.append(f"- ◆ _`{when}` {seg.text}_")
+            else:
+                lines.append(f"- `{when}` {seg.text}")
+        return "\n".join(lines)
 
     def _show_highlight(self, index: int | None) -> None:
         for mark in self.object_marks.values():

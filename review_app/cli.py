@@ -21,12 +21,16 @@ COMMAND_MODULES = (
     "simulate",
     "scenarios",
     "info",
+    "ask",
+    "import_cmd",
     "ingest",
     "records",
     "episodes",
-    "where",
-    "import_cmd",
     "narrate",
+    "where",
+    "serve",
+    "demo",
+    "say",
 )
 
 

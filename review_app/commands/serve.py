@@ -9,15 +9,19 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import ReviewAppError
+from review_app.errors import ReviewAppError
 
 __all__ = ["ReviewInputs", "add_server_arguments", "load_review", "register", "serve"]
 
 
 def add_server_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default: 127.0.0.1, this machine only)")
+    p.add_argument(
+        "--host", default="127.0.0.1", help="address to serve on (default: 127.0.0.1, this machine only)"
+    )
     p.add_argument("--port", type=int, default=8080, help="port to serve on (default: 8080)")
-    p.add_argument("--robot", type=Path, help="robot description (.toml or .urdf); default: the episode's own")
+    p.add_argument(
+        "--robot", type=Path, help="robot description (.toml or .urdf); default: the episode's own"
+    )
     p.add_argument("--maps", type=Path, help="folder of kitchen maps (default: the bundled maps/)")
     p.add_argument("--scenes", type=Path, help="folder of scene geometry (default: the bundled scenes/)")
 
@@ -59,10 +63,10 @@ def load_review(
     scenes_dir: Path | None = None,
 ) -> ReviewInputs:
     """Load episode, robot, kitchen and memory; raise ReviewAppError on bad input."""
-    from ..episode_io import read_episode
-    from ..kitchen import load_kitchen
-    from ..memory import Memory
-    from ..robot import load_robot
+    from review_app.episode_io import read_episode
+    from review_app.kitchen import load_kitchen
+    from review_app.memory import Memory
+    from review_app.robot import load_robot
 
     if episode_file is None and (memory_path is None or episode_id is None):
         raise ReviewAppError("give an episode file, or --memory MEM.sqlite with --episode ID")
@@ -76,7 +80,7 @@ def load_review(
         memory = Memory.open(memory_path, create=False)
         info = {e.episode_id: e for e in memory.episodes()}
         if episode_id not in info:
-            from ..errors import UnknownNameError
+            from review_app.errors import UnknownNameError
 
             raise UnknownNameError("episode", episode_id, list(info))
         source = info[episode_id].source_path
@@ -116,29 +120,23 @@ def _map_of(name: str, episode_file: Path) -> str:
 
 def serve(inputs: ReviewInputs, *, host: str, port: int):
     """Start the app for ``inputs``; returns the running ReviewApp."""
-    import viser
+    from review_app.app import start_app
+    from review_app.narration_bridge import narration_source
+    from review_app.replay import Replay
 
-    from ..app import ReviewApp, check_port
-    from ..narration_bridge import narration_source
-    from ..replay import Replay
-
-    check_port(host, port)
-    replay = Replay(inputs.episode, inputs.robot)  # type: ignore[arg-type]
-    server = viser.ViserServer(host=host, port=port, verbose=False)
-    app = ReviewApp(
-        server=server,
-        replay=replay,
-        kitchen=inputs.kitchen,  # type: ignore[arg-type]
+    return start_app(
+        Replay(inputs.episode, inputs.robot),  # type: ignore[arg-type]
+        inputs.kitchen,  # type: ignore[arg-type]
         narration=narration_source(inputs.memory, inputs.episode_id, inputs.kitchen),
         title=inputs.title,
         timezone=inputs.timezone,
+        host=host,
+        port=port,
     )
-    app.start()
-    return app
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..app import check_port, start_error_page
+    from review_app.app import check_port, start_error_page
 
     try:
         inputs = load_review(
