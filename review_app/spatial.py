@@ -926,6 +926,19 @@ def _combinations(pool: np.ndarray, r: int) -> np.ndarray:
     return pool[picks]
 
 
+def _landmark(env: Environment, cands: list[_Candidate], support: int, p: np.ndarray) -> int | None:
+    """The best projective or next-to relation to an object on the same support, if one is clear."""
+    best: int | None = None
+    for i, c in enumerate(cands):
+        if c.direction not in (*PROJECTIVE, "next_to") or c.nested is not None or c.other or c.ref2 >= 0:
+            continue
+        if env.fixed[c.ref] or env.support[c.ref] != cands[support].ref or c.membership < 0.7:
+            continue
+        if best is None or p[i] > p[best]:
+            best = i
+    return best
+
+
 def _far_candidate(
     env: Environment, target: int, rows: list[int], view: _View
 ) -> tuple[list[_Candidate], np.ndarray, np.ndarray]:
@@ -1135,6 +1148,7 @@ def describe_location(
     robot_pose: tuple[float, float, float] | None = None,
     listener_pose: tuple[float, ...] | None = None,
     templates: SpatialTemplates | None = None,
+    landmark: bool = False,
 ) -> Description:
     """Describe where object ``target`` is, in the fewest RDT nodes that pin it down.
 
@@ -1144,8 +1158,11 @@ def describe_location(
         target: the object's name.
         viewpoint: whose left and right: the listener's or the robot's.
         robot_pose: (x, y, theta) of the robot's base; needed for ``viewpoint="robot"``.
-        listener_pose: (x, y[, theta]) of the listener; default the floor's centre.
+        listener_pose: (x, y[, theta]) of the listener; default :func:`default_listener_pose`.
         templates: surface templates (default English).
+        landmark: when the support alone is enough, still add the best relation
+            to a nearby object, as people often do ("on the control table, to
+            the right of the cereal"; ALFRED's "to the left of the glove").
 
     Raises:
         UnknownNameError: ``target`` is not among the objects given.
@@ -1156,7 +1173,7 @@ def describe_location(
     if target not in states:
         raise UnknownNameError("object", target, sorted(states))
     env = environment_model(kitchen, states, templates=tpl)
-    return _describe(env, env.index[target], viewpoint, robot_pose, listener_pose, tpl)
+    return _describe(env, env.index[target], viewpoint, robot_pose, listener_pose, tpl, landmark=landmark)
 
 
 def _describe(
@@ -1166,6 +1183,8 @@ def _describe(
     robot_pose: Any,
     listener_pose: Any,
     tpl: SpatialTemplates,
+    *,
+    landmark: bool = False,
 ) -> Description:
     view = _view(env, viewpoint, robot_pose, listener_pose)
     t_ent = env.entities[target]
@@ -1198,6 +1217,10 @@ def _describe(
     if not cands:
         cands, matrix, p = _far_candidate(env, target, rows, view)
         chosen, unambiguous = (0,), len(rows) == 1
+    if landmark and len(chosen) == 1 and cands[chosen[0]].direction in SUPPORT:
+        extra = _landmark(env, cands, chosen[0], p)
+        if extra is not None:
+            chosen = (*chosen, extra)
     ordered = _order(cands, chosen, p)
     chain = _chain(env, target, cands, ordered, matrix[:, 0], view, tpl)
     text, location = realize(chain, target_label=t_ent.label, templates=tpl)
@@ -1276,6 +1299,7 @@ def where(
     kitchen: Kitchen | None = None,
     robot_pose: tuple[float, float, float] | None = None,
     listener_pose: tuple[float, ...] | None = None,
+    landmark: bool = False,
 ) -> Description:
     """Where is (or was, at time ``at``) ``object_name``, from the episodic memory.
 
@@ -1316,7 +1340,13 @@ def where(
                 f"the memory has no base move (platform record) up to t={at}, so the robot's viewpoint is unknown"
             )
     return describe_location(
-        kitchen, states, object_name, viewpoint=viewpoint, robot_pose=robot_pose, listener_pose=listener_pose
+        kitchen,
+        states,
+        object_name,
+        viewpoint=viewpoint,
+        robot_pose=robot_pose,
+        listener_pose=listener_pose,
+        landmark=landmark,
     )
 
 

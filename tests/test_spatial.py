@@ -552,3 +552,15 @@ def test_where_describes_an_object_in_its_own_kitchen_in_a_memory_of_two(tmp_pat
         assert where(memory, "greencup").chain[0].reference == "controltable"
         assert where(memory, "jam").text == "The strawberry jam is in the larder."
         assert where(memory, "greencup", at=t0 + 5).text == "The green cup is on the sink."
+
+
+def test_landmark_adds_a_nearby_object_as_people_do():
+    k = load_kitchen("armar3")
+    states = initial_states(k)
+    # The green cup put down on the control table, east of the bowl.
+    states["greencup"] = ObjectState(0.0, "greencup", (3.25, 4.95, 0.80), "controltable", "green", "", "cup")
+    plain = describe_location(k, states, "greencup")
+    assert plain.text == "The green cup is on the control table."
+    rich = describe_location(k, states, "greencup", landmark=True)
+    assert rich.text == "The green cup is on the control table, to the left of the bowl."
+    assert rich.unambiguous and Listener(k, states).resolve(rich.chain).pick == "greencup"
