@@ -32,6 +32,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="listener",
         help="whose left and right (default: listener)",
     )
+    p.add_argument(
+        "--landmark",
+        action="store_true",
+        help="also name a nearby object when the support alone would do (as people often do)",
+    )
     p.add_argument("--json", action="store_true", help="print the sentence with its RDT chain as JSON")
     p.set_defaults(func=run)
 
@@ -44,7 +49,14 @@ def run(args: argparse.Namespace) -> int:
     with Memory.open(args.memory, create=False) as memory:
         zones = memory.timezones()
         at = parse_time(args.at, zones[0] if len(zones) == 1 else "UTC", "--at")
-        description = where(memory, args.object, at=at, viewpoint=args.viewpoint, episode_id=args.episode)
+        description = where(
+            memory,
+            args.object,
+            at=at,
+            viewpoint=args.viewpoint,
+            episode_id=args.episode,
+            landmark=args.landmark,
+        )
     if args.json:
         out = {
             "text": description.text,
