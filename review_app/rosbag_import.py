@@ -810,6 +810,8 @@ class _Collected:
     pressure: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     decode_errors: Counter[str] = field(default_factory=Counter)
     undecodable: dict[str, str] = field(default_factory=dict)
+    #: Types the log does not define, decoded with the standard ROS definitions.
+    stock_types: set[str] = field(default_factory=set)
     messages: int = 0
 
 
@@ -879,6 +881,7 @@ def _collect(source: _Source, config: TopicConfig, *, progress: bool) -> _Collec
                 out.pressure[pressure_topics[topic]].append(max(values))
     if bar is not None:
         bar.close()
+    out.stock_types = set(types.from_stock)
     return out
 
 
@@ -1148,6 +1151,11 @@ def import_rosbag(
         warnings.append(f"URDF joints the log lacks, derived: {', '.join(derived)}")
     if neutral:
         warnings.append(f"URDF joints the log lacks, held at their neutral value: {', '.join(neutral)}")
+    if col.stock_types:
+        warnings.append(
+            "the log stores no definition of "
+            f"{', '.join(sorted(col.stock_types))}: decoded with the standard ROS definitions"
+        )
     for hand, values in sorted(col.pressure.items()):
         arr = np.asarray(values)
         notes.append(

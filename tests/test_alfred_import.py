@@ -51,7 +51,10 @@ def test_sample_imports_with_every_plan_step(sample, robot, tmp_path):
     grasp, put = ep.plan[1], ep.plan[3]
     assert grasp.parameters[0] == "pr2" and grasp.parameters[1] == "right" and grasp.parameters[3] == obj
     assert put.parameters[3] == obj
-    assert ep.plan[2].parameters[1:] == (grasp.parameters[2], put.parameters[2])  # moved from pickup to put place
+    assert ep.plan[2].parameters[1:] == (
+        grasp.parameters[2],
+        put.parameters[2],
+    )  # moved from pickup to put place
     # steps in order, inside the sample clock, absolute time of the trial id
     for a, b in zip(ep.plan, ep.plan[1:], strict=False):
         assert a.t_stop <= b.t_start + 1e-9
@@ -123,7 +126,9 @@ def test_sample_narrates_every_plan_step(robot, tmp_path):
     kitchen = load_kitchen(ep.meta.map)
     records = segment.segment_episode(ep, robot, kitchen)
     try:
-        segments = narrate.narrate_records(records, kitchen, narrate.Levels(2, 2, 2), object_states=ep.objects)
+        segments = narrate.narrate_records(
+            records, kitchen, narrate.Levels(2, 2, 2), object_states=ep.objects
+        )
     except Exception as exc:  # narrate is being written in parallel
         pytest.skip(f"narrate not usable yet: {exc}")
     assert len(segments) >= len(ep.plan)
@@ -152,7 +157,17 @@ def test_cli_imports_alfred(tmp_path):
     assert Path(ep.meta.map).parent == out.parent / "maps"
     assert ep.meta.source == "alfred"
     proc = subprocess.run(
-        [sys.executable, "-m", "review_app.cli", "import", str(SAMPLES[0]), "--out", str(out), "--topics", "x.toml"],
+        [
+            sys.executable,
+            "-m",
+            "review_app.cli",
+            "import",
+            str(SAMPLES[0]),
+            "--out",
+            str(out),
+            "--topics",
+            "x.toml",
+        ],
         capture_output=True,
         text=True,
         timeout=120,
@@ -162,7 +177,11 @@ def test_cli_imports_alfred(tmp_path):
 
 # ----------------------------------------------------------------- every interaction
 def _low(action: str, high_idx: int, **api) -> dict:
-    return {"api_action": {"action": action, **api}, "discrete_action": {"action": action, "args": {}}, "high_idx": high_idx}
+    return {
+        "api_action": {"action": action, **api},
+        "discrete_action": {"action": action, "args": {}},
+        "high_idx": high_idx,
+    }
 
 
 def synthetic_traj() -> dict:
@@ -173,14 +192,49 @@ def synthetic_traj() -> dict:
     micro = "Microwave|+01.50|+00.90|-01.55"
     fridge = "Fridge|-01.00|+00.00|-00.50"
     high = [
-        {"discrete_action": {"action": "GotoLocation", "args": ["countertop"]}, "high_idx": 0, "planner_action": {"action": "GotoLocation", "location": "loc|2|-4|2|30"}},
-        {"discrete_action": {"action": "PickupObject", "args": ["butterknife"]}, "high_idx": 1, "planner_action": {"action": "PickupObject", "coordinateReceptacleObjectId": ["CounterTop", [1.6, 1.6, -6.4, -6.4, 3.6, 3.6]]}},
-        {"discrete_action": {"action": "SliceObject", "args": ["apple"]}, "high_idx": 2, "planner_action": {"action": "SliceObject"}},
-        {"discrete_action": {"action": "GotoLocation", "args": ["microwave"]}, "high_idx": 3, "planner_action": {"action": "GotoLocation", "location": "loc|6|-4|2|30"}},
-        {"discrete_action": {"action": "ToggleObject", "args": ["microwave"]}, "high_idx": 4, "planner_action": {"action": "ToggleObject"}},
-        {"discrete_action": {"action": "GotoLocation", "args": ["fridge"]}, "high_idx": 5, "planner_action": {"action": "GotoLocation", "location": "loc|-4|-2|3|30"}},
-        {"discrete_action": {"action": "CoolObject", "args": ["butterknife"]}, "high_idx": 6, "planner_action": {"action": "CoolObject"}},
-        {"discrete_action": {"action": "NoOp", "args": []}, "high_idx": 7, "planner_action": {"action": "End", "value": 1}},
+        {
+            "discrete_action": {"action": "GotoLocation", "args": ["countertop"]},
+            "high_idx": 0,
+            "planner_action": {"action": "GotoLocation", "location": "loc|2|-4|2|30"},
+        },
+        {
+            "discrete_action": {"action": "PickupObject", "args": ["butterknife"]},
+            "high_idx": 1,
+            "planner_action": {
+                "action": "PickupObject",
+                "coordinateReceptacleObjectId": ["CounterTop", [1.6, 1.6, -6.4, -6.4, 3.6, 3.6]],
+            },
+        },
+        {
+            "discrete_action": {"action": "SliceObject", "args": ["apple"]},
+            "high_idx": 2,
+            "planner_action": {"action": "SliceObject"},
+        },
+        {
+            "discrete_action": {"action": "GotoLocation", "args": ["microwave"]},
+            "high_idx": 3,
+            "planner_action": {"action": "GotoLocation", "location": "loc|6|-4|2|30"},
+        },
+        {
+            "discrete_action": {"action": "ToggleObject", "args": ["microwave"]},
+            "high_idx": 4,
+            "planner_action": {"action": "ToggleObject"},
+        },
+        {
+            "discrete_action": {"action": "GotoLocation", "args": ["fridge"]},
+            "high_idx": 5,
+            "planner_action": {"action": "GotoLocation", "location": "loc|-4|-2|3|30"},
+        },
+        {
+            "discrete_action": {"action": "CoolObject", "args": ["butterknife"]},
+            "high_idx": 6,
+            "planner_action": {"action": "CoolObject"},
+        },
+        {
+            "discrete_action": {"action": "NoOp", "args": []},
+            "high_idx": 7,
+            "planner_action": {"action": "End", "value": 1},
+        },
     ]
     lows = [
         _low("RotateRight", 0),
@@ -204,7 +258,11 @@ def synthetic_traj() -> dict:
         "task_id": "trial_T20200101_120000_000001",
         "task_type": "synthetic",
         "pddl_params": {"object_target": "ButterKnife"},
-        "scene": {"floor_plan": "FloorPlan9", "init_action": {"x": 0.5, "y": 0.9, "z": -1.0, "rotation": 0, "horizon": 30}, "object_poses": []},
+        "scene": {
+            "floor_plan": "FloorPlan9",
+            "init_action": {"x": 0.5, "y": 0.9, "z": -1.0, "rotation": 0, "horizon": 30},
+            "object_poses": [],
+        },
         "plan": {"high_pddl": high, "low_actions": lows},
         "turk_annotations": {"anns": []},
     }
@@ -241,7 +299,10 @@ def test_plan_outside_the_low_actions_is_reported(robot, tmp_path):
     src = tmp_path / "s.traj_data.json"
     src.write_text(json.dumps(doc))
     ep = import_alfred(src, map_root=tmp_path, robot=robot).episode
-    assert any("1 low-level actions belong to high-level steps [9] the plan lacks: not executed" in w for w in ep.warnings)
+    assert any(
+        "1 low-level actions belong to high-level steps [9] the plan lacks: not executed" in w
+        for w in ep.warnings
+    )
 
 
 # ----------------------------------------------------------------- refusals
@@ -262,14 +323,20 @@ def test_unknown_low_level_action_is_refused(robot, tmp_path):
     doc["plan"]["low_actions"].insert(0, _low("Teleport", 0))
     src = tmp_path / "s.json"
     src.write_text(json.dumps(doc))
-    with pytest.raises(EpisodeFileError, match=r"low-level actions this import does not know: Teleport; known: MoveAhead"):
+    with pytest.raises(
+        EpisodeFileError, match=r"low-level actions this import does not know: Teleport; known: MoveAhead"
+    ):
         import_alfred(src, map_root=tmp_path, robot=robot)
 
 
 def test_put_without_pickup_is_refused(robot, tmp_path):
     doc = copy.deepcopy(synthetic_traj())
-    doc["plan"]["low_actions"] = [a for a in doc["plan"]["low_actions"] if a["api_action"]["action"] != "PickupObject"]
-    doc["plan"]["low_actions"] = [a for a in doc["plan"]["low_actions"] if a["api_action"]["action"] not in ("SliceObject",)]
+    doc["plan"]["low_actions"] = [
+        a for a in doc["plan"]["low_actions"] if a["api_action"]["action"] != "PickupObject"
+    ]
+    doc["plan"]["low_actions"] = [
+        a for a in doc["plan"]["low_actions"] if a["api_action"]["action"] not in ("SliceObject",)
+    ]
     src = tmp_path / "s.json"
     src.write_text(json.dumps(doc))
     with pytest.raises(EpisodeFileError, match="PutObject at step 6 but nothing was picked up"):
@@ -283,3 +350,26 @@ def test_bad_object_id_is_refused(robot, tmp_path):
     src.write_text(json.dumps(doc))
     with pytest.raises(EpisodeFileError, match=r"object id 'ButterKnife' is not of the form Type\|x\|y\|z"):
         import_alfred(src, map_root=tmp_path, robot=robot)
+
+
+@needs_samples
+def test_imported_episode_ingests_narrates_and_replays(robot, tmp_path):
+    """Through the file: write, read back, ingest into a memory, narrate its plan, build the replay."""
+    episode_io = pytest.importorskip("review_app.episode_io")
+    memory_mod = pytest.importorskip("review_app.memory")
+    narrate = pytest.importorskip("review_app.narrate")
+    replay_mod = pytest.importorskip("review_app.replay")
+    result = import_alfred(SAMPLES[1], map_root=tmp_path, robot=robot)
+    path = tmp_path / "pot.mcap"
+    episode_io.write_episode(result.episode, path)
+    ep = episode_io.read_episode(path)
+    assert [s.name for s in ep.plan] == ["move", "grasp", "move", "put-down"]
+    with memory_mod.Memory.open(tmp_path / "mem.db") as memory:
+        report = memory.ingest(ep)
+        assert report.record_counts.get("grasp") == 1 and report.record_counts.get("release") == 1
+        query = narrate.NarrationQuery(levels=narrate.Levels(2, 2, 2), episode_id=ep.meta.episode_id)
+        texts = [s.text for s in narrate.narrate_query(memory, query)]
+    assert len(texts) == 4
+    assert "pot" in texts[1] and "counter" in texts[1] and "sink" in texts[3]
+    replay = replay_mod.Replay(ep, robot)
+    assert replay.t_start == pytest.approx(ep.t[0])

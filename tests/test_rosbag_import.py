@@ -667,3 +667,62 @@ def test_example_bag_copy_is_untouched(tmp_path):
     before = copy.read_bytes()
     import_rosbag(copy)
     assert copy.read_bytes() == before
+
+
+def test_ros2_bag_without_stored_definitions_uses_standard_types(robot, tmp_path):
+    """Bags from before ROS 2 Iron store no message definitions."""
+    import sqlite3
+
+    folder = write_ros2_bag(tmp_path / "pick", "sqlite3")
+    db = next(folder.glob("*.db3"))
+    with sqlite3.connect(db) as conn:
+        conn.execute("DELETE FROM message_definitions")
+    result = import_rosbag(folder, robot=robot)
+    assert_pick(result, robot)
+    assert any(
+        "stores no definition of sensor_msgs/msg/JointState, tf2_msgs/msg/TFMessage: decoded with the standard"
+        in w
+        for w in result.episode.warnings
+    )
+
+
+def test_benchmark_smoke():
+    from review_app.benchmarks import import_speed
+
+    figures = import_speed.run(quick=True)
+    assert figures["import_msgs_per_s"] > 0 and figures["rosbags_alone_msgs_per_s"] > 0
+    assert figures["import_to_rosbags_ratio"] > 0
+
+
+@needs_real_bag
+def test_real_bag_round_trips_and_replays(robot, tmp_path):
+    episode_io = pytest.importorskip("review_app.episode_io")
+    replay_mod = pytest.importorskip("review_app.replay")
+    ep = import_rosbag(REAL_BAG, robot=robot).episode
+    path = tmp_path / "pr2.mcap"
+    episode_io.write_episode(ep, path)
+    back = episode_io.read_episode(path, robot=robot)
+    assert back.joint_names == ep.joint_names and back.n_samples == ep.n_samples
+    assert np.allclose(back.joint_positions, ep.joint_positions)
+    assert np.allclose(back.base_poses, ep.base_poses, atol=1e-8)
+    replay_mod.Replay(back, robot)
+
+
+def test_joint_states_split_over_two_publishers(robot, tmp_path):
+    """Arms and grippers published in separate messages at different times: one merged clock."""
+    store = ros1_store()
+    gripper = tuple(n for n in PR2_LOG_JOINTS if "gripper" in n)
+    body = tuple(n for n in PR2_LOG_JOINTS if n not in gripper)
+    a = [m for m in _messages(store, ros1=True, names=body)]
+    traj = pick_trajectory(gripper)
+    traj["t"] = traj["t"] + 0.005  # the gripper controller publishes 5 ms later
+    b = [m for m in _messages(store, ros1=True, names=gripper, traj=traj) if m[0] == "/joint_states"]
+    ep = import_rosbag(
+        write_ros1_bag(tmp_path / "split.bag", sorted(a + b, key=lambda m: m[2])), robot=robot
+    ).episode
+    assert ep.n_samples == 800
+    assert not any("repeated a stamp" in w for w in ep.warnings)
+    opening = robot.gripper_opening(ep.joint_names, ep.joint_positions, "right")
+    assert opening[0] > 0.85 and 0.3 < opening[-1] < 0.45
+    _, grasps = segment_grasps(ep, robot)
+    assert len(grasps) == 1

@@ -20,15 +20,17 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..kitchen import read_toml
-from ..paths import data_dir
+from review_app.kitchen import read_toml
+from review_app.paths import data_dir
 
 __all__ = ["REAL_BAG", "ALFRED_DIR", "coverage", "run"]
 
 REAL_BAG = Path("/work/shared/realdata/pr2_pr1012_sensors.bag")
 ALFRED_DIR = Path("/work/shared/realdata/alfred")
 
-_TURN_ANN = re.compile(r"\b(?:turn|turns|turned|turning|rotate|make|hang|go|head|veer)\b(?:\s+\w+){0,2}?\s+(left|right|around)\b")
+_TURN_ANN = re.compile(
+    r"\b(?:turn|turns|turned|turning|rotate|make|hang|go|head|veer)\b(?:\s+\w+){0,2}?\s+(left|right|around)\b"
+)
 _TURN_NARR = re.compile(r"\b(?:turn|turned|rotated|rotate)\b[^.]*?\b(left|right|around)\b")
 
 
@@ -46,8 +48,8 @@ def _rosbags_alone(path: Path, topics: set[str]) -> tuple[int, float]:
 
 
 def _speed(quick: bool) -> dict[str, float | str]:
-    from ..robot import load_robot
-    from ..rosbag_import import import_rosbag, load_topic_config
+    from review_app.robot import load_robot
+    from review_app.rosbag_import import import_rosbag, load_topic_config
 
     robot = load_robot()
     config = load_topic_config()
@@ -93,7 +95,9 @@ def _synthetic_bag(path: Path) -> Path:
             sec = int(ts)
             msg = T["sensor_msgs/msg/JointState"](
                 header=T["std_msgs/msg/Header"](
-                    seq=k, stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=int((ts - sec) * 1e9)), frame_id=""
+                    seq=k,
+                    stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=int((ts - sec) * 1e9)),
+                    frame_id="",
                 ),
                 name=["torso_lift_joint", "r_gripper_l_finger_joint"],
                 position=np.array([0.1, 0.5]),
@@ -111,14 +115,18 @@ def _lexicon() -> dict[str, dict[str, re.Pattern[str]]]:
     for category in ("objects", "receptacles"):
         out[category] = {
             concept: re.compile(
-                r"\b(?:" + "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True)) + r")(?:e?s)?\b"
+                r"\b(?:"
+                + "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
+                + r")(?:e?s)?\b"
             )
             for concept, phrases in doc.get(category, {}).items()
         }
     return out
 
 
-def _concepts(text: str, lexicon: dict[str, dict[str, re.Pattern[str]]], turn_pattern: re.Pattern[str]) -> dict[str, set[str]]:
+def _concepts(
+    text: str, lexicon: dict[str, dict[str, re.Pattern[str]]], turn_pattern: re.Pattern[str]
+) -> dict[str, set[str]]:
     low = text.lower()
     found = {cat: {c for c, pat in pats.items() if pat.search(low)} for cat, pats in lexicon.items()}
     found["turns"] = set(turn_pattern.findall(low))
@@ -129,11 +137,11 @@ def coverage(traj_path: Path, *, work_dir: Path) -> dict[str, Any]:
     """Per-category counts of annotator concepts and those the narration also says."""
     import json
 
-    from ..alfred_import import import_alfred
-    from ..kitchen import load_kitchen
-    from ..narrate import Levels, narrate_records
-    from ..robot import load_robot
-    from ..segment import segment_episode
+    from review_app.alfred_import import import_alfred
+    from review_app.kitchen import load_kitchen
+    from review_app.narrate import Levels, narrate_records
+    from review_app.robot import load_robot
+    from review_app.segment import segment_episode
 
     robot = load_robot()
     doc = json.loads(traj_path.read_text())
@@ -152,7 +160,12 @@ def coverage(traj_path: Path, *, work_dir: Path) -> dict[str, Any]:
     def told(segments: list[Any], span: tuple[float, float]) -> str:
         a, b = span
         # a segment belongs to the step it overlaps most
-        return " ".join(s.text for s in segments if min(s.t_stop, b) - max(s.t_start, a) > 0.5 * (s.t_stop - s.t_start) or (s.t_start >= a and s.t_stop <= b))
+        return " ".join(
+            s.text
+            for s in segments
+            if min(s.t_stop, b) - max(s.t_start, a) > 0.5 * (s.t_stop - s.t_start)
+            or (s.t_start >= a and s.t_stop <= b)
+        )
 
     counts = {k: [0, 0] for k in ("objects", "receptacles", "turns", "turns_primitive")}
     steps_told = 0

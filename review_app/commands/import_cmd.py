@@ -51,7 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="CONFIG",
         help="topic-mapping config for ROS logs (default: data/topics/pr2.toml)",
     )
-    p.add_argument("--quiet", action="store_true", help="print only warnings")
+    p.add_argument("--quiet", action="store_true", help="print only the warnings and the summary line")
     p.set_defaults(func=run)
 
 
