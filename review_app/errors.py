@@ -45,7 +45,16 @@ class UnknownNameError(ReviewAppError):
         self.name = name
         self.known = tuple(sorted(known))
         shown = ", ".join(self.known) if self.known else "(none)"
-        super().__init__(f"unknown {kind} {name!r}; known {kind}s: {shown}")
+        super().__init__(f"unknown {kind} {name!r}; known {_plural(kind)}: {shown}")
+
+
+def _plural(noun: str) -> str:
+    """English plural of a kind name: facility -> facilities, hand -> hands."""
+    if noun.endswith("y") and noun[-2:-1] not in ("a", "e", "i", "o", "u"):
+        return noun[:-1] + "ies"
+    if noun.endswith(("s", "x", "ch", "sh")):
+        return noun + "es"
+    return noun + "s"
 
 
 class MemoryStoreError(ReviewAppError):
