@@ -472,6 +472,7 @@ class Memory:
             raise MemoryStoreError(f"cannot open memory {path}: {exc}") from None
         try:
             conn.execute("PRAGMA foreign_keys = ON")
+            conn.execute("PRAGMA busy_timeout = 10000")  # wait for another process's ingest to commit
             version = int(conn.execute("PRAGMA user_version").fetchone()[0])
             app_id = int(conn.execute("PRAGMA application_id").fetchone()[0])
             n_tables = conn.execute("SELECT count(*) FROM sqlite_master").fetchone()[0]

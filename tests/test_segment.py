@@ -422,3 +422,11 @@ def test_simulated_tcp_segments_cover_exactly_the_arm_motion(name: str) -> None:
                 np.flatnonzero(np.diff(np.r_[0, still.astype(int), 0]) == -1),
             )
             assert all(ep.t[e] - ep.t[s] <= 0.3 for s, e in zip(run_starts, run_stops, strict=True))
+
+
+def test_segmentation_benchmark_smoke() -> None:
+    from review_app.benchmarks import segmentation
+
+    figures = segmentation.run(quick=True)
+    assert figures["samples"] > 10_000 and figures["records"] > 0
+    assert figures["segment_samples_per_s_cpu"] > 0 and figures["peak_memory_mb_per_hour_episode"] > 0

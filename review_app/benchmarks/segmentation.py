@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 import tracemalloc
+from collections import Counter
 
 from review_app.episode import Episode
 from review_app.kitchen import load_kitchen
@@ -24,17 +25,30 @@ T0 = 1490688000.0  # 2017-03-28 08:00 UTC
 
 
 def generated_hour(robot: Robot, index: int, *, hour_s: float = 3600.0) -> tuple[Episode, str]:
-    """Hour ``index`` of a generated day, and what generated it."""
+    """Hour ``index`` of a generated day, and what generated it.
+
+    The simulator's day generator, with another seed when one seed's plan
+    fails; the scripted builder when the simulator is missing or keeps failing.
+    """
     start = T0 + index * hour_s
     try:
         from review_app.simulate import simulate
-
-        return simulate(
-            "day", hours=hour_s / 3600.0, seed=index, start_time=start, robot=robot
-        ), "simulate(day)"
-    except Exception:  # noqa: BLE001 - no simulator (or no day scenario): the scripted builder
-        builder = synthetic_day(robot, duration_s=hour_s, seed=index, t0=start, episode_id=f"hour-{index}")
-        return builder.build(), "synthetic builder"
+    except ImportError:
+        simulate = None  # type: ignore[assignment]
+    if simulate is not None:
+        for attempt in range(3):
+            try:
+                episode = simulate(
+                    "day", hours=hour_s / 3600.0, seed=index + 1000 * attempt, start_time=start, robot=robot
+                )
+            except Exception:  # noqa: BLE001, S112 - a seed whose generated plan fails: try another
+                continue
+            return (
+                episode,
+                "simulate(day)" if attempt == 0 else f"simulate(day) (seed {index + 1000 * attempt})",
+            )
+    builder = synthetic_day(robot, duration_s=hour_s, seed=index, t0=start, episode_id=f"hour-{index}")
+    return builder.build(), "synthetic builder"
 
 
 def run(*, quick: bool = False) -> dict[str, float | str]:
@@ -44,9 +58,10 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     segment_episode(synthetic_day(robot, duration_s=10.0).build(), robot, kitchen)  # warm up
     wall = cpu = 0.0
     samples = records = 0
-    source = ""
+    sources: Counter[str] = Counter()
     for h in range(hours):
         episode, source = generated_hour(robot, h, hour_s=hour_s)
+        sources[source.split(" (")[0]] += 1
         w0, c0 = time.perf_counter(), time.process_time()
         out = segment_episode(episode, robot, kitchen)
         wall += time.perf_counter() - w0
@@ -68,6 +83,6 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         "budget_segment_samples_per_s": 1e6,
         "peak_memory_mb_per_hour_episode": peak / 1e6,
         "episode_arrays_mb_per_hour": data_mb,
-        "note": f"{hours} episode(s) of {hour_s:.0f} s at 100 Hz from {source}; shared 2-core machine: "
+        "note": f"{hours} episode(s) of {hour_s:.0f} s at 100 Hz ({dict(sources)}); shared 2-core machine: "
         "wall time varies with load, cpu time is the process's own",
     }

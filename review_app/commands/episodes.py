@@ -31,14 +31,16 @@ def run(args: argparse.Namespace) -> int:
     if not infos:
         print(f"the memory {args.memory} holds no episodes", file=sys.stderr)
         return 0
-    header = f"{'episode':24s} {'start':25s} {'duration':>9s} {'records':>8s}  robot map scene task source"
-    print(header)
+    width = max(len("episode"), *(len(i.episode_id) for i in infos))
+    print(
+        f"{'episode':{width}s}  {'start':25s} {'duration':>9s} {'records':>8s}  timezone, robot, map, scene: task"
+    )
     for i in infos:
         start = dt.datetime.fromtimestamp(i.t_start, _zone(i.timezone)).isoformat(timespec="seconds")
         counts = ", ".join(f"{n} {t}" for t, n in sorted(i.record_counts.items()))
         print(
-            f"{i.episode_id:24s} {start:25s} {i.duration_s:8.1f}s {i.n_records:8d}  "
-            f"{i.robot} {i.map} {i.scene or '-'} {i.task or '-'} {i.source_path or i.source}"
+            f"{i.episode_id:{width}s}  {start:25s} {i.duration_s:8.1f}s {i.n_records:8d}  "
+            f"{i.timezone}, {i.robot}, {i.map}, {i.scene or '-'}: {i.task or '-'}"
         )
-        print(f"{'':24s} {i.timezone}; {counts or 'no records'}")
+        print(f"{'':{width}s}  {counts or 'no records'}; from {i.source_path or i.source}")
     return 0

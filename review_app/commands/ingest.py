@@ -54,17 +54,24 @@ def run(args: argparse.Namespace) -> int:
     failed = 0
     with Memory.open(args.memory) as memory:
         for path in args.files:
-            bar = tqdm(total=100, desc=path.name, unit="%", file=sys.stderr, disable=args.quiet, leave=False)
+            bar = tqdm(
+                total=100,
+                desc=path.name,
+                file=sys.stderr,
+                disable=args.quiet,
+                leave=False,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}]",
+            )
             spans = {"segment": (10, 60), "write": (60, 100)}
 
-            def progress(stage: str, done: int, total: int, bar=bar, spans=spans) -> None:
+            def progress(stage: str, done: int, total: int, bar=bar, spans=spans, path=path) -> None:
                 lo, hi = spans.get(stage, (0, 100))
-                bar.set_postfix_str(stage)
+                bar.set_description_str(f"{path.name} ({stage})", refresh=False)
                 bar.n = int(lo + (hi - lo) * (done / total if total else 1.0))
                 bar.refresh()
 
             try:
-                bar.set_postfix_str("read")
+                bar.set_description_str(f"{path.name} (read)")
                 episode = _read(path)
                 report = memory.ingest(
                     episode,
