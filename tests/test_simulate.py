@@ -471,3 +471,58 @@ def test_simulate_scenario_accepts_a_parsed_scenario() -> None:
     scenario = load_scenario("pick_and_place")
     ep = simulate_scenario(scenario, seed=0)
     assert ep.plan == episode_of("pick_and_place").plan
+
+
+# ---------------------------------------------------------------- CLI, data, bench
+def test_cli_scenarios_lists_every_scenario(capsys: pytest.CaptureFixture[str]) -> None:
+    from review_app.cli import main
+
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    for name in FIXED + ["day"]:
+        assert name in out
+    assert "[loft]" in out and "[armar3]" in out
+
+
+def test_cli_simulate_writes_an_episode_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from review_app.cli import main
+    from review_app.episode_io import read_episode
+
+    out = tmp_path / "pp.mcap"
+    assert main(["simulate", "pick_and_place", "--out", str(out), "--seed", "0"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    back = read_episode(out)
+    ep = episode_of("pick_and_place")
+    assert back.plan == ep.plan and back.objects == ep.objects and back.causal == ep.causal
+    assert np.array_equal(back.joint_positions, ep.joint_positions)
+
+
+def test_cli_simulate_bad_input_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from review_app.cli import main
+
+    assert main(["simulate", "nope", "--out", str(tmp_path / "x.mcap")]) == 2
+    err = capsys.readouterr().err
+    assert "unknown scenario 'nope'; known scenarios:" in err and "Traceback" not in err
+    assert main(["simulate", "green_cup", "--hours", "2", "--out", str(tmp_path / "x.mcap")]) == 2
+    assert not (tmp_path / "x.mcap").exists()
+
+
+def test_action_table_matches_the_memory_look_up_table() -> None:
+    from review_app.kitchen import read_toml
+    from review_app.paths import data_dir
+
+    path = data_dir("data") / "action_parameters.toml"
+    if not path.is_file():
+        pytest.skip("no action look-up table yet")
+    table = {name: tuple(v["parameters"]) for name, v in read_toml(path)["actions"].items()}
+    assert table == ACTION_PARAMETERS
+
+
+def test_simulate_speed_benchmark_smoke() -> None:
+    from review_app.benchmarks import BENCH_MODULES
+    from review_app.benchmarks.simulate_speed import run
+
+    assert "simulate_speed" in BENCH_MODULES
+    figures = run(quick=True)
+    assert figures["day_armar3_episode_s_per_wall_s"] > 1.0
+    assert figures["day_hours"] == 0.05
