@@ -215,8 +215,14 @@ def _load_templates(path: Path) -> SpatialTemplates:
 
 def load_spatial_templates(path: Path | str | None = None) -> SpatialTemplates:
     """Load (and cache) the spatial templates, default ``templates/en/spatial.toml``."""
-    resolved = Path(path) if path is not None else data_dir("templates") / "en" / "spatial.toml"
-    return _load_templates(resolved.resolve())
+    if path is None:
+        return _default_templates()
+    return _load_templates(Path(path).resolve())
+
+
+@functools.lru_cache(maxsize=1)
+def _default_templates() -> SpatialTemplates:
+    return _load_templates((data_dir("templates") / "en" / "spatial.toml").resolve())
 
 
 # --------------------------------------------------------------------------- environment model
@@ -449,7 +455,13 @@ def _environment(
         n = len(e.footprint)
         polygons[i, :n] = e.footprint
         polygons[i, n:] = e.footprint[-1]
-    centroids = np.array([e.centroid for e in entities]).reshape(-1, 2)
+    if entities:
+        counts = np.array([len(e.footprint) for e in entities])
+        stacked = np.concatenate([e.footprint for e in entities])
+        starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        centroids = np.add.reduceat(stacked, starts, axis=0) / counts[:, None]
+    else:
+        centroids = np.zeros((0, 2))
     x, y = polygons[..., 0], polygons[..., 1]
     areas = 0.5 * np.abs((x * np.roll(y, -1, axis=1)).sum(1) - (y * np.roll(x, -1, axis=1)).sum(1))
     fixed = np.array([e.fixed for e in entities], dtype=bool)
@@ -615,8 +627,9 @@ def _world_state_rows(env: Environment, rows: Sequence[int], view: _View) -> tup
     for name, axis in axes.items():
         cos = np.cos(angle - axis[None, :])
         out[..., _D[name]] = np.maximum(cos, 0.0) ** 2 * reach
-    blocked = np.where(_blocked(env, rows_a), NEXT_TO_BLOCKED, 1.0)
-    out[..., _D["next_to"]] = _ramp(gap, NEXT_TO_FULL_M, NEXT_TO_ZERO_M) * detached * blocked
+    close = _ramp(gap, NEXT_TO_FULL_M, NEXT_TO_ZERO_M) * detached
+    blocked = np.where(_blocked(env, rows_a, close > 0), NEXT_TO_BLOCKED, 1.0)
+    out[..., _D["next_to"]] = close * blocked
     out[..., _D["near"]] = _ramp(gap, NEAR_FULL_M, NEAR_ZERO_M) * detached
     # Sides of the support: the offset from its centre along an axis, over its half extent.
     offset = c[:, None, :] - env.centroids[None, :, :]  # (M, N, 2)
@@ -630,27 +643,30 @@ def _world_state_rows(env: Environment, rows: Sequence[int], view: _View) -> tup
     return out, gap
 
 
-def _blocked(env: Environment, rows_a: np.ndarray) -> np.ndarray:
+def _blocked(env: Environment, rows_a: np.ndarray, pairs: np.ndarray) -> np.ndarray:
     """(M, N): whether a movable object stands between row entity a and entity b.
 
-    "Next to" means adjacent: nothing in between.
+    "Next to" means adjacent: nothing in between. Only the pairs flagged in
+    ``pairs`` (M, N) are looked at.
     """
+    out = np.zeros(pairs.shape, dtype=bool)
     movers = np.nonzero(~env.fixed)[0]
-    n = len(env.entities)
-    if len(movers) == 0:
-        return np.zeros((len(rows_a), n), dtype=bool)
+    ia, ib = np.nonzero(pairs)
+    if len(movers) == 0 or len(ia) == 0:
+        return out
+    a_idx = rows_a[ia]
     cx, cy = env.centroids[:, 0], env.centroids[:, 1]
-    ax, ay = cx[rows_a][:, None, None], cy[rows_a][:, None, None]  # (M, 1, 1)
-    sx, sy = cx[None, :, None] - ax, cy[None, :, None] - ay  # (M, N, 1)
-    wx, wy = cx[movers][None, None, :] - ax, cy[movers][None, None, :] - ay  # (M, 1, O)
+    ax, ay = cx[a_idx][:, None], cy[a_idx][:, None]  # (P, 1)
+    sx, sy = cx[ib][:, None] - ax, cy[ib][:, None] - ay
+    wx, wy = cx[movers][None, :] - ax, cy[movers][None, :] - ay  # (P, O)
     length2 = np.maximum(sx * sx + sy * sy, 1e-12)
-    u = (wx * sx + wy * sy) / length2  # (M, N, O)
+    u = (wx * sx + wy * sy) / length2
     h = np.abs(sx * wy - sy * wx) / np.sqrt(length2)
     radius = np.sqrt(env.areas[movers]) / 2
-    inner = (u > 0.05) & (u < 0.95) & (h < radius[None, None, :] + 0.02)
-    inner &= movers[None, None, :] != rows_a[:, None, None]
-    inner &= movers[None, None, :] != np.arange(n)[None, :, None]
-    return inner.any(-1)
+    inner = (u > 0.05) & (u < 0.95) & (h < radius[None, :] + 0.02)
+    inner &= (movers[None, :] != a_idx[:, None]) & (movers[None, :] != ib[:, None])
+    out[ia, ib] = inner.any(-1)
+    return out
 
 
 def _between(
