@@ -347,13 +347,18 @@ class _JointStateLayout:
     names: tuple[str, ...]
     template: bytes
     position_offset: int
+    #: byte ranges that vary from message to message (stamp, positions, velocity, effort)
+    free: tuple[tuple[int, int], ...] = ()
 
     @property
     def size(self) -> int:
         return len(self.template)
 
 
-def _joint_state_layout(names: tuple[str, ...], frame_id: str = "") -> _JointStateLayout:
+def _joint_state_layout(
+    names: tuple[str, ...], frame_id: str = "", *, n_velocity: int = 0, n_effort: int = 0
+) -> _JointStateLayout:
+    """The CDR bytes of a JointState with these names (values zero) and where the values go."""
     buf = bytearray(b"\x00\x01\x00\x00")
     buf += bytes(8)  # header.stamp sec (int32), nanosec (uint32) at 4..12
     _put_string(buf, frame_id)
@@ -367,10 +372,15 @@ def _joint_state_layout(names: tuple[str, ...], frame_id: str = "") -> _JointSta
         _align(buf, 8)
     offset = len(buf)
     buf += bytes(8 * len(names))
-    _align(buf, 4)
-    buf += _U32.pack(0)  # velocity: empty
-    buf += _U32.pack(0)  # effort: empty
-    return _JointStateLayout(tuple(names), bytes(buf), offset)
+    free = [(4, 12), (offset, len(buf))]
+    for count in (n_velocity, n_effort):  # velocity, effort: empty in our files
+        _align(buf, 4)
+        buf += _U32.pack(count)
+        if count:
+            _align(buf, 8)
+            free.append((len(buf), len(buf) + 8 * count))
+            buf += bytes(8 * count)
+    return _JointStateLayout(tuple(names), bytes(buf), offset, tuple(free))
 
 
 @dataclass(frozen=True)
@@ -464,6 +474,19 @@ def _decode_joint_state(data: bytes) -> tuple[int, tuple[str, ...], np.ndarray]:
     if positions.shape[0] != len(names):
         raise ValueError(f"{len(names)} names but {positions.shape[0]} positions")
     return stamp, names, positions
+
+
+def _joint_state_shape(data: bytes) -> tuple[str, int, int]:
+    """frame_id and the velocity and effort counts of one JointState message."""
+    r = _CdrReader(data)
+    r.stamp_ns()
+    frame_id = r.string()
+    for _ in range(r.u32()):
+        r.string()
+    r.f64s(r.u32())
+    n_velocity = r.u32()
+    r.f64s(n_velocity)
+    return frame_id, n_velocity, r.u32()
 
 
 def _decode_tf(data: bytes) -> list[tuple[int, str, str, np.ndarray]]:
@@ -689,6 +712,8 @@ def _write(f: Any, episode: Episode, ns: np.ndarray, base_frame: str) -> None:
 
     events = _events(episode)
     event_ns = np.array([e[0] for e in events], dtype=np.int64)
+    if ns[0] < 0 or (events and int(event_ns.min()) < 0):
+        raise EpisodeFileError("cannot write times before 1970: MCAP log times are unsigned nanoseconds")
     # An event goes before the first sample whose time is later than its own.
     event_slot = np.searchsorted(ns, event_ns, side="right")
 
@@ -1346,8 +1371,9 @@ class _FileWalker:
                     (np.array([key]), np.array([stamp], dtype=np.int64), names, positions.reshape(1, -1))
                 )
                 if ch not in s.fast and payload[1] == 1 and names:
-                    lay = _joint_state_layout(names, self._frame_id(payload))
-                    self._learn(ch, "js", payload, lay.template, lay.position_offset, 8 * len(names), names)
+                    frame_id, n_velocity, n_effort = _joint_state_shape(payload)
+                    lay = _joint_state_layout(names, frame_id, n_velocity=n_velocity, n_effort=n_effort)
+                    self._learn(ch, "js", payload, lay.template, lay.position_offset, lay.free, names)
             else:
                 for stamp, parent, child, values in self._transforms(ch, payload):
                     s.tf_pairs[(parent, child)] = s.tf_pairs.get((parent, child), 0) + 1
@@ -1357,15 +1383,10 @@ class _FileWalker:
                         )
                         if ch not in s.fast and payload[1] == 1:
                             tf_lay = _tf_layout(parent, child)
-                            self._learn(ch, "tf", payload, tf_lay.template, tf_lay.transform_offset, 56, ())
+                            to = tf_lay.transform_offset
+                            self._learn(ch, "tf", payload, tf_lay.template, to, ((8, 16), (to, to + 56)), ())
         except (ValueError, struct.error, UnicodeDecodeError, IndexError, AttributeError, TypeError) as exc:
             raise EpisodeFileError(f"{s.name}: cannot decode a {channel.topic} message: {exc}") from None
-
-    @staticmethod
-    def _frame_id(payload: bytes) -> str:
-        r = _CdrReader(payload)
-        r.stamp_ns()
-        return r.string()
 
     def _learn(
         self,
@@ -1374,15 +1395,19 @@ class _FileWalker:
         payload: bytes,
         template: bytes,
         offset: int,
-        width: int,
+        free: tuple[tuple[int, int], ...],
         names: tuple[str, ...],
     ) -> None:
         s = self.s
         if s.std_decoders.get(ch) is not None or len(payload) != len(template):
             return
-        head = 12 if kind == "js" else 16
-        stamp_at = 4 if kind == "js" else 8
-        fixed = ((0, stamp_at), (head, offset), (offset + width, len(template)))
+        fixed_list = []
+        start = 0
+        for a, b in sorted(free):
+            fixed_list.append((start, a))
+            start = b
+        fixed_list.append((start, len(template)))
+        fixed = tuple((a, b) for a, b in fixed_list if b > a)
         tmpl = np.frombuffer(template, dtype=np.uint8)
         got = np.frombuffer(payload, dtype=np.uint8)
         if all(np.array_equal(got[a:b], tmpl[a:b]) for a, b in fixed):
@@ -1812,7 +1837,11 @@ def _scan(path: str | Path, robot: Robot | None) -> tuple[_Scan, Episode]:
         size = os.fstat(f.fileno()).st_size
         if size == 0:
             raise EpisodeFileError(f"{name} is empty (0 bytes): not an MCAP episode file")
-        buf: Any = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+        buf: Any
+        try:
+            buf = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+        except (OSError, ValueError):  # not mappable (a pipe, some network file systems)
+            buf = _Bytes(f.read())
         try:
             head = bytes(buf[: len(_MAGIC)])
             if head != _MAGIC:
@@ -1826,6 +1855,13 @@ def _scan(path: str | Path, robot: Robot | None) -> tuple[_Scan, Episode]:
         finally:
             buf.close()
     return scan, _assemble(scan, robot)
+
+
+class _Bytes(bytes):
+    """Bytes with the ``close`` of an mmap, so both read the same way."""
+
+    def close(self) -> None:
+        pass
 
 
 def read_episode(path: str | Path, *, robot: Robot | None = None) -> Episode:

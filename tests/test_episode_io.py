@@ -250,7 +250,14 @@ def test_file_validates_and_its_indexes_work(robot, tmp_path, monkeypatch):
     np.testing.assert_array_equal(got, seconds_to_ns(ep.t[100:150]))
 
 
-def _ros2_file(path: Path, frames, *, compression=CompressionType.ZSTD, topics=("/joint_states", "/tf")):
+def _ros2_file(
+    path: Path,
+    frames,
+    *,
+    compression=CompressionType.ZSTD,
+    topics=("/joint_states", "/tf"),
+    with_velocity=False,
+):
     """Write a file with the standard mcap_ros2 writer: frames = (stamp_ns, names, positions, tf_stamp, pose)."""
     with path.open("wb") as f:
         w = Ros2Writer(f, compression=compression)
@@ -262,8 +269,8 @@ def _ros2_file(path: Path, frames, *, compression=CompressionType.ZSTD, topics=(
                     "header": {"stamp": {"sec": stamp // 10**9, "nanosec": stamp % 10**9}, "frame_id": ""},
                     "name": list(names),
                     "position": list(positions),
-                    "velocity": [],
-                    "effort": [],
+                    "velocity": [0.5] * len(names) if with_velocity else [],
+                    "effort": [-1.0] * len(names) if with_velocity else [],
                 }
                 w.write_message("/joint_states", js, msg, log_time=stamp)
             if "/tf" in topics and tf_stamp is not None:
@@ -301,6 +308,14 @@ def test_reads_a_file_written_by_the_standard_ros2_writer(robot, tmp_path):
     np.testing.assert_allclose(ep.base_poses[:, 2], 0.05 * np.arange(40), atol=1e-9)
     assert ep.meta.robot == "pr2" and ep.meta.source == "mcap" and ep.meta.episode_id == "ros2"
     assert ep.plan == ()
+
+
+def test_joint_states_with_velocity_and_effort_decode_in_bulk(robot, tmp_path):
+    path = tmp_path / "real.mcap"
+    _ros2_file(path, _frames(robot), with_velocity=True)
+    scan, ep = episode_io._scan(path, robot)
+    assert {layout.kind for layout in scan.fast.values()} == {"js", "tf"}  # the bulk path took them
+    np.testing.assert_array_equal(ep.joint_positions, np.array([f[2] for f in _frames(robot)]))
 
 
 def test_base_pose_on_other_stamps_is_interpolated_onto_joint_times(robot, tmp_path):
