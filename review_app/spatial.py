@@ -8,21 +8,27 @@ Follows Huo and Skubic, *Natural Spatial Language Generation for Indoor Robot*
    footprint polygon, functional front, heights.
 2. **Content selection** (:func:`describe_location`): the spatial relations
    between entities (:func:`relations`: on, in, left of, right of, in front
-   of, behind, next to, near, between, plus the gap in metres) give each
-   candidate RDT node a probability; the chosen chain is the *shortest* one
-   that tells the target apart from every other entity of its kind, and among
-   chains of that length the one with the largest value of the paper's
-   objective (eq. 2): mean node probability, plus how well the nodes go
-   together, minus a length cost. References that are large and fixed
-   (facilities) are preferred, as people prefer them. A reference that is not
-   unique itself ("the cup" with two cups about) is pinned down by a nested
-   node ("to the left of the cup on the stove").
+   of, behind, next to, near, between, the sides of a support, plus the gap
+   in metres) give each candidate RDT node a probability. The chain always
+   names the target's support when it has one (people do), and is otherwise
+   the *shortest* one that tells the target apart from every other entity of
+   its kind: the support first, then one more node, then two, each distractor
+   ruled out by a node that clearly does not hold for it. Among chains of
+   that length it takes the largest value of the paper's objective (eq. 2):
+   mean node probability, plus how well the nodes go together, minus a
+   length cost; node probabilities are weighted by the salience of the
+   reference, so large, fixed facilities win over small objects. A reference
+   that is not unique itself ("the bowl" with two bowls about) is pinned down
+   by a nested node ("next to the bowl on the control table"); with two of a
+   kind, "the other cup" is a reference too. ``landmark=True`` adds one
+   relation to a nearby object even when the support suffices.
 3. **Surface realization** (:func:`realize`): the chain becomes a sentence
    through the templates in ``templates/en/spatial.toml`` (data, Jinja2 with
-   StrictUndefined).
+   StrictUndefined), nested phrases after the reference they pin down.
 
-Frames: left and right are taken from a viewpoint, the listener's (default:
-standing in the middle of the kitchen's floor) or the robot's (its base pose);
+Frames: left and right (and the left and right sides of a support) are taken
+from a viewpoint, the listener's (default: :func:`default_listener_pose`, the
+free floor point nearest the floor's centre) or the robot's (its base pose);
 in front of and behind use the reference's own functional front when it has
 one (the fridge's door side) and the viewpoint otherwise. Each node records
 its frame, and the robot's frame is named in the sentence ("from where I
