@@ -14,6 +14,7 @@ refused instead of being written into.
 
 from __future__ import annotations
 
+import bisect
 import datetime as dt
 import json
 import sqlite3
@@ -333,11 +334,13 @@ def object_links(records: Sequence[Record], *, t_end: float | None = None) -> li
     def add(k: int, obj: str, role: str) -> None:
         links.setdefault((k, obj), role)
 
-    platform = [k for k, r in enumerate(records) if r.type == "platform"]
     hand_moves: dict[str, list[int]] = {}
+    platform: list[int] = []
     for k, r in enumerate(records):
         if isinstance(r, EndEffectorRecord):
             hand_moves.setdefault(r.hand, []).append(k)
+        elif isinstance(r, PlatformRecord):
+            platform.append(k)
         elif isinstance(r, ActionRecord):
             for role, value in zip(r.parameter_roles, r.parameters, strict=False):
                 if role in ("object", "target") and value:
@@ -345,60 +348,62 @@ def object_links(records: Sequence[Record], *, t_end: float | None = None) -> li
     end = t_end if t_end is not None else max((r.t_stop for r in records), default=0.0)
     eps = 1e-6
 
-    def motion(moves: list[int], k_edge: int, forward: bool) -> list[int]:
-        """The chain of touching segments starting (or ending) at moves[k_edge]."""
-        out = [moves[k_edge]]
-        k = k_edge
-        while True:
-            k2 = k + (1 if forward else -1)
-            if not 0 <= k2 < len(moves):
-                return out
-            a, b = (
-                (records[moves[k]], records[moves[k2]])
-                if forward
-                else (records[moves[k2]], records[moves[k]])
-            )
-            if b.t_start - a.t_stop > eps:
-                return out
-            out.append(moves[k2])
-            k = k2
+    class _Track:
+        """Moves of one kind (a hand's, or the platform's), which never overlap: bisectable."""
 
+        def __init__(self, ks: list[int]) -> None:
+            self.ks = sorted(ks, key=lambda k: (records[k].t_start, records[k].t_stop))
+            self.starts = [records[k].t_start for k in self.ks]
+            self.stops = [records[k].t_stop for k in self.ks]
+
+        def overlapping(self, t0: float, t1: float) -> list[int]:
+            return self.ks[bisect.bisect_right(self.stops, t0) : bisect.bisect_left(self.starts, t1)]
+
+        def chain_before(self, t: float, whole: bool) -> list[int]:
+            i = bisect.bisect_right(self.stops, t + eps) - 1
+            out = []
+            while i >= 0:
+                out.append(self.ks[i])
+                if not whole or i == 0 or self.starts[i] - self.stops[i - 1] > eps:
+                    break
+                i -= 1
+            return out
+
+        def chain_after(self, t: float, whole: bool) -> list[int]:
+            i = bisect.bisect_left(self.starts, t - eps)
+            out = []
+            while i < len(self.ks):
+                out.append(self.ks[i])
+                if not whole or i + 1 == len(self.ks) or self.starts[i + 1] - self.stops[i] > eps:
+                    break
+                i += 1
+            return out
+
+    tracks = {hand: _Track(ks) for hand, ks in hand_moves.items()}
+    base = _Track(platform)
     open_grasps: dict[str, tuple[str, float]] = {}  # hand -> (object, t)
     spans: list[tuple[str, str, float, float]] = []  # object, hand, grasp t, release t
+    first_t = records[0].t_start if records else 0.0
     for k, r in enumerate(records):
         if isinstance(r, GraspRecord):
             add(k, r.object, "direct")
             if r.kind == "grasp":
                 open_grasps[r.hand] = (r.object, r.t_happen)
             else:
-                obj, t0 = open_grasps.pop(r.hand, (r.object, records[0].t_start if records else r.t_happen))
+                obj, t0 = open_grasps.pop(r.hand, (r.object, first_t))
                 spans.append((obj, r.hand, t0, r.t_happen))
     for hand, (obj, t0) in open_grasps.items():
         spans.append((obj, hand, t0, end))
+    empty = _Track([])
     for obj, hand, t0, t1 in spans:
-        moves = hand_moves.get(hand, [])
-        for k in moves:
-            r = records[k]
-            if r.t_start >= t0 - eps and r.t_stop <= t1 + eps:
+        # a hand's approach and retreat are whole motions (touching segments); the platform's one move
+        for track, whole in ((tracks.get(hand, empty), True), (base, False)):
+            for k in track.overlapping(t0, t1):
                 add(k, obj, "carry")
-        before = [i for i, k in enumerate(moves) if records[k].t_stop <= t0 + eps]
-        if before:
-            for k in motion(moves, before[-1], forward=False):
+            for k in track.chain_before(t0, whole):
                 add(k, obj, "approach")
-        after = [i for i, k in enumerate(moves) if records[k].t_start >= t1 - eps]
-        if after:
-            for k in motion(moves, after[0], forward=True):
+            for k in track.chain_after(t1, whole):
                 add(k, obj, "retreat")
-        for k in platform:
-            r = records[k]
-            if r.t_stop > t0 and r.t_start < t1:
-                add(k, obj, "carry")
-        p_before = [k for k in platform if records[k].t_stop <= t0 + eps]
-        if p_before:
-            add(p_before[-1], obj, "approach")
-        p_after = [k for k in platform if records[k].t_start >= t1 - eps]
-        if p_after:
-            add(p_after[0], obj, "retreat")
     return sorted((k, obj, role) for (k, obj), role in links.items())
 
 
