@@ -501,7 +501,7 @@ class Relation:
     reference: str
     #: Membership in [0, 1] of each pairwise direction (keys: PAIR_DIRECTIONS).
     directions: Mapping[str, float]
-    #: Frame of each projective direction: "listener"/"robot" or "intrinsic".
+    #: Frame of each projective direction and side: "listener"/"robot" or "intrinsic".
     frames: Mapping[str, str]
     #: Smallest floor distance between the two footprints (0 when they overlap), metres.
     distance_m: float
@@ -755,7 +755,7 @@ def relations(
                     target=env.entities[a].name,
                     reference=env.entities[b].name,
                     directions={d: float(mem[a, b, i]) for i, d in enumerate(PAIR_DIRECTIONS)},
-                    frames={d: _frame_of(env, b, d, view) for d in PROJECTIVE},
+                    frames={d: _frame_of(env, b, d, view) for d in (*PROJECTIVE, *PARTS)},
                     distance_m=float(gap[a, b]),
                     center_distance_m=float(centre[a, b]),
                 )
