@@ -1697,9 +1697,15 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
             raise EpisodeFileError(
                 f"{name} is truncated ({s.truncation}) before its first base pose: nothing to open"
             )
-        seen = ", ".join(f"{p} -> {c}" for p, c in sorted(s.tf_pairs)) or "no transforms at all"
+        into = sorted(f"{p} -> {c}" for p, c in s.tf_pairs if c.lstrip("/") == base_frame)
+        others = len(s.tf_pairs) - len(into)
+        if not s.tf_pairs:
+            seen = "no transforms at all"
+        else:
+            seen = f"into {base_frame}: {', '.join(into) or 'none'}; {others} other transform{'s' * (others != 1)}"
         raise EpisodeFileError(
-            f"{name}: {TOPIC_TF} has no transform {MAP_FRAME} -> {base_frame} (it has {seen})"
+            f"{name}: {TOPIC_TF} has no transform {MAP_FRAME} -> {base_frame} ({seen}); "
+            "a recording with a longer transform chain imports with `review-app import`"
         )
 
     _, js_ns, joint_names, positions = _joint_columns(s.js_blocks)

@@ -257,6 +257,7 @@ def _ros2_file(
     compression=CompressionType.ZSTD,
     topics=("/joint_states", "/tf"),
     with_velocity=False,
+    parent="map",
 ):
     """Write a file with the standard mcap_ros2 writer: frames = (stamp_ns, names, positions, tf_stamp, pose)."""
     with path.open("wb") as f:
@@ -278,7 +279,7 @@ def _ros2_file(
                 tr = {
                     "header": {
                         "stamp": {"sec": tf_stamp // 10**9, "nanosec": tf_stamp % 10**9},
-                        "frame_id": "map",
+                        "frame_id": parent,
                     },
                     "child_frame_id": "base_footprint",
                     "transform": {
@@ -369,6 +370,17 @@ def test_missing_required_channel_is_named(robot, tmp_path):
     _ros2_file(path, _frames(robot), topics=("/joint_states",))
     with pytest.raises(
         EpisodeFileError, match=r"required channels missing: /tf \(channels present: /joint_states\)"
+    ):
+        read_episode(path)
+
+
+def test_base_pose_without_map_frame_is_refused_with_the_frames_found(robot, tmp_path):
+    path = tmp_path / "odom.mcap"
+    _ros2_file(path, _frames(robot), parent="odom_combined")
+    with pytest.raises(
+        EpisodeFileError,
+        match=r"/tf has no transform map -> base_footprint \(into base_footprint: odom_combined -> base_footprint; "
+        r"0 other transforms\); .*review-app import",
     ):
         read_episode(path)
 
