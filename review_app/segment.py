@@ -489,6 +489,23 @@ def _cut_motion(points: np.ndarray, params: SegmentParams, lookahead: int) -> li
     return sorted(c for c in cuts if 0 <= c < n)
 
 
+def _step_norm2(values: np.ndarray, cols: list[int]) -> np.ndarray:
+    """Squared norm of the per-step change of columns ``cols`` (on views of contiguous column runs, no copy)."""
+    total: np.ndarray | None = None
+    ordered = sorted(cols)
+    k = 0
+    while k < len(ordered):
+        j = k
+        while j + 1 < len(ordered) and ordered[j + 1] == ordered[j] + 1:
+            j += 1
+        lo, hi = ordered[k], ordered[j] + 1
+        step = values[1:, lo:hi] - values[:-1, lo:hi]
+        part = np.einsum("ij,ij->i", step, step)
+        total = part if total is None else total + part
+        k = j + 1
+    return total if total is not None else np.zeros(max(values.shape[0] - 1, 0))
+
+
 def _end_effector_records(
     episode: Episode,
     kin: _Kinematics,
@@ -502,9 +519,7 @@ def _end_effector_records(
         return []
     dt = np.diff(t)
     dt = np.where(dt > 0, dt, np.inf)
-    arm = episode.joint_positions[:, cols]
-    step = arm[1:] - arm[:-1]
-    step_rate = np.sqrt(np.einsum("ij,ij->i", step, step)) / dt  # norm of the arm's joint velocity
+    step_rate = np.sqrt(_step_norm2(episode.joint_positions, cols)) / dt  # norm of the arm's joint velocity
     width = _window_steps(_median_dt(t), params.velocity_window_s)
     a, b = _motion_runs(
         t,
