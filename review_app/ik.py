@@ -166,7 +166,7 @@ class ArmIK:
         position: np.ndarray | tuple[float, float, float],
         approach_xy: np.ndarray | tuple[float, float],
         *,
-        pitches_rad: tuple[float, ...] = (0.0, 0.25, 0.5, -0.25, 0.8),
+        pitches_rad: tuple[float, ...] = (0.0, 0.25, 0.5, -0.25, 0.8, 1.1),
         what: str = "target",
         restarts: int = 12,
         accept_m: float = 0.004,

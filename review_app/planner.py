@@ -144,6 +144,16 @@ class BasePlanner:
         self.radius = float(radius)
         self.half_extent = float(half_extent)
         self._facilities = kitchen.facilities
+        #: name -> (centre x, centre y, half diagonal, (4, 2) corners), for quick overlap tests
+        self._footprints = {
+            f.name: (
+                f.center[0],
+                f.center[1],
+                0.5 * math.hypot(f.size[0], f.size[1]),
+                np.array(f.footprint()),
+            )
+            for f in kitchen.facilities.values()
+        }
         self._grown = [self._box(f, self.radius) for f in kitchen.facilities.values()]
         xmin, ymin, xmax, ymax = kitchen.floor
         r = self.radius
@@ -182,10 +192,17 @@ class BasePlanner:
 
     def base_overlaps(self, pose: tuple[float, float, float] | np.ndarray) -> list[str]:
         """Names of the facilities whose box the base square at ``pose`` overlaps."""
-        corners = base_corners(pose, self.half_extent)
-        return [
-            f.name for f in self._facilities.values() if _polygons_overlap(corners, np.array(f.footprint()))
+        x, y = float(pose[0]), float(pose[1])
+        reach = self.half_extent * math.sqrt(2.0)
+        near = [
+            (name, box)
+            for name, (cx, cy, r, box) in self._footprints.items()
+            if math.hypot(x - cx, y - cy) < r + reach
         ]
+        if not near:
+            return []
+        corners = base_corners(pose, self.half_extent)
+        return [name for name, box in near if _polygons_overlap(corners, box)]
 
     def base_in_floor(self, pose: tuple[float, float, float] | np.ndarray) -> bool:
         """Whether the whole base square at ``pose`` lies on the floor rectangle."""

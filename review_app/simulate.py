@@ -557,6 +557,7 @@ class _Run:
         self.failures = {f.step: f for f in scenario.failures}
         self._stands: dict[int, StandPose] = {}
         self._places: dict[int, np.ndarray] = {}
+        self._tried_places: dict[int, list[np.ndarray]] = {}
         self.step_index = -1
         self.speed = 1.0
         # Where the run starts.
@@ -845,8 +846,8 @@ class _Run:
     ) -> np.ndarray:
         """Where ``obj`` goes on ``facility`` for step ``index`` (chosen once, free of other objects).
 
-        With ``near`` (a floor point), a fresh point close to it and not deep
-        in, for when the first choice turned out out of reach.
+        With ``near`` (a floor point), a fresh free point as close to it as
+        possible, for when the first choice turned out out of reach.
         """
         if index in self._places and not redo:
             return self._places[index]
@@ -866,16 +867,10 @@ class _Run:
         lat_room = max(0.0, half_face - radius - 0.03)
         d_lo = radius + 0.06
         d_hi = max(d_lo, min(0.42, depth_box - radius - 0.03))
-        lat_lo, lat_hi = -lat_room, lat_room
-        if near is not None:
-            d_hi = max(d_lo, min(d_hi, 0.28))
-            mid = float((np.asarray(near[:2]) - center) @ tangent)
-            lat_lo, lat_hi = max(lat_lo, mid - 0.15), min(lat_hi, mid + 0.15)
-            if lat_lo > lat_hi:
-                lat_lo = lat_hi = float(np.clip(mid, -lat_room, lat_room))
-        for _ in range(200):
+        free = []
+        for _ in range(200 if near is None else 400):
             depth = self.rng.uniform(d_lo, d_hi)
-            lateral = self.rng.uniform(lat_lo, lat_hi)
+            lateral = self.rng.uniform(-lat_room, lat_room)
             xy = center + normal * (face - depth) + tangent * lateral
             clear = all(
                 math.dist(xy, o.position[:2])
@@ -883,9 +878,20 @@ class _Run:
                 for o in others
             )
             if clear:
-                point = np.array([xy[0], xy[1], self._surface_z(facility, obj)])
-                self._places[index] = point
-                return point
+                free.append(xy)
+                if near is None:
+                    break
+        if near is not None and free:
+            # the free point nearest to where the hand works comfortably, not one tried already
+            tried = self._tried_places.setdefault(index, [])
+            fresh = [xy for xy in free if all(math.dist(xy, t) > 0.03 for t in tried)] or free
+            xy = min(fresh, key=lambda xy: math.dist(xy, near[:2]))
+            tried.append(xy)
+            free = [xy]
+        if free:
+            point = np.array([free[0][0], free[0][1], self._surface_z(facility, obj)])
+            self._places[index] = point
+            return point
         raise self._fail(f"no free room on {facility!r} to put {obj!r} down")
 
     def _handle(self, facility: str) -> tuple[np.ndarray, np.ndarray, float]:
@@ -911,6 +917,13 @@ class _Run:
         rel = handle[:2] - hinge
         sign = 1.0 if (-rel[1] * normal[0] + rel[0] * normal[1]) > 0 else -1.0
         return handle, hinge, sign
+
+    def _door_angles(self, facility: str) -> list[float]:
+        """Door angles of the keyframes of an opening: until the handle is 0.25 m out (36 deg at most)."""
+        handle, hinge, _ = self._handle(facility)
+        radius = float(np.linalg.norm(handle[:2] - hinge))
+        widest = min(math.radians(36), math.asin(min(1.0, 0.25 / max(radius, 1e-6))))
+        return [widest * k / 3 for k in range(4)]
 
     def _door_point(self, facility: str, angle: float) -> tuple[np.ndarray, np.ndarray]:
         """Handle position and gripper approach direction with the door open by ``angle`` rad."""
@@ -944,7 +957,7 @@ class _Run:
         elif step.action in ("pour", "stir"):
             target = self._object(fields["target"]).position
         elif step.action in ("open", "close"):
-            target, _ = self._door_point(location, math.radians(18))
+            target, _ = self._door_point(location, self._door_angles(location)[2] / 2)
             standoff = _STANDOFF_DOOR
         else:  # wipe: the middle of the front
             f = self.kitchen.facility(location)
@@ -1154,6 +1167,7 @@ class _Run:
         p = self._place_point(index, location, name)
         approach = self._heading()
         shoulder = self.pose[:2] + self._left(float(self.pose[2])) * self.shared.shoulder_y[hand]
+        comfortable = shoulder + approach * 0.6
         for attempt in range(8):
             try:
                 q_place = self._ik(hand, p, approach, f"the place for {name} on {location}")
@@ -1161,7 +1175,7 @@ class _Run:
             except ScenarioError:
                 if attempt == 7:
                     raise
-                p = self._place_point(index, location, name, near=shoulder, redo=True)
+                p = self._place_point(index, location, name, near=comfortable, redo=True)
         pitch = (self._last_pitch,)
         q_above = self._ik(
             hand, p + np.array([0.0, 0.0, 0.10]), approach, f"above the place on {location}", pitch, q_place
@@ -1190,7 +1204,7 @@ class _Run:
         self._check_at(location)
         t0 = self.tick
         self._ensure_stand(index)
-        angles = [math.radians(a) for a in (0, 12, 24, 36)]
+        angles = self._door_angles(location)
         if closing:
             angles.reverse()
         points = [self._door_point(location, a) for a in angles]

@@ -319,7 +319,11 @@ def test_cortex_follow_has_the_papers_causal_chain() -> None:
     events = {c.event: c for c in ep.causal}
     abort = events["Robot.task_abort = following"]
     assert set(abort.causes) == {"Robot.path = unsafe", "Robot.battery = low"}
-    assert events["Robot.task = following"].causes == ("Speech.command = follow",)
+    # paper, Example 2: the therapist's command, and the therapist being detected
+    assert set(events["Robot.task = following"].causes) == {
+        "Speech.command = follow",
+        "Person_detected(therapist)",
+    }
     assert events["Robot.path = unsafe"].causes == ("Persons_in_view = 3",)
     assert len(events["Persons_in_view = 3"].causes) == 3
     assert events["Robot.task = alarm"].causes == ("Robot.task_abort = following",)
