@@ -666,9 +666,15 @@ def _grasp_records(
     out = []
     for s, e, change in changes:
         if change < 0:  # closing: the grasp happens when the fingers come to rest on the object
-            if opening[e] < params.gripper_empty_below:
-                state = "empty"  # the fingers met: nothing between them
+            if opening[e] < params.gripper_empty_below:  # the fingers met: nothing between them
+                if state == "holding":  # the object slipped out
+                    out.append(
+                        GraspRecord("release", held, float(t[e]), hand, episode_id=episode.meta.episode_id)
+                    )
+                state, held = "empty", ""
                 continue
+            if state == "holding":
+                continue  # tightening the grip on the object already held
             k, kind = e, "grasp"
         else:  # opening: the release happens as the fingers start to open
             k, kind = s, "release"

@@ -430,3 +430,18 @@ def test_segmentation_benchmark_smoke() -> None:
     figures = segmentation.run(quick=True)
     assert figures["samples"] > 10_000 and figures["records"] > 0
     assert figures["segment_samples_per_s_cpu"] > 0 and figures["peak_memory_mb_per_hour_episode"] > 0
+
+
+def test_tightening_a_grip_is_no_second_grasp_and_a_slip_is_a_release() -> None:
+    b = EpisodeBuilder(robot())
+    b.wait(0.5)
+    b.put_object("greencup", b.tcp_now("right"))
+    b.grasp("right", "greencup", close_to=0.6)
+    b.wait(0.3)
+    b.gripper("right", 0.4, 0.3)  # tighter
+    b.wait(0.3)
+    b.gripper("right", 0.0, 0.3)  # the cup slips out: the fingers meet
+    b.wait(0.5)
+    grasps = _of(segment_episode(b.build(), robot(), kitchen()), GraspRecord)
+    assert [(g.kind, g.object) for g in grasps] == [("grasp", "greencup"), ("release", "greencup")]
+    assert abs(grasps[1].t_happen - b.t + 0.5) <= 0.1
