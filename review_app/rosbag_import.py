@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import bz2
 import io
+import mmap
 import struct
 from collections import Counter, defaultdict
 from collections.abc import Callable, Iterator
@@ -183,7 +184,8 @@ class ImportReport:
 
     def lines(self) -> list[str]:
         """The report as lines for people."""
-        out = [f"source: {self.source} ({self.source_format}), {self.messages_read} messages read"]
+        unit = "low-level actions" if self.source_format == "alfred" else "messages"
+        out = [f"source: {self.source} ({self.source_format}), {self.messages_read} {unit} read"]
         for topic, typ, n in self.topics_used:
             out.append(f"  used    {topic} ({typ}, {n} messages)")
         for topic, typ, n in self.topics_ignored:
@@ -284,6 +286,7 @@ class _Ros1Source(_Source):
         from rosbags.rosbag1 import Reader, ReaderError
 
         self._reader: Any = None
+        self._cut = False
         try:
             reader = Reader(path)
             reader.open()
@@ -330,14 +333,15 @@ class _Ros1Source(_Source):
     def _scan(self, topics: set[str]) -> Iterator[tuple[_Conn, int, bytes]]:
         from rosbags.rosbag1.reader import Header, ReaderError, RecordType
 
-        data = self.path.read_bytes()
-        pos = data.index(b"\n") + 1
+        data = _map_file(self.path)
+        pos = data.find(b"\n") + 1
         n_chunks = 0
         last_t = 0
         while pos < len(data):
             try:
-                header, payload, pos = _read_record(data, pos, Header)
+                header, payload, pos, whole = _read_record(data, pos, Header)
             except _Truncated:
+                self._cut = True
                 break
             except ReaderError as exc:
                 self.warnings.append(f"stopped at byte {pos}: damaged record ({exc})")
@@ -346,6 +350,7 @@ class _Ros1Source(_Source):
             if op == RecordType.CHUNK:
                 compression = header.get_string("compression")
                 inner, complete = _decompress(compression, payload)
+                complete = complete and whole
                 if inner is None:
                     raise EpisodeFileError(f"{self.path}: chunk compression {compression!r} is not supported")
                 n_chunks += 1
@@ -353,6 +358,7 @@ class _Ros1Source(_Source):
                     last_t = t_ns
                     yield conn, t_ns, raw
                 if not complete:
+                    self._cut = True
                     break
             elif op == RecordType.CONNECTION:
                 self._add_connection(header, payload, Header)
@@ -362,9 +368,15 @@ class _Ros1Source(_Source):
                     self.connections[conn_id].count += 1
                     if self.connections[conn_id].topic in topics:
                         yield self.connections[conn_id], header.get_time("time"), payload
+        recovered = sum(c.count for c in self.connections.values())
+        ending = (
+            f"the file ends inside a record at byte {len(data)}"
+            if pos >= len(data) and self._cut
+            else f"stopped at byte {pos} of {len(data)}"
+        )
         self.warnings.append(
-            f"recovered {sum(c.count for c in self.connections.values())} messages from {n_chunks} chunks "
-            f"(last at {last_t * 1e-9:.3f} s); anything after byte {pos} of {len(data)} is lost"
+            f"recovered {recovered} messages from {n_chunks} chunks, the last at {last_t * 1e-9:.3f} s "
+            f"({ending}); what was recorded after it is lost"
         )
 
     def _add_connection(self, header: Any, payload: bytes, header_cls: Any) -> None:
@@ -386,7 +398,7 @@ class _Ros1Source(_Source):
         pos = 0
         while pos < len(inner):
             try:
-                header, payload, pos = _read_record(inner, pos, header_cls)
+                header, payload, pos, _ = _read_record(inner, pos, header_cls)
             except (_Truncated, ReaderError):
                 return
             op = header.get_uint8("op")
@@ -402,11 +414,20 @@ class _Ros1Source(_Source):
                     yield conn, header.get_time("time"), payload
 
 
+def _map_file(path: Path) -> Any:
+    """The file's bytes, memory-mapped (a large log is not read into memory)."""
+    with path.open("rb") as f:
+        if path.stat().st_size == 0:
+            return b""
+        return mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+
+
 class _Truncated(Exception):
     pass
 
 
-def _read_record(data: bytes, pos: int, header_cls: Any) -> tuple[Any, bytes, int]:
+def _read_record(data: bytes, pos: int, header_cls: Any) -> tuple[Any, bytes, int, bool]:
+    """Header, data, next position and whether the record is whole (only a chunk may be cut)."""
     if pos + 4 > len(data):
         raise _Truncated
     (hlen,) = struct.unpack_from("<I", data, pos)
@@ -417,9 +438,9 @@ def _read_record(data: bytes, pos: int, header_cls: Any) -> tuple[Any, bytes, in
     (dlen,) = struct.unpack_from("<I", data, end)
     if end + 4 + dlen > len(data):
         if header.get_uint8("op") == 5:  # a chunk cut off: hand back what is there
-            return header, data[end + 4 :], len(data)
+            return header, data[end + 4 :], len(data), False
         raise _Truncated
-    return header, data[end + 4 : end + 4 + dlen], end + 4 + dlen
+    return header, data[end + 4 : end + 4 + dlen], end + 4 + dlen, True
 
 
 def _parse_header_block(block: bytes, header_cls: Any) -> Any:
@@ -498,8 +519,8 @@ class _McapSource(_Source):
 
     def messages(self, topics: set[str]) -> Iterator[tuple[_Conn, int, bytes]]:
         for file_index, path in enumerate(self._files):
-            data = path.read_bytes()
-            if not data.startswith(_MCAP_MAGIC):
+            data = _map_file(path)
+            if data[: len(_MCAP_MAGIC)] != _MCAP_MAGIC:
                 raise EpisodeFileError(f"{path}: not an MCAP file (bad magic)")
             state = {"complete": False, "cut": ""}
             for op, body in _mcap_records(data, len(_MCAP_MAGIC), state):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -60,6 +59,14 @@ def ros1_store():
 @pytest.fixture(scope="module")
 def robot():
     return load_robot()
+
+
+@pytest.fixture(scope="module")
+def real(robot):
+    """The real PR2 bag imported once for the tests that only look at the result."""
+    if not REAL_BAG.is_file():
+        pytest.skip("real PR2 bag not present")
+    return import_rosbag(REAL_BAG, robot=robot)
 
 
 # ----------------------------------------------------------------- the pick
@@ -138,13 +145,24 @@ def _messages(store, *, ros1: bool, names=tuple(PR2_LOG_JOINTS), traj=None):
 
 
 def write_ros1_bag(
-    path: Path, messages=None, *, msgdefs: dict[str, tuple[str, str]] | None = None, store=None
+    path: Path,
+    messages=None,
+    *,
+    msgdefs: dict[str, tuple[str, str]] | None = None,
+    store=None,
+    compression: str = "",
+    chunk_bytes: int = 0,
 ) -> Path:
     from rosbags.rosbag1 import Writer
 
     store = store or ros1_store()
     messages = messages if messages is not None else _messages(store, ros1=True)
-    with Writer(path) as writer:
+    writer = Writer(path)
+    if compression:
+        writer.set_compression(getattr(Writer.CompressionFormat, compression.upper()))
+    if chunk_bytes:
+        writer.chunk_threshold = chunk_bytes
+    with writer:
         conns = {}
         for topic, typ, ts, msg in messages:
             if topic not in conns:
@@ -233,8 +251,8 @@ def narrate_grasp(records):
 
 # ----------------------------------------------------------------- real bag
 @needs_real_bag
-def test_real_pr2_bag_accounts_for_all_45_joints(robot):
-    result = import_rosbag(REAL_BAG, robot=robot)
+def test_real_pr2_bag_accounts_for_all_45_joints(robot, real):
+    result = real
     rep, ep = result.report, result.episode
     assert len(rep.joints_imported) + len(rep.joints_unknown) == 45
     assert len(rep.joints_unknown) == 19 and "fl_caster_rotation_joint" in rep.joints_unknown
@@ -256,8 +274,8 @@ def test_real_pr2_bag_accounts_for_all_45_joints(robot):
 
 
 @needs_real_bag
-def test_real_pr2_bag_invents_no_grasp(robot):
-    ep = import_rosbag(REAL_BAG, robot=robot).episode
+def test_real_pr2_bag_invents_no_grasp(robot, real):
+    ep = real.episode
     for hand in ("left", "right"):
         opening = robot.gripper_opening(ep.joint_names, ep.joint_positions, hand)
         assert opening.min() > 0.85  # open all the time
@@ -279,11 +297,11 @@ def test_real_bag_odometry_source(robot, tmp_path):
 
 
 @needs_real_bag
-def test_real_bag_cut_off_opens_up_to_last_message(robot, tmp_path):
+def test_real_bag_cut_off_opens_up_to_last_message(robot, real, tmp_path):
     data = REAL_BAG.read_bytes()
     cut = tmp_path / "cut.bag"
     cut.write_bytes(data[: int(len(data) * 0.6)])
-    full = import_rosbag(REAL_BAG, robot=robot).episode
+    full = real.episode
     result = import_rosbag(cut, robot=robot)
     ep = result.episode
     assert 0.4 * full.n_samples < ep.n_samples < 0.7 * full.n_samples
@@ -534,14 +552,19 @@ def test_zero_header_stamps_fall_back_to_record_time(robot, tmp_path):
     assert any("400 joint-state messages had no header stamp" in w for w in ep.warnings)
 
 
-def test_synthetic_bag_cut_off_mid_chunk(robot, tmp_path):
-    bag = write_ros1_bag(tmp_path / "pick.bag")
+@pytest.mark.parametrize("compression", ["", "bz2", "lz4"])
+def test_synthetic_bag_cut_off_mid_chunk(compression, robot, tmp_path):
+    bag = write_ros1_bag(tmp_path / "pick.bag", compression=compression, chunk_bytes=64 * 1024)
+    full = import_rosbag(bag, robot=robot).episode
     data = bag.read_bytes()
     cut = tmp_path / "cut.bag"
     cut.write_bytes(data[: len(data) // 2])
     ep = import_rosbag(cut, robot=robot).episode
     assert 100 < ep.n_samples < 400
+    assert np.array_equal(ep.t, full.t[: ep.n_samples])
+    assert np.allclose(ep.joint_positions, full.joint_positions[: ep.n_samples])
     assert any("cut off" in w for w in ep.warnings)
+    assert any("the file ends inside a record" in w for w in ep.warnings)
 
 
 def test_ros2_mcap_bag_cut_off(robot, tmp_path):
@@ -658,15 +681,11 @@ def test_clock_is_strictly_increasing_whatever_the_stamps(stamps):
     assert np.abs(np.array(ns) * 1e-9 - t[np.searchsorted(t, np.array(ns) * 1e-9 - 1e-6)]).max() < 1e-6
 
 
-def test_example_bag_copy_is_untouched(tmp_path):
-    """The import never writes to its source."""
-    if not REAL_BAG.is_file():
-        pytest.skip("real PR2 bag not present")
-    copy = tmp_path / "r.bag"
-    shutil.copy(REAL_BAG, copy)
-    before = copy.read_bytes()
-    import_rosbag(copy)
-    assert copy.read_bytes() == before
+def test_the_source_is_never_written(robot, tmp_path):
+    bag = write_ros1_bag(tmp_path / "pick.bag")
+    before = bag.read_bytes()
+    import_rosbag(bag, robot=robot)
+    assert bag.read_bytes() == before
 
 
 def test_ros2_bag_without_stored_definitions_uses_standard_types(robot, tmp_path):
@@ -695,10 +714,10 @@ def test_benchmark_smoke():
 
 
 @needs_real_bag
-def test_real_bag_round_trips_and_replays(robot, tmp_path):
+def test_real_bag_round_trips_and_replays(robot, real, tmp_path):
     episode_io = pytest.importorskip("review_app.episode_io")
     replay_mod = pytest.importorskip("review_app.replay")
-    ep = import_rosbag(REAL_BAG, robot=robot).episode
+    ep = real.episode
     path = tmp_path / "pr2.mcap"
     episode_io.write_episode(ep, path)
     back = episode_io.read_episode(path, robot=robot)
@@ -726,3 +745,19 @@ def test_joint_states_split_over_two_publishers(robot, tmp_path):
     assert opening[0] > 0.85 and 0.3 < opening[-1] < 0.45
     _, grasps = segment_grasps(ep, robot)
     assert len(grasps) == 1
+
+
+def test_non_ros_encoded_joint_states_are_refused(robot, tmp_path):
+    """An MCAP whose joint states are JSON (say, from a web tool): refused, naming the encoding."""
+    from mcap.writer import Writer
+
+    path = tmp_path / "json.mcap"
+    with path.open("wb") as f:
+        writer = Writer(f)
+        writer.start(profile="", library="web-tool")
+        sid = writer.register_schema(name="JointState", encoding="jsonschema", data=b"{}")
+        cid = writer.register_channel(topic="/joint_states", message_encoding="json", schema_id=sid)
+        writer.add_message(cid, log_time=1, data=b'{"name": ["a"], "position": [0]}', publish_time=1)
+        writer.finish()
+    with pytest.raises(EpisodeFileError, match="message encoding 'json' is not ROS"):
+        import_rosbag(path, robot=robot)

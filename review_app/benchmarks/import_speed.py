@@ -188,8 +188,10 @@ def coverage(traj_path: Path, *, work_dir: Path) -> dict[str, Any]:
     return {"counts": counts, "steps": len(spans), "steps_told": steps_told, "plan_steps": len(ep.plan)}
 
 
-def _coverage_figures() -> dict[str, float | str]:
+def _coverage_figures(quick: bool) -> dict[str, float | str]:
     samples = sorted(ALFRED_DIR.glob("*.traj_data.json")) if ALFRED_DIR.is_dir() else []
+    if quick:
+        samples = samples[:1]
     if not samples:
         return {"alfred_note": f"no ALFRED samples in {ALFRED_DIR}"}
     try:
@@ -224,5 +226,5 @@ def _coverage_figures() -> dict[str, float | str]:
 
 def run(*, quick: bool = False) -> dict[str, float | str]:
     figures = _speed(quick)
-    figures.update(_coverage_figures())
+    figures.update(_coverage_figures(quick))
     return figures
