@@ -761,3 +761,25 @@ def test_non_ros_encoded_joint_states_are_refused(robot, tmp_path):
         writer.finish()
     with pytest.raises(EpisodeFileError, match="message encoding 'json' is not ROS"):
         import_rosbag(path, robot=robot)
+
+
+def test_rename_maps_log_names_onto_the_urdf(robot, tmp_path):
+    """A log that calls the head tilt joint differently: [joint_states.rename] maps it."""
+    names = tuple("acme_head_tilt" if n == "head_tilt_joint" else n for n in PR2_LOG_JOINTS)
+    traj = pick_trajectory(names)
+    traj["q"][:, names.index("acme_head_tilt")] = 0.4
+    bag = write_ros1_bag(tmp_path / "r.bag", _messages(ros1_store(), ros1=True, names=names, traj=traj))
+    cfg = tmp_path / "topics.toml"
+    text = Path(load_topic_config().path).read_text()
+    cfg.write_text(
+        text.replace("[joint_states.rename]\n", '[joint_states.rename]\nacme_head_tilt = "head_tilt_joint"\n')
+    )
+    rep = import_rosbag(bag, robot=robot, topics=cfg)
+    assert (
+        "head_tilt_joint" in rep.report.joints_imported and "acme_head_tilt" not in rep.report.joints_unknown
+    )
+    assert np.allclose(rep.episode.joint("head_tilt_joint"), 0.4)
+    plain = import_rosbag(bag, robot=robot)
+    assert (
+        "acme_head_tilt" in plain.report.joints_unknown and "head_tilt_joint" in plain.report.joints_neutral
+    )
