@@ -20,4 +20,5 @@ BENCH_MODULES: tuple[str, ...] = (
     "spatial_usage",
     "narrate_speed",
     "import_speed",
+    "voice_speed",
 )
