@@ -566,13 +566,13 @@ class Memory:
         if not replace and self._has_episode(eid):
             raise self._already(eid)
         if robot is None:
-            robot = _robot_for(episode.meta)
+            robot = _robot_for(episode.meta, source_path)
         if kitchen is None:
-            kitchen = _kitchen_for(episode.meta)
+            kitchen = _kitchen_for(episode.meta, source_path)
         if progress:
             progress("segment", 0, 1)
         t0 = time.perf_counter()
-        records = segment_episode(episode, robot, kitchen)
+        records = segment_episode(episode, robot, kitchen, progress=progress)
         segment_s = time.perf_counter() - t0
         if progress:
             progress("segment", 1, 1)
@@ -1039,17 +1039,29 @@ def _with_episode(r: Record, episode_id: str) -> Record:
     return dataclasses.replace(r, episode_id=episode_id)
 
 
-def _robot_for(meta: EpisodeMeta) -> Robot:
+def _beside(name: str, source_path: str | Path | None) -> str:
+    """A relative path in the metadata is relative to the episode file when it exists there."""
+    path = Path(name)
+    if source_path is not None and not path.is_absolute():
+        candidate = Path(source_path).parent / path
+        if candidate.exists():
+            return str(candidate)
+    return name
+
+
+def _robot_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Robot:
+    """The robot the metadata names: "pr2" (or none) is the bundled PR2, else a description path."""
     from .robot import load_robot
 
     if meta.robot in ("", "pr2"):
         return load_robot()
-    return load_robot(meta.robot)
+    return load_robot(_beside(meta.robot, source_path))
 
 
-def _kitchen_for(meta: EpisodeMeta) -> Kitchen | None:
+def _kitchen_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Kitchen | None:
+    """The kitchen the metadata names (bundled name or map folder); None when it names none."""
     from .kitchen import load_kitchen
 
     if not meta.map:
         return None
-    return load_kitchen(meta.map)
+    return load_kitchen(_beside(meta.map, source_path))

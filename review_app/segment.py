@@ -24,7 +24,7 @@ inside motions and at event times).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -710,6 +710,7 @@ def segment_episode(
     *,
     params: SegmentParams = SegmentParams(),  # noqa: B008 (frozen, immutable)
     action_table: ActionTable | None = None,
+    progress: Callable[[str, int, int], None] | None = None,
 ) -> list[Record]:
     """All episodic-memory records of one episode, in time order.
 
@@ -720,18 +721,28 @@ def segment_episode(
             of the dynamic objects map where the episode has no object states.
         params: thresholds of the state machines.
         action_table: the look-up table of action parameters (default: bundled).
+        progress: called as ``progress("segment", done, total)`` after each stage.
     """
     table = action_table if action_table is not None else load_action_table()
     records: list[Record] = list(_action_records(episode, table))
     if episode.n_samples == 0:
         return sort_records(records)
+    total = 1 + 2 * len(robot.hands)
+
+    def done(k: int) -> None:
+        if progress is not None:
+            progress("segment", k, total)
+
     if episode.base_targets:
         records.extend(_platform_from_targets(episode, params))
     else:
         records.extend(_platform_from_poses(episode, params))
+    done(1)
     kin = _Kinematics(robot, episode)
     objects = _ObjectMap(episode, kitchen)
-    for hand in robot.hands:
+    for k, hand in enumerate(robot.hands):
         records.extend(_end_effector_records(episode, kin, hand, kitchen, params))
+        done(2 + 2 * k)
         records.extend(_grasp_records(episode, kin, robot, hand, objects, params))
+        done(3 + 2 * k)
     return sort_records(records)
