@@ -160,6 +160,14 @@ class ArmIK:
             q[self._bounded_q] = np.clip(q[self._bounded_q], self._lower, self._upper)
         return IKResult(q, False, pos_err, rot_err, it + 1)
 
+    def _walk(self, q_seed: np.ndarray, target: pin.SE3, steps: int = 5) -> IKResult:
+        """Solve for ``target`` by following a straight TCP path from the seed's pose."""
+        start = self.tcp_pose(q_seed)
+        q = np.array(q_seed, dtype=float)
+        for k in range(1, steps):
+            q = self.solve(q, pin.SE3.Interpolate(start, target, k / steps), max_iterations=60).q
+        return self.solve(q, target)
+
     def reach(
         self,
         q_seed: np.ndarray,
@@ -191,6 +199,9 @@ class ArmIK:
             for pitch in pitches_rad:
                 target = pin.SE3(grasp_rotation(approach_xy, pitch), np.asarray(position, dtype=float))
                 result = self.solve(seeds[-1], target)
+                if not result.converged and attempt == 0:
+                    # Walk there from the seed in small steps: stays on the seed's arm branch.
+                    result = self._walk(seeds[-1], target)
                 if result.converged:
                     return IKResult(
                         result.q,

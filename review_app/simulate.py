@@ -1181,7 +1181,7 @@ class _Run:
             hand, p + np.array([0.0, 0.0, 0.10]), approach, f"above the place on {location}", pitch, q_place
         )
         q_back = self._ik(
-            hand, p - np.r_[approach * 0.12, -0.04], approach, f"the retreat from {location}", pitch, q_place
+            hand, p - np.r_[approach * 0.04, -0.10], approach, f"the retreat from {location}", pitch, q_place
         )
         self._arm_to(hand, q_above, min_s=1.0)
         self._arm_to(hand, q_place, min_s=1.0, speed=0.5)
@@ -1340,7 +1340,7 @@ class _Run:
         half_face = float(np.abs((corners - center) @ left).max())
         shoulder = self.pose[:2] + left * self.shared.shoulder_y[hand]
         lat0 = float((shoulder - center) @ left)
-        span = min(0.15, max(0.05, half_face - 0.08))
+        span = min(0.12, max(0.05, half_face - 0.08))
         lat0 = (
             float(np.clip(lat0, -half_face + span + 0.05, half_face - span - 0.05))
             if half_face > span + 0.05

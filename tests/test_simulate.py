@@ -155,6 +155,20 @@ def test_grasped_object_follows_tcp_within_1cm(name: str, robot: Robot) -> None:
         assert err.max() < 0.01, f"{obj} is {err.max() * 100:.1f} cm from the {hand} TCP"
 
 
+@pytest.mark.parametrize("name", FIXED + ["day"])
+def test_hands_never_sink_into_a_table_top(name: str, robot: Robot) -> None:
+    ep = episode_of(name)
+    kitchen = kitchen_of(ep)
+    q = robot.configurations(ep.joint_names, ep.joint_positions[::5], ep.base_poses[::5])
+    for hand in robot.hands:
+        tcp = robot.tcp_positions(q, hand)
+        for f in kitchen.facilities.values():
+            if f.container:
+                continue  # hands reach into fridges and cupboards
+            over = np.array([f.contains(x, y) for x, y in tcp[:, :2]])
+            assert (tcp[over, 2] >= f.height - 0.01).all(), f"{hand} hand inside {f.name}"
+
+
 @pytest.mark.parametrize("name", FIXED)
 def test_an_instance_of_every_object_at_the_start(name: str) -> None:
     ep = episode_of(name)
