@@ -612,7 +612,7 @@ def import_alfred(
         if f.stand is None:
             f.stand = (float(bases[-1, 0]), float(bases[-1, 1]), float(bases[-1, 2]))
     name = _map_name(doc, path)
-    map_dir = _write_map(Path(map_root), name, world, objects_initial, bases, cfg)
+    map_dir = _write_map(Path(map_root).resolve(), name, world, objects_initial, bases, cfg)
     notes.append(f"map: {map_dir} ({len(world.facilities)} facilities, {len(objects_initial)} objects)")
 
     initial_states = [

@@ -373,3 +373,10 @@ def test_imported_episode_ingests_narrates_and_replays(robot, tmp_path):
     assert "pot" in texts[1] and "counter" in texts[1] and "sink" in texts[3]
     replay = replay_mod.Replay(ep, robot)
     assert replay.t_start == pytest.approx(ep.t[0])
+
+
+@needs_samples
+def test_map_path_in_the_metadata_is_absolute(robot, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    ep = import_alfred(SAMPLES[0], map_root="rel", robot=robot).episode
+    assert Path(ep.meta.map).is_absolute() and Path(ep.meta.map).is_dir()
