@@ -11,7 +11,7 @@ Layout (MCAP profile ``ros2``):
   (:class:`BaseTarget`): JSON messages with JSON-schema schemas.
 * A metadata record ``review_app.episode``: the :class:`EpisodeMeta` fields
   (``start_time`` as ``start_time_ns``), ``base_frame``, ``base_yaw``
-  (``wrapped`` or ``continuous``, with ``base_yaw_first_turn``) and
+  (``wrapped`` or ``continuous``, with ``base_yaw_turns``) and
   ``format_version``.
 
 Both ROS 2 schemas carry the full concatenated message definition, so
@@ -302,28 +302,50 @@ def _unwrap_steps(wrapped: np.ndarray) -> np.ndarray:
 
 
 def _yaw_from_quaternion(
-    qx: np.ndarray, qy: np.ndarray, qz: np.ndarray, qw: np.ndarray, *, first_turn: int = 0
+    qx: np.ndarray, qy: np.ndarray, qz: np.ndarray, qw: np.ndarray, *, turns: dict[int, int] | None = None
 ) -> np.ndarray:
     """Continuous yaw (radians) from quaternions, on the file's yaw grid.
 
-    The first sample lies in [-pi, pi) plus ``first_turn`` whole turns.
+    Unwrapped from a first sample in [-pi, pi); ``turns`` (sample index ->
+    whole turns added from there on) restores what unwrapping cannot know.
     """
     yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-    steps = _unwrap_steps(_wrap_steps(_yaw_steps(yaw))) + first_turn * _YAW_TURN
+    steps = _unwrap_steps(_wrap_steps(_yaw_steps(yaw)))
+    if turns:
+        extra = np.zeros(steps.shape[0], dtype=np.int64)
+        for i, k in turns.items():
+            if 0 <= i < extra.shape[0]:
+                extra[i] += k
+        steps = steps + np.cumsum(extra) * _YAW_TURN
     return steps.astype(np.float64) * YAW_STEP_RAD
+
+
+def _parse_turns(text: str) -> dict[int, int]:
+    out = {}
+    for item in filter(None, text.split(",")):
+        i, k = item.split(":")
+        out[int(i)] = int(k)
+    return out
 
 
 def _yaw_mode(theta: np.ndarray) -> dict[str, str]:
     """How the episode keeps its yaw, so that reading gives the same numbers back.
 
     ``wrapped``: every sample in [-pi, pi] (read back in [-pi, pi)).
-    ``continuous``: unwrapped; the first sample's whole turns are kept too.
+    ``continuous``: unwrapped; ``base_yaw_turns`` lists the samples
+    (``index:turns``) where unwrapping from [-pi, pi) would not give the
+    episode's own numbers: the first sample's whole turns, jumps over pi.
     """
     steps = _yaw_steps(theta)
     if steps.size == 0 or np.all(np.abs(steps) <= _YAW_TURN // 2):
         return {"base_yaw": "wrapped"}
-    turn = (int(steps[0]) - int(_wrap_steps(steps[:1])[0])) // _YAW_TURN
-    return {"base_yaw": "continuous", "base_yaw_first_turn": str(turn)}
+    unwrapped = _unwrap_steps(_wrap_steps(steps))
+    turns = np.diff(np.concatenate([[0], (steps - unwrapped) // _YAW_TURN]))
+    where = np.flatnonzero(turns)
+    mode = {"base_yaw": "continuous"}
+    if where.size:
+        mode["base_yaw_turns"] = ",".join(f"{i}:{turns[i]}" for i in where)
+    return mode
 
 
 # -------------------------------------------------------------------- CDR
@@ -1752,11 +1774,11 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
         js_ns, positions = js_ns[:keep], positions[:keep]
     meta_items = s.meta or {}
     try:
-        first_turn = int(meta_items.get("base_yaw_first_turn", "0"))
+        turns = _parse_turns(meta_items.get("base_yaw_turns", ""))
     except ValueError:
-        raise EpisodeFileError(f"{name}: metadata base_yaw_first_turn is not an integer") from None
+        raise EpisodeFileError(f"{name}: metadata base_yaw_turns is not a list of index:turns") from None
     wrapped = meta_items.get("base_yaw") == "wrapped"
-    yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], first_turn=first_turn)
+    yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], turns=turns)
     if js_ns.shape == tf_ns.shape and np.array_equal(js_ns, tf_ns):
         base = np.column_stack([xf[:, 0], xf[:, 1], yaw])
     else:

@@ -19,7 +19,7 @@ from mcap_ros2.writer import Writer as Ros2Writer
 
 import review_app.episode_io as episode_io
 from review_app.cli import main
-from review_app.episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
+from review_app.episode import OUTCOMES, BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
 from review_app.episode_io import (
     JOINT_STATE_MSGDEF,
     TF_MESSAGE_MSGDEF,
@@ -164,6 +164,73 @@ def test_yaw_grid_is_a_fixed_point(theta0, dtheta):
     assert abs(math.remainder(yaw[0] - theta0, 2 * math.pi)) <= YAW_STEP_RAD
     again = episode_io._wrap_steps(episode_io._yaw_steps(yaw))
     np.testing.assert_array_equal(again, steps)
+
+
+_text = st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=12)
+
+
+@st.composite
+def episodes(draw):
+    n = draw(st.integers(1, 40))
+    names = tuple(draw(st.lists(_text, max_size=4, unique=True)))
+    t0 = draw(st.floats(1e9, 2e9))
+    gaps = draw(st.lists(st.floats(1e-6, 5.0), min_size=n - 1, max_size=n - 1))
+    t = t0 + np.concatenate([[0.0], np.cumsum(gaps)])
+    finite = st.floats(-1e6, 1e6, allow_nan=False)
+    positions = np.array(
+        draw(st.lists(st.lists(finite, min_size=len(names), max_size=len(names)), min_size=n, max_size=n))
+    )
+    base = np.array(draw(st.lists(st.tuples(finite, finite, st.floats(-20.0, 20.0)), min_size=n, max_size=n)))
+    times = st.floats(t0 - 100.0, float(t[-1]) + 100.0)
+    plan = tuple(
+        PlanStep(name, tuple(params), a, a + d, outcome)
+        for name, params, a, d, outcome in draw(
+            st.lists(
+                st.tuples(
+                    _text, st.lists(_text, max_size=3), times, st.floats(0.0, 50.0), st.sampled_from(OUTCOMES)
+                ),
+                max_size=4,
+            )
+        )
+    )
+    objects = tuple(
+        ObjectState(tt, name, (x, y, z), fac, ch, held, kind)
+        for tt, name, x, y, z, fac, ch, held, kind in draw(
+            st.lists(st.tuples(times, _text, finite, finite, finite, _text, _text, _text, _text), max_size=4)
+        )
+    )
+    causal = tuple(
+        CausalEvent(tt, e, tuple(c))
+        for tt, e, c in draw(st.lists(st.tuples(times, _text, st.lists(_text, max_size=2)), max_size=3))
+    )
+    targets = tuple(
+        BaseTarget(tt, x, y, th)
+        for tt, x, y, th in draw(st.lists(st.tuples(times, finite, finite, finite), max_size=3))
+    )
+    meta = EpisodeMeta(
+        draw(_text), draw(_text), draw(_text), draw(_text), draw(_text), float(t[0]), "UTC", draw(_text)
+    )
+    return Episode(
+        meta, t, names, positions.reshape(n, len(names)), base.reshape(n, 3), plan, objects, causal, targets
+    )
+
+
+@settings(max_examples=40, deadline=None)
+@given(episodes())
+def test_any_episode_reaches_a_fixed_point_after_one_round_trip(tmp_path_factory, ep):
+    folder = tmp_path_factory.mktemp("rt")
+    write_episode(ep, folder / "a.mcap")
+    once = read_episode(folder / "a.mcap")
+    np.testing.assert_array_equal(once.t, ep.t)  # epoch times: exact
+    np.testing.assert_array_equal(once.joint_positions, ep.joint_positions)
+    np.testing.assert_array_equal(once.base_poses[:, :2], ep.base_poses[:, :2])
+    heading = np.angle(np.exp(1j * (once.base_poses[:, 2] - ep.base_poses[:, 2])))
+    assert np.all(np.abs(heading) <= YAW_STEP_RAD)
+    assert once.plan == ep.plan and once.objects == ep.objects
+    assert once.causal == ep.causal and once.base_targets == ep.base_targets
+    assert once.meta == ep.meta and once.joint_names == ep.joint_names
+    write_episode(once, folder / "b.mcap")
+    assert (folder / "a.mcap").read_bytes() == (folder / "b.mcap").read_bytes()
 
 
 # ----------------------------------------------------- standard readers
