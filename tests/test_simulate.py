@@ -114,6 +114,16 @@ def test_samples_at_100_hz_with_required_joints(name: str, robot: Robot) -> None
 
 
 @pytest.mark.parametrize("name", FIXED + ["day"])
+def test_motion_is_smooth_no_teleports(name: str) -> None:
+    ep = episode_of(name)
+    step = np.abs(np.diff(ep.joint_positions, axis=0)).max(axis=0)
+    assert step.max() < 0.05  # < 5 rad/s on any joint, grippers included
+    arm = [j for j, n in enumerate(ep.joint_names) if "gripper" not in n]
+    assert step[arm].max() < 0.02  # arms under 2 rad/s
+    assert np.hypot(*np.diff(ep.base_poses[:, :2], axis=0).T).max() < 0.006  # base under 0.6 m/s
+
+
+@pytest.mark.parametrize("name", FIXED + ["day"])
 def test_joint_limits_respected(name: str, robot: Robot) -> None:
     ep = episode_of(name)
     for j, joint in enumerate(ep.joint_names):
