@@ -582,7 +582,7 @@ def _base_frame_for(robot: str) -> str:
         try:
             with path.open("rb") as f:
                 frame = tomllib.load(f).get("base_frame")
-        except (OSError, tomllib.TOMLDecodeError):
+        except (OSError, ValueError, tomllib.TOMLDecodeError):
             continue
         if isinstance(frame, str) and frame:
             return frame
