@@ -231,8 +231,11 @@ def test_seeds_vary() -> None:
 
 def test_start_time_defaults_to_the_scenario_date_and_can_be_set() -> None:
     ep = episode_of("pick_and_place")
-    assert ep.t_start == ep.meta.start_time == 1490757880.0
+    assert ep.t_start == ep.meta.start_time == pytest.approx(1490757883.401)
     assert ep.meta.timezone == "America/New_York"
+    # the paper's record: "grasp vitaliscereal 1490757888 03/28/17 23:24:48.011"
+    grasp = next(s for s in ep.objects if s.name == "vitaliscereal" and s.held_by)
+    assert grasp.t == pytest.approx(1490757888.011, abs=1e-3)
     moved = simulate("pick_and_place", start_time=1.7e9)
     assert moved.t_start == 1.7e9
     assert [s.t_start - moved.t_start for s in moved.plan] == pytest.approx(
