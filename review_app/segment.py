@@ -57,8 +57,11 @@ _TYPE_ORDER = {"action": 0, "platform": 1, "endEffector": 2, "grasp": 3, "releas
 class SegmentParams:
     """Thresholds of the segmentation state machines (SI units)."""
 
-    #: Span of the moving average that smooths joint, gripper and base speeds.
+    #: Span over which joint, gripper and base speeds are averaged.
     velocity_window_s: float = 0.1
+    #: Rest thresholds rise to this many times the estimated sensor-noise level
+    #: (0 for noise-free logs; the estimate assumes each part is still 10% of the time).
+    noise_margin: float = 1.5
     # --- TCP motion, found in joint space
     #: Arm joint velocity (norm over the hand's chain, torso included) above this, smoothed: the TCP moves.
     arm_speed_start_rad_s: float = 0.05
@@ -177,27 +180,29 @@ def _motion_runs(
     smooth: np.ndarray,
     *,
     start: float,
-    rest: float,
+    rest_raw: float,
+    rest_smooth: float,
     merge_gap_s: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Sample-index intervals [a, b] where a rate signal shows motion.
 
-    ``raw[k]`` (and its moving average ``smooth[k]``) describes the step
-    between samples k and k+1. Hysteresis: a run of steps whose raw or smooth
-    rate exceeds ``rest`` counts if somewhere its smooth rate exceeds
-    ``start``; its ends are trimmed to the first and last step whose raw rate
-    exceeds ``rest``; runs separated by less than ``merge_gap_s`` merge.
-    Returns sample indices (a, b), b > a: the motion spans t[a]..t[b].
+    ``raw[k]`` (and its smoothed version ``smooth[k]``) describes the step
+    between samples k and k+1. Hysteresis: a run of steps whose raw rate
+    exceeds ``rest_raw`` or smooth rate exceeds ``rest_smooth`` counts if
+    somewhere its smooth rate exceeds ``start``; its ends are trimmed to the
+    first and last step whose raw rate exceeds ``rest_raw``; runs separated by
+    less than ``merge_gap_s`` merge. Returns sample indices (a, b), b > a: the
+    motion spans t[a]..t[b].
     """
     empty = np.zeros(0, dtype=np.int64)
     if raw.shape[0] == 0:
         return empty, empty
-    raw_moving = raw > rest
-    starts, stops = _runs(raw_moving | (smooth > rest))
+    raw_moving = raw > rest_raw
+    starts, stops = _runs(raw_moving | (smooth > rest_smooth))
     if starts.size == 0:
         return empty, empty
-    # between runs the smooth rate is at most ``rest`` < ``start``, so the
-    # maximum from one run's start to the next is the run's own maximum
+    # between runs the smooth rate is at most ``rest_smooth`` < ``start``, so
+    # the maximum from one run's start to the next is the run's own maximum
     keep = np.maximum.reduceat(smooth, starts) > start
     starts, stops = starts[keep], stops[keep]
     raw_idx = np.flatnonzero(raw_moving)
@@ -212,6 +217,74 @@ def _motion_runs(
         a = a[np.concatenate(([True], split))]
         b = b[np.concatenate((split, [True]))]
     return a.astype(np.int64), b.astype(np.int64)
+
+
+#: 99.9th over 10th percentile of the norm of d Gaussian noise components (chi
+#: distribution with d degrees of freedom), d = 1 .. 16 (scipy.stats.chi.ppf).
+_CHI_RATIO = (
+    26.186,
+    8.097,
+    5.276,
+    4.167,
+    3.569,
+    3.192,
+    2.93,
+    2.736,
+    2.586,
+    2.466,
+    2.368,
+    2.285,
+    2.214,
+    2.153,
+    2.1,
+    2.053,
+)
+
+
+def _chi_ratio(dims: int) -> float:
+    return _CHI_RATIO[min(max(dims, 1), len(_CHI_RATIO)) - 1]
+
+
+def _noise_floor(rate: np.ndarray, dims: int, factor: float) -> float:
+    """Rate below which ``rate`` is likely sensor noise, 0 for clean logs.
+
+    Assumes the part is still at least 10% of the time: the 10th percentile
+    of the rate is then noise, and noise stays below ``_chi_ratio`` times it
+    99.9% of the time; ``factor`` adds margin.
+    """
+    if rate.shape[0] < 20:
+        return 0.0
+    sample = rate[:: max(1, rate.shape[0] // 50_000)]
+    p10 = float(np.percentile(sample, 10))
+    return factor * _chi_ratio(dims) * p10 if p10 > 0 else 0.0
+
+
+def _levels(
+    raw: np.ndarray, smooth: np.ndarray, dims: int, *, start: float, rest: float, factor: float
+) -> tuple[float, float, float]:
+    """(start, raw rest, smooth rest) thresholds raised above the noise of the signals."""
+    rest_raw = max(rest, _noise_floor(np.abs(raw), dims, factor))
+    rest_smooth = max(rest, _noise_floor(np.abs(smooth), dims, factor))
+    return max(start, 1.5 * rest_smooth), rest_raw, rest_smooth
+
+
+def _windowed_rate(values: np.ndarray, cols: list[int] | None, t: np.ndarray, width: int) -> np.ndarray:
+    """Per step, the norm of the displacement over ``width`` steps around it, per second.
+
+    Noise averages out (a displacement over ``width`` steps has the noise of
+    one step), unlike a moving average of step speeds, which noise biases up.
+    """
+    n = t.shape[0]
+    w = max(1, min(width, n - 1))
+    norm2 = _step_norm2(values, cols, lag=w) if cols is not None else (values[w:] - values[:-w]) ** 2
+    rate = np.sqrt(norm2) / np.maximum(t[w:] - t[:-w], 1e-12)
+    # displacement k covers steps k .. k + w - 1: centre it on step k + (w - 1) // 2
+    out = np.empty(n - 1)
+    lead = (w - 1) // 2
+    out[lead : lead + rate.shape[0]] = rate
+    out[:lead] = rate[0]
+    out[lead + rate.shape[0] :] = rate[-1]
+    return out
 
 
 def _median_dt(t: np.ndarray) -> float:
@@ -324,32 +397,45 @@ def _action_records(episode: Episode, table: ActionTable) -> list[ActionRecord]:
 
 
 # -------------------------------------------------------------------- platform
-def _base_step_rates(episode: Episode) -> tuple[np.ndarray, np.ndarray]:
-    t, b = episode.t, episode.base_poses
-    dt = np.diff(t)
-    dt = np.where(dt > 0, dt, np.inf)
-    lin = np.hypot(np.diff(b[:, 0]), np.diff(b[:, 1])) / dt
-    dtheta = np.diff(b[:, 2])
-    dtheta = (dtheta + np.pi) % (2 * np.pi) - np.pi
-    return lin, np.abs(dtheta) / dt
-
-
 def _base_motion(
     episode: Episode, params: SegmentParams, merge_gap_s: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Sample intervals [a, b] where the base translates or turns.
 
-    Speed and turn rate are each divided by their start threshold and the
-    larger counts; the rest level is the smaller of the two rest/start ratios.
+    Speed and turn rate are each divided by their start threshold (raised
+    above their noise) and the larger counts.
     """
-    lin, ang = _base_step_rates(episode)
-    width = _window_steps(_median_dt(episode.t), params.velocity_window_s)
-    raw = np.maximum(lin / params.base_speed_start_m_s, ang / params.base_turn_start_rad_s)
-    rest = min(
-        params.base_speed_rest_m_s / params.base_speed_start_m_s,
-        params.base_turn_rest_rad_s / params.base_turn_start_rad_s,
+    t, base = episode.t, episode.base_poses
+    if t.shape[0] < 2:
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty
+    dt = np.diff(t)
+    dt = np.where(dt > 0, dt, np.inf)
+    width = _window_steps(_median_dt(t), params.velocity_window_s)
+    xy = base[:, :2]
+    lin = np.sqrt(_step_norm2(xy, [0, 1])) / dt
+    lin_smooth = _windowed_rate(xy, [0, 1], t, width)
+    theta = np.unwrap(base[:, 2])
+    ang = np.abs(np.diff(theta)) / dt
+    ang_smooth = _windowed_rate(theta[:, None], [0], t, width)
+    m = params.noise_margin
+    lin_start, lin_raw, lin_rest = _levels(
+        lin, lin_smooth, 2, start=params.base_speed_start_m_s, rest=params.base_speed_rest_m_s, factor=m
     )
-    return _motion_runs(episode.t, raw, _smooth(raw, width), start=1.0, rest=rest, merge_gap_s=merge_gap_s)
+    ang_start, ang_raw, ang_rest = _levels(
+        ang, ang_smooth, 1, start=params.base_turn_start_rad_s, rest=params.base_turn_rest_rad_s, factor=m
+    )
+    raw = np.maximum(lin / lin_start, ang / ang_start)
+    smooth = np.maximum(lin_smooth / lin_start, ang_smooth / ang_start)
+    return _motion_runs(
+        t,
+        raw,
+        smooth,
+        start=1.0,
+        rest_raw=min(lin_raw / lin_start, ang_raw / ang_start),
+        rest_smooth=min(lin_rest / lin_start, ang_rest / ang_start),
+        merge_gap_s=merge_gap_s,
+    )
 
 
 def _pose(episode: Episode, k: int) -> tuple[float, float, float]:
@@ -489,8 +575,8 @@ def _cut_motion(points: np.ndarray, params: SegmentParams, lookahead: int) -> li
     return sorted(c for c in cuts if 0 <= c < n)
 
 
-def _step_norm2(values: np.ndarray, cols: list[int]) -> np.ndarray:
-    """Squared norm of the per-step change of columns ``cols`` (on views of contiguous column runs, no copy)."""
+def _step_norm2(values: np.ndarray, cols: list[int], *, lag: int = 1) -> np.ndarray:
+    """Squared norm of the change over ``lag`` steps of columns ``cols`` (views of column runs, no copy)."""
     total: np.ndarray | None = None
     ordered = sorted(cols)
     k = 0
@@ -499,11 +585,11 @@ def _step_norm2(values: np.ndarray, cols: list[int]) -> np.ndarray:
         while j + 1 < len(ordered) and ordered[j + 1] == ordered[j] + 1:
             j += 1
         lo, hi = ordered[k], ordered[j] + 1
-        step = values[1:, lo:hi] - values[:-1, lo:hi]
+        step = values[lag:, lo:hi] - values[:-lag, lo:hi]
         part = np.einsum("ij,ij->i", step, step)
         total = part if total is None else total + part
         k = j + 1
-    return total if total is not None else np.zeros(max(values.shape[0] - 1, 0))
+    return total if total is not None else np.zeros(max(values.shape[0] - lag, 0))
 
 
 def _end_effector_records(
@@ -521,12 +607,22 @@ def _end_effector_records(
     dt = np.where(dt > 0, dt, np.inf)
     step_rate = np.sqrt(_step_norm2(episode.joint_positions, cols)) / dt  # norm of the arm's joint velocity
     width = _window_steps(_median_dt(t), params.velocity_window_s)
+    smooth = _windowed_rate(episode.joint_positions, cols, t, width)
+    start, rest_raw, rest_smooth = _levels(
+        step_rate,
+        smooth,
+        len(cols),
+        start=params.arm_speed_start_rad_s,
+        rest=params.arm_speed_rest_rad_s,
+        factor=params.noise_margin,
+    )
     a, b = _motion_runs(
         t,
         step_rate,
-        _smooth(step_rate, width),
-        start=params.arm_speed_start_rad_s,
-        rest=params.arm_speed_rest_rad_s,
+        smooth,
+        start=start,
+        rest_raw=rest_raw,
+        rest_smooth=rest_smooth,
         merge_gap_s=params.arm_merge_gap_s,
     )
     if a.size == 0:
@@ -622,14 +718,18 @@ def _gripper_changes(
     width = _window_steps(_median_dt(t), params.velocity_window_s)
     smooth = _smooth(rate, width)
     threshold = params.gripper_rate_threshold_per_s
+    start, rest_raw, rest_smooth = _levels(
+        rate, smooth, 1, start=threshold, rest=threshold / 10, factor=params.noise_margin
+    )
     out = []
     for sign in (-1.0, 1.0):
         a, b = _motion_runs(
             t,
             sign * rate,
             sign * smooth,
-            start=threshold,
-            rest=threshold / 10,
+            start=start,
+            rest_raw=rest_raw,
+            rest_smooth=rest_smooth,
             merge_gap_s=params.gripper_merge_gap_s,
         )
         change = opening[b] - opening[a]

@@ -445,3 +445,27 @@ def test_tightening_a_grip_is_no_second_grasp_and_a_slip_is_a_release() -> None:
     grasps = _of(segment_episode(b.build(), robot(), kitchen()), GraspRecord)
     assert [(g.kind, g.object) for g in grasps] == [("grasp", "greencup"), ("release", "greencup")]
     assert abs(grasps[1].t_happen - b.t + 0.5) <= 0.1
+
+
+def test_sensor_noise_does_not_merge_motions_or_invent_events() -> None:
+    b, ep = scenario()
+    rng = np.random.default_rng(7)
+    noisy = dataclasses.replace(
+        ep,
+        joint_positions=ep.joint_positions + rng.normal(0.0, 1e-4, ep.joint_positions.shape),
+        base_poses=ep.base_poses + rng.normal(0.0, 1e-4, ep.base_poses.shape),
+    )
+    for with_targets in (True, False):
+        records = segment_episode(
+            noisy if with_targets else dataclasses.replace(noisy, base_targets=()), robot(), kitchen()
+        )
+        found = _of(records, GraspRecord)
+        assert [(g.kind, g.object) for g in found] == [(e.kind, e.object) for e in b.events]
+        assert all(abs(g.t_happen - e.t) <= 0.1 for g, e in zip(found, b.events, strict=True))
+        assert _of(records, EndEffectorRecord, hand="left") == []
+        covered = _union([(r.t_start, r.t_stop) for r in _of(records, EndEffectorRecord, hand="right")])
+        truth = b.arm_motions["right"]
+        assert len(covered) == len(truth)
+        for (a, c), (ta, tc) in zip(covered, truth, strict=True):
+            assert ta - 0.05 <= a <= ta + 0.4 and tc - 0.4 <= c <= tc + 0.05
+        assert len(_of(records, PlatformRecord)) == len(b.base_targets)
