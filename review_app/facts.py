@@ -326,14 +326,11 @@ def _went_wrong(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> Fact
         if float(e.t) <= t_to and (t_from is None or float(e.t) >= t_from) and _is_problem(str(e.event))
     ]
     sem = load_semantic_memory()
-    parts = [
-        f"{_clock(r.t_start, tz, at)} {_say_step(s)}"
-        for r, s in zip(bad, steps_from_records(bad), strict=True)
-    ]
-    parts += [
-        f"{_clock(float(e.t), tz, at)} {sem.describe(str(e.event))[0][:1].lower()}{sem.describe(str(e.event))[0][1:]}"
-        for e in causal
-    ]
+    timed = [(s.t_start, f"{_clock(s.t_start, tz, at)} {_say_step(s)}") for s in steps_from_records(bad)]
+    for e in causal:
+        said = sem.describe(str(e.event))[0]
+        timed.append((float(e.t), f"{_clock(float(e.t), tz, at)} {said[:1].lower()}{said[1:]}"))
+    parts = [text for _, text in sorted(timed)]
     prov = [_record_prov(r, f"action {r.name} {r.outcome}") for r in bad]
     prov += [
         Provenance(
@@ -364,7 +361,8 @@ def _went_wrong(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> Fact
 def _is_problem(event: str) -> bool:
     e = event.lower()
     return any(
-        w in e for w in ("abort", "fail", "lost", "error", "collision", "battery = low", "safe = false")
+        w in e
+        for w in ("abort", "fail", "lost", "error", "collision", "battery = low", "safe = false", "= unsafe")
     )
 
 

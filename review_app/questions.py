@@ -24,6 +24,8 @@ from functools import lru_cache
 from pathlib import Path
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
+import numpy as np
+
 from .errors import DataFileError, UnknownNameError
 from .paths import data_dir
 
@@ -118,12 +120,48 @@ class TextClassifier:
         )
         self._pipe.fit(texts, labels)
         self.labels: tuple[str, ...] = tuple(str(c) for c in self._pipe.classes_)
+        # A direct path for one question: sklearn's per-call validation costs ~10 ms,
+        # the arithmetic (analyzers, idf, l2 norm per block, linear scores, softmax) 0.2 ms.
+        union, logreg = self._pipe.steps[0][1], self._pipe.steps[1][1]
+        self._blocks = []
+        offset = 0
+        for _, vec in union.transformer_list:
+            vocab = vec.vocabulary_
+            self._blocks.append((vec.build_analyzer(), vocab, vec.idf_, offset))
+            offset += len(vocab)
+        self._coef = np.asarray(logreg.coef_, dtype=np.float64)
+        self._intercept = np.asarray(logreg.intercept_, dtype=np.float64)
+
+    def probabilities(self, text: str) -> np.ndarray:
+        """Class probabilities for one question, in the order of :attr:`labels`."""
+        scores = self._intercept.copy()
+        for analyze, vocab, idf, offset in self._blocks:
+            counts: dict[int, int] = {}
+            for gram in analyze(text):
+                j = vocab.get(gram)
+                if j is not None:
+                    counts[j] = counts.get(j, 0) + 1
+            if not counts:
+                continue
+            cols = np.fromiter(counts, dtype=np.int64, count=len(counts))
+            vals = (1.0 + np.log(np.fromiter(counts.values(), dtype=np.float64, count=len(counts)))) * idf[
+                cols
+            ]
+            vals /= np.linalg.norm(vals)
+            scores += self._coef[:, offset + cols] @ vals
+        scores -= scores.max()
+        p = np.exp(scores)
+        return p / p.sum()
 
     def predict(self, text: str) -> tuple[str, float]:
         """The most likely label and its probability."""
-        proba = self._pipe.predict_proba([text])[0]
+        proba = self.probabilities(text)
         best = int(proba.argmax())
         return self.labels[best], float(proba[best])
+
+    def predict_proba_reference(self, text: str) -> np.ndarray:
+        """sklearn's own probabilities (for checking the direct path)."""
+        return np.asarray(self._pipe.predict_proba([text])[0])
 
     def predict_many(self, texts: list[str]) -> list[str]:
         return [str(x) for x in self._pipe.predict(texts)]

@@ -21,4 +21,5 @@ BENCH_MODULES: tuple[str, ...] = (
     "narrate_speed",
     "import_speed",
     "voice_speed",
+    "ask_speed",
 )

@@ -62,9 +62,11 @@ def parse_at(text: str | None, tz: str) -> float | None:
 
 def run(args: argparse.Namespace) -> int:
     from review_app.explain import ask, memory_timezone
+    from review_app.llm import resolve_model
     from review_app.memory import Memory
 
-    memory = Memory.open(args.memory)
+    resolve_model(args.llm)  # a bad --llm fails before any work, whatever the question
+    memory = Memory.open(args.memory, create=False)
     at = parse_at(args.at, memory_timezone(memory))
     answer = ask(memory, args.question, role=args.role, at=at, llm=args.llm)
     if args.format == "json":

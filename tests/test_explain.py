@@ -1,0 +1,347 @@
+"""Why-questions: causal log, plan-derived links, raw explanation, fact guard, provenance, CLI."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from review_app.benchmarks import ask_days
+from review_app.cli import main
+from review_app.episode import CausalEvent, PlanStep
+from review_app.errors import DataFileError, QueryError
+from review_app.explain import (
+    ask,
+    check_rephrasing,
+    explain_event,
+    explain_step,
+    load_domain,
+    load_semantic_memory,
+    plan_links,
+    steps_from_records,
+)
+from review_app.memory import Memory
+from review_app.simulate import simulate
+
+
+@pytest.fixture(scope="module")
+def cortex(tmp_path_factory: pytest.TempPathFactory) -> tuple[Memory, float, Path]:
+    episode = simulate("cortex_follow", seed=0)
+    path = tmp_path_factory.mktemp("cortex") / "memory.sqlite"
+    memory = Memory.open(path)
+    memory.ingest(episode)
+    return memory, episode.t_stop + 60.0, path
+
+
+@pytest.fixture(scope="module")
+def days(tmp_path_factory: pytest.TempPathFactory) -> Memory:
+    memory, _ = ask_days.build(tmp_path_factory.mktemp("days") / "memory.sqlite")
+    return memory
+
+
+# ----------------------------------------------------------------- the paper's three questions
+
+
+PAPER = [
+    (
+        "Why did you stop following me?",
+        "Robot.task_abort = following",
+        {"Robot.path = unsafe", "Robot.battery = low"},
+    ),
+    ("Why did you start following me?", "Robot.task = following", {"Speech.command = follow"}),
+    ("Why was the path unsafe?", "Robot.path = unsafe", {"Persons_in_view = 3"}),
+]
+
+
+@pytest.mark.parametrize(("question", "event", "causes"), PAPER)
+def test_paper_questions_give_the_paper_causes(cortex, question: str, event: str, causes: set[str]) -> None:
+    memory, at, _ = cortex
+    a = ask(memory, question, at=at)
+    assert a.kind == "why" and a.event == event
+    assert a.role == "therapist"  # as in all of the paper's examples
+    log = {e.id: e for e in memory.causal_events()}
+    effect = log[a.provenance[0].id]
+    assert effect.event == event
+    assert causes <= set(effect.causes)
+    assert a.raw.startswith("Cause: ") and " Effect: " in a.raw
+    assert a.refined_by == "template"
+
+
+def test_paper_raw_answers_say_what_the_paper_says(cortex) -> None:
+    memory, at, _ = cortex
+    stop = ask(memory, "Why did you stop following me?", at=at)
+    assert "path was unsafe" in stop.raw and "battery is running low" in stop.raw
+    assert stop.raw.endswith("Effect: The robot stopped following mode.")
+    start = ask(memory, "Why did you start following me?", at=at)
+    assert "The therapist commanded me to start following." in start.raw
+    assert "The therapist was detected by the robot's camera." in start.raw
+    path = ask(memory, "Why was the path unsafe?", at=at)
+    assert "There were three persons in the robot field of view." in path.raw
+    assert "battery" in stop.text and "unsafe" in stop.text and stop.text.startswith("I stopped following")
+
+
+@pytest.mark.parametrize(
+    ("question", "event"),
+    [
+        ("How come you quit following me?", "Robot.task_abort = following"),
+        ("What made you give up following the therapist?", "Robot.task_abort = following"),
+        ("What made you begin following me?", "Robot.task = following"),
+        ("Why did you think the way was dangerous?", "Robot.path = unsafe"),
+    ],
+)
+def test_paraphrases_reach_the_same_event(cortex, question: str, event: str) -> None:
+    memory, at, _ = cortex
+    assert ask(memory, question, at=at).event == event
+
+
+def test_provenance_points_at_stored_events_and_times(cortex) -> None:
+    memory, at, _ = cortex
+    a = ask(memory, "Why did you stop following me?", at=at)
+    log = {e.id: e for e in memory.causal_events()}
+    assert len(a.provenance) == 3  # the effect and its two causes
+    for p in a.provenance:
+        assert p.kind == "causal" and log[p.id].t == p.t_start == p.t_stop and log[p.id].event == p.label
+        assert p.t_start <= at
+
+
+def test_latest_occurrence_before_the_time_of_asking(cortex) -> None:
+    memory, _, _ = cortex
+    interactions = [e for e in memory.causal_events() if e.event == "Robot.task = interaction"]
+    assert len(interactions) == 2
+    first, second = interactions
+    a = ask(memory, "Why did you start interacting with me?", at=(first.t + second.t) / 2)
+    assert a.provenance[0].id == first.id and "therapist was detected" in a.raw
+    b = ask(memory, "Why did you start interacting with me?", at=second.t + 1)
+    assert b.provenance[0].id == second.id and "close to" in b.raw
+    before = ask(memory, "Why did you stop following me?", at=first.t)
+    assert before.kind == "unknown" and before.text.startswith("I don't know")
+
+
+def test_technician_register_names_events(cortex) -> None:
+    memory, at, _ = cortex
+    a = ask(memory, "Why did you stop following me?", at=at, role="technician")
+    assert a.role == "technician" and "Robot.task_abort = following" in a.text
+
+
+def test_outside_knowledge_is_an_honest_dont_know_with_examples(cortex) -> None:
+    memory, at, _ = cortex
+    a = ask(memory, "What is the capital of France?", at=at)
+    assert a.kind == "unknown" and a.text.startswith("I don't know")
+    assert "Why did you stop following me?" in a.text and a.provenance == ()
+    with pytest.raises(QueryError, match="empty"):
+        ask(memory, "   ", at=at)
+
+
+# ----------------------------------------------------------------- causal log on plain inputs
+
+
+def test_explain_event_on_plain_log_splits_conjunctions() -> None:
+    log = [
+        CausalEvent(10.0, "Person_detected(therapist)", ("Is_in_front_of_robot ∧ Lights_on",)),
+        CausalEvent(12.0, "Robot.task = interaction", ("Person_detected(therapist)",)),
+    ]
+    raw = explain_event(log, "Person_detected({person})", at=20.0)
+    assert raw is not None
+    assert [c.event for c in raw.causes] == ["Is_in_front_of_robot", "Lights_on"]
+    assert raw.text == (
+        "Cause: A person was standing in front of the robot. The lights were on. "
+        "Effect: The therapist was detected by the robot's camera."
+    )
+    assert explain_event(log, "Robot.task = alarm", at=20.0) is None
+    assert explain_event(log, "Robot.task = interaction", at=11.0) is None
+    # An event no pattern describes is still explained, plainly.
+    raw = explain_event(
+        [CausalEvent(1.0, "Gripper.fault = true", ("Motor_current_high",))], "Gripper.fault = true", at=2
+    )
+    assert raw is not None and "Motor current high" in raw.text
+
+
+# ----------------------------------------------------------------- plan-derived links
+
+
+FRIDGE = [
+    ("move", ("pr2", "sideboard", "fridge")),
+    ("open", ("pr2", "left", "fridge")),
+    ("grasp", ("pr2", "right", "fridge", "milk")),
+    ("close", ("pr2", "left", "fridge")),
+    ("move", ("pr2", "fridge", "controltable")),
+    ("pour", ("pr2", "right", "milk", "bowl")),
+    ("put-down", ("pr2", "right", "controltable", "milk")),
+]
+
+
+def fridge_steps(outcomes: dict[int, str] | None = None):
+    outcomes = outcomes or {}
+    return steps_from_records(
+        [
+            PlanStep(n, p, 10.0 * i, 10.0 * i + 5, outcomes.get(i, "success"))
+            for i, (n, p) in enumerate(FRIDGE)
+        ]
+    )
+
+
+def test_plan_links_enable_and_demand() -> None:
+    steps = fridge_steps()
+    links = {(lk.producer, lk.consumer, lk.condition, lk.kind) for lk in plan_links(steps)}
+    assert (1, 2, "accessible(fridge)", "enable") in links  # opening made the milk reachable
+    assert (1, 3, "closed(fridge)", "demand") in links  # an open fridge demands closing
+    assert (2, 5, "holding(right, milk)", "enable") in links
+    assert (4, 6, "at(controltable)", "enable") in links
+    # Every enabling link goes forward in time and its condition is the consumer's precondition.
+    for p, c, _, _ in links:
+        assert p < c
+
+
+def test_why_open_is_answered_by_what_came_next() -> None:
+    steps = fridge_steps()
+    raw = explain_step(steps, 1)
+    assert raw.effect == "I opened the fridge"
+    assert [c.description for c in raw.causes] == ["the fridge had to be open to grasp the milk"]
+    # Closing was demanded by opening, not a purpose of it (Lindner and Olz).
+    close = explain_step(steps, 3)
+    assert close.causes[0].event.startswith("demanded by open")
+    assert "an open fridge must be closed again" in close.text
+
+
+def test_failed_step_enables_nothing() -> None:
+    steps = fridge_steps({1: "failure"})
+    links = plan_links(steps)
+    assert not [lk for lk in links if lk.producer == 1]
+    raw = explain_step(steps, 1, task="serve_milk")
+    assert "failure" in raw.effect and "serve milk" in raw.text
+
+
+def test_why_action_from_memory(days) -> None:
+    a = ask(days, "Why did you open the fridge?", at=ask_days.AT)
+    assert a.kind == "why" and a.event == "action open"
+    assert "to grasp the milk" in a.text
+    ids = {r.id for r in days.query(types=["action"])}
+    assert all(p.id in ids for p in a.provenance if p.kind == "record")
+    assert ask(days, "Why did you close the fridge?", at=ask_days.AT).raw.startswith(
+        "Cause: I had opened the fridge"
+    )
+    none = ask(days, "Why did you wipe the stove?", at=ask_days.AT)
+    assert none.kind == "unknown" and "no step" in none.text
+
+
+def test_bad_domain_file_is_named(tmp_path: Path) -> None:
+    bad = tmp_path / "domain.toml"
+    bad.write_text('[actions.grasp]\nparameters = ["agent"]\npreconditions = ["at(?location)"]\n')
+    with pytest.raises(DataFileError, match=r"uses \?location; parameters are agent"):
+        load_domain(bad)
+    assert set(load_domain().actions) >= {
+        "move",
+        "grasp",
+        "put-down",
+        "open",
+        "close",
+        "pour",
+        "wipe",
+        "stir",
+    }
+    assert load_semantic_memory().match("Person_detected(therapist)") is not None
+
+
+# ----------------------------------------------------------------- the fact guard
+
+
+def paper_raw():
+    log = [
+        CausalEvent(1.0, "Robot.battery = low", ()),
+        CausalEvent(2.0, "Robot.path = unsafe", ("Persons_in_view = 3",)),
+        CausalEvent(3.0, "Robot.task_abort = following", ("Robot.path = unsafe", "Robot.battery = low")),
+    ]
+    raw = explain_event(log, "Robot.task_abort = following", at=10.0)
+    assert raw is not None
+    return raw
+
+
+def test_guard_accepts_the_papers_refined_answer() -> None:
+    paper = (
+        "I stopped following you because there were too many people in the path ahead, making it unsafe for me "
+        "to continue. Additionally, my battery level is low, so I had to stop to prevent any potential risks."
+    )
+    assert check_rephrasing(paper, paper_raw(), question="Why did you stop following me?").ok
+
+
+@pytest.mark.parametrize(
+    ("rephrasing", "problem"),
+    [
+        ("I stopped following you because my battery was low.", "drops the cause 'The path was unsafe"),
+        ("I stopped because the path was unsafe.", "drops the cause \"The robot's battery"),
+        ("I stopped: 5 people made the path unsafe and my battery was low.", "adds the number(s) 5"),
+        (
+            "I stopped in the kitchen because the path was unsafe and my battery was low.",
+            "adds the name(s) kitchen",
+        ),
+        ("At 10:30 I stopped; the path was unsafe and my battery was low.", "adds the time(s) 10:30"),
+        ("Yesterday the path was unsafe and my battery was low, so I stopped.", "adds the time(s) yesterday"),
+        ("", "empty"),
+    ],
+)
+def test_guard_catches_wrong_rephrasings(rephrasing: str, problem: str) -> None:
+    verdict = check_rephrasing(rephrasing, paper_raw(), question="Why did you stop following me?")
+    assert not verdict.ok
+    assert any(problem in p for p in verdict.problems), verdict.problems
+
+
+def test_wrong_rephraser_falls_back_to_the_raw_explanation(cortex) -> None:
+    memory, at, _ = cortex
+    calls: list[str] = []
+
+    def wrong(system: str, prompt: str) -> str:
+        calls.append(prompt)
+        return "I stopped following you after 12 minutes because my battery was low."
+
+    a = ask(memory, "Why did you stop following me?", at=at, refiner=wrong, refiner_name="wrong")
+    assert len(calls) == 2  # one retry
+    assert a.refined_by.startswith("raw (fact guard rejected: ")
+    assert "drops the cause" in a.refined_by and "adds the number(s) 12" in a.refined_by
+    assert a.text.startswith(a.raw) and "could not rephrase" in a.text
+    # The prompt carries the paper's ingredients: role, question, raw explanation.
+    assert "therapist" in calls[0] and "Why did you stop following me?" in calls[0] and a.raw in calls[0]
+
+
+def test_retry_then_accept(cortex) -> None:
+    memory, at, _ = cortex
+    answers = iter(["I stopped.", "I stopped following you: the path was unsafe and my battery is low."])
+    a = ask(
+        memory,
+        "Why did you stop following me?",
+        at=at,
+        refiner=lambda s, p: next(answers),
+        refiner_name="toy",
+    )
+    assert a.refined_by == "llm:toy" and a.text.startswith("I stopped following you: the path")
+
+
+# ----------------------------------------------------------------- CLI
+
+
+def test_cli_ask_text_and_json(cortex, capsys: pytest.CaptureFixture[str]) -> None:
+    memory, at, path = cortex
+    assert main(["ask", "--memory", str(path), "Why did you stop following me?", "--at", str(at)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("I stopped following")
+    for line in (
+        "raw:        Cause:",
+        "event:      Robot.task_abort = following",
+        "role:       therapist",
+        "provenance:",
+    ):
+        assert line in out
+    assert (
+        main(["ask", "--memory", str(path), "Why was the path unsafe?", "--at", str(at), "--format", "json"])
+        == 0
+    )
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["event"] == "Robot.path = unsafe" and doc["kind"] == "why" and doc["provenance"]
+
+
+def test_cli_bad_input_exits_2_with_a_message(cortex, capsys: pytest.CaptureFixture[str]) -> None:
+    _, _, path = cortex
+    assert main(["ask", "--memory", str(path), "Why?", "--at", "yesterday-ish"]) == 2
+    assert "--at 'yesterday-ish'" in capsys.readouterr().err
+    assert main(["ask", "--memory", str(path), "Why did you stop?", "--llm", "/no/such/model.gguf"]) == 2
+    assert "no such model file" in capsys.readouterr().err
