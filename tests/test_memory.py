@@ -427,3 +427,14 @@ def test_memory_benchmark_smoke() -> None:
     assert figures["memory_records"] >= 5000
     assert figures["query_10min_window_records_median"] > 0
     assert np.isfinite(figures["query_10min_window_ms_median"])
+
+
+def test_days_of_episodes_in_different_timezones(tmp_path: Path) -> None:
+    with Memory.open(tmp_path / "m.sqlite") as mem:
+        for eid, tz in (("ny", "America/New_York"), ("tokyo", "Asia/Tokyo")):
+            meta = EpisodeMeta(eid, "pr2", "armar3", "", "", T0, tz, "log")
+            mem.ingest_records(meta, [GraspRecord("grasp", "cup", T0, "left")])
+        # the same instant is the evening of March 28 in New York, midday of March 29 in Tokyo
+        assert [r.episode_id for r in mem.query(day=dt.date(2017, 3, 28))] == ["ny"]
+        assert [r.episode_id for r in mem.query(day=dt.date(2017, 3, 29))] == ["tokyo"]
+        assert mem.timezones() == ["America/New_York", "Asia/Tokyo"]
