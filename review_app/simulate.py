@@ -65,7 +65,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -988,7 +988,8 @@ class _Run:
             self._go(stand)
 
     # -------------------------------------------------------------- actions
-    def run(self) -> None:
+    def run(self, progress: Callable[[float], None] | None = None) -> None:
+        """Execute every step; ``progress`` gets the episode seconds simulated so far."""
         for index, step in enumerate(self.scenario.steps):
             if (
                 self.scenario.duration_s is not None
@@ -1003,6 +1004,8 @@ class _Run:
             getattr(self, "_do_" + step.action.replace("-", "_"))(index, step)
             self._hold()
             self.step_spans[index] = (t0, self.tick)
+            if progress is not None:
+                progress(self.tick * _DT)
         self.step_index = -1
         if self.scenario.duration_s is not None and self.tick * _DT < self.scenario.duration_s:
             self._wait(self.scenario.duration_s - self.tick * _DT)
@@ -1583,12 +1586,13 @@ def simulate_scenario(
     robot: Robot | None = None,
     start_time: float | None = None,
     kitchen: Kitchen | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> Episode:
     """Execute a parsed :class:`Scenario`; see :func:`simulate`."""
     robot = robot or _default_robot()
     kitchen = kitchen or load_kitchen(scenario.kitchen)
     run = _Run(scenario, robot, kitchen, seed)
-    run.run()
+    run.run(progress)
     t0 = scenario.start_time if start_time is None else float(start_time)
     episode_id = f"{scenario.name}-{kitchen.name}-seed{seed}-{int(round(t0))}"
     return run.episode(t0, episode_id=episode_id, robot_ref=_robot_ref(robot))
@@ -1602,6 +1606,7 @@ def simulate(
     start_time: float | None = None,
     hours: float | None = None,
     kitchen: str | None = None,
+    progress: Callable[[float, float | None], None] | None = None,
 ) -> Episode:
     """Simulate a scenario and return the episode it logs.
 
@@ -1615,6 +1620,8 @@ def simulate(
             fixed date, so runs are reproducible).
         hours: length of a generated day (``day`` only; default 1).
         kitchen: kitchen of a generated day (``day`` only; default the file's).
+        progress: called after each step with the episode seconds simulated
+            so far and the expected total (a generated day's length, else None).
     """
     path = _scenario_path(scenario)
     doc = read_toml(path)
@@ -1626,11 +1633,18 @@ def simulate(
             config=doc,
             path=path,
         )
-        return simulate_scenario(day, seed=seed, robot=robot, start_time=start_time)
+        total = day.duration_s
+        report = None if progress is None else (lambda done: progress(done, total))
+        return simulate_scenario(day, seed=seed, robot=robot, start_time=start_time, progress=report)
     if hours is not None or kitchen is not None:
         raise ScenarioError(f"{path}: --hours and --kitchen apply only to generated scenarios such as 'day'")
+    report = None if progress is None else (lambda done: progress(done, None))
     return simulate_scenario(
-        parse_scenario(doc, name=path.stem, path=path), seed=seed, robot=robot, start_time=start_time
+        parse_scenario(doc, name=path.stem, path=path),
+        seed=seed,
+        robot=robot,
+        start_time=start_time,
+        progress=report,
     )
 
 

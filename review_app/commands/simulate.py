@@ -7,6 +7,8 @@ import sys
 import time
 from pathlib import Path
 
+from tqdm import tqdm
+
 from review_app.simulate import simulate
 
 __all__ = ["register", "run"]
@@ -41,15 +43,28 @@ def run(args: argparse.Namespace) -> int:
     from review_app.episode_io import write_episode
 
     t0 = time.perf_counter()
-    if args.hours is not None:
-        print(f"simulating {args.hours:g} h of {args.scenario} ...", file=sys.stderr, flush=True)
-    episode = simulate(
-        args.scenario,
-        seed=args.seed,
-        hours=args.hours,
-        kitchen=args.kitchen,
-        start_time=args.start_time,
-    )
+    bar = None
+
+    def progress(done_s: float, total_s: float | None) -> None:
+        nonlocal bar
+        if total_s is None:
+            return
+        if bar is None:
+            bar = tqdm(total=round(total_s), unit="s", desc=f"simulating {args.scenario}", file=sys.stderr)
+        bar.update(min(round(done_s), bar.total) - bar.n)
+
+    try:
+        episode = simulate(
+            args.scenario,
+            seed=args.seed,
+            hours=args.hours,
+            kitchen=args.kitchen,
+            start_time=args.start_time,
+            progress=progress,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - t0
     write_episode(episode, args.out)
     failed = sum(1 for s in episode.plan if s.outcome != "success")
