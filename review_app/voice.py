@@ -637,8 +637,9 @@ class Transcript:
 
     Attributes:
         text: the words heard (lower case, no punctuation); empty when nothing was heard.
-        confidence: 0..1; the decoder's posterior for PocketSphinx grammar hits, else
-            the similarity to the best-matching known question, scaled down for fallbacks.
+        confidence: 0..1; the decoder's posterior for PocketSphinx grammar hits, the mean
+            token probability for Whisper, else the similarity to the best-matching known
+            question scaled down (by 0.8 for the questions' n-gram model, 0.6 for general English).
         latency_s: recognition time (audio decoding and resampling included).
         engine: "pocketsphinx" or "whisper".
         search: which search produced the text: "grammar", "lm" (the questions' n-gram
@@ -785,7 +786,7 @@ def _finish(
         index, similarity = match_question(text, questions)
         if index >= 0 and similarity >= 0.5:
             matched_q, matched_i = questions.questions[index], questions.intents[index]
-        if search != "grammar":
+        if search in ("lm", "general"):
             confidence = similarity * (0.8 if search == "lm" else 0.6)
     return Transcript(
         text=text,
@@ -817,10 +818,10 @@ def transcribe_samples(
     qs = questions if questions is not None else load_question_set()
     duration_s = np.asarray(samples).size / float(sample_rate)
     if engine == "whisper" or model is not None:
-        text = _whisper_transcribe(samples, sample_rate, model, qs)
+        text, confidence = _whisper_transcribe(samples, sample_rate, model, qs)
         return _finish(
             text,
-            0.0,
+            confidence,
             started=started,
             engine="whisper",
             search="whisper",
@@ -881,6 +882,10 @@ def transcribe(
     return transcribe_samples(samples, rate, engine=engine, model=model, bias=bias, questions=questions)
 
 
+#: whisper.cpp model files start with GGML_FILE_MAGIC 0x67676d6c, little-endian.
+_GGML_MAGIC = b"lmgg"
+
+
 @functools.lru_cache(maxsize=2)
 def _whisper_model(path: str) -> Any:
     try:
@@ -888,27 +893,38 @@ def _whisper_model(path: str) -> Any:
     except ImportError as exc:
         raise VoiceError(
             "whisper.cpp speech recognition needs pywhispercpp: pip install pywhispercpp "
-            "(or leave out the Whisper model to use PocketSphinx)"
+            "(or pip install review_app[whisper]; or leave out the Whisper model to use PocketSphinx)"
         ) from exc
     try:
-        return Model(path, print_realtime=False, print_progress=False, print_timestamps=False)
+        return Model(path, redirect_whispercpp_logs_to=None, print_progress=False, print_realtime=False)
     except Exception as exc:  # pywhispercpp raises RuntimeError and others
         raise VoiceError(f"cannot load Whisper model {path}: {exc}") from exc
 
 
 def _whisper_transcribe(
     samples: np.ndarray, sample_rate: int, model: str | os.PathLike[str] | None, questions: QuestionSet
-) -> str:
+) -> tuple[str, float]:
     if model is None:
         raise VoiceError("the whisper recogniser needs a model: give --whisper-model PATH.bin")
     path = Path(model).expanduser()
     if not path.is_file():
-        raise VoiceError(f"Whisper model not found: {path} (give the path of a ggml .bin model)")
+        raise VoiceError(f"Whisper model not found: {path} (give the path of a whisper.cpp ggml .bin model)")
+    with open(path, "rb") as fh:
+        if fh.read(4) != _GGML_MAGIC:
+            # whisper.cpp would load it and then crash the process in transcription
+            raise VoiceError(
+                f"{path} is not a whisper.cpp ggml model (a ggml-*.bin file such as ggml-base.en.bin)"
+            )
     whisper = _whisper_model(str(path))
     audio = resample(samples, sample_rate, STT_SAMPLE_RATE).astype(np.float32) / 32768.0
     prompt = " ".join(questions.questions[:8])
-    segments = whisper.transcribe(audio, initial_prompt=prompt, language="en")
-    return " ".join(normalize_words(" ".join(seg.text for seg in segments)))
+    try:
+        segments = whisper.transcribe(audio, initial_prompt=prompt, language="en", extract_probability=True)
+    except Exception as exc:
+        raise VoiceError(f"whisper.cpp failed on the audio: {exc}") from exc
+    text = " ".join(normalize_words(" ".join(seg.text for seg in segments)))
+    probs = [float(getattr(seg, "probability", 0.0) or 0.0) for seg in segments]
+    return text, float(np.mean(probs)) if probs else 0.0
 
 
 # --------------------------------------------------------------------------- listening

@@ -253,6 +253,14 @@ def test_question_set_prefers_the_ask_features_examples() -> None:
     assert grammar.startswith("#JSGF V1.0;") and "why was the path unsafe" in grammar
 
 
+def test_spoken_test_questions_use_the_ask_features_labels() -> None:
+    events = voice.load_question_set()
+    if not events.source.endswith("events.toml"):
+        pytest.skip("data/questions/events.toml (the ask feature's examples) is not there")
+    unknown = {i for _, i in spoken_test_questions()} - set(events.intents)
+    assert not unknown, f"data/voice_questions.txt has intents that events.toml lacks: {sorted(unknown)}"
+
+
 # --------------------------------------------------------------------------- speech to text
 
 
@@ -287,11 +295,10 @@ def test_paper_questions_and_paraphrases_are_heard_as_the_typed_question(tmp_pat
 def test_spoken_and_typed_questions_get_the_same_answer(tmp_path: Path) -> None:
     """The ask pipeline on the CORTEX scenario answers the spoken paper questions as the typed ones."""
     explain = pytest.importorskip("review_app.explain", reason="the ask feature (issue 6) is not there yet")
-    sys.path.insert(0, str(Path(__file__).parent))
-    try:
-        ask_days = pytest.importorskip("ask_days", reason="the ask tests' memory builder is not there yet")
-    finally:
-        sys.path.pop(0)
+    ask_days = pytest.importorskip(
+        "review_app.benchmarks.ask_days",
+        reason="the ask feature's CORTEX-day memory builder is not there yet",
+    )
     memory, _truth = ask_days.build(tmp_path / "memory.sqlite")
     for k, question in enumerate(PAPER_QUESTIONS):
         heard = voice.transcribe(espeak_wav(question, tmp_path / f"p{k}.wav")).text
@@ -333,11 +340,20 @@ def test_recogniser_errors_are_clear(tmp_path: Path) -> None:
         voice.transcribe(wav, engine="whisper")
 
 
+def test_whisper_rejects_a_file_that_is_no_ggml_model(tmp_path: Path) -> None:
+    # whisper.cpp itself would "load" it and crash the process when transcribing
+    fake = tmp_path / "ggml-base.en.bin"
+    fake.write_bytes(b"not a model at all")
+    wav = voice.write_wav(tmp_path / "s.wav", np.zeros(1600, dtype=np.int16), 16000)
+    with pytest.raises(voice.VoiceError, match="ggml-base.en.bin is not a whisper.cpp ggml model"):
+        voice.transcribe(wav, model=fake)
+
+
 def test_whisper_without_pywhispercpp_says_how_to_install(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     model = tmp_path / "ggml-tiny.bin"
-    model.write_bytes(b"\0" * 16)
+    model.write_bytes(b"lmgg" + b"\0" * 16)
     monkeypatch.setitem(sys.modules, "pywhispercpp", None)
     monkeypatch.setitem(sys.modules, "pywhispercpp.model", None)
     voice._whisper_model.cache_clear()
@@ -389,6 +405,71 @@ def test_vad_finds_the_spoken_question_in_noise(
     start, stop = span
     assert lead - int(0.4 * rate) <= start <= lead + int(0.1 * rate)
     assert lead + speech.size - int(0.1 * rate) <= stop <= lead + speech.size + int(0.5 * rate)
+
+
+class FakeSoundDevice:
+    """A stand-in for the sounddevice module: a microphone that plays back a prepared array."""
+
+    def __init__(self, mic: np.ndarray) -> None:
+        self.mic = mic
+        self.played: list[tuple[np.ndarray, int]] = []
+
+    def query_devices(self, kind: str) -> dict[str, object]:
+        return {"name": f"fake {kind}", f"max_{kind}_channels": 1}
+
+    def play(self, data: np.ndarray, samplerate: int, blocking: bool) -> None:
+        self.played.append((np.array(data), samplerate))
+
+    def InputStream(self, *, samplerate: int, channels: int, dtype: str, blocksize: int) -> object:  # noqa: N802
+        fake = self
+
+        class Stream:
+            pos = 0
+
+            def __enter__(self) -> Stream:
+                return self
+
+            def __exit__(self, *exc: object) -> None:
+                return None
+
+            def read(self, n: int) -> tuple[np.ndarray, bool]:
+                if self.pos + n > fake.mic.size:
+                    raise AssertionError("listen() read past the end of the recording")
+                block = fake.mic[self.pos : self.pos + n].reshape(-1, 1)
+                self.pos += n
+                return block, False
+
+        return Stream()
+
+
+def test_listen_records_one_utterance_from_the_microphone(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    speech, rate = _speech()
+    speech16 = voice.resample(speech, rate, 16000)
+    rng = np.random.default_rng(7)
+    lead, tail = 16000, 3 * 16000
+    mic = np.concatenate([rng.normal(0, 60, lead), speech16.astype(np.float64), rng.normal(0, 60, tail)])
+    fake = FakeSoundDevice(np.clip(mic, -32768, 32767).astype(np.int16))
+    monkeypatch.delenv("REVIEW_APP_AUDIO", raising=False)
+    monkeypatch.setitem(sys.modules, "sounddevice", fake)
+    rec = voice.listen(out=tmp_path / "heard.wav", timeout_s=3.0)
+    assert rec.wav_path == tmp_path / "heard.wav" and rec.wav_path.is_file()
+    # the utterance and a little margin, not the silence after it
+    assert speech16.size / 16000 <= rec.duration_s <= speech16.size / 16000 + 1.0
+    heard = voice.transcribe(rec.wav_path)
+    assert heard.matched_question == "Why did you stop following me?", heard
+    # and speech goes to the (fake) speaker when there is one
+    result = voice.speak("Hello.")
+    assert result.played and result.wav_path is None and fake.played[0][1] == 22050
+
+
+def test_listen_gives_up_when_nobody_speaks(monkeypatch: pytest.MonkeyPatch) -> None:
+    fake = FakeSoundDevice(np.random.default_rng(2).normal(0, 60, 16000 * 3).astype(np.int16))
+    monkeypatch.delenv("REVIEW_APP_AUDIO", raising=False)
+    monkeypatch.setitem(sys.modules, "sounddevice", fake)
+    with pytest.raises(voice.VoiceError, match="heard no speech within 1 s on fake input"):
+        voice.listen(timeout_s=1.0)
 
 
 def test_vad_finds_nothing_in_noise_alone() -> None:
