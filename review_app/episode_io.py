@@ -38,6 +38,8 @@ episode raise :class:`EpisodeFileError` naming the problem.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import math
 import mmap
@@ -309,7 +311,13 @@ def _yaw_from_quaternion(
     Unwrapped from a first sample in [-pi, pi); ``turns`` (sample index ->
     whole turns added from there on) restores what unwrapping cannot know.
     """
-    yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+    with np.errstate(over="ignore", invalid="ignore"):
+        yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+    if not np.all(np.isfinite(yaw)):
+        i = int(np.flatnonzero(~np.isfinite(yaw))[0])
+        raise ValueError(
+            f"transform {i} has no valid rotation (quaternion {qx[i]}, {qy[i]}, {qz[i]}, {qw[i]})"
+        )
     steps = _unwrap_steps(_wrap_steps(_yaw_steps(yaw)))
     if turns:
         extra = np.zeros(steps.shape[0], dtype=np.int64)
@@ -1445,11 +1453,12 @@ class _FileWalker:
                 from mcap.records import Schema
                 from mcap_ros2.decoder import DecoderFactory
 
+                schema_record = Schema(
+                    id=schema.id, name=schema.name, encoding=schema.encoding, data=schema.data
+                )
                 try:
-                    decoder = DecoderFactory().decoder_for(
-                        "cdr",
-                        Schema(id=schema.id, name=schema.name, encoding=schema.encoding, data=schema.data),
-                    )
+                    with contextlib.redirect_stderr(io.StringIO()):  # its parser prints before raising
+                        decoder = DecoderFactory().decoder_for("cdr", schema_record)
                 except Exception as exc:  # noqa: BLE001 - any schema parse failure is the file's problem
                     raise EpisodeFileError(
                         f"{s.name}: cannot parse the schema {schema.name}: {exc}"
@@ -1778,7 +1787,10 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
     except ValueError:
         raise EpisodeFileError(f"{name}: metadata base_yaw_turns is not a list of index:turns") from None
     wrapped = meta_items.get("base_yaw") == "wrapped"
-    yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], turns=turns)
+    try:
+        yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], turns=turns)
+    except ValueError as exc:
+        raise EpisodeFileError(f"{name}: {TOPIC_TF}: {exc}") from None
     if js_ns.shape == tf_ns.shape and np.array_equal(js_ns, tf_ns):
         base = np.column_stack([xf[:, 0], xf[:, 1], yaw])
     else:

@@ -666,6 +666,31 @@ def test_standard_decoder_is_the_fallback_for_other_schemas(robot, tmp_path, mon
     np.testing.assert_array_equal(back.base_poses[:, 2], on_yaw_grid(ep.base_poses[:, 2]))
 
 
+@pytest.fixture(scope="module")
+def small_file_bytes(robot, tmp_path_factory):
+    path = tmp_path_factory.mktemp("fuzz") / "ep.mcap"
+    write_episode(make_episode(robot, n=120), path)
+    return path.read_bytes()
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.data())
+def test_damaged_files_open_or_are_refused_never_crash(small_file_bytes, tmp_path_factory, data):
+    """Random byte damage and cuts: an episode or an EpisodeFileError, no other exception, no warning."""
+    raw = bytearray(small_file_bytes)
+    for _ in range(data.draw(st.integers(1, 4))):
+        raw[data.draw(st.integers(0, len(raw) - 1))] = data.draw(st.integers(0, 255))
+    raw = raw[: data.draw(st.integers(0, len(raw)))]
+    path = tmp_path_factory.mktemp("d") / "damaged.mcap"
+    path.write_bytes(bytes(raw))
+    try:
+        got = read_episode(path)
+    except EpisodeFileError as exc:
+        assert "damaged.mcap" in str(exc)
+    else:
+        assert got.n_samples > 0
+
+
 # ------------------------------------------------------------------ info
 def test_summary_names_what_info_needs(robot, tmp_path):
     ep = make_episode(robot)
