@@ -297,10 +297,10 @@ def parse_scenario(doc: dict[str, Any], *, name: str, path: Path | None = None) 
         kind = _str_field(table, "kind", fwhere, "miss")
         if kind not in _FAILURE_KINDS:
             raise UnknownNameError("failure kind", kind, _FAILURE_KINDS)
-        wanted = {"miss": ("grasp",), "abort": tuple(a for a in ACTION_PARAMETERS)}[kind]
-        if steps[idx].action not in wanted:
+        wanted = {"miss": "grasp", "abort": "move"}[kind]
+        if steps[idx].action != wanted:
             raise ScenarioError(
-                f"{fwhere}: a {kind!r} failure needs a grasp step, step {idx + 1} is {steps[idx].action}"
+                f"{fwhere}: a {kind!r} failure needs a {wanted} step, step {idx + 1} is {steps[idx].action}"
             )
         attempts = int(_number(table, "attempts", fwhere, 1))
         after = _number(table, "after_s", fwhere, 0.0 if kind == "miss" else None)

@@ -498,6 +498,27 @@ def test_bad_start_pose_and_failure(tmp_path: Path) -> None:
         simulate(p)
 
 
+def test_abort_needs_a_move(tmp_path: Path) -> None:
+    p = _write(
+        tmp_path,
+        _HEAD + '[[steps]]\naction = "grasp"\nhand = "right"\nlocation = "sink"\nobject = "sponge"\n'
+        '[[failures]]\nstep = 1\nkind = "abort"\nafter_s = 1.0\n',
+    )
+    with pytest.raises(ScenarioError, match="an? 'abort' failure needs a move step, step 1 is grasp"):
+        simulate(p)
+
+
+def test_start_from_a_free_pose(tmp_path: Path, robot: Robot) -> None:
+    p = _write(
+        tmp_path,
+        'kitchen = "armar3"\nstart_pose = [1.5, 6.0, 90.0]\n[[steps]]\naction = "move"\nto = "sink"\n',
+    )
+    ep = simulate(p, robot=robot)
+    assert ep.base_poses[0] == pytest.approx([1.5, 6.0, math.pi / 2])
+    assert ep.plan[0].parameters[1] == "placesetting1"  # the nearest facility is where it starts from
+    assert ep.meta.start_time == 0.0 and ep.meta.scene == "s"
+
+
 def test_simulate_scenario_accepts_a_parsed_scenario() -> None:
     scenario = load_scenario("pick_and_place")
     ep = simulate_scenario(scenario, seed=0)
