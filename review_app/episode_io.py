@@ -8,7 +8,9 @@ Layout (MCAP profile ``ros2``):
   (``base_footprint`` for the PR2), yaw as a quaternion, same stamps.
 * ``/plan`` (:class:`PlanStep`, logged at its ``t_stop``), ``/objects``
   (:class:`ObjectState`), ``/causal`` (:class:`CausalEvent`), ``/base_target``
-  (:class:`BaseTarget`): JSON messages with JSON-schema schemas.
+  (:class:`BaseTarget`): JSON messages with JSON-schema schemas; times are
+  integer nanoseconds (``t_ns``, ``t_start_ns``, ``t_stop_ns``) and each
+  message's MCAP ``sequence`` is its index in the episode, so order survives.
 * A metadata record ``review_app.episode``: the :class:`EpisodeMeta` fields
   (``start_time`` as ``start_time_ns``), ``base_frame``, ``base_yaw``
   (``wrapped`` or ``continuous``, with ``base_yaw_turns``) and
@@ -21,8 +23,9 @@ standard decoders (``mcap_ros2``, Foxglove) decode them.
 integer nanoseconds in the file (each time rounded to the nearest ns). Yaw is
 stored as a quaternion and read back on a grid of ``2*pi / 2**34`` rad
 (3.7e-10 rad); the metadata says whether the episode kept it wrapped into
-[-pi, pi] (read back in [-pi, pi)) or continuous (unwrapped, with the first
-sample's whole turns), so the numbers come back as they were. So
+[-pi, pi] (read back in [-pi, pi)) or continuous (unwrapped; whole turns
+that unwrapping cannot recover are listed), so the numbers come back as they
+were. So
 ``read(write(e))`` equals ``e`` up to that one rounding (exactly, for epoch
 times, which float64 holds to 0.24 us anyway), and it is idempotent:
 ``write(read(write(e)))`` is byte for byte ``write(e)``.
