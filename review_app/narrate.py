@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import re
+import time
 import tomllib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -219,16 +220,19 @@ def available_languages(templates_dir: Path | None = None) -> list[str]:
 
 def format_number(value: float, *, decimal_point: str = ".", thousands_separator: str = ",") -> str:
     """A number as people write it: about three significant digits, no trailing zeros."""
-    if not math.isfinite(value):
-        return "?"
     a = abs(value)
-    digits = 0 if a >= 100 else 1 if a >= 10 else 2
-    grouped = a >= 1000 and thousands_separator
-    text = f"{value:,.{digits}f}" if grouped else f"{value:.{digits}f}"
-    if digits:
-        text = text.rstrip("0").rstrip(".")
+    if a >= 100:
+        if a == math.inf or a != a:
+            return "?"
+        grouped = a >= 1000 and bool(thousands_separator)
+        text = format(value, ",.0f" if grouped else ".0f")
+    else:
+        if a != a:
+            return "?"
+        grouped = False
+        text = format(value, ".1f" if a >= 10 else ".2f").rstrip("0").rstrip(".")
     if text == "-0":
-        text = "0"
+        return "0"
     if decimal_point == "." and (not grouped or thousands_separator == ","):
         return text
     return text.replace(",", "\0").replace(".", decimal_point).replace("\0", thousands_separator)
@@ -294,6 +298,7 @@ class _Language:
         self.env.globals.update(helpers)
         self.env.trusted = frozenset(id(f) for f in helpers.values())
         self._templates: dict[str, jinja2.Template] = {}
+        self._exists: dict[str, bool] = {}
 
     # -- words and numbers
     def num(self, value: float) -> str:
@@ -378,6 +383,7 @@ class _Language:
             source = self._source(rel, slots)
             try:
                 tpl = self.env.from_string(source)
+                tpl.globals = dict(tpl.globals)  # a plain dict: each render copies it
             except jinja2.TemplateSyntaxError as exc:
                 raise TemplateError(f"template {self.folder / rel}: syntax error: {exc.message}") from None
             self._templates[rel] = tpl
@@ -393,11 +399,21 @@ class _Language:
             raise TemplateError(f"template {self.folder / rel}: slot {slot!r} is not filled") from None
         except jinja2.TemplateError as exc:
             raise TemplateError(f"template {self.folder / rel}: {exc}") from None
-        text = _SPACES.sub(" ", text).strip()
+        text = " ".join(text.split())
+        if not any(h in text for h in _PUNCT_HINTS):
+            return text
         return _PUNCT.sub(_fix_punct, text)
 
+    def has(self, rel: str) -> bool:
+        """Whether template ``rel`` exists in this language (cached)."""
+        hit = self._exists.get(rel)
+        if hit is None:
+            hit = self._exists[rel] = (self.folder / rel).is_file()
+        return hit
 
-_SPACES = re.compile(r"\s+")
+
+#: A cheap test for the spots _PUNCT tidies.
+_PUNCT_HINTS = (" .", " ,", " ;", " :", " !", " ?", ",,", ",.", ", ,", ", .", ",;", ",:", ",!", ",?")
 #: Tidy punctuation left by optional template parts: " ." -> ".", ", ," -> ",", ",." -> ".".
 _PUNCT = re.compile(r"\s*(?:,\s*)+(?=[.;:!?])|\s*,(?:\s*,)+|\s+(?=[.,;:!?])")
 
@@ -411,24 +427,57 @@ def _fix_punct(m: re.Match[str]) -> str:
 
 
 _INCLUDE = re.compile(r"\{%-?\s*include\s+[\"']([^\"']+)[\"']\s*-?%\}")
-_LANG_CACHE: dict[tuple[str, str], tuple[float, _Language]] = {}
+
+
+#: Data files edited while the app runs are picked up after at most this long.
+RELOAD_CHECK_S = 1.0
+
+
+def _tree_stamp(*folders: Path) -> float:
+    """Latest modification time of the files under ``folders`` (-1 when none exists)."""
+    stamps = [p.stat().st_mtime for f in folders if f.is_dir() for p in f.rglob("*") if p.is_file()]
+    return max(stamps) if stamps else -1.0
+
+
+_LANG_CACHE: dict[tuple[str, str], tuple[float, float, _Language]] = {}
 
 
 def _language(lang: str, templates_dir: Path | None) -> _Language:
+    """The language's templates, loaded once and reloaded when a file changes."""
     root = Path(templates_dir) if templates_dir is not None else data_dir("templates")
-    key = (str(root.resolve()), lang)
-    lang_path = root / lang / "lang.toml"
-    stamp = (
-        max([p.stat().st_mtime for p in (root / lang).rglob("*") if p.is_file()] or [0.0])
-        if lang_path.is_file()
-        else -1.0
-    )
+    key = (str(root), lang)
+    now = time.monotonic()
     hit = _LANG_CACHE.get(key)
+    if hit is not None and now - hit[1] < RELOAD_CHECK_S:
+        return hit[2]
+    stamp = _tree_stamp(root / lang) if (root / lang / "lang.toml").is_file() else -1.0
     if hit is not None and hit[0] == stamp:
-        return hit[1]
+        _LANG_CACHE[key] = (stamp, now, hit[2])
+        return hit[2]
     language = _Language(root, lang)
-    _LANG_CACHE[key] = (stamp, language)
+    _LANG_CACHE[key] = (stamp, now, language)
     return language
+
+
+_KITCHEN_CACHE: dict[tuple[str, str], tuple[float, float, Kitchen]] = {}
+
+
+def _kitchen(name: str, maps_dir: Path | None) -> Kitchen:
+    """``load_kitchen`` with a cache that notices edited map and scene files."""
+    key = (name, str(maps_dir))
+    now = time.monotonic()
+    hit = _KITCHEN_CACHE.get(key)
+    if hit is not None and now - hit[1] < RELOAD_CHECK_S:
+        return hit[2]
+    kitchen = hit[2] if hit is not None else load_kitchen(name, maps_dir=maps_dir)
+    stamp = max(
+        _tree_stamp(kitchen.map_dir),
+        kitchen.scene_path.stat().st_mtime if kitchen.scene_path.is_file() else -1.0,
+    )
+    if hit is None or hit[0] != stamp:
+        kitchen = load_kitchen(name, maps_dir=maps_dir) if hit is not None else kitchen
+    _KITCHEN_CACHE[key] = (stamp, now, kitchen)
+    return kitchen
 
 
 # ---------------------------------------------------------------------------- task rules (E = 1)
@@ -956,7 +1005,7 @@ def _action_items(steps: Sequence[_Step], levels: Levels, objects: ObjectMap, la
     items = []
     for s in steps:
         obj = s.params.get("object", "")
-        inst = objects.at(s.t_start).get(obj) if obj else None
+        inst = (objects.state_at(obj, s.t_start) or objects.initial(obj)) if obj else None
         values = {
             **_levels_slots(levels),
             "count": 1,
@@ -974,7 +1023,7 @@ def _action_items(steps: Sequence[_Step], levels: Levels, objects: ObjectMap, la
             "characteristic": inst.characteristic if inst else "",
         }
         rel = f"action/{s.name}.j2"
-        if not (lang.folder / rel).is_file():
+        if not lang.has(rel):
             rel = "action/default.j2"
         base, hand, tcp, objs = _step_highlight(s, known)
         items.append(_Item("action", rel, values, s.t_start, s.t_stop, list(s.ids), base, hand, tcp, objs))
@@ -1185,7 +1234,7 @@ def narrate_records(
         return _render(_action_items(steps, levels, objmap, language), language)
     items = _task_items(steps, levels, objmap, language, _rules(rules_path))
     if names:
-        items = [it for it in items if names & set(it.objects)] or items
+        items = [it for it in items if names & set(it.objects)]
     return _render(items, language)
 
 
@@ -1241,7 +1290,7 @@ def narrate_query(
         meta = memory.episode_meta(episode_id)
         map_name = getattr(meta, "map", "") or "armar3"
         if map_name not in kitchens:
-            kitchens[map_name] = load_kitchen(map_name, maps_dir=maps_dir)
+            kitchens[map_name] = _kitchen(map_name, maps_dir)
         states = memory.object_states(
             episode_id=episode_id, t_from=min(r.t_start for r in recs), t_to=max(r.t_stop for r in recs)
         )

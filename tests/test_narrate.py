@@ -368,6 +368,14 @@ def test_unknown_language_lists_the_known_ones() -> None:
         narrate_records(example2(), kitchen(), Levels(2, 1, 1), lang="xx")
 
 
+@pytest.fixture(autouse=True)
+def _reload_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Tests edit template files: let the narrator notice at once."""
+    import review_app.narrate as narrate_module
+
+    monkeypatch.setattr(narrate_module, "RELOAD_CHECK_S", 0.0)
+
+
 def _copy_templates(tmp_path: Path) -> Path:
     root = tmp_path / "templates"
     shutil.copytree(data_dir("templates") / "en", root / "en")
@@ -508,3 +516,23 @@ def test_a_log_without_plan_is_told_at_every_level(tmp_path: Path) -> None:
     assert any(s.text.startswith("I moved from") for s in e2)
     e1 = narrate(primitives, Levels(1, 2, 2))
     assert any(s.text.startswith("I brought") for s in e1)
+
+
+def test_editing_a_template_changes_the_narration(tmp_path: Path) -> None:
+    root = _copy_templates(tmp_path)
+    before = narrate_records(example2(), kitchen(), Levels(2, 1, 1), templates_dir=root)[0].text
+    (root / "en" / "action" / "move.j2").write_text(
+        'I drove to {{ name(to_place) }} in {{ qty(duration_s, "second") }}.'
+    )
+    after = narrate_records(example2(), kitchen(), Levels(2, 1, 1), templates_dir=root)[0].text
+    assert before == EXAMPLE2_TEXT[0] and after == "I drove to the sink in 1 second."
+
+
+def test_benchmark_smoke() -> None:
+    from review_app.benchmarks import BENCH_MODULES
+    from review_app.benchmarks.narrate_speed import run
+
+    assert "narrate_speed" in BENCH_MODULES
+    figures = run(quick=True)
+    assert figures["segments_in_day_E2"] > 0 and figures["query_narrate_10min_E3A2S2_ms"] > 0
+    assert figures["budget_query_narrate_10min_ms"] == 50.0

@@ -8,10 +8,12 @@ steps and object states), about 22 records and 20 s a cycle.
 
 from __future__ import annotations
 
+import datetime as dt
 import math
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -167,62 +169,92 @@ def _fields(r: Record) -> dict[str, object]:
     return {f.name: getattr(r, f.name) for f in fields(r) if f.init}
 
 
-def _timed(fn, repeats: int) -> float:  # type: ignore[no-untyped-def]
-    best = math.inf
+def _timed(fn, repeats: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Best wall-clock and best CPU seconds of ``repeats`` calls (the machine is shared)."""
+    wall = cpu = math.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+        wall = min(wall, time.perf_counter() - w0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu
+
+
+def _put(out: dict[str, float | str], key: str, timed: tuple[float, float]) -> None:
+    out[f"{key}_ms"] = timed[0] * 1000
+    out[f"{key}_cpu_ms"] = timed[1] * 1000
+
+
+def synthetic_memory(
+    memory: Any, kitchen: Kitchen, *, days: int, episodes_per_day: int, cycles_per_episode: int, t0: float
+) -> list[tuple[str, float, float]]:
+    """Fill ``memory`` with ``days`` working days (from 08:00 UTC), each of several back-to-back
+    episodes of pick-and-place; returns (episode id, start, stop) of each."""
+    out = []
+    for d in range(days):
+        t = t0 + d * 86_400 + 8 * 3600
+        for e in range(episodes_per_day):
+            eid = f"synthetic-d{d}-e{e}"
+            records, states = synthetic_story(
+                kitchen, n_cycles=cycles_per_episode, t0=t, episode_id=eid, seed=d * 100 + e
+            )
+            meta = EpisodeMeta(eid, "pr2", "armar3", "", "pick and place", t, "UTC", "synthetic")
+            memory.ingest_records(meta, records, objects=states)
+            out.append((eid, t, records[-1].t_stop))
+            t = records[-1].t_stop + 5.0
+    return out
 
 
 def run(*, quick: bool = False) -> dict[str, float | str]:
+    from review_app.memory import Memory
     from review_app.narrate import Levels, NarrationQuery, narrate_query, narrate_records
 
     kitchen = load_kitchen("armar3")
-    n_total = 5_000 if quick else 100_000
-    cycles = max(1, n_total // 22)
-    records, states = synthetic_story(kitchen, n_cycles=cycles)
-    t_first = records[0].t_start
-    window = [r for r in records if r.t_stop >= t_first + 600 and r.t_start <= t_first + 1200]
     out: dict[str, float | str] = {}
     repeats = 3 if quick else 7
+    records, states = synthetic_story(kitchen, n_cycles=60)
+    t_first = records[0].t_start
+    window = [r for r in records if r.t_stop >= t_first + 300 and r.t_start <= t_first + 900]
     for lv in ((3, 2, 2), (3, 1, 3), (2, 2, 2)):
         levels = Levels(*lv)
         narrate_records(window, kitchen, levels, object_states=states)  # warm the template cache
-        dt_s = _timed(
+        timed = _timed(
             lambda levels=levels: narrate_records(window, kitchen, levels, object_states=states), repeats
         )
-        out[f"narrate_records_10min_E{lv[0]}A{lv[1]}S{lv[2]}_ms"] = dt_s * 1000
+        _put(out, f"narrate_records_10min_E{lv[0]}A{lv[1]}S{lv[2]}", timed)
     out["records_in_10min_window"] = float(len(window))
 
-    from review_app.memory import Memory
-
+    days, per_day, cycles = (1, 2, 60) if quick else (8, 6, 95)
+    t0 = 1490659200.0  # 2017-03-28 00:00 UTC
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "bench.sqlite"
-        with Memory.open(path) as memory:
-            meta = EpisodeMeta(
-                "synthetic", "pr2", "armar3", "", "pick and place", t_first, "UTC", "synthetic"
+        with Memory.open(Path(tmp) / "bench.sqlite") as memory:
+            t_ingest = time.perf_counter()
+            episodes = synthetic_memory(
+                memory, kitchen, days=days, episodes_per_day=per_day, cycles_per_episode=cycles, t0=t0
             )
-            t0 = time.perf_counter()
-            memory.ingest_records(meta, records, objects=states)
-            out["ingest_s"] = time.perf_counter() - t0
-            stored = memory.query(t_from=t_first, t_to=t_first + 1)
-            del stored
-            out["memory_records"] = float(memory.count()) if hasattr(memory, "count") else float(len(records))
-            for lv in ((3, 2, 2), (3, 1, 3), (2, 2, 2), (1, 2, 2)):
-                q = NarrationQuery(Levels(*lv), t_from=t_first + 600, t_to=t_first + 1200)
+            out["ingest_s"] = time.perf_counter() - t_ingest
+            out["memory_records"] = float(memory.count())
+            # a 10-minute window in the middle of the last day, across an episode boundary
+            _, start, stop = episodes[-per_day // 2 - 1]
+            w0 = stop - 300.0
+            out["records_in_queried_10min"] = float(len(memory.query(t_from=w0, t_to=w0 + 600)))
+            for lv in ((3, 2, 2), (3, 1, 3), (3, 3, 1), (2, 2, 2), (1, 2, 2)):
+                q = NarrationQuery(Levels(*lv), t_from=w0, t_to=w0 + 600)
                 narrate_query(memory, q)
-                out[f"query_narrate_10min_E{lv[0]}A{lv[1]}S{lv[2]}_ms"] = (
-                    _timed(lambda q=q: narrate_query(memory, q), repeats) * 1000
+                _put(
+                    out,
+                    f"query_narrate_10min_E{lv[0]}A{lv[1]}S{lv[2]}",
+                    _timed(lambda q=q: narrate_query(memory, q), repeats),
                 )
-            day_q = NarrationQuery(Levels(2, 2, 2), t_from=t_first, t_to=t_first + 86_400)
-            n_day = len(narrate_query(memory, day_q))
-            out["query_narrate_day_E2_ms"] = (
-                _timed(lambda: narrate_query(memory, day_q), 1 if quick else 3) * 1000
-            )
-            out["segments_in_day_E2"] = float(n_day)
+            day = dt.datetime.fromtimestamp(episodes[-1][1], dt.UTC).date()
+            day_q = NarrationQuery(Levels(2, 2, 2), day=day)
+            out["segments_in_day_E2"] = float(len(narrate_query(memory, day_q)))
+            out["records_in_day"] = float(len(memory.query(day=day)))
+            _put(out, "query_narrate_day_E2", _timed(lambda: narrate_query(memory, day_q), repeats))
     out["budget_query_narrate_10min_ms"] = 50.0
     out["budget_query_narrate_day_E2_ms"] = 500.0
-    out["note"] = f"{len(records)} synthetic records over {(records[-1].t_stop - t_first) / 3600:.1f} h"
+    out["note"] = (
+        f"memory: {days} days x {per_day} episodes x {cycles} pick-and-place cycles (about 22 records "
+        "and 20 s a cycle); a day is its working hours of back-to-back episodes"
+    )
     return out
