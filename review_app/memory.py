@@ -326,8 +326,10 @@ def object_links(records: Sequence[Record], *, t_end: float | None = None) -> li
     Roles: ``direct`` (its grasp and release, plan steps naming it),
     ``approach`` (the hand's motion that ends at the grasp and the platform
     move before it), ``carry`` (platform and holding-hand motions between grasp
-    and release) and ``retreat`` (the hand's motion after the release and the
-    platform move that leaves). ``records`` must be one episode, in time order.
+    and release), ``retreat`` (the hand's motion after the release and the
+    platform move that leaves) and ``during`` (the hand's motions during a plan
+    step that names the object and the hand, e.g. a failed grasp). ``records``
+    must be one episode, in time order. A record keeps its first role.
     """
     links: dict[tuple[int, str], str] = {}
 
@@ -404,6 +406,13 @@ def object_links(records: Sequence[Record], *, t_end: float | None = None) -> li
                 add(k, obj, "approach")
             for k in track.chain_after(t1, whole):
                 add(k, obj, "retreat")
+    # the hand's moves during a plan step that names the object (a failed grasp has no grasp record)
+    for r in records:
+        if isinstance(r, ActionRecord):
+            obj_name, hand_name = r.parameter("object"), r.parameter("hand")
+            if obj_name and hand_name in tracks:
+                for j in tracks[hand_name].overlapping(r.t_start, r.t_stop):
+                    add(j, obj_name, "during")
     return sorted((k, obj, role) for (k, obj), role in links.items())
 
 

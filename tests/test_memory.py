@@ -438,3 +438,18 @@ def test_days_of_episodes_in_different_timezones(tmp_path: Path) -> None:
         assert [r.episode_id for r in mem.query(day=dt.date(2017, 3, 28))] == ["ny"]
         assert [r.episode_id for r in mem.query(day=dt.date(2017, 3, 29))] == ["tokyo"]
         assert mem.timezones() == ["America/New_York", "Asia/Tokyo"]
+
+
+def test_a_failed_grasp_links_the_hand_moves_of_its_plan_step() -> None:
+    reach = EndEffectorRecord("sink", "right", (0, 0, 0), (0, 0, 0), (1, 0, 0), (1, 0, 0), 1.0, 2.0)
+    other = EndEffectorRecord("sink", "left", (0, 0, 0), (0, 0, 0), (1, 0, 0), (1, 0, 0), 1.0, 2.0)
+    step = ActionRecord(
+        "grasp",
+        ("pr2", "right", "sink", "redcup"),
+        ("agent", "hand", "location", "object"),
+        0.5,
+        3.0,
+        "failure",
+    )
+    links = object_links([step, reach, other])
+    assert links == [(0, "redcup", "direct"), (1, "redcup", "during")]
