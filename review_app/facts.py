@@ -50,6 +50,18 @@ _PAST = {
     "shift-left": "shifted left",
     "shift-right": "shifted right",
 }
+_GERUND = {
+    "move": "Moving",
+    "grasp": "Grasping",
+    "put-down": "Putting down",
+    "open": "Opening",
+    "close": "Closing",
+    "pour": "Pouring",
+    "wipe": "Wiping",
+    "stir": "Stirring",
+    "shift-left": "Shifting left",
+    "shift-right": "Shifting right",
+}
 _NOUN = {"grasp": "grasps", "put-down": "put-downs", "move": "moves", "open": "openings", "close": "closings"}
 
 
@@ -277,15 +289,17 @@ def _how_long(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAn
     recs = [
         r
         for r in _query(memory, t_from=t_from, t_to=t_to, types=["action"])
-        if (not action or r.name == action) and _involves(r, names)
+        if (not action or r.name == action) and _involves(r, names) and _involves(r, list(parsed.places))
     ]
     if not recs:
         return FactAnswer(f"I don't know: I find no such action{_during(parsed) or ' before now'}.", "", ())
     durations = [float(r.t_stop) - float(r.t_start) for r in recs]
-    what = f"{action.replace('-', ' ') if action else 'action'}{' of the ' + ' or '.join(names) if names else ''}"
+    things = names or list(parsed.places)
+    what = f"{action.replace('-', ' ') if action else 'action'}{' of the ' + ' or '.join(things) if things else ''}"
     prov = tuple(_record_prov(r, f"action {r.name}") for r in recs)
     if len(recs) == 1:
-        return FactAnswer(f"The {what} took {durations[0]:.1f} s.", f"{durations[0]:.3f} s", prov)
+        doing = _GERUND.get(action, "The action") + (f" the {' or '.join(things)}" if things else "")
+        return FactAnswer(f"{doing} took {durations[0]:.1f} s.", f"{durations[0]:.3f} s", prov)
     mean = sum(durations) / len(durations)
     text = (
         f"On average a {what} took {mean:.1f} s over {len(recs)} times{_during(parsed)} "

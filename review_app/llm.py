@@ -100,7 +100,7 @@ class LlamaRefiner:
     """A GGUF chat model behind ``(system, prompt) -> text``, greedy and deterministic."""
 
     def __init__(
-        self, path: Path, *, n_ctx: int = 1024, n_threads: int | None = None, max_tokens: int = 80
+        self, path: Path, *, n_ctx: int = 1024, n_threads: int | None = None, max_tokens: int = 64
     ) -> None:
         if not llama_available():
             raise LLMUnavailableError(

@@ -619,6 +619,12 @@ def parse_question(
             if acts or objs:
                 anchor = Anchor(m.group(1), acts[0] if acts else "", objs[0] if objs else ())
     head = s[: m.start()] if m and anchor else s
+    # "how long did it take", "it took me": not the action take (grasp).
+    head = re.sub(
+        r"\b(did|does|will|would|should) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b",
+        " ",
+        head,
+    )
     return ParsedQuestion(
         text=text,
         event=event,
