@@ -50,7 +50,9 @@ def run(args: argparse.Namespace) -> int:
     kitchen = load_kitchen(args.map) if args.map else None
     missing = [str(f) for f in args.files if not f.is_file()]
     if missing:
-        raise ReviewAppError(f"episode file not found: {', '.join(missing)}")
+        raise ReviewAppError(
+            f"episode file not found: {', '.join(missing)} (a ROS 2 bag folder: review-app import it first)"
+        )
     failed = 0
     with Memory.open(args.memory) as memory:
         for path in args.files:
@@ -83,7 +85,10 @@ def run(args: argparse.Namespace) -> int:
                 )
             except ReviewAppError as exc:
                 bar.close()
-                print(f"review-app ingest: {path}: {exc}", file=sys.stderr)
+                hint = ""
+                if path.suffix.lower() in (".bag", ".db3", ".json"):
+                    hint = f" (convert it first: review-app import {path} --out {path.with_suffix('.mcap').name})"
+                print(f"review-app ingest: {path}: {exc}{hint}", file=sys.stderr)
                 failed += 1
                 continue
             bar.close()
