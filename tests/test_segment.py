@@ -341,13 +341,15 @@ def test_a_synthetic_hour_is_segmented_consistently() -> None:
 
 
 # ------------------------------------------------------- against the simulator
-SCENARIOS = ("pick_and_place", "green_cup", "failed_grasp", "table_setting", "cortex_follow")
+SCENARIOS = ("pick_and_place", "green_cup", "failed_grasp", "table_setting", "cortex_follow", "day")
 
 
 @cache
 def simulated(name: str) -> Episode:
     simulate = pytest.importorskip("review_app.simulate")
     try:
+        if name == "day":  # a quarter of an hour of the generated day: pour, wipe, stir, shift, ...
+            return simulate.simulate("day", seed=0, hours=0.25)
         return simulate.simulate(name, seed=0)
     except Exception as exc:  # noqa: BLE001 - a scenario file not there yet
         pytest.skip(f"scenario {name} not available: {exc}")
