@@ -190,6 +190,7 @@ _GRASP_SLOTS = _COMMON_SLOTS | {
 }
 _ACTION_SLOTS = _COMMON_SLOTS | {
     "action",
+    "location_container",
     "params",
     "agent",
     "hand",
@@ -1000,8 +1001,11 @@ def _step_highlight(step: _Step, objects: set[str]) -> tuple[Any, Any, Any, tupl
     )
 
 
-def _action_items(steps: Sequence[_Step], levels: Levels, objects: ObjectMap, lang: _Language) -> list[_Item]:
+def _action_items(
+    steps: Sequence[_Step], levels: Levels, objects: ObjectMap, lang: _Language, kitchen: Kitchen
+) -> list[_Item]:
     known = set(objects.names)
+    containers = {name: f.container for name, f in kitchen.facilities.items()}
     items = []
     for s in steps:
         obj = s.params.get("object", "")
@@ -1021,6 +1025,7 @@ def _action_items(steps: Sequence[_Step], levels: Levels, objects: ObjectMap, la
             "to_place": s.params.get("to", ""),
             "outcome": s.outcome,
             "characteristic": inst.characteristic if inst else "",
+            "location_container": bool(containers.get(s.params.get("location", ""), False)),
         }
         rel = f"action/{s.name}.j2"
         if not lang.has(rel):
@@ -1231,7 +1236,7 @@ def narrate_records(
     actions = sorted((r for r in records if isinstance(r, ActionRecord)), key=lambda r: (r.t_start, r.id))
     steps = _action_steps(actions) if actions else _derived_steps(records, kitchen, objmap, cfg)
     if levels.semantic == 2:
-        return _render(_action_items(steps, levels, objmap, language), language)
+        return _render(_action_items(steps, levels, objmap, language, kitchen), language)
     items = _task_items(steps, levels, objmap, language, _rules(rules_path))
     if names:
         items = [it for it in items if names & set(it.objects)]

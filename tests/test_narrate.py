@@ -536,3 +536,55 @@ def test_benchmark_smoke() -> None:
     figures = run(quick=True)
     assert figures["segments_in_day_E2"] > 0 and figures["query_narrate_10min_E3A2S2_ms"] > 0
     assert figures["budget_query_narrate_10min_ms"] == 50.0
+
+
+# ------------------------------------------------------------------ end to end: simulator -> memory -> narration
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
+    from review_app.simulate import simulate
+
+    episode = simulate("pick_and_place")
+    path = tmp_path_factory.mktemp("sim") / "mem.sqlite"
+    with Memory.open(path) as mem:
+        mem.ingest(episode)
+        yield episode, mem
+
+
+def test_simulated_pick_and_place_is_told_at_every_level(simulated) -> None:  # type: ignore[no-untyped-def]
+    episode, mem = simulated
+    eid = episode.meta.episode_id
+    e1 = narrate_query(mem, NarrationQuery(Levels(1, 2, 2), episode_id=eid))
+    assert e1[0].text == "I brought the cereal from the sideboard to the control table."
+    e2 = [s.text for s in narrate_query(mem, NarrationQuery(Levels(2, 2, 2), episode_id=eid))]
+    assert e2[0].startswith("I picked up the cereal from the sideboard with my right hand.")
+    assert any(t.startswith("I moved from the sideboard to the control table.") for t in e2)
+    e3 = [s.text for s in narrate_query(mem, NarrationQuery(Levels(3, 2, 2), episode_id=eid))]
+    assert any(t.startswith("I grasped vitaliscereal at the sideboard") for t in e3)
+    assert any(t.startswith("I released vitaliscereal at the control table") for t in e3)
+
+
+def test_simulated_numbers_agree_with_the_raw_trajectory(simulated) -> None:  # type: ignore[no-untyped-def]
+    episode, mem = simulated
+    eid = episode.meta.episode_id
+    segs = narrate_query(mem, NarrationQuery(Levels(3, 1, 3), episode_id=eid))
+    by_id = {r.id: r for r in mem.query(episode_id=eid)}
+    t, poses = episode.t, episode.base_poses
+    checked = 0
+    for seg in segs:
+        r = by_id[seg.record_ids[0]]
+        if not isinstance(r, PlatformRecord):
+            continue
+        i0, i1 = (int(np.argmin(np.abs(t - x))) for x in (r.t_start, r.t_stop))
+        dist = float(np.hypot(*(poses[i1, :2] - poses[i0, :2])))
+        turn = abs(math.degrees(math.remainder(poses[i1, 2] - poses[i0, 2], math.tau)))
+        dur = float(t[i1] - t[i0])
+        m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
+        assert m, seg.text
+        assert num(m.group(1)) == pytest.approx(dist, abs=0.01), seg.text
+        assert num(m.group(2)) == pytest.approx(dist / dur, abs=0.01), seg.text
+        rm = re.search(rf"rotated {NUMBER} degrees?", seg.text)
+        assert (num(rm.group(1)) if rm else 0.0) == pytest.approx(turn, abs=0.6), seg.text
+        checked += 1
+    assert checked >= 3
