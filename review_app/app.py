@@ -321,8 +321,10 @@ class Session:
 
     def _events_markdown(self) -> str:
         r = self.replay
-        lines = [f"- `{m.t - r.t_start:7.2f} s` {m.kind}: {m.label}" for m in r.timeline_marks()]
-        return "**Events**\n\n" + ("\n".join(lines) if lines else "(none)")
+        rows = [f"| {m.t - r.t_start:.2f} s | {m.kind} | {m.label} |" for m in r.timeline_marks()]
+        if not rows:
+            return "**Events**: none"
+        return "**Events**\n\n| time | kind | event |\n|---:|---|---|\n" + "\n".join(rows)
 
     # -------------------------------------------------------------- timeline
     def _on_time_slider(self) -> None:

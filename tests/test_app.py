@@ -1,0 +1,269 @@
+"""End-to-end: the review app in a real browser (Debian chromium driven by Playwright).
+
+The app runs in this process on a free port, on the bundled demo episode
+ingested into a memory the test owns, so the test can run the real CLI
+against the same memory and compare. Screenshots go to tests/artifacts/app/.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from review_app.commands.demo import demo_episode_path
+from review_app.commands.serve import load_review, serve
+
+pytestmark = pytest.mark.browser
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+ARTIFACTS = Path(__file__).parent / "artifacts" / "app"
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--use-angle=swiftshader",
+]
+TIMEOUT_MS = 120_000
+
+if not Path(CHROMIUM).exists():
+    pytest.skip(
+        "Debian chromium is not installed (make test installs it when run as root)", allow_module_level=True
+    )
+
+sync_api = pytest.importorskip("playwright.sync_api")
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _cli(*args: str) -> bytes:
+    out = subprocess.run(
+        [sys.executable, "-m", "review_app.cli", *args], capture_output=True, check=True, timeout=300
+    )
+    return out.stdout
+
+
+@pytest.fixture(scope="module")
+def memory_path(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("app") / "memory.sqlite"
+    _cli("ingest", str(demo_episode_path()), "--memory", str(path))
+    return path
+
+
+@pytest.fixture(scope="module")
+def app(memory_path):
+    episode_id = json.loads(_cli("episodes", "--memory", str(memory_path), "--format", "json"))[0][
+        "episode_id"
+    ]
+    inputs = load_review(episode_file=None, memory_path=memory_path, episode_id=episode_id)
+    running = serve(inputs, host="127.0.0.1", port=_free_port())
+    yield running
+    running.stop()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+def _open(browser, app):
+    before = set(app.sessions)
+    page = browser.new_page(viewport={"width": 1400, "height": 900})
+    page.set_default_timeout(TIMEOUT_MS)
+    page.goto(f"http://127.0.0.1:{app.server.get_port()}")
+    page.get_by_text("semantic E", exact=True).wait_for()
+    deadline = time.time() + 60
+    while time.time() < deadline and not (set(app.sessions) - before):
+        time.sleep(0.1)
+    (client_id,) = set(app.sessions) - before
+    return page, app.sessions[client_id]
+
+
+def _wait_for(predicate, what: str, timeout: float = 60.0) -> None:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if predicate():
+            return
+        time.sleep(0.1)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def _set_number(page, label: str, value: float) -> None:
+    """Type into the number box beside a slider, as a user would."""
+    row = page.locator("div.mantine-Flex-root", has=page.get_by_text(label, exact=True)).first
+    box = row.locator("input:not([type=hidden]):not([type=checkbox])").first
+    box.fill(str(value))
+    box.press("Enter")
+
+
+def _choose(page, label: str, option: str) -> None:
+    row = page.locator("div.mantine-Flex-root", has=page.get_by_text(label, exact=True)).first
+    row.locator("input:not([type=hidden]):not([type=checkbox])").first.click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
+def _robot_shot(page, name: str) -> np.ndarray:
+    from PIL import Image
+
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    path = ARTIFACTS / f"{name}.png"
+    page.wait_for_timeout(1500)
+    page.screenshot(path=str(path), clip={"x": 0, "y": 0, "width": 980, "height": 900}, timeout=TIMEOUT_MS)
+    return np.asarray(Image.open(path).convert("L"), dtype=float)
+
+
+def _narration_lines(page) -> list[str]:
+    """The narration panel's segment texts, without their time stamps."""
+    items = page.locator("li").all_inner_texts()
+    out = []
+    for item in items:
+        text = item.strip().lstrip("▶◆ ").strip()
+        if " s " in text[:12]:
+            out.append(text.split(" s ", 1)[1].strip())
+    return out
+
+
+def _cli_texts(memory_path: Path, session) -> list[str]:
+    t_from, t_to, objects, (e, a, s) = session.query()
+    args = ["narrate", "--memory", str(memory_path), "--episode", session.app.replay.episode.meta.episode_id]
+    args += ["--from", repr(t_from), "--to", repr(t_to), "--semantic", str(e), "--abstraction", str(a)]
+    args += ["--specificity", str(s), "--format", "json"]
+    for name in objects:
+        args += ["--object", name]
+    return [seg["text"] for seg in json.loads(_cli(*args))["segments"]]
+
+
+def test_every_control_is_there_and_the_page_shows_the_robot(browser, app):
+    page, session = _open(browser, app)
+    for label in ("time (s)", "speed", "loop", "from / to (s)", "object", "semantic E", "abstraction A"):
+        assert page.get_by_text(label, exact=True).count() >= 1, label
+    for label in ("specificity S", "segment", "format"):
+        assert page.get_by_text(label, exact=True).count() >= 1, label
+    for button in ("Play", "◀ step back", "step forward ▶", "Download transcript", "next segment ▶"):
+        assert page.get_by_role("button", name=button).count() == 1, button
+    assert page.locator("canvas").count() >= 1
+    assert session.segments, "the demo episode narrates"
+    _robot_shot(page, "00_page_ready")
+    page.close()
+
+
+def test_moving_the_timeline_moves_the_robot(browser, app):
+    page, session = _open(browser, app)
+    start = _robot_shot(page, "01_t0")
+    _set_number(page, "time (s)", 12.0)
+    _wait_for(lambda: abs(session.t - session.replay.t_start - 12.0) < 0.02, "the playhead at 12 s")
+    later = _robot_shot(page, "02_t12")
+    changed = np.mean(np.abs(start - later) > 25)
+    assert changed > 0.002, f"only {changed:.4%} of the scene's pixels changed"
+    page.close()
+
+
+def test_levels_change_the_narration_to_what_the_cli_prints(browser, app, memory_path):
+    page, session = _open(browser, app)
+    for e, a, s in ((2, 2, 2), (3, 1, 1), (1, 2, 2)):
+        _set_number(page, "semantic E", e)
+        _set_number(page, "abstraction A", a)
+        _set_number(page, "specificity S", s)
+        _wait_for(lambda e=e, a=a, s=s: session.query()[3] == (e, a, s), f"levels {(e, a, s)}")
+        expected = _cli_texts(memory_path, session)
+        _wait_for(lambda expected=expected: _narration_lines(page) == expected, f"narration at {(e, a, s)}")
+    _robot_shot(page, "03_levels_1_2_2")
+    page.close()
+
+
+def test_object_filter_narrows_the_narration(browser, app, memory_path):
+    page, session = _open(browser, app)
+    _set_number(page, "semantic E", 3)
+    _wait_for(lambda: session.query()[3][0] == 3, "E=3")
+    everything = _narration_lines(page)
+    _choose(page, "object", "vitaliscereal")
+    _wait_for(lambda: session.query()[2] == ("vitaliscereal",), "the object filter")
+    expected = _cli_texts(memory_path, session)
+    _wait_for(lambda: _narration_lines(page) == expected, "the filtered narration")
+    assert 0 < len(expected) < len(everything)
+    page.close()
+
+
+def test_choosing_a_segment_seeks_and_highlights(browser, app):
+    page, session = _open(browser, app)
+    _set_number(page, "semantic E", 2)
+    _wait_for(lambda: session.query()[3][0] == 2 and len(session.segments) >= 2, "E=2 narration")
+    target = session.segments[1]
+    _choose(page, "segment", session._segment_options[1])
+    _wait_for(lambda: session.chosen == 1, "segment 2 chosen")
+    assert abs(session.t - target.t_start) < 0.02
+    shown = float(
+        page.locator("div.mantine-Flex-root", has=page.get_by_text("time (s)", exact=True))
+        .first.locator("input:not([type=hidden]):not([type=checkbox])")
+        .first.input_value()
+    )
+    assert abs(shown - (target.t_start - session.replay.t_start)) < 0.02
+    assert session.hl_base.visible, "a base move is drawn bold"
+    _robot_shot(page, "04_segment_2_highlighted")
+    page.get_by_role("button", name="next segment ▶").click()
+    _wait_for(lambda: session.chosen == 2, "the next segment chosen")
+    assert abs(session.t - session.segments[2].t_start) < 0.02
+    page.close()
+
+
+def test_export_downloads_the_same_bytes_as_the_cli(browser, app, memory_path):
+    page, session = _open(browser, app)
+    for fmt in ("txt", "srt"):
+        _choose(page, "format", fmt)
+        _wait_for(lambda fmt=fmt: session.format_dropdown.value == fmt, f"format {fmt}")
+        with page.expect_download() as info:
+            page.get_by_role("button", name="Download transcript").click()
+        downloaded = Path(info.value.path()).read_bytes()
+        t_from, t_to, objects, (e, a, s) = session.query()
+        cli = _cli(
+            "narrate",
+            "--memory",
+            str(memory_path),
+            "--episode",
+            session.replay.episode.meta.episode_id,
+            "--from",
+            repr(t_from),
+            "--to",
+            repr(t_to),
+            "--semantic",
+            str(e),
+            "--abstraction",
+            str(a),
+            "--specificity",
+            str(s),
+            "--format",
+            fmt,
+        )
+        assert downloaded == cli
+    page.close()
+
+
+def test_two_tabs_scrub_independently(browser, app):
+    page_a, session_a = _open(browser, app)
+    page_b, session_b = _open(browser, app)
+    before_b = _robot_shot(page_b, "05_tab_b_before")
+    _set_number(page_a, "time (s)", 15.0)
+    _wait_for(lambda: abs(session_a.t - session_a.replay.t_start - 15.0) < 0.02, "tab A at 15 s")
+    assert session_b.t == session_b.replay.t_start
+    after_b = _robot_shot(page_b, "06_tab_b_after_a_scrubbed")
+    assert np.mean(np.abs(before_b - after_b) > 25) < 0.001
+    _robot_shot(page_a, "07_tab_a_at_15s")
+    page_a.close()
+    page_b.close()
