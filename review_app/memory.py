@@ -695,10 +695,12 @@ class Memory:
                 if progress:
                     progress("write", min(k + chunk, total), total)
             # ids are consecutive: one connection, AUTOINCREMENT, no concurrent writer inside the transaction
-            first = int(
-                conn.execute("SELECT MIN(id) FROM records WHERE episode_id = ?", (eid,)).fetchone()[0] or 0
-            )
-            ids = list(range(first, first + total))
+            first, last, count = conn.execute(
+                "SELECT MIN(id), MAX(id), COUNT(*) FROM records WHERE episode_id = ?", (eid,)
+            ).fetchone()
+            if total and (count != total or last - first + 1 != total):
+                raise sqlite3.IntegrityError(f"record ids of {eid!r} are not consecutive")
+            ids = list(range(int(first or 0), int(first or 0) + total))
             conn.executemany(
                 "INSERT INTO record_objects(record_id, object, role) VALUES (?, ?, ?)",
                 [(ids[k], obj, role) for k, obj, role in links],

@@ -453,3 +453,16 @@ def test_a_failed_grasp_links_the_hand_moves_of_its_plan_step() -> None:
     )
     links = object_links([step, reach, other])
     assert links == [(0, "redcup", "direct"), (1, "redcup", "during")]
+
+
+def test_remove_forgets_an_episode_and_its_objects(tmp_path: Path) -> None:
+    with Memory.open(tmp_path / "m.sqlite") as mem:
+        _ingest(mem, episode())
+        _ingest(mem, episode("ep2", T0 + 3600, hand="left", obj="greencup"))
+        mem.remove("ep1")
+        assert [e.episode_id for e in mem.episodes()] == ["ep2"]
+        assert {r.episode_id for r in mem.query()} == {"ep2"}
+        assert mem.object_names() == ["greencup"]
+        assert mem.causal_events() and all(c.episode_id == "ep2" for c in mem.causal_events())
+        with pytest.raises(UnknownNameError, match="unknown episode 'ep1'; known episodes: ep2"):
+            mem.remove("ep1")
