@@ -1212,7 +1212,8 @@ def narrate_records(
     """Narrate ``records`` (any mix of types) at ``levels``; segments in time order.
 
     At E <= 2 the action records are told; a log without any is told from
-    plan-level steps derived from its primitives. ``objects`` keeps only
+    plan-level steps derived from its primitives. At E = 3 the primitives are
+    told; a plan without any is told step by step. ``objects`` keeps only
     those objects' story. ``object_states`` are the dynamic objects map's later
     instances (``ObjectState``-like: t, name, position, facility, characteristic, held_by).
     """
@@ -1228,14 +1229,13 @@ def narrate_records(
             if name not in known:
                 raise UnknownNameError("object", name, sorted(known))
         records = _story_filter(records, names)
-    if levels.semantic == 3:
-        items = _primitive_items(
-            [r for r in records if not isinstance(r, ActionRecord)], kitchen, levels, objmap, cfg
-        )
-        return _render(items, language)
     actions = sorted((r for r in records if isinstance(r, ActionRecord)), key=lambda r: (r.t_start, r.id))
+    primitives = [r for r in records if not isinstance(r, ActionRecord)]
+    if levels.semantic == 3 and (primitives or not actions):
+        return _render(_primitive_items(primitives, kitchen, levels, objmap, cfg), language)
+    # E = 3 over a plan without sensor records tells the plan: the finest level there is
     steps = _action_steps(actions) if actions else _derived_steps(records, kitchen, objmap, cfg)
-    if levels.semantic == 2:
+    if levels.semantic >= 2:
         return _render(_action_items(steps, levels, objmap, language, kitchen), language)
     items = _task_items(steps, levels, objmap, language, _rules(rules_path))
     if names:
@@ -1284,6 +1284,8 @@ def narrate_query(
             records = list(memory.query(**window, types=PRIMITIVE_TYPES))
     else:
         records = list(memory.query(**window, types=PRIMITIVE_TYPES))
+        if not records:
+            records = list(memory.query(**window, types=("action",)))
     if not records:
         raise QueryError(f"no records in the queried window ({_describe_window(query)}); nothing to narrate")
     by_episode: dict[str, list[Record]] = {}

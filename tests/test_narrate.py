@@ -275,9 +275,6 @@ def test_every_level_narrates_every_record_type(rtype: str) -> None:
     for lang in ("en", "de"):
         for levels in ALL_LEVELS:
             segs = narrate(only, levels, lang=lang)
-            if rtype == "action" and levels.semantic == 3:
-                assert segs == []  # primitives only at E=3: a plan alone has none
-                continue
             assert segs and all(s.text for s in segs), (rtype, levels, lang)
 
 
