@@ -16,6 +16,9 @@ levels. Nothing here reads the memory.
 
 from __future__ import annotations
 
+import hashlib
+import os
+import pickle
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -167,9 +170,44 @@ class TextClassifier:
         return [str(x) for x in self._pipe.predict(texts)]
 
 
+def cache_dir() -> Path:
+    """Where trained classifiers are kept between runs ($REVIEW_APP_CACHE, else ~/.cache/review_app)."""
+    root = os.environ.get("REVIEW_APP_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "review_app"
+    )
+    return Path(root)
+
+
 @lru_cache(maxsize=4)
 def _trained(kind: str, path: Path | None) -> TextClassifier:
-    return TextClassifier(load_examples(kind, path=path).train)
+    """Train from the data file, or load the classifier trained from these exact bytes before.
+
+    The cache key is a hash of the file, the sklearn version and this module, so
+    editing the questions retrains; an unreadable cache entry is retrained too.
+    """
+    import sklearn
+
+    examples = load_examples(kind, path=path)
+    digest = hashlib.sha256(examples.path.read_bytes())
+    digest.update(sklearn.__version__.encode())
+    digest.update(Path(__file__).read_bytes())
+    cached = cache_dir() / f"{kind}-{digest.hexdigest()[:20]}.pickle"
+    if cached.is_file():
+        try:
+            clf = pickle.loads(cached.read_bytes())
+            if isinstance(clf, TextClassifier):
+                return clf
+        except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError, TypeError):
+            pass
+    clf = TextClassifier(examples.train)
+    try:
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        tmp = cached.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(pickle.dumps(clf))
+        tmp.replace(cached)
+    except OSError:
+        pass  # a read-only home still answers, it only trains each run
+    return clf
 
 
 def event_classifier(*, path: Path | None = None) -> TextClassifier:

@@ -219,3 +219,29 @@ def test_parse_finds_order_outcome_anchor_and_hand() -> None:
     assert p.anchor is not None and p.anchor.relation == "after" and p.anchor.action == "grasp"
     assert parse_question("What did you do before noon?", at=AT, lexicon=lex).anchor is None
     assert parse_question("Tell me how you moved your right hand", at=AT).hands == ("right",)
+
+
+def test_trained_classifier_is_cached_and_a_broken_cache_retrains(tmp_path: Path, monkeypatch) -> None:
+    from review_app.questions import _trained
+
+    small = tmp_path / "roles.toml"
+    lines = [
+        "[roles.{}]\ntrain = [{}]\neval = [{}]\n".format(
+            role,
+            ", ".join(f'"{w} question {i}"' for i in range(3)),
+            f'"{w} asks"',
+        )
+        for role, w in (("therapist", "patient"), ("technician", "sensor"))
+    ]
+    small.write_text("\n".join(lines))
+    monkeypatch.setenv("REVIEW_APP_CACHE", str(tmp_path / "cache"))
+    train = _trained.__wrapped__  # bypass the in-process cache
+    first = train("roles", small)
+    (entry,) = (tmp_path / "cache").iterdir()
+    assert train("roles", small).labels == first.labels
+    entry.write_bytes(b"not a pickle")
+    again = train("roles", small)
+    assert again.predict("a sensor asks")[0] == "technician"
+    small.write_text(small.read_text().replace("sensor", "lidar"))
+    train("roles", small)
+    assert len(list((tmp_path / "cache").iterdir())) == 2  # edited questions: a new entry
