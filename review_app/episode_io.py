@@ -1364,13 +1364,15 @@ class _FileWalker:
                 stamps = stamp[:, 0].view("<i4").astype(np.int64) * _NS + stamp[:, 1].astype(np.int64)
                 j = len(layout.names)
                 a = layout.value_offset
-                positions = np.ascontiguousarray(payload[:, a : a + 8 * j]).view("<f8").astype(np.float64)
+                positions = (
+                    np.ascontiguousarray(payload[:, a : a + 8 * j]).view("<f8").astype(np.float64, copy=False)
+                )
                 s.js_blocks.append((keys, stamps, layout.names, positions.reshape(-1, j)))
             else:
                 stamp = np.ascontiguousarray(payload[:, 8:16]).view("<u4")
                 stamps = stamp[:, 0].view("<i4").astype(np.int64) * _NS + stamp[:, 1].astype(np.int64)
                 a = layout.value_offset
-                xf = np.ascontiguousarray(payload[:, a : a + 56]).view("<f8").astype(np.float64)
+                xf = np.ascontiguousarray(payload[:, a : a + 56]).view("<f8").astype(np.float64, copy=False)
                 s.tf_blocks.append((keys, stamps, xf.reshape(-1, 7)))
                 pair = (MAP_FRAME, self._base_frame())
                 s.tf_pairs[pair] = s.tf_pairs.get(pair, 0) + len(keys)
