@@ -277,6 +277,12 @@ class _Language:
         self.number_words: dict[str, str] = {str(k): str(v) for k, v in doc.get("number_words", {}).items()}
         self.words: dict[str, str] = {str(k): str(v) for k, v in doc.get("words", {}).items()}
         self.names: dict[str, Any] = dict(doc.get("names", {}))
+        unlisted = doc.get("unlisted_names", {})
+        self.unlisted_prefix = str(unlisted.get("prefix", ""))
+        try:
+            self.unlisted_pattern = re.compile(str(unlisted.get("pattern", "$^")))
+        except re.error as exc:
+            raise DataFileError(f"{lang_path}: [unlisted_names] pattern is not a regular expression ({exc})") from None
         self.env = _Sandbox(
             loader=jinja2.FileSystemLoader(str(self.folder)),
             undefined=jinja2.StrictUndefined,
@@ -337,7 +343,11 @@ class _Language:
         return [self.word(k) for k in keys]
 
     def name(self, key: str, case: str = "") -> str:
-        value = self.names.get(key, key)
+        value = self.names.get(key)
+        if value is None:
+            if self.unlisted_prefix and self.unlisted_pattern.fullmatch(key):
+                return self.unlisted_prefix + key
+            return key
         if isinstance(value, dict):
             return str(value.get(case) or value.get("nom") or key)
         return str(value)

@@ -150,14 +150,16 @@ def test_numbers_in_sentences_agree_with_the_records() -> None:
         (rid,) = seg.record_ids  # S=3: no aggregation
         r = by_id[rid]
         if isinstance(r, PlatformRecord):
-            m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
-            assert m, seg.text
             dist = math.dist(r.pose_start[:2], r.pose_stop[:2])
             dur = r.t_stop - r.t_start
-            assert close(m.group(1), dist) and close(m.group(2), dist / dur), seg.text
+            m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
+            if m is None:  # a turn on the spot
+                assert "on the spot" in seg.text and dist < 0.005, seg.text
+            else:
+                assert close(m.group(1), dist) and close(m.group(2), dist / dur), seg.text
             turn = abs(math.degrees((r.pose_stop[2] - r.pose_start[2] + math.pi) % (2 * math.pi) - math.pi))
             rm = re.search(
-                rf"rotated {NUMBER} degrees? to the (left|right) with a speed of {NUMBER} degrees?/s",
+                rf"(?:rotated|turned) {NUMBER} degrees? to the (left|right) (?:on the spot )?with a speed of {NUMBER} degrees?/s",
                 seg.text,
             )
             if rm:
@@ -578,10 +580,28 @@ def test_simulated_numbers_agree_with_the_raw_trajectory(simulated) -> None:  # 
         turn = abs(math.degrees(math.remainder(poses[i1, 2] - poses[i0, 2], math.tau)))
         dur = float(t[i1] - t[i0])
         m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
-        assert m, seg.text
-        assert num(m.group(1)) == pytest.approx(dist, abs=0.01), seg.text
-        assert num(m.group(2)) == pytest.approx(dist / dur, abs=0.01), seg.text
-        rm = re.search(rf"rotated {NUMBER} degrees?", seg.text)
+        if m is None:  # a turn on the spot
+            assert "on the spot" in seg.text and dist < 0.01, seg.text
+        else:
+            assert num(m.group(1)) == pytest.approx(dist, abs=0.01), seg.text
+            assert num(m.group(2)) == pytest.approx(dist / dur, abs=0.01), seg.text
+        rm = re.search(rf"(?:rotated|turned) {NUMBER} degrees?", seg.text)
         assert (num(rm.group(1)) if rm else 0.0) == pytest.approx(turn, abs=0.6), seg.text
         checked += 1
     assert checked >= 3
+
+
+def test_a_turn_on_the_spot_and_unlisted_names() -> None:
+    turn = PlatformRecord((3.4, 7.0, 0.0), (3.4, 7.0, math.radians(90)), T0, T0 + 2, id=1)
+    (seg,) = narrate_records([turn], kitchen(), Levels(3, 2, 2))
+    assert seg.text == (
+        "I moved around the sideboard. I turned 90 degrees to the left on the spot "
+        "with a speed of 45 degrees/s, which took 2 seconds."
+    )
+    larder = ActionRecord("open", ("r", "left", "larder"), ("agent", "hand", "location"), T0, T0 + 1)
+    marked = ActionRecord("open", ("r", "left", "sideboard2"), ("agent", "hand", "location"), T0 + 2, T0 + 3)
+    texts = [s.text for s in narrate_records([larder, marked], kitchen(), Levels(2, 1, 1))]
+    assert texts == [
+        "I opened the larder with my left hand. It took 1 second.",
+        "I opened sideboard2 with my left hand. It took 1 second.",
+    ]
