@@ -282,7 +282,9 @@ class _Language:
         try:
             self.unlisted_pattern = re.compile(str(unlisted.get("pattern", "$^")))
         except re.error as exc:
-            raise DataFileError(f"{lang_path}: [unlisted_names] pattern is not a regular expression ({exc})") from None
+            raise DataFileError(
+                f"{lang_path}: [unlisted_names] pattern is not a regular expression ({exc})"
+            ) from None
         self.env = _Sandbox(
             loader=jinja2.FileSystemLoader(str(self.folder)),
             undefined=jinja2.StrictUndefined,
