@@ -67,9 +67,15 @@ def parse_time(epoch: str, date: str, clock: str, tz: str | dt.tzinfo = "UTC") -
     if shown != seconds:  # the repeated hour when clocks go back
         shown = int(local.replace(fold=1).timestamp())
     if shown != seconds:
+        off_h = (seconds - shown) / 3600.0
+        hint = (
+            f"; written in another timezone ({off_h:+g} h)? give its timezone"
+            if off_h == round(off_h * 4) / 4
+            else ""
+        )
         raise DataFileError(
             f"time {epoch} {date} {clock} disagrees with itself in timezone {tz}: "
-            f"{date} {whole} is epoch {shown}"
+            f"{date} {whole} is epoch {shown}{hint}"
         )
     return seconds + milli / 1000.0
 

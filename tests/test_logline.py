@@ -69,7 +69,8 @@ def test_one_line_per_record_type() -> None:
 
 def _close(a: Record, b: Record) -> None:
     assert a.type == b.type
-    assert abs(a.t_start - b.t_start) <= 0.0005 + 1e-9 and abs(a.t_stop - b.t_stop) <= 0.0005 + 1e-9
+    # half a millisecond, plus the float64 resolution of epoch seconds (~2e-7 s)
+    assert abs(a.t_start - b.t_start) <= 0.0005 + 1e-6 and abs(a.t_stop - b.t_stop) <= 0.0005 + 1e-6
     for key, value in vars(a).items():
         if key in ("t_start", "t_stop", "t_happen", "id"):
             continue

@@ -466,3 +466,31 @@ def test_remove_forgets_an_episode_and_its_objects(tmp_path: Path) -> None:
         assert mem.causal_events() and all(c.episode_id == "ep2" for c in mem.causal_events())
         with pytest.raises(UnknownNameError, match="unknown episode 'ep1'; known episodes: ep2"):
             mem.remove("ep1")
+
+
+def test_cli_round_trip_through_a_paper_format_log(
+    mem: Memory, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["records", "--memory", str(mem.path), "--episode", "ep1"]) == 0
+    log = tmp_path / "ep1-copy.log"
+    log.write_text(capsys.readouterr().out)
+    other = tmp_path / "other.sqlite"
+    assert (
+        main(["ingest", str(log), "--memory", str(other), "--timezone", "America/New_York", "--quiet"]) == 0
+    )
+    assert "stored record log as episode ep1-copy" in capsys.readouterr().out
+    with Memory.open(other) as copy:
+        back = copy.query()
+        original = mem.query(episode_id="ep1")
+        assert [r.type for r in back] == [r.type for r in original]
+        assert all(abs(a.t_start - b.t_start) < 6e-4 for a, b in zip(back, original, strict=True))
+        assert copy.query(objects=["vitaliscereal"], types=["grasp"])[0].hand == "right"
+        assert copy.episodes()[0].timezone == "America/New_York"
+    assert main(["ingest", str(log), "--memory", str(other), "--quiet"]) == 2
+    assert (
+        "disagrees with itself in timezone UTC" in capsys.readouterr().err
+    )  # the human times are New York's
+    assert (
+        main(["ingest", str(log), "--memory", str(other), "--timezone", "America/New_York", "--quiet"]) == 2
+    )
+    assert "already in the memory" in capsys.readouterr().err

@@ -16,9 +16,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Read each episode file, run the log-file generator (platform, endEffector, grasp/release "
         "and action records) and store the records, causal events and object states in the memory, one "
         "transaction per episode: a bad file or Ctrl-C leaves the memory as it was. The robot and map come "
-        "from each episode's metadata unless --robot/--map say otherwise.",
+        "from each episode's metadata unless --robot/--map say otherwise. A .log file in the paper's "
+        "one-line format (review-app records --format log) is stored as it is, as one episode named "
+        "after the file.",
     )
-    p.add_argument("files", nargs="+", type=Path, metavar="FILE.mcap", help="episode files")
+    p.add_argument(
+        "files", nargs="+", type=Path, metavar="FILE.mcap", help="episode files (or .log record files)"
+    )
     p.add_argument(
         "--memory", type=Path, required=True, help="episodic memory file (SQLite; created if missing)"
     )
@@ -27,6 +31,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--robot", default=None, help="robot description (.toml or .urdf) instead of the episode's"
     )
     p.add_argument("--map", default=None, help="kitchen map name or folder instead of the episode's")
+    p.add_argument(
+        "--timezone",
+        default="UTC",
+        help="timezone of the human times in .log files, and of their episode (default: UTC)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -37,6 +46,19 @@ def _read(path: Path):  # noqa: ANN202 - the reader's Episode
     except ImportError as exc:  # pragma: no cover - the reader lands in another issue
         raise ReviewAppError(f"cannot read episode files: {exc}") from None
     return read_episode(path)
+
+
+def _ingest_log(memory, path: Path, args: argparse.Namespace):  # noqa: ANN001, ANN202
+    """Store a paper-format record log as one episode named after the file."""
+    from review_app.episode import EpisodeMeta
+    from review_app.logline import read_log
+
+    records = read_log(path, tz=args.timezone, episode_id=path.stem)
+    if not records:
+        raise ReviewAppError(f"{path} holds no records")
+    start = min(r.t_start for r in records)
+    meta = EpisodeMeta(path.stem, args.robot or "pr2", args.map or "", "", "", start, args.timezone, "log")
+    return memory.ingest_records(meta, records, replace=args.replace, source_path=path.resolve())
 
 
 def run(args: argparse.Namespace) -> int:
@@ -74,6 +96,13 @@ def run(args: argparse.Namespace) -> int:
 
             try:
                 bar.set_description_str(f"{path.name} (read)")
+                if path.suffix.lower() == ".log":
+                    report = _ingest_log(memory, path, args)
+                    bar.close()
+                    print(
+                        f"{path}: stored record log as episode {report.episode_id}: {report.n_records} records"
+                    )
+                    continue
                 episode = _read(path)
                 report = memory.ingest(
                     episode,
