@@ -96,5 +96,6 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         "standard_decoder_samples_per_s": std_n / std_s,
         "file_bytes_per_sample": size / n,
         "read_day_at_100hz_s_estimate": 8_640_000 / read_rate,
+        "read_day_at_100hz_s_estimate_cpu": 8_640_000 * read_cpu / n,
         "note": "one sample = one JointState + one TFMessage (CDR, zstd chunks); object states at 3 Hz",
     }
