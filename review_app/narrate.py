@@ -24,6 +24,7 @@ came from and what the app highlights.
 from __future__ import annotations
 
 import math
+import numbers
 import re
 import time
 import tomllib
@@ -90,8 +91,10 @@ class Levels:
         lo, hi = LEVEL_RANGE
         for name in ("semantic", "abstraction", "specificity"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+            whole = isinstance(value, numbers.Integral) or (isinstance(value, float) and value.is_integer())
+            if isinstance(value, bool) or not whole or not lo <= value <= hi:
                 raise QueryError(f"{name} level must be an integer from {lo} to {hi}, got {value!r}")
+            object.__setattr__(self, name, int(value))  # a slider's 2.0 or a numpy int is 2
 
 
 @dataclass(frozen=True)

@@ -74,6 +74,10 @@ def test_levels_are_validated_with_the_valid_range() -> None:
         Levels(0, 1, 1)
     with pytest.raises(QueryError, match="specificity level"):
         Levels(1, 1, True)  # type: ignore[arg-type]
+    with pytest.raises(QueryError, match="got 2.5"):
+        Levels(2.5, 1, 1)  # type: ignore[arg-type]
+    # a slider's 2.0 or a numpy integer is a level
+    assert Levels(2.0, np.int64(3), 1) == Levels(2, 3, 1)  # type: ignore[arg-type]
 
 
 def test_example_1_natural_and_detailed() -> None:
