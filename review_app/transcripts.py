@@ -116,7 +116,7 @@ def _mcap(segments: Sequence[Segment], episode_start: float, title: str) -> byte
     )
     channel_id = writer.register_channel(topic=NARRATION_TOPIC, message_encoding="json", schema_id=schema_id)
     writer.add_metadata("narration", {"title": title, "episode_start": repr(float(episode_start))})
-    for seq, seg in enumerate(sorted(segments, key=lambda s: (s.t_start, s.t_stop))):
+    for seq, seg in enumerate(sorted(segments, key=lambda s: s.t_start)):
         ns = max(0, int(round(seg.t_start * 1e9)))
         msg = {
             "timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},

@@ -11,6 +11,8 @@ from pathlib import Path
 import pytest
 import srt
 import webvtt
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from mcap.reader import make_reader
 from narration_examples import T0, example1, example2
 
@@ -19,7 +21,7 @@ from review_app.episode import EpisodeMeta
 from review_app.errors import QueryError
 from review_app.kitchen import Kitchen, load_kitchen
 from review_app.memory import Memory
-from review_app.narrate import Levels, NarrationQuery, Segment, narrate_records
+from review_app.narrate import Highlight, Levels, NarrationQuery, Segment, narrate_records
 from review_app.records import Record
 from review_app.transcripts import FORMATS, MIN_CUE_S, NARRATION_TOPIC, query_transcript, render_transcript
 
@@ -172,3 +174,38 @@ def test_cli_says_so_for_an_empty_window_and_an_unknown_object(
     assert "unknown object 'teapot'" in err and "vitaliscereal" in err
     assert main(["narrate", "--memory", str(memory_path), "--semantic", "5"]) == 2
     assert "semantic level must be an integer from 1 to 3" in capsys.readouterr().err
+
+
+_TEXT = (
+    st.text(
+        alphabet=st.characters(
+            whitelist_categories=("Lu", "Ll", "Nd", "Zs", "Po"), whitelist_characters="äöüß°/"
+        ),
+        min_size=1,
+        max_size=60,
+    )
+    .map(lambda s: " ".join(s.split()))
+    .filter(bool)
+)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(_TEXT, st.floats(0, 3600), st.floats(0, 30)), min_size=1, max_size=8))
+def test_any_segments_round_trip_through_every_parser(items: list[tuple[str, float, float]]) -> None:
+    segs = sorted(
+        (
+            Segment(text, START + t0, START + t0 + dur, (i + 1,), Highlight(None, None, None, ()))
+            for i, (text, t0, dur) in enumerate(items)
+        ),
+        key=lambda s: s.t_start,
+    )
+    texts = [s.text for s in segs]
+    assert [
+        s.content for s in srt.parse(render_transcript(segs, "srt", episode_start=START).decode())
+    ] == texts
+    vtt = webvtt.from_buffer(io.BytesIO(render_transcript(segs, "vtt", episode_start=START, title="t")))
+    assert [c.text for c in vtt] == texts
+    reader = make_reader(io.BytesIO(render_transcript(segs, "mcap", episode_start=START)))
+    assert [json.loads(m.data)["message"] for _, _, m in reader.iter_messages()] == texts
+    doc = json.loads(render_transcript(segs, "json", episode_start=START))
+    assert [d["text"] for d in doc["segments"]] == texts
