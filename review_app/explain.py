@@ -62,6 +62,7 @@ __all__ = [
     "refine",
     "steps_from_records",
     "template_answer",
+    "tidy",
 ]
 
 
@@ -593,6 +594,10 @@ _GENERIC_PLACES = (
 )  # fmt: skip
 
 
+#: Pieces of the prompt a rephrasing must not echo.
+_SCAFFOLDING = ("asked:", "facts:", "cause:", "effect:", "draft answer", "rewrite", "question:", "[event")
+
+
 @dataclass(frozen=True)
 class GuardResult:
     """Whether a rephrasing keeps to the facts, and what it got wrong."""
@@ -622,7 +627,6 @@ def check_rephrasing(
     raw: RawExplanation,
     *,
     question: str = "",
-    role: str = "",
     lexicon: Lexicon | None = None,
 ) -> GuardResult:
     """Check a rephrased answer against the raw facts.
@@ -634,7 +638,13 @@ def check_rephrasing(
     problems: list[str] = []
     if not candidate.strip():
         return GuardResult(False, ("the rephrasing is empty",))
-    facts = " ".join((raw.text, *(c.event for c in raw.causes), raw.event, question, role))
+    facts = " ".join((raw.text, *(c.event for c in raw.causes), raw.event, question))
+    echoed = [w for w in _SCAFFOLDING if w in candidate.lower()]
+    if echoed:
+        problems.append("repeats the prompt (" + ", ".join(echoed) + ")")
+    sentences = [x.strip().lower() for x in re.split(r"(?<=[.!?])\s+", candidate) if x.strip()]
+    if len(sentences) != len(set(sentences)):
+        problems.append("repeats a sentence")
     for cause in raw.causes:
         for group in cause.keywords:
             if group and not any(_mentions(candidate, w) for w in group):
@@ -721,19 +731,42 @@ SYSTEM_INSTRUCTION = (
 
 
 def build_prompt(raw: RawExplanation, *, question: str, role: str, strict: bool = False) -> tuple[str, str]:
-    """The system instruction and the prompt (the paper's ingredients: role, question, raw explanation)."""
-    causes = "\n".join(f"- {first_person(c.description)}" for c in raw.causes) or "- (none recorded)"
+    """The system instruction and the prompt.
+
+    The paper's ingredients (role, question, raw explanation) plus a draft in
+    the robot's own voice, which small models rephrase more faithfully than the
+    raw "Cause: ... Effect: ..." form. The retry (``strict``) lists the causes
+    that must stay.
+    """
+    draft = template_answer(raw, role="")
     prompt = (
-        f'You are a social assistive robot. You are answering a {role}, who asked: "{question}"\n'
-        f"Facts: {raw.text}\n"
-        f"Answer in one or two short sentences, in a {REGISTERS.get(role, 'plain')} way."
+        f'The {role} asked: "{question}"\n'
+        f"Recorded facts: {raw.text}\n"
+        f"Draft answer: {draft}\n"
+        f"Say the draft answer to the {role} in your own words, {REGISTERS.get(role, 'plainly')}."
     )
     if strict:
-        prompt += (
-            f"\nYour answer must say what happened ({first_person(raw.effect)}) and mention every one of these "
-            f"causes:\n{causes}\nDo not add anything else: no numbers, names, places or times beyond these."
-        )
-    return SYSTEM_INSTRUCTION, prompt
+        causes = "; ".join(first_person(c.description) for c in raw.causes) or "none recorded"
+        prompt += f" Mention every cause ({causes}) and nothing else. Reply with the answer only."
+    return SYSTEM_INSTRUCTION + " Reply with the answer only, one or two sentences.", prompt
+
+
+def tidy(text: str) -> str:
+    """A model's reply cut to its complete sentences, each said once, on one line."""
+    text = " ".join(text.split())
+    # Small models frame the answer as a story: 'The robot replied: "..."'.
+    text = re.sub(
+        r"\bThe robot(?:'s answer(?: was)?| replied| responded| continued| said| answered):\s*", "", text
+    )
+    text = text.replace('"', "").strip()
+    sentences = re.findall(r"[^.!?]+[.!?]+(?:\s|$)", text + " ")
+    if not sentences:
+        return text.strip()
+    seen: list[str] = []
+    for sentence in (x.strip() for x in sentences):
+        if sentence.lower() not in (x.lower() for x in seen):
+            seen.append(sentence)
+    return " ".join(seen)
 
 
 @dataclass(frozen=True)
@@ -756,8 +789,8 @@ def refine(
     attempts: list[tuple[str, GuardResult]] = []
     for strict in (False, True):
         system, prompt = build_prompt(raw, question=question, role=role, strict=strict)
-        text = refiner(system, prompt).strip()
-        verdict = check_rephrasing(text, raw, question=question, role=role, lexicon=lexicon)
+        text = tidy(refiner(system, prompt))
+        verdict = check_rephrasing(text, raw, question=question, lexicon=lexicon)
         attempts.append((text, verdict))
         if verdict.ok:
             return Refinement(text, f"llm:{name}", tuple(attempts))

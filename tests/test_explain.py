@@ -345,3 +345,18 @@ def test_cli_bad_input_exits_2_with_a_message(cortex, capsys: pytest.CaptureFixt
     assert "--at 'yesterday-ish'" in capsys.readouterr().err
     assert main(["ask", "--memory", str(path), "Why did you stop?", "--llm", "/no/such/model.gguf"]) == 2
     assert "no such model file" in capsys.readouterr().err
+
+
+def test_tidy_cuts_repeats_framing_and_unfinished_sentences() -> None:
+    from review_app.explain import tidy
+
+    assert tidy("I stopped. I stopped.\nI stopped because") == "I stopped."
+    assert tidy('" The robot responded: "The therapist commanded me. " The robot continued: "I saw you.') == (
+        "The therapist commanded me. I saw you."
+    )
+
+
+def test_guard_rejects_echoed_prompts() -> None:
+    echo = 'The therapist asked: "Why did you stop?" Facts: Cause: the path was unsafe and my battery is low.'
+    verdict = check_rephrasing(echo, paper_raw(), question="Why did you stop?")
+    assert not verdict.ok and any("repeats the prompt" in p for p in verdict.problems)

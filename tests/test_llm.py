@@ -79,4 +79,4 @@ def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     facts = explain_event(memory.causal_events(), "Robot.task = following", at=at)
     assert facts is not None
     shown = a.text if a.refined_by.startswith("llm:") else a.raw
-    assert check_rephrasing(shown, facts, question="Why did you start following me?", role=a.role).ok
+    assert check_rephrasing(shown, facts, question="Why did you start following me?").ok
