@@ -73,6 +73,7 @@ __all__ = [
     "resolve_voice",
     "speak",
     "speak_from_args",
+    "speech_data_url",
     "synthesize",
     "synthesize_wav_bytes",
     "transcribe",
@@ -304,9 +305,25 @@ def resample(samples: np.ndarray, rate_in: int, rate_out: int) -> np.ndarray:
 
 
 def synthesize_wav_bytes(text: str, voice: str | os.PathLike[str] | Voice | None = None) -> bytes:
-    """Speech for ``text`` as WAV bytes, e.g. to send to a browser page."""
+    """Speech for ``text`` as WAV bytes, e.g. to send to a browser page.
+
+    The last 64 texts are cached per voice, so replaying a narration segment is instant.
+    """
+    v = voice if isinstance(voice, Voice) else resolve_voice(voice)
+    return _cached_wav_bytes(text, v)
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_wav_bytes(text: str, voice: Voice) -> bytes:
     samples, rate = synthesize(text, voice)
     return wav_bytes(samples, rate)
+
+
+def speech_data_url(text: str, voice: str | os.PathLike[str] | Voice | None = None) -> str:
+    """Speech for ``text`` as a ``data:audio/wav;base64,...`` URL for an HTML ``<audio>`` element."""
+    import base64
+
+    return "data:audio/wav;base64," + base64.b64encode(synthesize_wav_bytes(text, voice)).decode("ascii")
 
 
 # --------------------------------------------------------------------------- devices

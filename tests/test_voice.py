@@ -123,6 +123,14 @@ def test_wav_bytes_for_the_browser_parse_as_wav() -> None:
         assert w.getframerate() == 22050 and w.getnchannels() == 1 and w.getnframes() > 5000
 
 
+def test_speech_data_url_for_an_audio_element() -> None:
+    import base64
+
+    url = voice.speech_data_url("Hello there.")
+    assert url.startswith("data:audio/wav;base64,")
+    assert base64.b64decode(url.split(",", 1)[1]) == voice.synthesize_wav_bytes("Hello there.")
+
+
 def test_speak_without_a_device_writes_a_wav_and_says_nothing_was_played(no_audio: None) -> None:
     result = voice.speak("I stopped following you.")
     assert not result.played
