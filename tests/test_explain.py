@@ -360,3 +360,21 @@ def test_guard_rejects_echoed_prompts() -> None:
     echo = 'The therapist asked: "Why did you stop?" Facts: Cause: the path was unsafe and my battery is low.'
     verdict = check_rephrasing(echo, paper_raw(), question="Why did you stop?")
     assert not verdict.ok and any("repeats the prompt" in p for p in verdict.problems)
+
+
+def test_template_answers_always_pass_the_guard(cortex) -> None:
+    """The robot's own template never breaks its own fact guard (every logged event, every plan step)."""
+    from review_app.explain import template_answer
+
+    memory, at, _ = cortex
+    log = memory.causal_events()
+    for event in {e.event for e in log}:
+        raw = explain_event(log, event, at=at)  # a literal event is its own pattern
+        assert raw is not None
+        for role in ("therapist", "resident"):
+            text = template_answer(raw, role=role)
+            assert check_rephrasing(text, raw).ok, (event, text, check_rephrasing(text, raw).problems)
+    steps = fridge_steps()
+    for i in range(len(steps)):
+        raw = explain_step(steps, i, task="serve_milk")
+        assert check_rephrasing(template_answer(raw, role="resident"), raw).ok, raw.text
