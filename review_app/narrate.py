@@ -280,6 +280,7 @@ class _Language:
         self.number_words: dict[str, str] = {str(k): str(v) for k, v in doc.get("number_words", {}).items()}
         self.words: dict[str, str] = {str(k): str(v) for k, v in doc.get("words", {}).items()}
         self.names: dict[str, Any] = dict(doc.get("names", {}))
+        self._name_cache: dict[tuple[str, str], str] = {}
         unlisted = doc.get("unlisted_names", {})
         self.unlisted_prefix = str(unlisted.get("prefix", ""))
         try:
@@ -348,6 +349,12 @@ class _Language:
         return [self.word(k) for k in keys]
 
     def name(self, key: str, case: str = "") -> str:
+        hit = self._name_cache.get((key, case))
+        if hit is None:
+            hit = self._name_cache[(key, case)] = self._name(key, case)
+        return hit
+
+    def _name(self, key: str, case: str) -> str:
         value = self.names.get(key)
         if value is None:
             if self.unlisted_prefix and self.unlisted_pattern.fullmatch(key):
@@ -416,7 +423,7 @@ class _Language:
         except jinja2.TemplateError as exc:
             raise TemplateError(f"template {self.folder / rel}: {exc}") from None
         text = " ".join(text.split())
-        if not any(h in text for h in _PUNCT_HINTS):
+        if _PUNCT_HINT.search(text) is None:
             return text
         return _PUNCT.sub(_fix_punct, text)
 
@@ -428,8 +435,8 @@ class _Language:
         return hit
 
 
-#: A cheap test for the spots _PUNCT tidies.
-_PUNCT_HINTS = (" .", " ,", " ;", " :", " !", " ?", ",,", ",.", ", ,", ", .", ",;", ",:", ",!", ",?")
+#: A cheap test for the spots _PUNCT tidies (a space or comma before punctuation).
+_PUNCT_HINT = re.compile(r"[ ,][.,;:!?]")
 #: Tidy punctuation left by optional template parts: " ." -> ".", ", ," -> ",", ",." -> ".".
 _PUNCT = re.compile(r"\s*(?:,\s*)+(?=[.;:!?])|\s*,(?:\s*,)+|\s+(?=[.,;:!?])")
 

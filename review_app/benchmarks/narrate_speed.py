@@ -251,6 +251,16 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
             out["segments_in_day_E2"] = float(len(narrate_query(memory, day_q)))
             out["records_in_day"] = float(len(memory.query(day=day)))
             _put(out, "query_narrate_day_E2", _timed(lambda: narrate_query(memory, day_q), repeats))
+        if not quick:  # the worst case: all 100,000 records in one round-the-clock day
+            with Memory.open(Path(tmp) / "busy.sqlite") as memory:
+                episodes = synthetic_memory(
+                    memory, kitchen, days=1, episodes_per_day=48, cycles_per_episode=cycles, t0=t0 - 8 * 3600
+                )
+                day = dt.datetime.fromtimestamp(episodes[0][1], dt.UTC).date()
+                busy_q = NarrationQuery(Levels(2, 2, 2), day=day)
+                out["busy_day_records"] = float(len(memory.query(day=day)))
+                out["busy_day_segments_E2"] = float(len(narrate_query(memory, busy_q)))
+                _put(out, "busy_day_query_narrate_E2", _timed(lambda: narrate_query(memory, busy_q), 3))
     out["budget_query_narrate_10min_ms"] = 50.0
     out["budget_query_narrate_day_E2_ms"] = 500.0
     out["note"] = (
