@@ -8,6 +8,11 @@ tendency (leftwards, upwards, towards X), the base's rough region of the
 kitchen and its facing direction are derived; and distance, duration, speed,
 rotation angle and rotation speed are mined from the start and stop poses.
 
+The rotation of a platform move is the shortest turn between its start and
+stop headings (the record holds no more): the paper's example
+(-1.56999 -> 2.3293 rad) prints 223.4 degrees, the plain difference; that is
+136.6 degrees the other way, which is what a base turns and what we tell.
+
 Everything is vectorised over records with numpy; results are plain frozen
 dataclasses in SI units (metres, seconds, radians). Words are keys
 ("leftwards", "north-east") that the templates' language file translates.
