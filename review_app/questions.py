@@ -281,6 +281,17 @@ _NUMBER_WORDS = {
     "twelve": 12,
 }
 _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
+_MONTH_NAMES = (
+    "january", "february", "march", "april", "may", "june",
+    "july", "august", "september", "october", "november", "december",
+)  # fmt: skip
+_MONTHS = "|".join(n for name in _MONTH_NAMES for n in (name, name[:3])) + "|sept"
+
+
+def _month(word: str) -> int:
+    return next(i + 1 for i, name in enumerate(_MONTH_NAMES) if name.startswith(word[:3]))
+
+
 _NUM = r"(\d+|" + "|".join(_NUMBER_WORDS) + r")"
 #: Parts of the day, local hours [from, to).
 _PARTS = {"morning": (6, 12), "afternoon": (12, 18), "evening": (18, 24), "night": (0, 6)}
@@ -340,6 +351,18 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     if m := re.search(r" (\d{4})-(\d{2})-(\d{2}) ", s):
         day = today.replace(year=int(m.group(1)), month=int(m.group(2)), day=int(m.group(3)))
         words.append(m.group(0).strip())
+    elif m := re.search(
+        rf" ({_MONTHS}) (\d{{1,2}})(?:st|nd|rd|th)? | (\d{{1,2}})(?:st|nd|rd|th)? (?:of )?({_MONTHS}) ", s
+    ):
+        month = _month(m.group(1) or m.group(4))
+        dom = int(m.group(2) or m.group(3))
+        year = today.year if (month, dom) <= (today.month, today.day) else today.year - 1
+        try:
+            day = today.replace(year=year, month=month, day=dom)
+        except ValueError:
+            day = None
+        else:
+            words.append(m.group(0).strip())
     elif " day before yesterday " in s:
         day = today - timedelta(days=2)
         words.append("the day before yesterday")

@@ -134,6 +134,12 @@ def test_time_expressions_relative_to_the_time_of_asking() -> None:
     assert w is not None and w.t_from == local(2024, 9, 28)
     w = resolve_time("at 14:05", at=AT, tz=TZ)  # later than now today: yesterday's
     assert w is not None and w.point == local(2024, 9, 29, 14, 5)
+    w = resolve_time("What did you do on September 28?", at=AT, tz=TZ)
+    assert w is not None and (w.t_from, w.t_to) == (local(2024, 9, 28), local(2024, 9, 29))
+    w = resolve_time("on the 31st of december", at=AT, tz=TZ)  # the latest one before now
+    assert w is not None and w.t_from == local(2023, 12, 31)
+    w = resolve_time("on 2024-09-27", at=AT, tz=TZ)
+    assert w is not None and w.t_from == local(2024, 9, 27)
     assert resolve_time("Why did you stop following me?", at=AT, tz=TZ) is None
     with pytest.raises(UnknownNameError, match="timezone"):
         resolve_time("today", at=AT, tz="Mars/Olympus")
@@ -155,6 +161,8 @@ EXPRESSIONS = [
     "in the last hour",
     "this week",
     "tonight",
+    "on march 3rd",
+    "on 2020-02-29",
 ]
 
 
