@@ -117,12 +117,9 @@ class ReviewApp:
         draw_kitchen(self.server.scene, self.kitchen)
         x0, y0, x1, y1 = self.kitchen.floor
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-        self.server.initial_camera.position = (
-            cx - 0.35 * (x1 - x0),
-            y0 - 0.45 * (y1 - y0),
-            0.9 * max(x1 - x0, y1 - y0),
-        )
-        self.server.initial_camera.look_at = (cx, cy, 0.4)
+        span = max(x1 - x0, y1 - y0)
+        self.server.initial_camera.position = (cx - 0.15 * span, y0 - 0.25 * span, 0.6 * span)
+        self.server.initial_camera.look_at = (cx, cy + 0.05 * span, 0.3)
         self.server.initial_camera.up = (0.0, 0.0, 1.0)
         path = self.replay.base_path
         self.server.scene.add_line_segments(
@@ -205,6 +202,10 @@ class Session:
         self.chosen: int | None = None
         self.current: int | None = None
         self._last_plot = 0.0
+        #: Frames drawn (seeks), for the playback-rate benchmark.
+        self.frames_drawn = 0
+        #: The query the shown narration answers (None before the first).
+        self.narrated_query: tuple | None = None
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         self._updating_dropdown = False
         self._lock = threading.RLock()
@@ -339,6 +340,7 @@ class Session:
             self.t = min(max(t, r.t_start), r.t_stop)
             with self.client.atomic():
                 self.robot.show(r.link_poses(self.t))
+                self.frames_drawn += 1
                 for name, position in r.object_positions(self.t).items():
                     self.objects[name].position = position
                 if not from_slider:
@@ -430,6 +432,7 @@ class Session:
             self._updating_dropdown = False
             self._show_highlight(None)
             self._mark_current(force=True)
+        self.narrated_query = (t_from, t_to, objects, levels)
 
     def _segment_label(self, k: int) -> str:
         seg = self.segments[k]

@@ -14,6 +14,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "simulate_speed",
     "mcap_read",
     "app_step",
+    "app_browser",
     "segmentation",
     "memory_query",
     "spatial_speed",

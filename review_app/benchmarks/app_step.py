@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
-from ..episode import Episode, EpisodeMeta
-from ..robot import Robot, load_robot
+from review_app.episode import Episode, EpisodeMeta
+from review_app.robot import Robot, load_robot
 
 
 def demo_like_episode(robot: Robot, n: int) -> Episode:
@@ -23,7 +23,11 @@ def demo_like_episode(robot: Robot, n: int) -> Episode:
     positions = np.zeros((n, len(names)))
     half = n // 2
     s = np.clip((np.arange(n) - half) / max(n - half, 1), 0.0, 1.0)
-    for joint, target in (("r_shoulder_lift_joint", 0.6), ("r_elbow_flex_joint", -1.2), ("r_wrist_flex_joint", -0.6)):
+    for joint, target in (
+        ("r_shoulder_lift_joint", 0.6),
+        ("r_elbow_flex_joint", -1.2),
+        ("r_wrist_flex_joint", -0.6),
+    ):
         positions[:, names.index(joint)] = target * (3 * s**2 - 2 * s**3)
     drive = np.clip(np.arange(n) / max(half, 1), 0.0, 1.0)
     base = np.column_stack([1.5 + 1.9 * drive, np.full(n, 7.0), 0.3 * drive])
@@ -36,8 +40,8 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     import viser
     from pinocchio.visualize import ViserVisualizer
 
-    from ..app_robot import RobotDrawing
-    from ..replay import Replay
+    from review_app.app_robot import RobotDrawing
+    from review_app.replay import Replay
 
     robot = load_robot()
     n = 200 if quick else 2000

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from ..robot import load_robot
+from review_app.robot import load_robot
 
 
 def run(*, quick: bool = False) -> dict[str, float | str]:

@@ -9,8 +9,8 @@ import platform
 import time
 from pathlib import Path
 
-from ..benchmarks import BENCH_MODULES
-from ..errors import UnknownNameError
+from review_app.benchmarks import BENCH_MODULES
+from review_app.errors import UnknownNameError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
