@@ -255,7 +255,8 @@ def _noise_floor(rate: np.ndarray, dims: int, factor: float) -> float:
     if rate.shape[0] < 20:
         return 0.0
     sample = rate[:: max(1, rate.shape[0] // 50_000)]
-    p10 = float(np.percentile(sample, 10))
+    k = sample.shape[0] // 10
+    p10 = float(np.partition(sample, k)[k])
     return factor * _chi_ratio(dims) * p10 if p10 > 0 else 0.0
 
 
@@ -268,23 +269,96 @@ def _levels(
     return max(start, 1.5 * rest_smooth), rest_raw, rest_smooth
 
 
-def _windowed_rate(values: np.ndarray, cols: list[int] | None, t: np.ndarray, width: int) -> np.ndarray:
-    """Per step, the norm of the displacement over ``width`` steps around it, per second.
+def _merge_runs(
+    t: np.ndarray, a: np.ndarray, b: np.ndarray, merge_gap_s: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sort sample intervals [a, b], join overlapping ones and those closer than ``merge_gap_s``."""
+    if a.size == 0:
+        return a.astype(np.int64), b.astype(np.int64)
+    order = np.argsort(a, kind="stable")
+    a, b = a[order], b[order]
+    reach = np.maximum.accumulate(b)
+    split = np.concatenate(([True], t[a[1:]] - t[reach[:-1]] >= max(merge_gap_s, 1e-12)))
+    split[1:] &= a[1:] > reach[:-1]
+    starts = a[split]
+    stops = np.maximum.reduceat(b, np.flatnonzero(split))
+    return starts.astype(np.int64), stops.astype(np.int64)
 
-    Noise averages out (a displacement over ``width`` steps has the noise of
-    one step), unlike a moving average of step speeds, which noise biases up.
+
+def _find_motion(
+    t: np.ndarray,
+    values: np.ndarray,
+    cols: list[int],
+    *,
+    start: float,
+    rest: float,
+    width: int,
+    noise_margin: float,
+    merge_gap_s: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sample intervals [a, b] where the columns ``cols`` of ``values`` move, coarse to fine.
+
+    Coarse: the displacement over windows of ``width`` steps, every ``width // 2``
+    steps (noise averages out, and only a fraction of the samples is touched):
+    runs of windows faster than the rest level that somewhere exceed the
+    start level. Fine: near each run's ends, the one-step rates find the first
+    and last step faster than the rest level. Both levels rise above the
+    estimated sensor noise. Runs closer than ``merge_gap_s`` merge.
     """
+    empty = np.zeros(0, dtype=np.int64)
     n = t.shape[0]
+    if n < 2 or not cols:
+        return empty, empty
     w = max(1, min(width, n - 1))
-    norm2 = _step_norm2(values, cols, lag=w) if cols is not None else (values[w:] - values[:-w]) ** 2
-    rate = np.sqrt(norm2) / np.maximum(t[w:] - t[:-w], 1e-12)
-    # displacement k covers steps k .. k + w - 1: centre it on step k + (w - 1) // 2
-    out = np.empty(n - 1)
-    lead = (w - 1) // 2
-    out[lead : lead + rate.shape[0]] = rate
-    out[:lead] = rate[0]
-    out[lead + rate.shape[0] :] = rate[-1]
-    return out
+    hop = max(1, w // 2)
+    # windows [k, k + w] every hop steps, and one ending at the last sample
+    lo_idx = np.arange(0, n - w, hop)
+    m_regular = lo_idx.size
+    tail = m_regular == 0 or lo_idx[-1] != n - 1 - w
+
+    def rows(offset: int) -> np.ndarray:
+        """values[lo_idx + offset][:, cols], copying only every hop-th row (strided view first)."""
+        regular = values[offset : offset + m_regular * hop : hop][:, cols]
+        return np.concatenate((regular, values[n - 1 - w + offset, cols][None, :])) if tail else regular
+
+    if tail:
+        lo_idx = np.append(lo_idx, n - 1 - w)
+    hi_idx = lo_idx + w
+    at_lo, at_hi, at_next = rows(0), rows(w), rows(1)
+    span = at_hi - at_lo
+    coarse = np.sqrt(np.einsum("ij,ij->i", span, span)) / np.maximum(t[hi_idx] - t[lo_idx], 1e-12)
+    step = at_next - at_lo
+    one = np.sqrt(np.einsum("ij,ij->i", step, step)) / np.maximum(t[lo_idx + 1] - t[lo_idx], 1e-12)
+    dims = len(cols)
+    rest_fine = max(rest, _noise_floor(one, dims, noise_margin))
+    rest_coarse = max(rest, _noise_floor(coarse, dims, noise_margin))
+    start = max(start, 1.5 * rest_coarse)
+    ra, rb = _runs(coarse > rest_coarse)
+    if ra.size == 0:
+        return empty, empty
+    keep = np.maximum.reduceat(coarse, ra) > start
+    ra, rb = ra[keep], rb[keep]
+    if ra.size == 0:
+        return empty, empty
+    # step ranges the runs cover, padded by a hop, not reaching into the neighbours
+    first_step = np.maximum(lo_idx[ra] - hop, 0)
+    last_step = np.minimum(hi_idx[rb - 1] + hop, n - 1)  # exclusive
+    prev_end = np.concatenate(([0], last_step[:-1]))
+    next_start = np.concatenate((first_step[1:], [n - 1]))
+    first_step = np.maximum(first_step, prev_end)
+    last_step = np.minimum(last_step, next_start)
+    out_a, out_b = [], []
+    for s0, s1 in zip(first_step.tolist(), last_step.tolist(), strict=True):
+        if s1 <= s0:
+            continue
+        part = values[s0 : s1 + 1, cols]
+        d = part[1:] - part[:-1]
+        rate = np.sqrt(np.einsum("ij,ij->i", d, d)) / np.maximum(t[s0 + 1 : s1 + 1] - t[s0:s1], 1e-12)
+        moving = np.flatnonzero(rate > rest_fine)
+        if moving.size:
+            out_a.append(s0 + int(moving[0]))
+            out_b.append(s0 + int(moving[-1]) + 1)
+    return _merge_runs(t, np.array(out_a, dtype=np.int64), np.array(out_b, dtype=np.int64), merge_gap_s)
 
 
 def _median_dt(t: np.ndarray) -> float:
@@ -400,42 +474,32 @@ def _action_records(episode: Episode, table: ActionTable) -> list[ActionRecord]:
 def _base_motion(
     episode: Episode, params: SegmentParams, merge_gap_s: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Sample intervals [a, b] where the base translates or turns.
-
-    Speed and turn rate are each divided by their start threshold (raised
-    above their noise) and the larger counts.
-    """
+    """Sample intervals [a, b] where the base translates or turns (either counts)."""
     t, base = episode.t, episode.base_poses
-    if t.shape[0] < 2:
-        empty = np.zeros(0, dtype=np.int64)
-        return empty, empty
-    dt = np.diff(t)
-    dt = np.where(dt > 0, dt, np.inf)
     width = _window_steps(_median_dt(t), params.velocity_window_s)
-    xy = base[:, :2]
-    lin = np.sqrt(_step_norm2(xy, [0, 1])) / dt
-    lin_smooth = _windowed_rate(xy, [0, 1], t, width)
-    theta = np.unwrap(base[:, 2])
-    ang = np.abs(np.diff(theta)) / dt
-    ang_smooth = _windowed_rate(theta[:, None], [0], t, width)
     m = params.noise_margin
-    lin_start, lin_raw, lin_rest = _levels(
-        lin, lin_smooth, 2, start=params.base_speed_start_m_s, rest=params.base_speed_rest_m_s, factor=m
-    )
-    ang_start, ang_raw, ang_rest = _levels(
-        ang, ang_smooth, 1, start=params.base_turn_start_rad_s, rest=params.base_turn_rest_rad_s, factor=m
-    )
-    raw = np.maximum(lin / lin_start, ang / ang_start)
-    smooth = np.maximum(lin_smooth / lin_start, ang_smooth / ang_start)
-    return _motion_runs(
+    la, lb = _find_motion(
         t,
-        raw,
-        smooth,
-        start=1.0,
-        rest_raw=min(lin_raw / lin_start, ang_raw / ang_start),
-        rest_smooth=min(lin_rest / lin_start, ang_rest / ang_start),
-        merge_gap_s=merge_gap_s,
+        base,
+        [0, 1],
+        start=params.base_speed_start_m_s,
+        rest=params.base_speed_rest_m_s,
+        width=width,
+        noise_margin=m,
+        merge_gap_s=0.0,
     )
+    theta = np.unwrap(base[:, 2])[:, None] if t.shape[0] else np.zeros((0, 1))
+    aa, ab = _find_motion(
+        t,
+        theta,
+        [0],
+        start=params.base_turn_start_rad_s,
+        rest=params.base_turn_rest_rad_s,
+        width=width,
+        noise_margin=m,
+        merge_gap_s=0.0,
+    )
+    return _merge_runs(t, np.concatenate((la, aa)), np.concatenate((lb, ab)), merge_gap_s)
 
 
 def _pose(episode: Episode, k: int) -> tuple[float, float, float]:
@@ -575,23 +639,6 @@ def _cut_motion(points: np.ndarray, params: SegmentParams, lookahead: int) -> li
     return sorted(c for c in cuts if 0 <= c < n)
 
 
-def _step_norm2(values: np.ndarray, cols: list[int], *, lag: int = 1) -> np.ndarray:
-    """Squared norm of the change over ``lag`` steps of columns ``cols`` (views of column runs, no copy)."""
-    total: np.ndarray | None = None
-    ordered = sorted(cols)
-    k = 0
-    while k < len(ordered):
-        j = k
-        while j + 1 < len(ordered) and ordered[j + 1] == ordered[j] + 1:
-            j += 1
-        lo, hi = ordered[k], ordered[j] + 1
-        step = values[lag:, lo:hi] - values[:-lag, lo:hi]
-        part = np.einsum("ij,ij->i", step, step)
-        total = part if total is None else total + part
-        k = j + 1
-    return total if total is not None else np.zeros(max(values.shape[0] - lag, 0))
-
-
 def _end_effector_records(
     episode: Episode,
     kin: _Kinematics,
@@ -603,26 +650,14 @@ def _end_effector_records(
     cols = kin.arm_columns(hand)
     if not cols or t.shape[0] < 2:
         return []
-    dt = np.diff(t)
-    dt = np.where(dt > 0, dt, np.inf)
-    step_rate = np.sqrt(_step_norm2(episode.joint_positions, cols)) / dt  # norm of the arm's joint velocity
-    width = _window_steps(_median_dt(t), params.velocity_window_s)
-    smooth = _windowed_rate(episode.joint_positions, cols, t, width)
-    start, rest_raw, rest_smooth = _levels(
-        step_rate,
-        smooth,
-        len(cols),
+    a, b = _find_motion(
+        t,
+        episode.joint_positions,
+        cols,
         start=params.arm_speed_start_rad_s,
         rest=params.arm_speed_rest_rad_s,
-        factor=params.noise_margin,
-    )
-    a, b = _motion_runs(
-        t,
-        step_rate,
-        smooth,
-        start=start,
-        rest_raw=rest_raw,
-        rest_smooth=rest_smooth,
+        width=_window_steps(_median_dt(t), params.velocity_window_s),
+        noise_margin=params.noise_margin,
         merge_gap_s=params.arm_merge_gap_s,
     )
     if a.size == 0:
