@@ -967,6 +967,13 @@ def _why_action(parsed: ParsedQuestion, ctx: _Context) -> RawExplanation | None:
             continue
         if parsed.places and not values & set(parsed.places):
             continue
+        if (
+            r.name == "move"
+            and parsed.places
+            and r.parameter("to") not in parsed.places
+            and " from " not in f" {parsed.text.lower()} "
+        ):
+            continue  # "why did you move to the fridge": the move that ended there
         if not parsed.actions and not wanted_objects and not parsed.places:
             continue
         best = r
