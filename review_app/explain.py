@@ -1118,8 +1118,14 @@ def _answer_where(parsed: ParsedQuestion, ctx: _Context, notes: tuple[str, ...])
     text = fact.text
     how = "memory"
     located = spatial_hook(ctx.memory, fact.object or candidates[0], at=ctx.at)
-    if located is not None:
+    if located is not None and fact.provenance:
         text, how = located + " " + fact.text, "spatial"
+    elif located is not None:  # never seen: the spatial describer falls back to the kitchen's map
+        name = fact.object or candidates[0]
+        text, how = (
+            f"I have not seen the {name} myself; by the kitchen map: {located}",
+            "spatial (kitchen map)",
+        )
     return Answer(
         text, fact.raw, "where", parsed.role, "where", fact.provenance, None, f"template ({how})", notes
     )

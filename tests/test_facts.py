@@ -153,3 +153,17 @@ def test_on_a_simulated_episode(tmp_path) -> None:
     )
     wrong = ask(memory, "Did anything go wrong?", at=at)
     assert wrong.text.startswith(f"Yes, {len(failed)} thing")
+
+
+def test_empty_memory_answers_honestly(tmp_path) -> None:
+    memory = Memory.open(tmp_path / "empty.sqlite")
+    for question, start in (
+        ("Why did you stop following me?", "I don't know: my causal log has no event"),
+        ("Why did you open the fridge?", "I don't know: I find no step"),
+        ("What did you do yesterday?", "I did nothing yesterday"),
+        ("How far did you move today?", "I did not move my base today"),
+        ("Did anything go wrong?", "I don't know: my memory has no actions"),
+        ("Where is the green cup?", "I have not seen the greencup myself; by the kitchen map:"),
+        ("How long did grasping take?", "I don't know: I find no such action"),
+    ):
+        assert ask(memory, question, at=AT).text.startswith(start), question
