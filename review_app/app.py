@@ -206,6 +206,8 @@ class Session:
         self.frames_drawn = 0
         #: The query the shown narration answers (None before the first).
         self.narrated_query: tuple | None = None
+        #: Server-side seconds the last re-narration took (narrate + GUI updates).
+        self.last_narrate_s = 0.0
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         self._updating_dropdown = False
         self._lock = threading.RLock()
@@ -412,6 +414,7 @@ class Session:
         if narration is None:
             self.narration_status.content = "_Narration is unavailable for this episode._"
             return
+        started = time.perf_counter()
         t_from, t_to, objects, levels = self.query()
         try:
             segments = narration.narrate(t_from, t_to, objects, levels)
@@ -433,6 +436,7 @@ class Session:
             self._show_highlight(None)
             self._mark_current(force=True)
         self.narrated_query = (t_from, t_to, objects, levels)
+        self.last_narrate_s = time.perf_counter() - started
 
     def _segment_label(self, k: int) -> str:
         seg = self.segments[k]

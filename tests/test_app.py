@@ -267,3 +267,18 @@ def test_two_tabs_scrub_independently(browser, app):
     _robot_shot(page_a, "07_tab_a_at_15s")
     page_a.close()
     page_b.close()
+
+
+def test_an_episode_that_cannot_open_shows_why_in_the_page(browser):
+    from review_app.app import start_error_page
+
+    server = start_error_page("127.0.0.1", _free_port(), "ep.mcap", "URDF not found: /gone/robot.urdf")
+    try:
+        page = browser.new_page()
+        page.set_default_timeout(TIMEOUT_MS)
+        page.goto(f"http://127.0.0.1:{server.get_port()}")
+        page.get_by_text("Cannot open the episode").wait_for()
+        assert page.get_by_text("URDF not found: /gone/robot.urdf").count() == 1
+        page.close()
+    finally:
+        server.stop()

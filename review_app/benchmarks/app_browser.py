@@ -78,7 +78,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
                 .first.locator("input:not([type=hidden]):not([type=checkbox])")
                 .first
             )
-            latencies = []
+            latencies, server_side = [], []
             levels = [2, 3, 1, 3] * (1 if quick else 3)
             for level in levels:
                 box.fill(str(level))
@@ -94,8 +94,10 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
                     polling=5,
                 )
                 latencies.append(time.perf_counter() - t0)
+                server_side.append(session.last_narrate_s)
             figures["slider_to_narration_shown_ms_median"] = statistics.median(latencies) * 1e3
             figures["slider_to_narration_shown_ms_max"] = max(latencies) * 1e3
+            figures["renarrate_server_side_ms_median"] = statistics.median(server_side) * 1e3
 
             session.frames_drawn = 0
             session.toggle_play(True)
