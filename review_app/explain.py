@@ -696,7 +696,12 @@ def first_person(text: str) -> str:
 
 def template_answer(raw: RawExplanation, *, role: str) -> str:
     """The answer without a language model: effect because causes, in the robot's voice."""
-    effect = first_person(raw.effect).rstrip(".")
+    # "The path was unsafe: there were too many ..." -> the effect's head before its own reason.
+    effect = (
+        first_person(raw.effect).rstrip(".").split(":")[0]
+        if raw.causes
+        else first_person(raw.effect).rstrip(".")
+    )
     causes = [first_person(c.description).rstrip(".") for c in raw.causes]
     causes = [c[:1].lower() + c[1:] if not c.startswith("I ") else c for c in causes]
     if not causes:
