@@ -16,9 +16,12 @@ stream and emit the four record types:
 * ``action``: one per executed plan step, its parameters named by the look-up
   table ``data/action_parameters.toml``.
 
-Motion is found in joint space with numpy over all samples; forward
-kinematics runs only where a TCP position is needed (at ``tcp_sample_rate_hz``
-inside motions and at event times).
+Motion is found in joint space with numpy, coarse to fine: displacements
+over ``velocity_window_s`` windows every half window find the moving
+stretches (sensor noise averages out, and the rest level rises above the
+noise it estimates), then one-step rates near their ends find the exact first
+and last moving sample. Forward kinematics runs only where a TCP position is
+needed (at ``tcp_sample_rate_hz`` inside motions and at event times).
 """
 
 from __future__ import annotations
