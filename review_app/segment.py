@@ -162,66 +162,6 @@ def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
 
 
-def _smooth(values: np.ndarray, width: int) -> np.ndarray:
-    """Centred moving average over ``width`` entries (edges average what exists)."""
-    n = values.shape[0]
-    if width <= 1 or n < width:
-        return values
-    out = np.convolve(values, np.full(width, 1.0 / width), mode="same")
-    # entries near the ends saw fewer than ``width`` values: rescale them
-    above = (width - 1) // 2  # values after entry i that enter its average
-    below = width - 1 - above
-    out[:below] *= width / (np.arange(below) + above + 1)
-    if above:
-        out[n - above :] *= width / (np.arange(above)[::-1] + below + 1)
-    return out
-
-
-def _motion_runs(
-    t: np.ndarray,
-    raw: np.ndarray,
-    smooth: np.ndarray,
-    *,
-    start: float,
-    rest_raw: float,
-    rest_smooth: float,
-    merge_gap_s: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Sample-index intervals [a, b] where a rate signal shows motion.
-
-    ``raw[k]`` (and its smoothed version ``smooth[k]``) describes the step
-    between samples k and k+1. Hysteresis: a run of steps whose raw rate
-    exceeds ``rest_raw`` or smooth rate exceeds ``rest_smooth`` counts if
-    somewhere its smooth rate exceeds ``start``; its ends are trimmed to the
-    first and last step whose raw rate exceeds ``rest_raw``; runs separated by
-    less than ``merge_gap_s`` merge. Returns sample indices (a, b), b > a: the
-    motion spans t[a]..t[b].
-    """
-    empty = np.zeros(0, dtype=np.int64)
-    if raw.shape[0] == 0:
-        return empty, empty
-    raw_moving = raw > rest_raw
-    starts, stops = _runs(raw_moving | (smooth > rest_smooth))
-    if starts.size == 0:
-        return empty, empty
-    # between runs the smooth rate is at most ``rest_smooth`` < ``start``, so
-    # the maximum from one run's start to the next is the run's own maximum
-    keep = np.maximum.reduceat(smooth, starts) > start
-    starts, stops = starts[keep], stops[keep]
-    raw_idx = np.flatnonzero(raw_moving)
-    if starts.size == 0 or raw_idx.size == 0:
-        return empty, empty
-    first = raw_idx[np.minimum(np.searchsorted(raw_idx, starts), raw_idx.size - 1)]
-    last = raw_idx[np.maximum(np.searchsorted(raw_idx, stops) - 1, 0)]
-    ok = (first >= starts) & (first < stops) & (last >= starts) & (last < stops)
-    a, b = first[ok], last[ok] + 1  # steps [first, last] -> samples first .. last + 1
-    if a.size > 1 and merge_gap_s > 0:
-        split = (t[a[1:]] - t[b[:-1]]) >= merge_gap_s
-        a = a[np.concatenate(([True], split))]
-        b = b[np.concatenate((split, [True]))]
-    return a.astype(np.int64), b.astype(np.int64)
-
-
 #: 99.9th over 10th percentile of the norm of d Gaussian noise components (chi
 #: distribution with d degrees of freedom), d = 1 .. 16 (scipy.stats.chi.ppf).
 _CHI_RATIO = (
@@ -261,15 +201,6 @@ def _noise_floor(rate: np.ndarray, dims: int, factor: float) -> float:
     k = sample.shape[0] // 10
     p10 = float(np.partition(sample, k)[k])
     return factor * _chi_ratio(dims) * p10 if p10 > 0 else 0.0
-
-
-def _levels(
-    raw: np.ndarray, smooth: np.ndarray, dims: int, *, start: float, rest: float, factor: float
-) -> tuple[float, float, float]:
-    """(start, raw rest, smooth rest) thresholds raised above the noise of the signals."""
-    rest_raw = max(rest, _noise_floor(np.abs(raw), dims, factor))
-    rest_smooth = max(rest, _noise_floor(np.abs(smooth), dims, factor))
-    return max(start, 1.5 * rest_smooth), rest_raw, rest_smooth
 
 
 def _merge_runs(
@@ -745,37 +676,35 @@ class _ObjectMap:
 
 
 def _gripper_changes(
-    t: np.ndarray, opening: np.ndarray, params: SegmentParams
+    t: np.ndarray,
+    opening: Callable[[np.ndarray], np.ndarray],
+    values: np.ndarray,
+    col: int,
+    span: float,
+    params: SegmentParams,
 ) -> list[tuple[int, int, float]]:
-    """(first sample, last sample, change) of each closing or opening of the fingers."""
-    if t.shape[0] < 2:
-        return []
-    dt = np.diff(t)
-    dt = np.where(dt > 0, dt, np.inf)
-    rate = np.diff(opening) / dt
-    width = _window_steps(_median_dt(t), params.velocity_window_s)
-    smooth = _smooth(rate, width)
-    threshold = params.gripper_rate_threshold_per_s
-    start, rest_raw, rest_smooth = _levels(
-        rate, smooth, 1, start=threshold, rest=threshold / 10, factor=params.noise_margin
+    """(first sample, last sample, change of opening) of each closing or opening of the fingers.
+
+    The fingers' motions are found on the gripper joint column (rates scaled
+    from opening fractions to joint units by ``span``); each is a closing or
+    an opening by the sign of its change.
+    """
+    threshold = params.gripper_rate_threshold_per_s * span
+    a, b = _find_motion(
+        t,
+        values,
+        [col],
+        start=threshold,
+        rest=threshold / 10,
+        width=_window_steps(_median_dt(t), params.velocity_window_s),
+        noise_margin=params.noise_margin,
+        merge_gap_s=params.gripper_merge_gap_s,
     )
-    out = []
-    for sign in (-1.0, 1.0):
-        a, b = _motion_runs(
-            t,
-            sign * rate,
-            sign * smooth,
-            start=start,
-            rest_raw=rest_raw,
-            rest_smooth=rest_smooth,
-            merge_gap_s=params.gripper_merge_gap_s,
-        )
-        change = opening[b] - opening[a]
-        for s, e, c in zip(a.tolist(), b.tolist(), change.tolist(), strict=True):
-            if abs(c) > params.gripper_change_threshold:
-                out.append((s, e, c))
-    out.sort()
-    return out
+    if a.size == 0:
+        return []
+    change = opening(b) - opening(a)
+    keep = np.abs(change) > params.gripper_change_threshold
+    return list(zip(a[keep].tolist(), b[keep].tolist(), change[keep].tolist(), strict=True))
 
 
 def _grasp_records(
@@ -790,10 +719,19 @@ def _grasp_records(
     joint = robot.hand(hand).gripper_joint
     if joint not in episode.joint_names or t.shape[0] < 2:
         return []
-    opening = robot.gripper_opening(episode.joint_names, episode.joint_positions, hand)
-    changes = _gripper_changes(t, opening, params)
+    col = episode.joint_names.index(joint)
+    lo, hi = robot.joint_limits(joint)
+    span = hi - lo
+
+    def opening_at(idx: np.ndarray) -> np.ndarray:
+        """Gripper opening (0 closed .. 1 open) at samples ``idx``, as Robot.gripper_opening."""
+        return np.clip((episode.joint_positions[idx, col] - lo) / span, 0.0, 1.0)
+
+    changes = _gripper_changes(t, opening_at, episode.joint_positions, col, span, params)
     if not changes:
         return []
+    ends = np.array(sorted({k for s, e, _ in changes for k in (s, e)} | {0}))
+    opening = dict(zip(ends.tolist(), opening_at(ends).tolist(), strict=True))
     # The hand's state machine: "free", "empty" (closed on nothing), "unknown"
     # (the log starts with the fingers partly closed) or holding a named object.
     state, held = "free", ""
