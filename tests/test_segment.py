@@ -471,3 +471,13 @@ def test_sensor_noise_does_not_merge_motions_or_invent_events() -> None:
         for (a, c), (ta, tc) in zip(covered, truth, strict=True):
             assert ta - 0.05 <= a <= ta + 0.4 and tc - 0.4 <= c <= tc + 0.05
         assert len(_of(records, PlatformRecord)) == len(b.base_targets)
+
+
+def test_progress_reaches_its_total() -> None:
+    _, ep = scenario()
+    calls: list[tuple[str, int, int]] = []
+    segment_episode(
+        ep, robot(), kitchen(), progress=lambda stage, done, total: calls.append((stage, done, total))
+    )
+    assert calls and calls[-1][1] == calls[-1][2] and all(stage == "segment" for stage, _, _ in calls)
+    assert [done for _, done, _ in calls] == sorted(done for _, done, _ in calls)
