@@ -373,6 +373,12 @@ def test_simulated_grasps_and_releases(name: str) -> None:
     found = [(g.kind, g.t_happen, g.hand, g.object) for g in _of(records, GraspRecord)]
     truth = _held_changes(ep)
     assert [(k, h, o) for k, _, h, o in found] == [(k, h, o) for k, _, h, o in truth]
+    keys = [(r.t_start, r.t_stop) for r in records]
+    assert keys == sorted(keys)
+    for group in [_of(records, PlatformRecord)] + [
+        _of(records, EndEffectorRecord, hand=h) for h in ("left", "right")
+    ]:
+        assert all(b.t_start >= a.t_stop for a, b in zip(group, group[1:], strict=False))
     assert all(abs(a[1] - b[1]) <= 0.1 for a, b in zip(found, truth, strict=True))
 
 
