@@ -41,6 +41,8 @@ PLAY_SPEEDS = ("0.25x", "0.5x", "1x", "2x", "4x", "8x")
 EPISODE_STATE_FORMATS = ("txt", "md", "json", "srt", "vtt")
 ALL_OBJECTS = "(all objects)"
 NO_SEGMENTS = "(no segments)"
+#: Answer styles of the ask box: template facts, or rephrased by the bundled local LLM.
+ASK_STYLES = ("as the facts say", "rephrased by the local LLM")
 FPS = 30.0
 
 
@@ -208,6 +210,8 @@ class Session:
         self.narrated_query: tuple | None = None
         #: Server-side seconds the last re-narration took (narrate + GUI updates).
         self.last_narrate_s = 0.0
+        #: The last answer of the ask box (an explain.Answer).
+        self.last_answer = None
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         self._updating_dropdown = False
         self._lock = threading.RLock()
@@ -305,8 +309,9 @@ class Session:
             self.export_button = gui.add_button("Download transcript", icon=viser.Icon.DOWNLOAD)
         if self.app.narration is not None and self.app.narration.ask is not None:
             with gui.add_folder("Ask"):
-                self.ask_text = gui.add_text("question", "")
-                self.ask_button = gui.add_button("Ask")
+                self.ask_text = gui.add_text("question", "", hint='e.g. "Why did you stop following me?"')
+                self.ask_style = gui.add_dropdown("answer", ASK_STYLES, initial_value=ASK_STYLES[0])
+                self.ask_button = gui.add_button("Ask", icon=viser.Icon.MESSAGE_QUESTION)
                 self.ask_answer = gui.add_markdown("")
                 self.ask_button.on_click(lambda _: self.ask(self.ask_text.value))
 
@@ -497,27 +502,26 @@ class Session:
         return "\n".join(lines)
 
     def _show_highlight(self, index: int | None) -> None:
+        self._draw_highlight(None if index is None else self.segments[index].highlight)
+
+    def _draw_highlight(self, hl) -> None:
+        """Draw a narrate.Highlight (base span bold, TCP span, objects marked), or clear."""
         for mark in self.object_marks.values():
             mark.visible = False
-        if index is None:
-            self.hl_base.visible = False
-            self.hl_tcp.visible = False
+        self.hl_base.visible = False
+        self.hl_tcp.visible = False
+        if hl is None:
             return
-        hl = self.segments[index].highlight
         if hl.base_span is not None:
             pts = self.replay.base_span(*hl.base_span)
             if len(pts) >= 2:
                 self.hl_base.points = np.stack([pts[:-1], pts[1:]], axis=1)
                 self.hl_base.visible = True
-        else:
-            self.hl_base.visible = False
-        if hl.tcp_span is not None and hl.hand:
+        if hl.tcp_span is not None and hl.hand in self.replay.tcp_paths:
             pts = self.replay.tcp_span(hl.hand, *hl.tcp_span)
             if len(pts) >= 2:
                 self.hl_tcp.points = np.stack([pts[:-1], pts[1:]], axis=1)
                 self.hl_tcp.visible = True
-        else:
-            self.hl_tcp.visible = False
         positions = self.replay.object_positions(self.t)
         for name in hl.objects:
             if name in self.object_marks:
@@ -542,12 +546,40 @@ class Session:
 
     # ------------------------------------------------------------------- ask
     def ask(self, question: str) -> None:
+        """Answer ``question``; show it, light up its provenance, move the sliders it chose."""
         narration = self.app.narration
         if narration is None or narration.ask is None or not question.strip():
             return
+        llm = "default" if self.ask_style.value == ASK_STYLES[1] else "none"
+        self.ask_answer.content = "_thinking…_"
         try:
-            answer = narration.ask(question)
+            answer = narration.ask(question, llm)
         except ReviewAppError as exc:
             self.ask_answer.content = f"**{exc}**"
             return
-        self.ask_answer.content = str(getattr(answer, "text", answer))
+        self.last_answer = answer
+        r = self.replay
+        spans = [p for p in answer.provenance if r.t_start - 1e-6 <= p.t_start <= r.t_stop + 1e-6]
+        lines = [
+            answer.text,
+            "",
+            f"_{answer.kind} · event: {answer.event} · role: {answer.role} · {answer.refined_by}_",
+        ]
+        if spans:
+            rests = ", ".join(f"{p.label or p.kind} at {p.t_start - r.t_start:.1f} s" for p in spans[:8])
+            lines += ["", f"Rests on: {rests}"]
+        self.ask_answer.content = "\n".join(lines)
+        if answer.levels is not None:
+            lv = answer.levels
+            for slider, value in (
+                (self.e_slider, lv.semantic),
+                (self.a_slider, lv.abstraction),
+                (self.s_slider, lv.specificity),
+            ):
+                slider.value = int(value)
+            self.renarrate()
+        highlight = narration.answer_highlight(answer) if narration.answer_highlight else None
+        if spans:
+            self.chosen = None
+            self.seek(min(p.t_start for p in spans))
+        self._draw_highlight(highlight)

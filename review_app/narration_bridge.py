@@ -11,7 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["NarrationSource", "narration_query", "narration_source"]
+__all__ = ["NarrationSource", "narration_query", "narration_source", "provenance_highlight"]
 
 LevelsTuple = tuple[int, int, int]
 
@@ -24,8 +24,10 @@ class NarrationSource:
     narrate: Callable[[float, float, tuple[str, ...], LevelsTuple], list]
     #: (segments, fmt, t_from, t_to, objects, levels) -> transcript bytes
     transcript: Callable[[list, str, float, float, tuple[str, ...], LevelsTuple], bytes]
-    #: question -> explain.Answer, or None when the ask feature is unavailable
-    ask: Callable[[str], Any] | None = None
+    #: (question, llm) -> explain.Answer, or None when the ask feature is unavailable
+    ask: Callable[[str, str], Any] | None = None
+    #: answer -> narrate.Highlight of what its provenance rests on
+    answer_highlight: Callable[[Any], Any] | None = None
 
 
 def narration_query(
@@ -53,14 +55,59 @@ def narration_source(memory: Any, episode_id: str, kitchen: Any = None) -> Narra
         query = narration_query(episode_id, t_from, t_to, objects, levels)
         return query_transcript(memory, query, fmt, segments=segments)
 
-    ask = None
-    try:
-        from .explain import ask as ask_memory
-    except ImportError:  # the ask feature is optional for the viewer
-        ask_memory = None
-    if ask_memory is not None:
+    from .explain import ask as ask_memory
 
-        def ask(question: str) -> Any:
-            return ask_memory(memory, question)
+    def ask(question: str, llm: str = "none") -> Any:
+        return ask_memory(memory, question, llm=llm)
 
-    return NarrationSource(narrate=narrate, transcript=transcript, ask=ask)
+    return NarrationSource(
+        narrate=narrate,
+        transcript=transcript,
+        ask=ask,
+        answer_highlight=lambda answer: provenance_highlight(memory, answer),
+    )
+
+
+def provenance_highlight(memory: Any, answer: Any):
+    """What to light up for an answer: the records and events its provenance names.
+
+    Platform records give the base span, end-effector records the hand and TCP
+    span, grasps/releases and object states the objects; causal events widen
+    the time span only. Returns a :class:`~review_app.narrate.Highlight`, or
+    None when the answer rests on nothing in time.
+    """
+    from .narrate import Highlight
+
+    base: list[float] = []
+    tcp: list[float] = []
+    hand = None
+    objects: list[str] = []
+    for item in getattr(answer, "provenance", ()):
+        if item.kind == "record":
+            try:
+                record = memory.record(item.id)
+            except Exception:  # a record from another memory: nothing to draw
+                continue
+            if record.type == "platform":
+                base += [record.t_start, record.t_stop]
+            elif record.type == "endEffector":
+                tcp += [record.t_start, record.t_stop]
+                hand = hand or record.hand
+            elif record.type in ("grasp", "release"):
+                objects.append(record.object)
+                hand = hand or record.hand or None
+            elif record.type == "action":
+                base += [record.t_start, record.t_stop]
+                obj = record.parameter("object")
+                if obj:
+                    objects.append(obj)
+        elif item.kind == "object_state" and item.label:
+            objects.append(item.label)
+    if not (base or tcp or objects):
+        return None
+    return Highlight(
+        base_span=(min(base), max(base)) if base else None,
+        hand=hand if tcp else None,
+        tcp_span=(min(tcp), max(tcp)) if tcp else None,
+        objects=tuple(dict.fromkeys(objects)),
+    )

@@ -105,6 +105,12 @@ def _wait_for(predicate, what: str, timeout: float = 60.0) -> None:
     raise AssertionError(f"timed out waiting for {what}")
 
 
+def _field(page, label: str):
+    """The input box in the GUI row labelled ``label``."""
+    row = page.locator("div.mantine-Flex-root", has=page.get_by_text(label, exact=True)).first
+    return row.locator("input:not([type=hidden]):not([type=checkbox]), textarea").first
+
+
 def _set_number(page, label: str, value: float) -> None:
     """Type into the number box beside a slider, as a user would."""
     row = page.locator("div.mantine-Flex-root", has=page.get_by_text(label, exact=True)).first
@@ -282,3 +288,46 @@ def test_an_episode_that_cannot_open_shows_why_in_the_page(browser):
         page.close()
     finally:
         server.stop()
+
+
+@pytest.fixture(scope="module")
+def cortex(tmp_path_factory):
+    """The CORTEX-style run (follow, battery low, path unsafe), served from its own memory."""
+    folder = tmp_path_factory.mktemp("cortex")
+    episode, memory = folder / "cortex.mcap", folder / "memory.sqlite"
+    _cli("simulate", "cortex_follow", "--out", str(episode))
+    _cli("ingest", str(episode), "--memory", str(memory))
+    episode_id = json.loads(_cli("episodes", "--memory", str(memory), "--format", "json"))[0]["episode_id"]
+    running = serve(
+        load_review(episode_file=None, memory_path=memory, episode_id=episode_id),
+        host="127.0.0.1",
+        port=_free_port(),
+    )
+    yield running, memory
+    running.stop()
+
+
+def test_the_ask_box_answers_like_the_cli_and_lights_up_the_causes(browser, cortex):
+    app, memory = cortex
+    page, session = _open(browser, app)
+    question = "Why did you stop following me?"
+    _field(page, "question").fill(question)
+    page.get_by_role("button", name="Ask").click()
+    _wait_for(lambda: session.last_answer is not None, "the answer")
+    cli = json.loads(_cli("ask", "--memory", str(memory), question, "--format", "json"))
+    assert session.last_answer.text == cli["text"]
+    assert "battery" in cli["raw"].lower() and "unsafe" in cli["raw"].lower()
+    page.get_by_text(cli["text"][:40], exact=False).first.wait_for()
+    causes = [p.t_start for p in session.last_answer.provenance]
+    assert abs(session.t - min(causes)) < 0.02, "the timeline seeks to what the answer rests on"
+    _robot_shot(page, "08_ask_why_stop_following")
+
+    _field(page, "question").fill("briefly, what did you do?")
+    page.get_by_role("button", name="Ask").click()
+    _wait_for(lambda: session.last_answer.kind == "narrate", "the narration request")
+    lv = session.last_answer.levels
+    _wait_for(
+        lambda: session.query()[3] == (lv.semantic, lv.abstraction, lv.specificity),
+        "the sliders moved to the levels the answer chose",
+    )
+    page.close()
