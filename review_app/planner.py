@@ -131,6 +131,12 @@ class BasePlanner:
         kitchen: the kitchen whose facility boxes are obstacles.
         radius: how far the base centre keeps from every box and wall.
         half_extent: half side of the square base, for exact overlap tests.
+        reach_radius: how far the base centre keeps from facilities at least
+            ``reach_height`` tall (the arms stick out above that height; lower
+            furniture passes under them).
+        reach_height: see ``reach_radius``.
+        arm_points: (K, 3) points of the carried arms in the base frame; no
+            stand pose or docking line puts one inside another facility's box.
     """
 
     def __init__(
@@ -139,11 +145,15 @@ class BasePlanner:
         *,
         radius: float = BASE_RADIUS_M,
         half_extent: float = BASE_HALF_EXTENT_M,
+        reach_radius: float = 0.0,
+        reach_height: float = math.inf,
+        arm_points: np.ndarray | None = None,
     ) -> None:
         self.kitchen = kitchen
         self.radius = float(radius)
         self.half_extent = float(half_extent)
         self._facilities = kitchen.facilities
+        self._arm_points = np.zeros((0, 3)) if arm_points is None else np.asarray(arm_points, dtype=float)
         #: name -> (centre x, centre y, half diagonal, (4, 2) corners), for quick overlap tests
         self._footprints = {
             f.name: (
@@ -154,7 +164,14 @@ class BasePlanner:
             )
             for f in kitchen.facilities.values()
         }
-        self._grown = [self._box(f, self.radius) for f in kitchen.facilities.values()]
+        self._grown = [
+            self._box(f, max(self.radius, reach_radius) if f.height >= reach_height else self.radius)
+            for f in kitchen.facilities.values()
+        ]
+        self._grow = {
+            b.name: b.hx - f.size[0] / 2
+            for b, f in zip(self._grown, kitchen.facilities.values(), strict=True)
+        }
         xmin, ymin, xmax, ymax = kitchen.floor
         r = self.radius
         self._free_rect = (xmin + r, ymin + r, xmax - r, ymax - r)
@@ -326,7 +343,7 @@ class BasePlanner:
             lateral = float((np.asarray(target, dtype=float) - center) @ tangent)
         lateral = float(np.clip(lateral + lateral_offset, -half_face, half_face))
         theta = math.atan2(-normal[1], -normal[0])
-        approach_dist = self.radius + 0.1
+        approach_dist = self._grow[facility] + 0.1
         # Search outwards from the wanted sideways position, then further out.
         shifts = [0.0] + [s * k * 0.05 for k in range(1, 13) for s in (1, -1)]
         for extra in (0.0, 0.1, 0.25):
@@ -336,18 +353,21 @@ class BasePlanner:
                     continue
                 foot = center + normal * face_dist + tangent * lat
                 pose_xy = foot + normal * (standoff + extra)
-                approach_xy = foot + normal * max(approach_dist, standoff + extra)
                 pose = (float(pose_xy[0]), float(pose_xy[1]), theta)
-                approach = (float(approach_xy[0]), float(approach_xy[1]))
-                if not self.is_free(*approach):
+                if self.base_overlaps(pose) or not self.base_in_floor(pose):
                     continue
-                if not self._dock_line_clear(approach, pose):
-                    continue
-                return StandPose(facility=facility, pose=pose, approach=approach)
+                # Back out further rather than sideways: the arm needs the lateral line-up.
+                for back in (0.0, 0.15, 0.3, 0.5, 0.75):
+                    approach_xy = foot + normal * (max(approach_dist, standoff + extra) + back)
+                    approach = (float(approach_xy[0]), float(approach_xy[1]))
+                    if self.is_free(*approach) and self._dock_line_clear(approach, pose, facility):
+                        return StandPose(facility=facility, pose=pose, approach=approach)
         raise NoPathError(f"kitchen {self.kitchen.name!r}: nowhere free to stand in front of {facility!r}")
 
-    def _dock_line_clear(self, approach: tuple[float, float], pose: tuple[float, float, float]) -> bool:
-        """The base square sweeping from ``approach`` to ``pose`` overlaps nothing."""
+    def _dock_line_clear(
+        self, approach: tuple[float, float], pose: tuple[float, float, float], facility: str = ""
+    ) -> bool:
+        """The base square (and the carried arms, but over ``facility``) sweeping to ``pose`` hit nothing."""
         n = max(2, int(math.dist(approach, pose[:2]) / 0.02) + 1)
         for s in np.linspace(0.0, 1.0, n):
             p = (
@@ -355,6 +375,24 @@ class BasePlanner:
                 approach[1] + s * (pose[1] - approach[1]),
                 pose[2],
             )
-            if self.base_overlaps(p) or not self.base_in_floor(p):
+            if self.base_overlaps(p) or not self.base_in_floor(p) or self.arms_inside(p, skip=facility):
                 return False
         return True
+
+    def arms_inside(self, pose: tuple[float, float, float] | np.ndarray, *, skip: str = "") -> list[str]:
+        """Facilities (other than ``skip``) a carried arm point would be inside at base ``pose``."""
+        if not len(self._arm_points):
+            return []
+        c, s = math.cos(float(pose[2])), math.sin(float(pose[2]))
+        pts = self._arm_points
+        xs = float(pose[0]) + c * pts[:, 0] - s * pts[:, 1]
+        ys = float(pose[1]) + s * pts[:, 0] + c * pts[:, 1]
+        hits = []
+        for f in self._facilities.values():
+            if f.name == skip:
+                continue
+            for x, y, z in zip(xs, ys, pts[:, 2], strict=True):
+                if z < f.height and f.contains(x, y):
+                    hits.append(f.name)
+                    break
+        return hits

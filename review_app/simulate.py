@@ -78,7 +78,7 @@ from .errors import DataFileError, UnknownNameError
 from .ik import ArmIK, UnreachableError
 from .kitchen import Kitchen, load_kitchen, read_toml
 from .paths import data_dir
-from .planner import BasePlanner, NoPathError, StandPose
+from .planner import BASE_RADIUS_M, BasePlanner, NoPathError, StandPose
 from .robot import Robot, default_robot_path, load_robot
 
 __all__ = [
@@ -465,6 +465,12 @@ class _Shared:
     arm_columns: dict[str, np.ndarray]
     gripper_column: dict[str, int]
     wrist_roll_column: dict[str, int]
+    #: Horizontal reach of the carried arms from the base centre, metres (plus a margin).
+    arm_reach_m: float = 0.0
+    #: Facilities at least this tall are kept ``arm_reach_m`` from the base centre.
+    arm_low_z_m: float = math.inf
+    #: (K, 3) joint and TCP points of both arms at rest, base frame.
+    arm_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
 
 _SHARED_CACHE: dict[int, tuple[Robot, _Shared]] = {}
@@ -505,7 +511,20 @@ def _shared(robot: Robot) -> _Shared:
             rest[arm_cols[hand]] = _arm_angles(robot, solver, result.q, rest[arm_cols[hand]])
         except UnreachableError:
             pass  # keep the neutral arm: a robot we do not know well
-    shared = _Shared(ik, rest, shoulder_y, arm_cols, grip_col, roll_col)
+    # How far the carried arms stick out, and from what height: furniture taller
+    # than that is kept further from the base, so a turning base does not sweep
+    # a hand or an elbow through it.
+    q_rest = robot.configuration(dict(zip(names, rest, strict=True)), (0.0, 0.0, 0.0))
+    pin.forwardKinematics(robot.model, data, q_rest)
+    points = []
+    for solver in ik.values():
+        points += [data.oMi[robot.model.getJointId(j)].translation.copy() for j in solver.joints]
+        points.append(solver.tcp_pose(q_rest).translation.copy())
+    arm_points = np.array(points)
+    reach = float(np.hypot(arm_points[:, 0], arm_points[:, 1]).max())
+    out = np.hypot(arm_points[:, 0], arm_points[:, 1]) > BASE_RADIUS_M + 0.02
+    low = float(arm_points[out, 2].min(initial=np.inf))
+    shared = _Shared(ik, rest, shoulder_y, arm_cols, grip_col, roll_col, reach + 0.03, low - 0.05, arm_points)
     _SHARED_CACHE[id(robot)] = (robot, shared)
     return shared
 
@@ -537,7 +556,12 @@ class _Run:
         self.names = robot.required_joints
         self.col = {n: i for i, n in enumerate(self.names)}
         try:
-            self.planner = BasePlanner(kitchen)
+            self.planner = BasePlanner(
+                kitchen,
+                reach_radius=self.shared.arm_reach_m,
+                reach_height=self.shared.arm_low_z_m,
+                arm_points=self.shared.arm_points,
+            )
         except NoPathError as exc:
             raise ScenarioError(str(exc)) from None
         self.agent = robot.name
@@ -573,7 +597,7 @@ class _Run:
             self.location = self._nearest_facility(x, y)
         else:
             assert scenario.start is not None
-            self.stand = self._stand(scenario.start, None, None, _STANDOFF_REACH)
+            self.stand = self._stand(scenario.start, None, None, self._idle_standoff(scenario.start))
             self.pose = np.array(self.stand.pose)
             self.location = scenario.start
         self.docked = scenario.start_pose is None
@@ -795,7 +819,11 @@ class _Run:
         n = max(2, int(math.dist(self.pose[:2], (px, py)) / 0.02) + 1)
         for s in np.linspace(0.0, 1.0, n):
             p = self.pose + s * (np.array(stand.pose) - self.pose)
-            if self.planner.base_overlaps(p) or not self.planner.base_in_floor(p):
+            if (
+                self.planner.base_overlaps(p)
+                or not self.planner.base_in_floor(p)
+                or self.planner.arms_inside(p, skip=stand.facility)
+            ):
                 return False
         self._hold()
         self._target(px, py, pth)
@@ -980,7 +1008,11 @@ class _Run:
                 if stand is not None:
                     return stand
             break
-        return self._stand(to, None, None, _STANDOFF_REACH)
+        return self._stand(to, None, None, self._idle_standoff(to))
+
+    def _idle_standoff(self, facility: str) -> float:
+        """Standoff with nothing to do there: back from closed doors, so the carried hand stays outside."""
+        return _STANDOFF_DOOR if self.kitchen.facility(facility).container else _STANDOFF_REACH
 
     def _ensure_stand(self, index: int) -> None:
         stand = self._stand_for(index)

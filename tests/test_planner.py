@@ -147,3 +147,19 @@ def test_blocked_goal_has_no_path() -> None:
     p = BasePlanner(blocked)
     with pytest.raises(NoPathError, match="no collision-free path"):
         p.plan((3.0, 5.0), (3.0, 9.5))
+
+
+def test_tall_furniture_is_kept_at_arms_length() -> None:
+    k = load_kitchen("armar3")
+    plain = planner("armar3")
+    arms = BasePlanner(k, reach_radius=0.66, reach_height=1.05, arm_points=np.array([[0.55, -0.3, 1.1]]))
+    fridge, table = k.facility("fridge"), k.facility("controltable")
+    in_front_of_fridge = (fridge.center[0], fridge.center[1] - fridge.size[1] / 2 - 0.55)
+    assert plain.is_free(*in_front_of_fridge) and not arms.is_free(*in_front_of_fridge)
+    in_front_of_table = (table.center[0], table.center[1] + table.size[1] / 2 + 0.55)
+    assert arms.is_free(*in_front_of_table)  # low furniture passes under the arms
+    docked = (fridge.center[0], fridge.center[1] - fridge.size[1] / 2 - 0.39, math.pi / 2)
+    assert arms.arms_inside(docked) == ["fridge"]
+    assert arms.arms_inside(docked, skip="fridge") == []
+    stand = arms.stand_pose("sink")
+    assert not arms.arms_inside(stand.pose, skip="sink")
