@@ -34,7 +34,7 @@ import tempfile
 import time
 import tomllib
 import wave
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
@@ -631,18 +631,88 @@ def _split_compound(word: str, has_word: Callable[[str], bool]) -> list[str] | N
             prefix = best[start]
             if prefix is not None and has_word(word[start:end]):
                 cand = prefix + [word[start:end]]
-                if best[end] is None or len(cand) < len(best[end] or []):
+                known = best[end]
+                # fewest pieces, then the longest shortest piece ("side board", not "si deboard")
+                if known is None or (len(cand), -min(map(len, cand))) < (len(known), -min(map(len, known))):
                     best[end] = cand
     return best[n]
 
 
-def build_jsgf(sentences: Iterable[Sequence[str]], *, name: str = "questions") -> str:
-    """A JSGF grammar whose public rule is any one of ``sentences`` (lists of words)."""
+def build_jsgf(
+    sentences: Iterable[Sequence[str]],
+    *,
+    slots: Mapping[str, Sequence[Sequence[str]]] | None = None,
+    name: str = "questions",
+) -> str:
+    """A JSGF grammar whose public rule is any one of ``sentences`` (lists of words).
+
+    A word ``<object>`` in a sentence stands for any value of the slot ``object`` in
+    ``slots`` (each value a list of words), so one sentence covers every object.
+    """
     alts = sorted({" ".join(s) for s in sentences if s})
     if not alts:
         raise VoiceError("cannot build a grammar from no sentences")
+    rules = []
+    for slot, values in sorted((slots or {}).items()):
+        if f"<{slot}>" in " ".join(alts):
+            rules.append(f"<{slot}> = {' | '.join(sorted({' '.join(v) for v in values}))};\n")
     body = "\n    | ".join(alts)
-    return f"#JSGF V1.0;\ngrammar {name};\npublic <question> = {body};\n"
+    return f"#JSGF V1.0;\ngrammar {name};\n{''.join(rules)}public <question> = {body};\n"
+
+
+_Token = str | tuple[str, tuple[str, ...]]  # a word, or (slot, the words it replaced)
+
+
+def _slot_values() -> dict[str, tuple[tuple[str, ...], ...]]:
+    """Words for the things questions name: the bundled kitchen's objects and places, the hands."""
+    cmudict = _cmudict()
+    objects: set[tuple[str, ...]] = set()
+    places: set[tuple[str, ...]] = set()
+    try:
+        from .kitchen import load_kitchen
+
+        kitchen = load_kitchen("armar3")
+    except (ReviewAppError, OSError):
+        kitchen = None
+    if kitchen is not None:
+        for obj_name, obj in kitchen.objects.items():
+            for phrase in (obj_name, obj.kind, *(f"{w} {obj.kind}" for w in obj.characteristic.split())):
+                words = _in_vocabulary(normalize_words(phrase), cmudict.__contains__) if phrase else None
+                if words:
+                    objects.add(tuple(words))
+        for place in kitchen.facilities:
+            spaced = re.sub(r"(table|setting|board|washer)(\d*)$", r" \1 \2", place.lower())
+            for phrase in (place, re.sub(r"\d+", "", place), spaced, re.sub(r"\d+", "", spaced)):
+                words = _in_vocabulary(normalize_words(phrase), cmudict.__contains__)
+                if words:
+                    places.add(tuple(words))
+    slots: dict[str, tuple[tuple[str, ...], ...]] = {"hand": (("left",), ("right",))}
+    if objects:
+        slots["object"] = tuple(sorted(objects))
+    if places:
+        slots["place"] = tuple(sorted(places - objects))
+    return slots
+
+
+def _templatize(words: Sequence[str], slots: dict[str, tuple[tuple[str, ...], ...]]) -> list[_Token]:
+    """Replace the longest slot phrases in ``words`` by (slot, phrase) tokens."""
+    phrases = sorted(((v, k) for k, vs in slots.items() for v in vs), key=lambda p: -len(p[0]))
+    out: list[_Token] = []
+    i = 0
+    while i < len(words):
+        for value, slot in phrases:
+            if tuple(words[i : i + len(value)]) == value:
+                out.append((slot, value))
+                i += len(value)
+                break
+        else:
+            out.append(words[i])
+            i += 1
+    return out
+
+
+def _template_key(tokens: Sequence[_Token]) -> str:
+    return " ".join(t if isinstance(t, str) else f"<{t[0]}>" for t in tokens)
 
 
 # --------------------------------------------------------------------------- recognition
@@ -702,6 +772,25 @@ def _general_decoder() -> Any:
     return _pocketsphinx().Decoder(loglevel="FATAL", dither=False)
 
 
+def _expand_slots(
+    templates: Sequence[Sequence[_Token]], slots: dict[str, tuple[tuple[str, ...], ...]]
+) -> list[list[str]]:
+    """Sentences for the n-gram model: each question as asked, and with every other value of each slot."""
+    out: list[list[str]] = []
+    for tokens in templates:
+        out.append([w for t in tokens for w in ((t,) if isinstance(t, str) else t[1])])
+        for slot in {t[0] for t in tokens if not isinstance(t, str)}:
+            for value in slots[slot]:
+                out.append(
+                    [
+                        w
+                        for t in tokens
+                        for w in ((t,) if isinstance(t, str) else value if t[0] == slot else t[1])
+                    ]
+                )
+    return out
+
+
 class _Recognizer:
     """A PocketSphinx decoder over the known questions' vocabulary: their grammar and n-gram model.
 
@@ -713,20 +802,23 @@ class _Recognizer:
         ps = _pocketsphinx()
         self.questions = questions
         cmudict = _cmudict()
-        sentences: list[list[str]] = []
-        self.sentence_index: dict[str, int] = {}
+        self.slots = _slot_values()
+        templates: list[list[_Token]] = []
+        self.template_index: dict[str, int] = {}
         skipped: list[str] = []
         for i, q in enumerate(questions.questions):
             words = _in_vocabulary(normalize_words(q), cmudict.__contains__)
             if words:
-                sentences.append(words)
-                self.sentence_index.setdefault(" ".join(words), i)
+                tokens = _templatize(words, self.slots)
+                templates.append(tokens)
+                self.template_index.setdefault(_template_key(tokens), i)
             else:
                 skipped.append(q)
-        if not sentences:
+        if not templates:
             raise VoiceError(f"none of the questions in {questions.source} uses only known words")
         self.skipped = tuple(skipped)
-        self.n_grammar_sentences = len(sentences)
+        self.n_grammar_sentences = len(self.template_index)
+        sentences = _expand_slots(templates, self.slots)
         vocabulary = sorted({w for s in sentences for w in s})
         fd, dict_path = tempfile.mkstemp(prefix="review-app-questions-", suffix=".dict")
         try:
@@ -735,8 +827,13 @@ class _Recognizer:
             self.decoder = ps.Decoder(loglevel="FATAL", dither=False, lm=None, dict=dict_path, maxhmmpf=3000)
         finally:
             os.unlink(dict_path)
-        self.decoder.add_jsgf_string("grammar", build_jsgf(sentences))
+        grammar = [_template_key(t).split() for t in templates]
+        self.decoder.add_jsgf_string("grammar", build_jsgf(grammar, slots=self.slots))
         self._add_corpus_lm(sentences)
+
+    def is_known(self, text: str) -> bool:
+        """Whether ``text`` is one of the known questions, with any slot value."""
+        return _template_key(_templatize(text.split(), self.slots)) in self.template_index
 
     def _add_corpus_lm(self, sentences: list[list[str]]) -> None:
         from pocketsphinx.lm import ArpaBoLM
@@ -855,7 +952,7 @@ def transcribe_samples(
         used = search
         if text and search == "lm":
             heard = (text, confidence, search)
-        if search == "grammar" and text not in rec.sentence_index:
+        if search == "grammar" and not rec.is_known(text):
             continue  # no complete known question: let a freer model say what it heard
         if search == "lm" and match_question(text, qs)[1] < 0.5:
             continue  # the questions' words do not make a known question: maybe it is none

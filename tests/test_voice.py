@@ -317,6 +317,29 @@ def test_spoken_and_typed_questions_get_the_same_answer(tmp_path: Path) -> None:
 
 
 @needs_espeak
+@pytest.mark.parametrize(
+    ("question", "names"),
+    [
+        ("Where is the bowl?", "bowl"),
+        ("Tell me in detail how you moved your left hand.", "left"),
+        ("When did you last see the plate?", "plate"),
+    ],
+)
+def test_objects_and_hands_are_heard_even_in_new_combinations(
+    question: str, names: str, tmp_path: Path
+) -> None:
+    """The grammar's object and hand slots: a question asked about another object is heard with that object."""
+    qs = voice.load_question_set()
+    assert " ".join(voice.normalize_words(question)) not in {
+        " ".join(voice.normalize_words(q)) for q in qs.questions
+    }
+    heard = voice.transcribe(espeak_wav(question, tmp_path / "q.wav")).text
+    assert names in heard.split(), heard
+    others = {"cereal", "milk", "plate", "cup", "bowl", "sponge", "left", "right"} - {names}
+    assert not others & set(heard.split()), heard
+
+
+@needs_espeak
 def test_piper_speech_round_trips_through_the_recogniser() -> None:
     for q in PAPER_QUESTIONS:
         samples, rate = voice.synthesize(q)

@@ -49,14 +49,28 @@ def _event_of() -> object:
     return event_classifier()
 
 
+def _slots_named(text: str) -> list[object]:
+    slots = voice._slot_values()
+    return [t for t in voice._templatize(voice.normalize_words(text), slots) if not isinstance(t, str)]
+
+
 def _score(
     items: list[tuple[str, str, np.ndarray, int]], *, bias: str, classifier: object
-) -> tuple[float, float, float]:
-    """(WER, intent agreement, mean latency) over spoken items (text, intent, samples, rate)."""
+) -> tuple[float, float, float, float | None]:
+    """(WER, intent agreement, mean latency, slot accuracy) over spoken (text, intent, samples, rate).
+
+    Slot accuracy: of the questions naming an object, place or hand, the share heard
+    naming exactly the same ones.
+    """
     errors = words = agree = 0.0
     latencies = []
+    slot_right = slot_total = 0
     for text, intent, samples, rate in items:
         tr = voice.transcribe_samples(samples, rate, bias=bias)
+        named = _slots_named(text)
+        if named:
+            slot_total += 1
+            slot_right += _slots_named(tr.text) == named
         n = len(voice.normalize_words(text))
         errors += voice.word_error_rate(text, tr.text) * n
         words += n
@@ -67,7 +81,8 @@ def _score(
             agree += typed == heard
         else:
             agree += tr.matched_intent == intent
-    return errors / max(words, 1.0), agree / max(len(items), 1), float(np.mean(latencies))
+    slot_accuracy = slot_right / slot_total if slot_total else None
+    return errors / max(words, 1.0), agree / max(len(items), 1), float(np.mean(latencies)), slot_accuracy
 
 
 def run(*, quick: bool) -> dict[str, float | str]:
@@ -113,7 +128,7 @@ def run(*, quick: bool) -> dict[str, float | str]:
         tr = voice.transcribe_samples(three, r0)
         out["stt_latency_3s_question_s"] = time.perf_counter() - t0
         out["stt_3s_question_heard"] = tr.text
-        wer, agree, lat = _score(piper_items, bias="grammar", classifier=classifier)
+        wer, agree, lat, _slots = _score(piper_items, bias="grammar", classifier=classifier)
         out["piper_voice_wer"] = wer
         out["piper_voice_intent_agreement"] = agree
         espeak_items = []
@@ -125,14 +140,18 @@ def run(*, quick: bool) -> dict[str, float | str]:
         if not espeak_items:
             out["espeak_note"] = "espeak-ng is not installed: no espeak figures (apt-get install espeak-ng)"
             return out
-        wer, agree, lat = _score(espeak_items, bias="grammar", classifier=classifier)
+        wer, agree, lat, slots = _score(espeak_items, bias="grammar", classifier=classifier)
         out["espeak_wer"] = wer
+        if slots is not None:
+            out["espeak_slot_accuracy"] = slots
         out["espeak_intent_agreement"] = agree
         out["espeak_mean_latency_s"] = lat
         if quick:
             return out
-        wer, agree, lat = _score(espeak_items, bias="none", classifier=classifier)
+        wer, agree, lat, slots = _score(espeak_items, bias="none", classifier=classifier)
         out["espeak_wer_general_lm"] = wer
+        if slots is not None:
+            out["espeak_slot_accuracy_general_lm"] = slots
         out["espeak_intent_agreement_general_lm"] = agree
         out["espeak_mean_latency_general_lm_s"] = lat
         held = voice.load_question_set(include_eval=True)
@@ -145,8 +164,10 @@ def run(*, quick: bool) -> dict[str, float | str]:
             if spoken is not None:
                 held_items.append((q, i, spoken[0], spoken[1]))
         if held_items:
-            wer, agree, lat = _score(held_items, bias="grammar", classifier=classifier)
+            wer, agree, lat, slots = _score(held_items, bias="grammar", classifier=classifier)
             out["heldout_questions"] = float(len(held_items))
+            if slots is not None:
+                out["espeak_heldout_slot_accuracy"] = slots
             out["espeak_heldout_wer"] = wer
             out["espeak_heldout_intent_agreement"] = agree
             out["espeak_heldout_mean_latency_s"] = lat
