@@ -10,6 +10,7 @@ set handles. Only this module (and :mod:`review_app.app_robot`) imports viser.
 from __future__ import annotations
 
 import contextlib
+import html
 import socket
 import threading
 import time
@@ -212,6 +213,9 @@ class Session:
         self.last_narrate_s = 0.0
         #: The last answer of the ask box (an explain.Answer).
         self.last_answer = None
+        #: Texts sent to this page as speech, oldest first.
+        self.spoken: list[str] = []
+        self._speech_request = ""
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         self._updating_dropdown = False
         self._lock = threading.RLock()
@@ -289,7 +293,13 @@ class Session:
             self.narration_status = gui.add_markdown("")
             self.segment_dropdown = gui.add_dropdown("segment", (NO_SEGMENTS,), initial_value=NO_SEGMENTS)
             self.segment_steps = gui.add_button_group("go to", ("◀ previous segment", "next segment ▶"))
+            self.speak_checkbox = gui.add_checkbox(
+                "speak",
+                False,
+                hint="read each segment aloud as the playhead reaches it (audio plays in this page)",
+            )
             self.narration_md = gui.add_markdown("")
+            self.audio = gui.add_html("")
         with gui.add_folder("Plots", expand_by_default=False):
             self.plot = gui.add_uplot(
                 self._plot_data(),
@@ -312,6 +322,7 @@ class Session:
                 self.ask_text = gui.add_text("question", "", hint='e.g. "Why did you stop following me?"')
                 self.ask_style = gui.add_dropdown("answer", ASK_STYLES, initial_value=ASK_STYLES[0])
                 self.ask_button = gui.add_button("Ask", icon=viser.Icon.MESSAGE_QUESTION)
+                self.ask_speak = gui.add_checkbox("speak the answer", False)
                 self.ask_answer = gui.add_markdown("")
                 self.ask_button.on_click(lambda _: self.ask(self.ask_text.value))
 
@@ -486,6 +497,8 @@ class Session:
             return
         self.current = current
         self.narration_md.content = self._narration_markdown()
+        if current is not None and self.speak_checkbox.value:
+            self.say(self.segments[current].text)
         if self.chosen is None:
             self._show_highlight(current)
 
@@ -528,6 +541,27 @@ class Session:
                 self.object_marks[name].position = positions[name]
                 self.object_marks[name].visible = True
 
+    # ----------------------------------------------------------------- voice
+    def say(self, text: str) -> None:
+        """Speak ``text`` in this page: synthesized on the server, played by the browser."""
+        self._speech_request = text
+        threading.Thread(target=self._synthesize, args=(text,), name="review-app-speech", daemon=True).start()
+
+    def _synthesize(self, text: str) -> None:
+        from .voice import speech_data_url
+
+        try:
+            url = speech_data_url(text)
+        except ReviewAppError as exc:
+            self.audio.content = f"<p>no speech: {html.escape(str(exc))}</p>"
+            return
+        if self._speech_request != text:
+            return  # a newer sentence is already on its way
+        self.spoken.append(text)
+        self.audio.content = (
+            f'<audio autoplay src="{url}" data-text="{html.escape(text, quote=True)}"></audio>'
+        )
+
     # ---------------------------------------------------------------- export
     def transcript(self, fmt: str) -> bytes:
         narration = self.app.narration
@@ -569,6 +603,8 @@ class Session:
             rests = ", ".join(f"{p.label or p.kind} at {p.t_start - r.t_start:.1f} s" for p in spans[:8])
             lines += ["", f"Rests on: {rests}"]
         self.ask_answer.content = "\n".join(lines)
+        if self.ask_speak.value:
+            self.say(answer.text)
         if answer.levels is not None:
             lv = answer.levels
             for slider, value in (

@@ -331,3 +331,25 @@ def test_the_ask_box_answers_like_the_cli_and_lights_up_the_causes(browser, cort
         "the sliders moved to the levels the answer chose",
     )
     page.close()
+
+
+def test_the_speak_toggle_sends_the_segment_as_audio_to_the_page(browser, app):
+    import base64
+    import io
+    import wave
+
+    page, session = _open(browser, app)
+    _set_number(page, "semantic E", 2)
+    _wait_for(lambda: session.narrated_query is not None and session.narrated_query[3][0] == 2, "E=2")
+    page.get_by_text("speak", exact=True).first.click()
+    _wait_for(lambda: session.speak_checkbox.value, "speak on")
+    _choose(page, "segment", session._segment_options[1])
+    _wait_for(lambda: session.segments[1].text in session.spoken, "the segment spoken")
+    audio = page.locator("audio").first
+    audio.wait_for(state="attached")
+    assert audio.get_attribute("data-text") == session.segments[1].text
+    src = audio.get_attribute("src")
+    assert src.startswith("data:audio/wav;base64,")
+    with wave.open(io.BytesIO(base64.b64decode(src.split(",", 1)[1]))) as wav:
+        assert wav.getframerate() >= 16000 and wav.getnframes() / wav.getframerate() > 1.0
+    page.close()
