@@ -738,22 +738,21 @@ SYSTEM_INSTRUCTION = (
 def build_prompt(raw: RawExplanation, *, question: str, role: str, strict: bool = False) -> tuple[str, str]:
     """The system instruction and the prompt.
 
-    The paper's ingredients (role, question, raw explanation) plus a draft in
-    the robot's own voice, which small models rephrase more faithfully than the
-    raw "Cause: ... Effect: ..." form. The retry (``strict``) lists the causes
-    that must stay.
+    The paper's ingredients (role, question, raw explanation) go into the system
+    message; the user message asks to rephrase a draft in the robot's own voice,
+    which small models keep to more faithfully than the raw "Cause: ... Effect:
+    ..." form. The retry (``strict``) lists the causes that must stay.
     """
     draft = template_answer(raw, role="")
-    prompt = (
-        f'The {role} asked: "{question}"\n'
-        f"Recorded facts: {raw.text}\n"
-        f"Draft answer: {draft}\n"
-        f"Say the draft answer to the {role} in your own words, {REGISTERS.get(role, 'plainly')}."
+    system = (
+        f"{SYSTEM_INSTRUCTION} Now you are answering a {role}, who asked you: {question} "
+        f"Your memory records: {raw.text}"
     )
+    prompt = f"Rewrite this answer for the {role}, {REGISTERS.get(role, 'plainly')}, in one or two sentences: {draft}"
     if strict:
         causes = "; ".join(first_person(c.description) for c in raw.causes) or "none recorded"
-        prompt += f" Mention every cause ({causes}) and nothing else. Reply with the answer only."
-    return SYSTEM_INSTRUCTION + " Reply with the answer only, one or two sentences.", prompt
+        prompt += f" Keep every cause ({causes}) and add nothing."
+    return system, prompt
 
 
 def tidy(text: str) -> str:
@@ -764,6 +763,9 @@ def tidy(text: str) -> str:
         r"\bThe robot(?:'s answer(?: was)?| replied| responded| continued| said| answered):\s*", "", text
     )
     text = text.replace('"', "").strip()
+    # Echoes of the question and labels of the prompt: "The therapist asked: Why ...? The answer: ..."
+    text = re.sub(r"^The \w+ asked(?: you)?:[^?]*\?\s*|^The \w+ in your own words:\s*", "", text)
+    text = re.sub(r"\b(?:The answer|The response|Answer|Draft answer|Rewritten answer):\s*", "", text)
     sentences = re.findall(r"[^.!?]+[.!?]+(?:\s|$)", text + " ")
     if not sentences:
         return text.strip()

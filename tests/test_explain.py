@@ -166,7 +166,7 @@ FRIDGE = [
     ("grasp", ("pr2", "right", "fridge", "milk")),
     ("close", ("pr2", "left", "fridge")),
     ("move", ("pr2", "fridge", "controltable")),
-    ("pour", ("pr2", "right", "milk", "bowl")),
+    ("pour", ("pr2", "right", "controltable", "milk", "bowl")),
     ("put-down", ("pr2", "right", "controltable", "milk")),
 ]
 
@@ -291,7 +291,7 @@ def test_wrong_rephraser_falls_back_to_the_raw_explanation(cortex) -> None:
     calls: list[str] = []
 
     def wrong(system: str, prompt: str) -> str:
-        calls.append(prompt)
+        calls.append(system + "\n" + prompt)
         return "I stopped following you after 12 minutes because my battery was low."
 
     a = ask(memory, "Why did you stop following me?", at=at, refiner=wrong, refiner_name="wrong")
@@ -354,6 +354,9 @@ def test_tidy_cuts_repeats_framing_and_unfinished_sentences() -> None:
     assert tidy('" The robot responded: "The therapist commanded me. " The robot continued: "I saw you.') == (
         "The therapist commanded me. I saw you."
     )
+    echo = "The resident asked: Why did you grasp the milk? The answer: I grasped it. The response: I grasped it."
+    assert tidy(echo) == "I grasped it."
+    assert tidy("The resident in your own words: I moved.") == "I moved."
 
 
 def test_guard_rejects_echoed_prompts() -> None:

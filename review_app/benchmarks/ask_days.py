@@ -28,7 +28,7 @@ ROLES = {
     "put-down": ("agent", "hand", "location", "object"),
     "open": ("agent", "hand", "location"),
     "close": ("agent", "hand", "location"),
-    "pour": ("agent", "hand", "object", "target"),
+    "pour": ("agent", "hand", "location", "object", "target"),
 }
 
 
@@ -104,7 +104,7 @@ BREAKFAST = [
     ("grasp", ("pr2", "right", "fridge", "milk"), 6.0, "success"),
     ("close", ("pr2", "left", "fridge"), 3.0, "success"),
     ("move", ("pr2", "fridge", "controltable"), 10.0, "success"),
-    ("pour", ("pr2", "right", "milk", "bowl"), 7.0, "success"),
+    ("pour", ("pr2", "right", "controltable", "milk", "bowl"), 7.0, "success"),
     ("put-down", ("pr2", "right", "controltable", "milk"), 5.0, "success"),
 ]
 CUP = [
