@@ -133,12 +133,15 @@ class ReviewApp:
             thickness_units="screen",
         )
         self.server.on_client_connect(self._connect)
-        self.server.on_client_disconnect(lambda client: self.sessions.pop(client.client_id, None))
+        self.server.on_client_disconnect(self._disconnect)
         threading.Thread(target=self._playback_loop, name="review-app-playback", daemon=True).start()
 
     def stop(self) -> None:
         self._stop.set()
         self.server.stop()
+
+    def _disconnect(self, client: viser.ClientHandle) -> None:
+        self.sessions.pop(client.client_id, None)
 
     def _connect(self, client: viser.ClientHandle) -> None:
         self.sessions[client.client_id] = Session(self, client)
@@ -362,7 +365,7 @@ class Session:
                 for name, position in r.object_positions(self.t).items():
                     self.objects[name].position = position
                 if not from_slider:
-                    self.time_slider.value = round(self.t - r.t_start, 2)
+                    self.time_slider.value = round(self.t - r.t_start, 2)  # type: ignore[misc]  # viser's handles do set values at run time
                 self.clock.content = self._clock_text()
                 self._mark_current()
             now = time.perf_counter()
@@ -447,7 +450,7 @@ class Session:
             )
             self._updating_dropdown = True
             self.segment_dropdown.options = self._segment_options
-            self.segment_dropdown.value = self._segment_options[0]
+            self.segment_dropdown.value = self._segment_options[0]  # type: ignore[misc]  # viser's handles do set values at run time
             self._updating_dropdown = False
             self._show_highlight(None)
             self._mark_current(force=True)
@@ -480,7 +483,7 @@ class Session:
         self._mark_current(force=True)
         if self.segment_dropdown.value != self._segment_options[index]:
             self._updating_dropdown = True
-            self.segment_dropdown.value = self._segment_options[index]
+            self.segment_dropdown.value = self._segment_options[index]  # type: ignore[misc]  # viser's handles do set values at run time
             self._updating_dropdown = False
 
     def segment_under_playhead(self) -> int | None:
@@ -612,7 +615,7 @@ class Session:
                 (self.a_slider, lv.abstraction),
                 (self.s_slider, lv.specificity),
             ):
-                slider.value = int(value)
+                slider.value = int(value)  # type: ignore[misc]  # viser's handles do set values at run time
             self.renarrate()
         highlight = narration.answer_highlight(answer) if narration.answer_highlight else None
         if spans:

@@ -126,7 +126,7 @@ class RobotDrawing:
                 f"{parent}/{mesh.name}",
                 mesh.vertices,
                 mesh.faces,
-                color=tuple(int(255 * c) for c in mesh.color),
+                color=(int(255 * mesh.color[0]), int(255 * mesh.color[1]), int(255 * mesh.color[2])),
                 position=mesh.position,
                 wxyz=mesh.wxyz,
                 cast_shadow=False,

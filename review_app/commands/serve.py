@@ -8,8 +8,15 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from review_app.errors import ReviewAppError
+
+if TYPE_CHECKING:
+    from review_app.episode import Episode
+    from review_app.kitchen import Kitchen
+    from review_app.memory import Memory
+    from review_app.robot import Robot
 
 __all__ = ["ReviewInputs", "add_server_arguments", "load_review", "register", "serve"]
 
@@ -44,10 +51,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 class ReviewInputs:
     """What the app needs, loaded and checked before any server starts."""
 
-    episode: object
-    robot: object
-    kitchen: object
-    memory: object
+    episode: Episode
+    robot: Robot
+    kitchen: Kitchen
+    memory: Memory
     episode_id: str
     title: str
     timezone: str
@@ -125,8 +132,8 @@ def serve(inputs: ReviewInputs, *, host: str, port: int):
     from review_app.replay import Replay
 
     return start_app(
-        Replay(inputs.episode, inputs.robot),  # type: ignore[arg-type]
-        inputs.kitchen,  # type: ignore[arg-type]
+        Replay(inputs.episode, inputs.robot),
+        inputs.kitchen,
         narration=narration_source(inputs.memory, inputs.episode_id, inputs.kitchen),
         title=inputs.title,
         timezone=inputs.timezone,
