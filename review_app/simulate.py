@@ -74,7 +74,7 @@ import numpy as np
 import pinocchio as pin
 
 from .episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
-from .errors import DataFileError, UnknownNameError
+from .errors import DataFileError, ReviewAppError, UnknownNameError
 from .ik import ArmIK, UnreachableError
 from .kitchen import Kitchen, load_kitchen, read_toml
 from .paths import data_dir
@@ -136,6 +136,8 @@ _STANDOFF_DOOR = 0.80
 _REACH_M = 0.70
 # Posture held fixed during a run (joints a robot lacks are ignored).
 _POSTURE = {"torso_lift_joint": 0.30, "head_tilt_joint": 0.55}
+#: Head pan and tilt joints: the head looks at what the hands work on.
+_HEAD_JOINTS = ("head_pan_joint", "head_tilt_joint")
 # The hand's carry/rest TCP in the base frame: forward, sideways (outwards), up.
 _CARRY_TCP = (0.55, 0.30, 1.10)
 
@@ -471,6 +473,10 @@ class _Shared:
     arm_low_z_m: float = math.inf
     #: (K, 3) joint and TCP points of both arms at rest, base frame.
     arm_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Columns of the head pan and tilt joints (-1 where the robot has none) and
+    #: the tilt axis position in the base frame, for looking at what the hands do.
+    head_columns: tuple[int, int] = (-1, -1)
+    head_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 _SHARED_CACHE: dict[int, tuple[Robot, _Shared]] = {}
@@ -524,7 +530,24 @@ def _shared(robot: Robot) -> _Shared:
     reach = float(np.hypot(arm_points[:, 0], arm_points[:, 1]).max())
     out = np.hypot(arm_points[:, 0], arm_points[:, 1]) > BASE_RADIUS_M + 0.02
     low = float(arm_points[out, 2].min(initial=np.inf))
-    shared = _Shared(ik, rest, shoulder_y, arm_cols, grip_col, roll_col, reach + 0.03, low - 0.05, arm_points)
+    pan, tilt = col.get(_HEAD_JOINTS[0], -1), col.get(_HEAD_JOINTS[1], -1)
+    origin = (0.0, 0.0, 0.0)
+    if tilt >= 0:
+        t = data.oMi[robot.model.getJointId(_HEAD_JOINTS[1])].translation
+        origin = (float(t[0]), float(t[1]), float(t[2]))
+    shared = _Shared(
+        ik,
+        rest,
+        shoulder_y,
+        arm_cols,
+        grip_col,
+        roll_col,
+        reach + 0.03,
+        low - 0.05,
+        arm_points,
+        (pan, tilt),
+        origin,
+    )
     _SHARED_CACHE[id(robot)] = (robot, shared)
     return shared
 
@@ -584,6 +607,7 @@ class _Run:
         self._tried_places: dict[int, list[np.ndarray]] = {}
         self.step_index = -1
         self.speed = 1.0
+        self.gaze: np.ndarray | None = None
         # Where the run starts.
         self.stand: StandPose | None = None
         if scenario.start_pose is not None:
@@ -664,20 +688,63 @@ class _Run:
     ) -> None:
         """Move all joints to ``q_new`` with a minimum-jerk profile."""
         self._hold()
-        delta = float(np.abs(q_new - self.q).max())
+        change = np.abs(q_new - self.q)
+        change[[c for c in self.shared.head_columns if c >= 0]] = 0.0  # the head keeps up with the arm
+        delta = float(change.max())
         duration = max(min_s, 1.875 * delta / (_JOINT_SPEED * speed * self.speed))
         n = max(1, int(round(duration / _DT)))
         self.tick += n
         self.q = np.array(q_new, dtype=float)
         self.keys.append(_Key(self.tick, self.q.copy(), through))
 
-    def _arm_to(self, hand: str, angles: np.ndarray, **kw: Any) -> None:
+    def _arm_to(self, hand: str, angles: np.ndarray, *, look: bool = True, **kw: Any) -> None:
         q_new = self.q.copy()
         q_new[self.shared.arm_columns[hand]] = angles
+        pan, tilt = self.shared.head_columns
+        if pan >= 0 and tilt >= 0:
+            if look and self.gaze is not None:
+                q_new[pan], q_new[tilt] = self._look_at(self.gaze)
+            else:
+                q_new[pan], q_new[tilt] = self.shared.rest[pan], self.shared.rest[tilt]
         self._joint_move(q_new, **kw)
 
     def _rest(self, hand: str) -> None:
-        self._arm_to(hand, self.shared.rest[self.shared.arm_columns[hand]], min_s=0.8)
+        self._arm_to(hand, self.shared.rest[self.shared.arm_columns[hand]], min_s=0.8, look=False)
+
+    def _look_at(self, point: np.ndarray) -> tuple[float, float]:
+        """Head pan and tilt (within limits) that point the head at world ``point``."""
+        x, y, theta = self.pose
+        c, s = math.cos(theta), math.sin(theta)
+        dx, dy = point[0] - x, point[1] - y
+        bx, by = c * dx + s * dy, -s * dx + c * dy
+        ox, oy, oz = self.shared.head_origin
+        pan = math.atan2(by - oy, bx - ox)
+        tilt = math.atan2(oz - point[2], math.hypot(bx - ox, by - oy))
+        names = self.names
+        pan_col, tilt_col = self.shared.head_columns
+        lo, hi = self.robot.joint_limits(names[pan_col])
+        pan = float(np.clip(pan, lo, hi))
+        lo, hi = self.robot.joint_limits(names[tilt_col])
+        return pan, float(np.clip(tilt, lo, hi))
+
+    def _gaze_for(self, index: int, step: StepSpec) -> np.ndarray | None:
+        """What the head looks at during step ``index``: the object, place, handle or surface."""
+        f = step.fields
+        try:
+            if step.action in ("grasp", "shift-left", "shift-right"):
+                return self._object(f["object"]).position.copy()
+            if step.action in ("pour", "stir"):
+                return self._object(f["target"]).position.copy()
+            if step.action == "put-down":
+                return self._place_point(index, f["location"], f["object"]).copy()
+            if step.action in ("open", "close"):
+                return self._door_point(f["location"], 0.0)[0]
+            if step.action == "wipe":
+                fac = self.kitchen.facility(f["location"])
+                return np.array([fac.center[0], fac.center[1], fac.height])
+        except ReviewAppError:
+            return None  # the step itself reports what is wrong
+        return None
 
     def _gripper(self, hand: str, value: float) -> None:
         col = self.shared.gripper_column[hand]
@@ -1033,7 +1100,9 @@ class _Run:
             self.speed = float(self.rng.uniform(0.9, 1.1))
             self._hold()
             t0 = self.tick
+            self.gaze = self._gaze_for(index, step)
             getattr(self, "_do_" + step.action.replace("-", "_"))(index, step)
+            self.gaze = None
             self._hold()
             self.step_spans[index] = (t0, self.tick)
             if progress is not None:

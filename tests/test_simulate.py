@@ -166,17 +166,26 @@ def test_grasped_object_follows_tcp_within_1cm(name: str, robot: Robot) -> None:
 
 
 @pytest.mark.parametrize("name", FIXED + ["day"])
-def test_hands_never_sink_into_a_table_top(name: str, robot: Robot) -> None:
+def test_hands_never_sink_into_a_table_top_or_a_closed_door(name: str, robot: Robot) -> None:
     ep = episode_of(name)
     kitchen = kitchen_of(ep)
     q = robot.configurations(ep.joint_names, ep.joint_positions[::5], ep.base_poses[::5])
+    t = ep.t[::5]
     for hand in robot.hands:
         tcp = robot.tcp_positions(q, hand)
         for f in kitchen.facilities.values():
-            if f.container:
-                continue  # hands reach into fridges and cupboards
             over = np.array([f.contains(x, y) for x, y in tcp[:, :2]])
-            assert (tcp[over, 2] >= f.height - 0.01).all(), f"{hand} hand inside {f.name}"
+            if not f.container:
+                assert (tcp[over, 2] >= f.height - 0.01).all(), f"{hand} hand inside {f.name}"
+                continue
+            # into a container only while its door is open (from the open step to the close step)
+            opened = [s.t_start for s in ep.plan if s.name == "open" and s.parameters[2] == f.name]
+            closed = [s.t_stop for s in ep.plan if s.name == "close" and s.parameters[2] == f.name]
+            allowed = np.zeros(t.shape, dtype=bool)
+            for a, b in zip(opened, closed + [ep.t_stop] * (len(opened) - len(closed)), strict=True):
+                allowed |= (t >= a) & (t <= b)
+            inside = over & (tcp[:, 2] < f.height)
+            assert not (inside & ~allowed).any(), f"{hand} hand inside the closed {f.name}"
 
 
 @pytest.mark.parametrize("name", FIXED)
@@ -213,6 +222,19 @@ def test_grasps_and_releases_match_the_plan_and_the_gripper(name: str, robot: Ro
             k1 = int(np.searchsorted(ep.t, t1))
             assert np.allclose(opening[k0:k1], opening[k0], atol=1e-9)
             assert opening[min(k1 + 40, len(opening) - 1)] > 0.99
+
+
+@pytest.mark.parametrize("name", ["pick_and_place", "green_cup", "loft_breakfast"])
+def test_head_looks_at_what_is_grasped(name: str, robot: Robot) -> None:
+    ep = episode_of(name)
+    for obj, _hand, t0, _t1 in _held_intervals(ep):
+        k = int(np.searchsorted(ep.t, t0))
+        q = robot.configurations(ep.joint_names, ep.joint_positions[k : k + 1], ep.base_poses[k : k + 1])[0]
+        head = robot.frame_pose(q, "head_tilt_link")
+        seen = next(s for s in ep.objects if s.name == obj and s.t == t0)
+        to_obj = np.array(seen.position) - head[:3, 3]
+        cos = head[:3, 0] @ to_obj / np.linalg.norm(to_obj)
+        assert math.degrees(math.acos(min(1.0, cos))) < 5.0, obj
 
 
 def test_deterministic_for_a_seed() -> None:
