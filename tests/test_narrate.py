@@ -609,3 +609,24 @@ def test_a_turn_on_the_spot_and_unlisted_names() -> None:
         "I opened the larder with my left hand. It took 1 second.",
         "I opened sideboard2 with my left hand. It took 1 second.",
     ]
+
+
+def test_sentences_are_separated_at_every_level_and_language():
+    """No template joins two sentences without a space ("...m).I moved")."""
+    import itertools
+    import re
+
+    from review_app.kitchen import load_kitchen
+    from review_app.narrate import Levels, narrate_records
+    from review_app.robot import load_robot
+    from review_app.segment import segment_episode
+    from review_app.simulate import simulate
+
+    robot, kitchen = load_robot(), load_kitchen("armar3")
+    episode = simulate("pick_and_place", seed=0)
+    records = segment_episode(episode, robot, kitchen)
+    for lang, e, a, s in itertools.product(("en", "de"), (1, 2, 3), (1, 2, 3), (1, 2, 3)):
+        for seg in narrate_records(
+            records, kitchen, Levels(e, a, s), lang=lang, object_states=episode.objects
+        ):
+            assert not re.search(r"[.;!?][A-ZÄÖÜ]", seg.text), (lang, e, a, s, seg.text)
