@@ -764,8 +764,8 @@ def tidy(text: str) -> str:
     )
     text = text.replace('"', "").strip()
     # Echoes of the question and labels of the prompt: "The therapist asked: Why ...? The answer: ..."
-    text = re.sub(r"^The \w+ asked(?: you)?:[^?]*\?\s*|^The \w+ in your own words:\s*", "", text)
-    text = re.sub(r"\b(?:The answer|The response|Answer|Draft answer|Rewritten answer):\s*", "", text)
+    text = re.sub(r"^The \w+(?: asked(?: you)?)?:[^?]*\?\s*|^The \w+ in your own words:\s*", "", text)
+    text = re.sub(r"\b(?:The answer(?: is)?|The response|Answer|Draft answer|Rewritten answer):\s*", "", text)
     sentences = re.findall(r"[^.!?]+[.!?]+(?:\s|$)", text + " ")
     if not sentences:
         return text.strip()

@@ -357,6 +357,7 @@ def test_tidy_cuts_repeats_framing_and_unfinished_sentences() -> None:
     echo = "The resident asked: Why did you grasp the milk? The answer: I grasped it. The response: I grasped it."
     assert tidy(echo) == "I grasped it."
     assert tidy("The resident in your own words: I moved.") == "I moved."
+    assert tidy("The resident: Why did you raise an alarm? The answer is: I stopped.") == "I stopped."
 
 
 def test_guard_rejects_echoed_prompts() -> None:
