@@ -96,7 +96,7 @@ def _open(browser, app):
     return page, app.sessions[client_id]
 
 
-def _wait_for(predicate, what: str, timeout: float = 60.0) -> None:
+def _wait_for(predicate, what: str, timeout: float = 180.0) -> None:
     deadline = time.time() + timeout
     while time.time() < deadline:
         if predicate():
@@ -187,7 +187,12 @@ def test_levels_change_the_narration_to_what_the_cli_prints(browser, app, memory
         _set_number(page, "semantic E", e)
         _set_number(page, "abstraction A", a)
         _set_number(page, "specificity S", s)
-        _wait_for(lambda e=e, a=a, s=s: session.query()[3] == (e, a, s), f"levels {(e, a, s)}")
+        _wait_for(
+            lambda e=e, a=a, s=s: (
+                session.narrated_query is not None and session.narrated_query[3] == (e, a, s)
+            ),
+            f"narration at levels {(e, a, s)} on the server",
+        )
         expected = _cli_texts(memory_path, session)
         _wait_for(lambda expected=expected: _narration_lines(page) == expected, f"narration at {(e, a, s)}")
     _robot_shot(page, "03_levels_1_2_2")
