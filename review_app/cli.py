@@ -17,20 +17,20 @@ __all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMAND_MODULES = (
-    "bench",
-    "simulate",
-    "scenarios",
-    "info",
-    "ask",
-    "import_cmd",
-    "ingest",
-    "records",
-    "episodes",
-    "narrate",
-    "where",
-    "serve",
     "demo",
+    "serve",
+    "scenarios",
+    "simulate",
+    "import_cmd",
+    "info",
+    "ingest",
+    "episodes",
+    "records",
+    "narrate",
+    "ask",
+    "where",
     "say",
+    "bench",
 )
 
 
