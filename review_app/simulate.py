@@ -16,7 +16,8 @@ events (CORTEX Table 2). :func:`simulate` executes it and returns an
   grasp, lift, carry, place, retreat) and interpolated in joint space with
   quintic (minimum-jerk) profiles, so joint limits hold between keyframes too,
 - the gripper opening before an approach, closing to the object's width on a
-  grasp (fully, on nothing, when a grasp fails) and opening on release,
+  grasp (fully, on nothing, when a grasp fails) and opening on release; the
+  head looks at what the hands work on; the torso stays at a fixed height,
 - object states: one instance per object at the start, one at every grasp and
   release, and 10 Hz while held (``held_by`` = the hand; the object sits at the TCP),
 - plan steps with their real start, stop and outcome, and the causal events.
@@ -674,6 +675,29 @@ class _Run:
         except NoPathError as exc:
             raise self._fail(str(exc)) from None
 
+    def _can_line_up(self, facility: str, xy: np.ndarray, depth: float, hand: str) -> bool:
+        """Whether the base could stand with ``hand``'s shoulder in line with floor point ``xy``.
+
+        Keeps put-down places where either hand can pick the object up again
+        (not, say, tucked against a wall beside a tall cupboard).
+        """
+        f = self.kitchen.facility(facility)
+        theta = f.front + math.pi
+        normal = np.array([math.cos(f.front), math.sin(f.front)])
+        left = self._left(theta)
+        standoff = max(_STANDOFF_REACH, _REACH_M - depth)
+        ideal = np.asarray(xy) + normal * (depth + standoff) - left * self.shared.shoulder_y[hand]
+        for off in (0.0, 0.05, -0.05, 0.1, -0.1, 0.15, -0.15):  # the arm copes with this much sideways
+            base = ideal + left * off
+            pose = (float(base[0]), float(base[1]), theta)
+            if (
+                not self.planner.base_overlaps(pose)
+                and self.planner.base_in_floor(pose)
+                and not self.planner.arms_inside(pose, skip=facility)
+            ):
+                return True
+        return False
+
     def _config(self, q: np.ndarray | None = None) -> np.ndarray:
         values = self.q if q is None else q
         return self.robot.configuration(dict(zip(self.names, values, strict=True)), tuple(self.pose))  # type: ignore[arg-type]
@@ -972,7 +996,7 @@ class _Run:
                 >= radius + 0.5 * math.hypot(*self.kitchen.objects[o.name].size[:2]) + 0.02
                 for o in others
             )
-            if clear:
+            if clear and all(self._can_line_up(facility, xy, depth, hand) for hand in self.robot.hands):
                 free.append(xy)
                 if near is None:
                     break
@@ -1814,6 +1838,8 @@ class _DayGenerator:
         self.rng = rng
         self.cfg = cfg
         self.where = {o.name: o.facility for o in kitchen.objects.values()}
+        #: Where each object starts: the only container it is ever put back into.
+        self.home = dict(self.where)
         self.counts = {f: 0 for f in kitchen.facilities}
         for f in self.where.values():
             self.counts[f] += 1
@@ -1867,12 +1893,18 @@ class _DayGenerator:
         extra = self._footprint(name) if name else 0.06
         return taken + extra <= 0.45 * usable
 
+    def _fits(self, facility: str, name: str) -> bool:
+        """Room on ``facility`` for ``name``; containers take back only their own things."""
+        if self.k.facilities[facility].container and self.home[name] != facility:
+            return False  # no cloth in the fridge: and fridges and larders are cramped
+        return self._room(facility, name)
+
     def _home(self, name: str, preferred: str) -> str:
         """Where to put ``name`` back: ``preferred`` if there is room, else the nearest facility with room."""
-        if self._room(preferred, name):
+        if self._fits(preferred, name):
             return preferred
         here = self.k.facilities[self.at].center
-        roomy = [f for f in self.k.facilities.values() if self._room(f.name, name)]
+        roomy = [f for f in self.k.facilities.values() if self._fits(f.name, name)]
         return min(roomy, key=lambda f: math.dist(f.center, here)).name if roomy else preferred
 
     def _fetch(self, name: str, hand: str) -> None:
@@ -1916,7 +1948,7 @@ class _DayGenerator:
         if not self.graspable:
             return False
         name = str(self.rng.choice(self.graspable))
-        dests = [f for f in self.k.facilities if f != self.where[name] and self._room(f, name)]
+        dests = [f for f in self.k.facilities if f != self.where[name] and self._fits(f, name)]
         if not dests:
             return False
         dest = str(self.rng.choice(dests))
