@@ -10,6 +10,7 @@ answer with the fact guard.
 
 from __future__ import annotations
 
+import atexit
 import importlib.util
 import os
 import time
@@ -120,8 +121,18 @@ class LlamaRefiner:
             )
         except (ValueError, RuntimeError) as exc:
             raise DataFileError(f"{path}: cannot load as a GGUF model: {exc}") from exc
+        # Free the model before the interpreter tears down llama_cpp (else its __del__ fails noisily).
+        atexit.register(self.close)
+
+    def close(self) -> None:
+        """Free the model (also done at exit)."""
+        llm, self._llm = getattr(self, "_llm", None), None
+        if llm is not None:
+            llm.close()
 
     def __call__(self, system: str, prompt: str) -> str:
+        if self._llm is None:
+            raise LLMUnavailableError(f"{self.path}: the model was closed")
         t0 = time.perf_counter()
         out = self._llm.create_chat_completion(
             messages=[{"role": "system", "content": system}, {"role": "user", "content": prompt}],

@@ -77,6 +77,6 @@ def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     from review_app.explain import explain_event
 
     facts = explain_event(memory.causal_events(), "Robot.task = following", at=at)
-    assert facts is not None
-    shown = a.text if a.refined_by.startswith("llm:") else a.raw
-    assert check_rephrasing(shown, facts, question="Why did you start following me?").ok
+    assert facts is not None and facts.text == a.raw
+    if a.refined_by.startswith("llm:"):
+        assert check_rephrasing(a.text, facts, question="Why did you start following me?").ok
