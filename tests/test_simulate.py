@@ -600,3 +600,25 @@ def test_simulate_speed_benchmark_smoke() -> None:
     figures = run(quick=True)
     assert figures["day_armar3_episode_s_per_wall_s"] > 1.0
     assert figures["day_hours"] == 0.05
+
+
+@pytest.mark.parametrize("kitchen", ["armar3", "loft"])
+@pytest.mark.parametrize("seed", [1, 2])
+def test_generated_days_keep_every_invariant(kitchen: str, seed: int, robot: Robot) -> None:
+    ep = simulate("day", seed=seed, hours=0.06, kitchen=kitchen)
+    key = ("day", 0)
+    saved = _CACHE.get(key)
+    _CACHE[key] = ep
+    try:
+        test_every_plan_step_has_start_before_stop_in_order("day")
+        test_joint_limits_respected("day", robot)
+        test_base_never_enters_a_facility_footprint("day")
+        test_grasped_object_follows_tcp_within_1cm("day", robot)
+        test_grasps_and_releases_match_the_plan_and_the_gripper("day", robot)
+        test_hands_never_sink_into_a_table_top_or_a_closed_door("day", robot)
+        test_base_targets_are_reached_in_straight_lines("day")
+    finally:
+        if saved is None:
+            _CACHE.pop(key, None)
+        else:
+            _CACHE[key] = saved
