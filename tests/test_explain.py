@@ -397,3 +397,13 @@ def test_domain_parameters_match_the_memory_look_up_table() -> None:
 def test_why_move_to_a_place_picks_the_move_that_ended_there(days) -> None:
     a = ask(days, "Why did you move to the fridge?", at=ask_days.AT)
     assert a.text.startswith("I moved to the fridge because I had to be at the fridge to open the fridge")
+
+
+def test_ask_speed_benchmark_smoke(monkeypatch: pytest.MonkeyPatch) -> None:
+    from review_app.benchmarks import ask_speed
+
+    monkeypatch.setattr(ask_speed, "llama_available", lambda: False)  # the real model has its own test
+    figures = ask_speed.run(quick=True)
+    assert figures["event_recognition_accuracy"] >= 0.88 and figures["role_recognition_accuracy"] >= 0.88
+    assert figures["template_answer_ms_median"] > 0 and figures["budget_template_answer_ms"] == 20.0
+    assert figures["llm"] == "skipped: llama_cpp is not importable"

@@ -68,7 +68,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         memory, _ = ask_days.build(Path(tmp) / "memory.sqlite")
         at = ask_days.AT
         ask(memory, WHY_QUESTIONS[0], at=at)  # train the classifiers, open the memory
-        reps = 3 if quick else 20
+        reps = 1 if quick else 20
         times = []
         for _ in range(reps):
             for q in WHY_QUESTIONS:
