@@ -165,10 +165,15 @@ def _what(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer
         return FactAnswer(f"I did nothing{where}: my memory has no actions there.", "", tuple(prov))
     steps = steps_from_records(records)
     shown = steps[:12]
-    parts = [f"{_clock(s.t_start, tz, at)} {_say_step(s)}" for s in shown]
+    days = {_clock(s.t_start, tz, at).split(" ", 2)[2] for s in steps}
+    if len(days) == 1:  # one day: say it once, then clock times
+        parts = [f"at {_clock(s.t_start, tz, at).split(' ')[1]} {_say_step(s)}" for s in shown]
+        day = f" {days.pop()}" if not parsed.window else ""
+    else:
+        parts, day = [f"{_clock(s.t_start, tz, at)} {_say_step(s)}" for s in shown], ""
     more = f", and {len(steps) - len(shown)} more" if len(steps) > len(shown) else ""
     count = f"{len(steps)} action{'s' if len(steps) != 1 else ''}"
-    text = f"{lead} {count}{_during(parsed)}: " + "; ".join(parts) + more + "."
+    text = f"{lead} {count}{_during(parsed)}{day}: " + "; ".join(parts) + more + "."
     prov += [_record_prov(r, f"action {r.name}") for r in records]
     return FactAnswer(
         text, "; ".join(f"{r.name}({', '.join(r.parameters)}) {r.outcome}" for r in records), tuple(prov)
