@@ -88,13 +88,22 @@ def default_threads() -> int:
 class Generation:
     """Statistics of the last generation."""
 
+    #: Tokens of the system message and prompt (without the chat template's own).
     prompt_tokens: int = 0
     completion_tokens: int = 0
     seconds: float = 0.0
+    #: Time to the first generated token (reading the prompt, then one token).
+    first_token_s: float = 0.0
 
     @property
     def tokens_per_s(self) -> float:
-        return self.completion_tokens / self.seconds if self.seconds > 0 else 0.0
+        """Generated tokens per second after the first (the decoding speed)."""
+        decode_s = self.seconds - self.first_token_s
+        return (self.completion_tokens - 1) / decode_s if self.completion_tokens > 1 and decode_s > 0 else 0.0
+
+    @property
+    def prompt_tokens_per_s(self) -> float:
+        return self.prompt_tokens / self.first_token_s if self.first_token_s > 0 else 0.0
 
 
 class LlamaRefiner:
@@ -134,20 +143,29 @@ class LlamaRefiner:
         if self._llm is None:
             raise LLMUnavailableError(f"{self.path}: the model was closed")
         t0 = time.perf_counter()
-        out = self._llm.create_chat_completion(
+        first = 0.0
+        pieces: list[str] = []
+        for chunk in self._llm.create_chat_completion(
             messages=[{"role": "system", "content": system}, {"role": "user", "content": prompt}],
             max_tokens=self.max_tokens,
             temperature=0.0,
             top_k=1,
             seed=0,
-        )
-        usage = out.get("usage", {})
+            stream=True,
+        ):
+            text = chunk["choices"][0]["delta"].get("content") or ""
+            if text:
+                first = first or time.perf_counter() - t0
+                pieces.append(text)
+        seconds = time.perf_counter() - t0
+        reply = "".join(pieces)
         self.last = Generation(
-            int(usage.get("prompt_tokens", 0)),
-            int(usage.get("completion_tokens", 0)),
-            time.perf_counter() - t0,
+            len(self._llm.tokenize((system + prompt).encode(), add_bos=False, special=True)),
+            len(self._llm.tokenize(reply.encode(), add_bos=False, special=True)) if reply else 0,
+            seconds,
+            first,
         )
-        return str(out["choices"][0]["message"]["content"] or "").strip()
+        return reply.strip()
 
 
 @lru_cache(maxsize=2)

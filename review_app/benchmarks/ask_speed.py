@@ -46,12 +46,21 @@ class _Counting:
         self.calls = 0
         self.tokens = 0
         self.seconds = 0.0
+        self.decode_tokens = 0
+        self.decode_s = 0.0
+        self.prompt_tokens = 0
+        self.first_token_s = 0.0
 
     def __call__(self, system: str, prompt: str) -> str:
         text = self.refiner(system, prompt)
         self.calls += 1
-        self.tokens += self.refiner.last.completion_tokens
-        self.seconds += self.refiner.last.seconds
+        last = self.refiner.last
+        self.tokens += last.completion_tokens
+        self.seconds += last.seconds
+        self.decode_tokens += max(0, last.completion_tokens - 1)
+        self.decode_s += last.seconds - last.first_token_s
+        self.prompt_tokens += last.prompt_tokens
+        self.first_token_s += last.first_token_s
         return text
 
 
@@ -93,8 +102,8 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         out["llm_threads"] = float(default_threads())
         questions = WHY_QUESTIONS[:2] if quick else WHY_QUESTIONS
         llm_times: list[float] = []
-        tokens = 0
-        gen_s = 0.0
+        tokens = decode_tokens = prompt_tokens = generations = 0
+        gen_s = decode_s = first_s = 0.0
         accepted = rejected_once = rejected = 0
         for q in questions:
             counted = _Counting(refiner)
@@ -103,6 +112,11 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
             llm_times.append(time.perf_counter() - t0)
             tokens += counted.tokens
             gen_s += counted.seconds
+            decode_tokens += counted.decode_tokens
+            decode_s += counted.decode_s
+            prompt_tokens += counted.prompt_tokens
+            first_s += counted.first_token_s
+            generations += counted.calls
             if a.refined_by.startswith("llm:"):
                 accepted += 1
                 rejected_once += counted.calls > 1
@@ -111,7 +125,10 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         out["llm_answer_s_median"] = statistics.median(llm_times)
         out["llm_answer_s_max"] = max(llm_times)
         out["budget_llm_answer_s"] = 2.0
-        out["llm_tokens_per_s"] = tokens / gen_s if gen_s > 0 else 0.0
+        out["llm_tokens_per_s"] = decode_tokens / decode_s if decode_s > 0 else 0.0
+        out["llm_prompt_tokens_per_s"] = prompt_tokens / first_s if first_s > 0 else 0.0
+        out["llm_tokens_per_s_overall"] = tokens / gen_s if gen_s > 0 else 0.0
+        out["llm_generations"] = float(generations)
         out["fact_guard_questions"] = float(len(questions))
         out["fact_guard_accepted_first_try"] = float(accepted - rejected_once)
         out["fact_guard_accepted_after_retry"] = float(rejected_once)
