@@ -568,6 +568,66 @@ def _arm_angles(robot: Robot, solver: ArmIK, q: np.ndarray, previous: np.ndarray
     return out
 
 
+def _can_line_up(
+    planner: BasePlanner,
+    shared: _Shared,
+    kitchen: Kitchen,
+    facility: str,
+    xy: np.ndarray,
+    depth: float,
+    hand: str,
+) -> bool:
+    """See :meth:`_Run._can_line_up`."""
+    f = kitchen.facility(facility)
+    theta = f.front + math.pi
+    normal = np.array([math.cos(f.front), math.sin(f.front)])
+    left = np.array([-math.sin(theta), math.cos(theta)])
+    standoff = max(_STANDOFF_REACH, _REACH_M - depth)
+    ideal = np.asarray(xy) + normal * (depth + standoff) - left * shared.shoulder_y[hand]
+    for off in (0.0, 0.05, -0.05, 0.1, -0.1, 0.15, -0.15):  # the arm copes with this much sideways
+        base = ideal + left * off
+        pose = (float(base[0]), float(base[1]), theta)
+        if (
+            not planner.base_overlaps(pose)
+            and planner.base_in_floor(pose)
+            and not planner.arms_inside(pose, skip=facility)
+        ):
+            return True
+    return False
+
+
+def _planner_for(kitchen: Kitchen, shared: _Shared) -> BasePlanner:
+    return BasePlanner(
+        kitchen,
+        reach_radius=shared.arm_reach_m,
+        reach_height=shared.arm_low_z_m,
+        arm_points=shared.arm_points,
+    )
+
+
+def _place_slots(kitchen: Kitchen, robot: Robot) -> dict[str, int]:
+    """How many objects each facility takes where every hand can reach them (a grid count)."""
+    shared = _shared(robot)
+    planner = _planner_for(kitchen, shared)
+    slots = {}
+    for f in kitchen.facilities.values():
+        normal = np.array([math.cos(f.front), math.sin(f.front)])
+        tangent = np.array([-normal[1], normal[0]])
+        center = np.array(f.center)
+        corners = np.array(f.footprint())
+        face = float(((corners - center) @ normal).max())
+        half = float(np.abs((corners - center) @ tangent).max())
+        depths = [d for d in (0.15, 0.32) if d + 0.08 <= 2 * face] or [face]
+        count = 0
+        for lateral in np.arange(-half + 0.1, half - 0.1 + 1e-9, 0.17):
+            for depth in depths:
+                xy = center + normal * (face - depth) + tangent * lateral
+                if all(_can_line_up(planner, shared, kitchen, f.name, xy, depth, h) for h in robot.hands):
+                    count += 1
+        slots[f.name] = count
+    return slots
+
+
 class _Run:
     """Executes one scenario, accumulating keyframes and events; :meth:`episode` samples them."""
 
@@ -580,12 +640,7 @@ class _Run:
         self.names = robot.required_joints
         self.col = {n: i for i, n in enumerate(self.names)}
         try:
-            self.planner = BasePlanner(
-                kitchen,
-                reach_radius=self.shared.arm_reach_m,
-                reach_height=self.shared.arm_low_z_m,
-                arm_points=self.shared.arm_points,
-            )
+            self.planner = _planner_for(kitchen, self.shared)
         except NoPathError as exc:
             raise ScenarioError(str(exc)) from None
         self.agent = robot.name
@@ -681,22 +736,7 @@ class _Run:
         Keeps put-down places where either hand can pick the object up again
         (not, say, tucked against a wall beside a tall cupboard).
         """
-        f = self.kitchen.facility(facility)
-        theta = f.front + math.pi
-        normal = np.array([math.cos(f.front), math.sin(f.front)])
-        left = self._left(theta)
-        standoff = max(_STANDOFF_REACH, _REACH_M - depth)
-        ideal = np.asarray(xy) + normal * (depth + standoff) - left * self.shared.shoulder_y[hand]
-        for off in (0.0, 0.05, -0.05, 0.1, -0.1, 0.15, -0.15):  # the arm copes with this much sideways
-            base = ideal + left * off
-            pose = (float(base[0]), float(base[1]), theta)
-            if (
-                not self.planner.base_overlaps(pose)
-                and self.planner.base_in_floor(pose)
-                and not self.planner.arms_inside(pose, skip=facility)
-            ):
-                return True
-        return False
+        return _can_line_up(self.planner, self.shared, self.kitchen, facility, xy, depth, hand)
 
     def _config(self, q: np.ndarray | None = None) -> np.ndarray:
         values = self.q if q is None else q
@@ -1791,6 +1831,7 @@ def generate_day(
     *,
     config: dict[str, Any] | None = None,
     path: Path | None = None,
+    robot: Robot | None = None,
 ) -> Scenario:
     """A random but valid scenario of about ``hours`` of varied kitchen tasks.
 
@@ -1809,7 +1850,7 @@ def generate_day(
     cfg = {**_DEFAULT_DAY, **{k: v for k, v in config.items() if k in _DEFAULT_DAY}}
     k = kitchen if isinstance(kitchen, Kitchen) else load_kitchen(kitchen)
     rng = np.random.default_rng([seed, 7919])
-    gen = _DayGenerator(k, rng, cfg)
+    gen = _DayGenerator(k, rng, cfg, _place_slots(k, robot or _default_robot()))
     target_s = hours * 3600.0
     # Over-generate: the executor stops at the first task boundary past target_s.
     while gen.estimate_s < target_s * 1.6 + 120:
@@ -1833,8 +1874,12 @@ def generate_day(
 class _DayGenerator:
     """Draws tasks against a symbolic world state so every step is valid."""
 
-    def __init__(self, kitchen: Kitchen, rng: np.random.Generator, cfg: dict[str, Any]) -> None:
+    def __init__(
+        self, kitchen: Kitchen, rng: np.random.Generator, cfg: dict[str, Any], slots: dict[str, int]
+    ) -> None:
         self.k = kitchen
+        #: Objects each facility takes where both hands reach them (see _place_slots).
+        self.slots = slots
         self.rng = rng
         self.cfg = cfg
         self.where = {o.name: o.facility for o in kitchen.objects.values()}
@@ -1889,9 +1934,11 @@ class _DayGenerator:
         along_x = abs(math.cos(f.front - f.yaw)) > 0.5
         depth, width = (f.size[0], f.size[1]) if along_x else (f.size[1], f.size[0])
         usable = width * min(depth, 0.45)
-        taken = sum(self._footprint(o) for o, where in self.where.items() if where == facility)
+        here = [o for o, where in self.where.items() if where == facility]
+        taken = sum(self._footprint(o) for o in here)
         extra = self._footprint(name) if name else 0.06
-        return taken + extra <= 0.45 * usable
+        # Conservative: the simulator places at random and keeps places both hands can reach.
+        return taken + extra <= 0.3 * usable and len(here) < self.slots.get(facility, 0) // 2
 
     def _fits(self, facility: str, name: str) -> bool:
         """Room on ``facility`` for ``name``; containers take back only their own things."""
