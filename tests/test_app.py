@@ -126,13 +126,22 @@ def _choose(page, label: str, option: str) -> None:
 
 
 def _robot_shot(page, name: str) -> np.ndarray:
+    """Screenshot of the 3D view once it has settled (viser fades the scene in)."""
     from PIL import Image
 
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     path = ARTIFACTS / f"{name}.png"
-    page.wait_for_timeout(1500)
-    page.screenshot(path=str(path), clip={"x": 0, "y": 0, "width": 980, "height": 900}, timeout=TIMEOUT_MS)
-    return np.asarray(Image.open(path).convert("L"), dtype=float)
+    previous = None
+    for _ in range(10):
+        page.wait_for_timeout(1000)
+        page.screenshot(
+            path=str(path), clip={"x": 0, "y": 0, "width": 980, "height": 900}, timeout=TIMEOUT_MS
+        )
+        shot = np.asarray(Image.open(path).convert("L"), dtype=float)
+        if previous is not None and np.mean(np.abs(shot - previous) > 25) < 0.0005:
+            return shot
+        previous = shot
+    return previous
 
 
 def _narration_lines(page) -> list[str]:
@@ -220,12 +229,11 @@ def test_choosing_a_segment_seeks_and_highlights(browser, app):
     _choose(page, "segment", session._segment_options[1])
     _wait_for(lambda: session.chosen == 1, "segment 2 chosen")
     assert abs(session.t - target.t_start) < 0.02
-    shown = float(
-        page.locator("div.mantine-Flex-root", has=page.get_by_text("time (s)", exact=True))
-        .first.locator("input:not([type=hidden]):not([type=checkbox])")
-        .first.input_value()
+    expected = target.t_start - session.replay.t_start
+    _wait_for(
+        lambda: abs(float(_field(page, "time (s)").input_value() or "nan") - expected) < 0.02,
+        "the page's timeline at the segment's start",
     )
-    assert abs(shown - (target.t_start - session.replay.t_start)) < 0.02
     assert session.hl_base.visible, "a base move is drawn bold"
     _robot_shot(page, "04_segment_2_highlighted")
     page.get_by_role("button", name="next segment ▶").click()
