@@ -669,7 +669,10 @@ def _check_writable(episode: Episode, ns: np.ndarray) -> None:
         raise EpisodeFileError("cannot write: joint names repeat")
 
 
-def _meta_record(meta: EpisodeMeta, base_frame: str, yaw_mode: dict[str, str]) -> dict[str, str]:
+def _meta_record(
+    meta: EpisodeMeta, base_frame: str, yaw_mode: dict[str, str], warnings: tuple[str, ...] = ()
+) -> dict[str, str]:
+    extra = {"warnings": json.dumps(list(warnings))} if warnings else {}
     return {
         "format_version": FORMAT_VERSION,
         "episode_id": meta.episode_id,
@@ -682,6 +685,7 @@ def _meta_record(meta: EpisodeMeta, base_frame: str, yaw_mode: dict[str, str]) -
         "source": meta.source,
         "base_frame": base_frame,
         **yaw_mode,
+        **extra,
     }
 
 
@@ -787,7 +791,9 @@ def _write(f: Any, episode: Episode, ns: np.ndarray, base_frame: str) -> None:
     metadata_record = _record(
         _OP_METADATA,
         _pack_string(METADATA_NAME)
-        + _pack_map(_meta_record(episode.meta, base_frame, _yaw_mode(episode.base_poses[:, 2]))),
+        + _pack_map(
+            _meta_record(episode.meta, base_frame, _yaw_mode(episode.base_poses[:, 2]), episode.warnings)
+        ),
     )
     put(metadata_record)
 
@@ -1833,6 +1839,12 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
         source=meta_items.get("source", "mcap"),
     )
     plan, objects, causal, targets = _assemble_events(s)
+    # Warnings the writer was given (an import's list of ignored or derived joints, say).
+    try:
+        recorded = json.loads(meta_items.get("warnings", "[]"))
+    except json.JSONDecodeError:
+        recorded = [f"{name}: metadata 'warnings' is not a JSON list; ignored"]
+    warnings.extend(str(w) for w in recorded if str(w) not in warnings)
 
     if s.truncation:
         n_msgs = sum(s.counts.values())

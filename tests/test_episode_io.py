@@ -753,3 +753,18 @@ def test_benchmark_smoke():
     figures = mcap_read.run(quick=True)
     assert figures["read_samples_per_s"] > 0 and figures["write_samples_per_s"] > 0
     assert figures["file_bytes_per_sample"] > 0
+
+
+def test_warnings_given_to_the_writer_survive_in_the_file(tmp_path):
+    """An import's notes (joints ignored, derived, held neutral) are still there when the file is opened."""
+    import dataclasses
+
+    from review_app.commands.demo import demo_episode_path
+
+    episode = read_episode(demo_episode_path())
+    noted = dataclasses.replace(episode, warnings=("3 joints the URDF lacks were ignored: a, b, c",))
+    path = tmp_path / "noted.mcap"
+    write_episode(noted, path)
+    assert read_episode(path).warnings == noted.warnings
+    write_episode(read_episode(path), tmp_path / "again.mcap")
+    assert (tmp_path / "again.mcap").read_bytes() == path.read_bytes()
