@@ -117,6 +117,9 @@ class ReviewApp:
     def start(self) -> None:
         """Draw the shared scene, accept clients, and run playback."""
         self.server.gui.configure_theme(titlebar_content=None, control_width="large")
+        # Shadows cost the browser most of its frame time in software rendering; the
+        # kitchen reads fine without them.
+        self.server.scene.configure_default_lights(cast_shadow=False)
         draw_kitchen(self.server.scene, self.kitchen)
         x0, y0, x1, y1 = self.kitchen.floor
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
@@ -147,14 +150,17 @@ class ReviewApp:
         self.sessions[client.client_id] = Session(self, client)
 
     def _playback_loop(self) -> None:
-        last = time.perf_counter()
+        """Advance every playing session at FPS frames a second, on a fixed schedule."""
+        period = 1.0 / FPS
+        last = next_frame = time.perf_counter()
         while not self._stop.is_set():
             now = time.perf_counter()
             dt, last = now - last, now
             for session in list(self.sessions.values()):
                 if session.playing:
                     session.advance(dt)
-            time.sleep(max(0.0, 1.0 / FPS - (time.perf_counter() - now)))
+            next_frame = max(next_frame + period, time.perf_counter())
+            time.sleep(max(0.0, next_frame - time.perf_counter()))
 
 
 def draw_kitchen(scene: viser.SceneApi, kitchen: Kitchen) -> None:
@@ -214,11 +220,13 @@ class Session:
         self.narrated_query: tuple | None = None
         #: Server-side seconds the last re-narration took (narrate + GUI updates).
         self.last_narrate_s = 0.0
+        self.last_narrate_started = 0.0
         #: The last answer of the ask box (an explain.Answer).
         self.last_answer = None
         #: Texts sent to this page as speech, oldest first.
         self.spoken: list[str] = []
         self._speech_request = ""
+        self._slider_sent = 0.0
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         self._updating_dropdown = False
         self._lock = threading.RLock()
@@ -350,7 +358,10 @@ class Session:
 
     # -------------------------------------------------------------- timeline
     def _on_time_slider(self) -> None:
-        t = self.replay.t_start + float(self.time_slider.value)
+        value = float(self.time_slider.value)
+        if value == self._slider_sent:
+            return  # our own update coming back, not the reviewer's
+        t = self.replay.t_start + value
         if abs(t - self.t) > 1e-6:
             self.seek(t, from_slider=True)
 
@@ -365,7 +376,8 @@ class Session:
                 for name, position in r.object_positions(self.t).items():
                     self.objects[name].position = position
                 if not from_slider:
-                    self.time_slider.value = round(self.t - r.t_start, 2)  # type: ignore[misc]  # viser's handles do set values at run time
+                    self._slider_sent = round(self.t - r.t_start, 2)
+                    self.time_slider.value = self._slider_sent  # type: ignore[misc]  # viser's handles do set values at run time
                 self.clock.content = self._clock_text()
                 self._mark_current()
             now = time.perf_counter()
@@ -433,7 +445,7 @@ class Session:
         if narration is None:
             self.narration_status.content = "_Narration is unavailable for this episode._"
             return
-        started = time.perf_counter()
+        started = self.last_narrate_started = time.perf_counter()
         t_from, t_to, objects, levels = self.query()
         try:
             segments = narration.narrate(t_from, t_to, objects, levels)
