@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["DATA_FOLDERS", "data_dir"]
+__all__ = ["DATA_FOLDERS", "data_dir", "realdata_dir"]
 
 DATA_FOLDERS = ("robots", "scenes", "maps", "templates", "data")
 
@@ -24,3 +24,20 @@ def data_dir(name: str) -> Path:
     if packed.is_dir():
         return packed
     return _PACKAGE_DIR.parent / name
+
+
+def realdata_dir() -> Path:
+    """The shared folder of real recordings (``shared/realdata``) used by tests and benchmarks.
+
+    ``REVIEW_APP_REALDATA`` wins; else ``../shared/realdata`` beside the checkout;
+    else the team machine's ``/work/shared/realdata``.
+    """
+    import os
+
+    env = os.environ.get("REVIEW_APP_REALDATA")
+    if env:
+        return Path(env)
+    beside = _PACKAGE_DIR.parent.parent / "shared" / "realdata"
+    if beside.is_dir():
+        return beside
+    return Path("/work/shared/realdata")

@@ -16,9 +16,10 @@ import pytest
 from review_app.alfred_import import import_alfred, read_traj_data
 from review_app.errors import EpisodeFileError
 from review_app.kitchen import load_kitchen
+from review_app.paths import realdata_dir
 from review_app.robot import load_robot
 
-ALFRED_DIR = Path("/work/shared/realdata/alfred")
+ALFRED_DIR = realdata_dir() / "alfred"
 SAMPLES = sorted(ALFRED_DIR.glob("*.traj_data.json")) if ALFRED_DIR.is_dir() else []
 needs_samples = pytest.mark.skipif(len(SAMPLES) < 2, reason="ALFRED samples not present")
 

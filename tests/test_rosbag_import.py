@@ -13,6 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from review_app.errors import DataFileError, EpisodeFileError
+from review_app.paths import realdata_dir
 from review_app.robot import load_robot
 from review_app.rosbag_import import (
     ImportResult,
@@ -21,7 +22,7 @@ from review_app.rosbag_import import (
     load_topic_config,
 )
 
-REAL_BAG = Path("/work/shared/realdata/pr2_pr1012_sensors.bag")
+REAL_BAG = realdata_dir() / "pr2_pr1012_sensors.bag"
 needs_real_bag = pytest.mark.skipif(not REAL_BAG.is_file(), reason="real PR2 bag not present")
 
 # The 45 joints the real PR2 publishes (19 of them are not in the URDF).

@@ -15,11 +15,12 @@ from review_app.benchmarks.synthetic import EpisodeBuilder, synthetic_day
 from review_app.episode import Episode, PlanStep
 from review_app.errors import DataFileError
 from review_app.kitchen import Kitchen, load_kitchen
+from review_app.paths import realdata_dir
 from review_app.records import EndEffectorRecord, GraspRecord, PlatformRecord
 from review_app.robot import Robot, load_robot
 from review_app.segment import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
 
-REAL_BAG = Path("/work/shared/realdata/pr2_pr1012_sensors.bag")
+REAL_BAG = realdata_dir() / "pr2_pr1012_sensors.bag"
 
 
 @cache

@@ -21,12 +21,12 @@ from pathlib import Path
 from typing import Any
 
 from review_app.kitchen import read_toml
-from review_app.paths import data_dir
+from review_app.paths import data_dir, realdata_dir
 
 __all__ = ["REAL_BAG", "ALFRED_DIR", "coverage", "run"]
 
-REAL_BAG = Path("/work/shared/realdata/pr2_pr1012_sensors.bag")
-ALFRED_DIR = Path("/work/shared/realdata/alfred")
+REAL_BAG = realdata_dir() / "pr2_pr1012_sensors.bag"
+ALFRED_DIR = realdata_dir() / "alfred"
 
 _TURN_ANN = re.compile(
     r"\b(?:turn|turns|turned|turning|rotate|make|hang|go|head|veer)\b(?:\s+\w+){0,2}?\s+(left|right|around)\b"

@@ -13,7 +13,6 @@ folder when it is not at ``../shared/realdata`` beside the checkout.
 from __future__ import annotations
 
 import json
-import os
 import random
 import re
 from collections import Counter
@@ -22,7 +21,7 @@ from pathlib import Path
 from review_app.benchmarks.spatial_speed import KINDS
 from review_app.episode import ObjectState
 from review_app.kitchen import Kitchen, available_kitchens, load_kitchen
-from review_app.paths import data_dir
+from review_app.paths import realdata_dir
 from review_app.spatial import DIRECTIONS, describe_location
 
 #: Relation patterns, tried in this order on lower-case text; each match is blanked out.
@@ -44,13 +43,6 @@ PATTERNS: tuple[tuple[str, str], ...] = (
     ("from", r"\bfrom\b|\boff of\b"),
 )
 RELATIONS = tuple(name for name, _ in PATTERNS if name != "navigation")
-
-
-def realdata_dir() -> Path:
-    env = os.environ.get("REVIEW_APP_REALDATA")
-    if env:
-        return Path(env)
-    return data_dir("data").resolve().parent.parent / "shared" / "realdata"
 
 
 def count_relations(text: str) -> Counter[str]:
