@@ -530,3 +530,71 @@ def test_voice_benchmark_smoke() -> None:
     assert 0 < float(figures["tts_real_time_factor"]) < 10
     assert float(figures["stt_latency_3s_question_s"]) > 0
     assert 0.0 <= float(figures["espeak_wer"]) <= 1.0
+
+
+# --------------------------------------------------------------------------- ask and narrate
+
+
+@pytest.fixture(scope="module")
+def cortex_memory(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, float]:
+    ask_days = pytest.importorskip(
+        "review_app.benchmarks.ask_days",
+        reason="the ask feature's CORTEX-day memory builder is not there yet",
+    )
+    path = tmp_path_factory.mktemp("voice-memory") / "memory.sqlite"
+    memory, _truth = ask_days.build(path)
+    close = getattr(memory, "close", None)
+    if close is not None:
+        close()
+    return path, float(ask_days.AT)
+
+
+@needs_espeak
+def test_ask_hears_a_spoken_question_and_speaks_the_answer(
+    cortex_memory: tuple[Path, float], tmp_path: Path
+) -> None:
+    memory, at = cortex_memory
+    question = "Why did you stop following me?"
+    wav = espeak_wav(question, tmp_path / "q.wav")
+    common = ["--memory", str(memory), "--at", str(at), "--role", "therapist", "--format", "json"]
+    typed = run_cli("ask", question, *common)
+    assert typed.returncode == 0, typed.stderr
+    heard = run_cli(
+        "ask",
+        *common,
+        "--audio",
+        str(wav),
+        "--speak-out",
+        str(tmp_path / "a.wav"),
+        env={"REVIEW_APP_AUDIO": "none"},
+    )
+    assert heard.returncode == 0, heard.stderr
+    typed_answer, heard_answer = json.loads(typed.stdout), json.loads(heard.stdout)
+    assert heard_answer["event"] == typed_answer["event"] and heard_answer["text"] == typed_answer["text"]
+    assert "heard: 'why did you stop following me'" in heard.stderr
+    assert "nothing was played" in heard.stderr
+    assert wav_info(tmp_path / "a.wav")[1] > 1.0
+
+
+def test_ask_needs_a_question_in_words_or_audio(cortex_memory: tuple[Path, float], tmp_path: Path) -> None:
+    memory, at = cortex_memory
+    proc = run_cli("ask", "--memory", str(memory), "--at", str(at))
+    assert proc.returncode == 2 and "--audio" in proc.stderr and "Traceback" not in proc.stderr
+    proc = run_cli("ask", "--memory", str(memory), "--listen", env={"REVIEW_APP_AUDIO": "none"})
+    assert proc.returncode == 2 and "cannot listen" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_narrate_speak_writes_the_narration_as_speech(
+    cortex_memory: tuple[Path, float], tmp_path: Path
+) -> None:
+    memory, _at = cortex_memory
+    out = tmp_path / "narration.wav"
+    args = ["narrate", "--memory", str(memory), "--episode", "day1-breakfast", "--semantic", "2"]
+    plain = run_cli(*args)
+    assert plain.returncode == 0, plain.stderr
+    spoken = run_cli(*args, "--speak", "--speak-out", str(out), env={"REVIEW_APP_AUDIO": "none"})
+    assert spoken.returncode == 0, spoken.stderr
+    assert spoken.stdout == plain.stdout  # the transcript is unchanged
+    assert "nothing was played" in spoken.stderr and str(out) in spoken.stderr
+    rate, duration = wav_info(out)
+    assert rate == 22050 and duration > 2.0

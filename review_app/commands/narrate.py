@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from review_app.errors import QueryError
+from review_app.voice import add_speak_argument
 
 _FORMATS = ("txt", "md", "json", "srt", "vtt", "mcap")
 
@@ -40,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, default=None, help="file to write (default: standard output)")
     p.add_argument("--templates", type=Path, default=None, help="templates folder (default: the bundled one)")
     p.add_argument("--maps", type=Path, default=None, help="maps folder (default: the bundled one)")
+    add_speak_argument(p)
     p.set_defaults(func=run)
 
 
@@ -72,6 +74,14 @@ def run(args: argparse.Namespace) -> int:
         data = query_transcript(
             memory, query, args.format, lang=args.lang, templates_dir=args.templates, maps_dir=args.maps
         )
+        speech = None
+        if args.speak or args.speak_out is not None:
+            from review_app.narrate import narrate_query
+
+            segments = narrate_query(
+                memory, query, lang=args.lang, templates_dir=args.templates, maps_dir=args.maps
+            )
+            speech = " ".join(seg.text for seg in segments)
     if args.out is None:
         sys.stdout.buffer.write(data)
         sys.stdout.flush()
@@ -79,4 +89,8 @@ def run(args: argparse.Namespace) -> int:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_bytes(data)
         print(f"wrote {args.out} ({len(data)} bytes)", file=sys.stderr)
+    if speech:
+        from review_app.voice import speak_from_args
+
+        speak_from_args(args, speech)
     return 0
