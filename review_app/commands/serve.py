@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import atexit
+import shutil
 import sys
 import tempfile
 import time
@@ -103,8 +105,9 @@ def load_review(
     robot = load_robot(robot_path or _robot_of(episode.meta.robot, episode_file))
     kitchen = load_kitchen(_map_of(episode.meta.map, episode_file), maps_dir=maps_dir, scenes_dir=scenes_dir)
     if memory is None:
-        scratch = Path(tempfile.mkdtemp(prefix="review-app-")) / "memory.sqlite"
-        memory = Memory.open(scratch)
+        scratch_dir = tempfile.mkdtemp(prefix="review-app-")
+        atexit.register(shutil.rmtree, scratch_dir, ignore_errors=True)  # a scratch memory, not the user's
+        memory = Memory.open(Path(scratch_dir) / "memory.sqlite")
         memory.ingest(episode, robot=robot, kitchen=kitchen, source_path=str(episode_file))
     meta = episode.meta
     title = f"{meta.scene or meta.task or episode_file.name} · {meta.episode_id}"
