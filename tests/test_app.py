@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import socket
 import subprocess
 import sys
 import time
@@ -18,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from review_app.benchmarks.app_browser import CHROMIUM_ARGS, free_port
 from review_app.commands.demo import demo_episode_path
 from review_app.commands.serve import load_review, serve
 
@@ -25,15 +25,6 @@ pytestmark = pytest.mark.browser
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 ARTIFACTS = Path(__file__).parent / "artifacts" / "app"
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--use-angle=swiftshader",
-]
 TIMEOUT_MS = 120_000
 
 if not Path(CHROMIUM).exists():
@@ -42,12 +33,6 @@ if not Path(CHROMIUM).exists():
     )
 
 sync_api = pytest.importorskip("playwright.sync_api")
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def _cli(*args: str) -> bytes:
@@ -70,7 +55,7 @@ def app(memory_path):
         "episode_id"
     ]
     inputs = load_review(episode_file=None, memory_path=memory_path, episode_id=episode_id)
-    running = serve(inputs, host="127.0.0.1", port=_free_port())
+    running = serve(inputs, host="127.0.0.1", port=free_port())
     yield running
     running.stop()
 
@@ -291,7 +276,7 @@ def test_two_tabs_scrub_independently(browser, app):
 def test_an_episode_that_cannot_open_shows_why_in_the_page(browser):
     from review_app.app import start_error_page
 
-    server = start_error_page("127.0.0.1", _free_port(), "ep.mcap", "URDF not found: /gone/robot.urdf")
+    server = start_error_page("127.0.0.1", free_port(), "ep.mcap", "URDF not found: /gone/robot.urdf")
     try:
         page = browser.new_page()
         page.set_default_timeout(TIMEOUT_MS)
@@ -314,7 +299,7 @@ def cortex(tmp_path_factory):
     running = serve(
         load_review(episode_file=None, memory_path=memory, episode_id=episode_id),
         host="127.0.0.1",
-        port=_free_port(),
+        port=free_port(),
     )
     yield running, memory
     running.stop()

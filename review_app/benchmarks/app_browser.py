@@ -17,6 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
+#: Flags for Debian chromium headless on this kind of machine (software WebGL, no network chatter).
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--disable-gpu",
@@ -28,7 +29,8 @@ CHROMIUM_ARGS = [
 ]
 
 
-def _free_port() -> int:
+def free_port() -> int:
+    """A TCP port free on 127.0.0.1 right now."""
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -55,7 +57,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
             inputs.episode, robot=inputs.robot, kitchen=inputs.kitchen, source_path=str(demo_episode_path())
         )
     inputs = load_review(episode_file=None, memory_path=memory_path, episode_id=inputs.episode_id)
-    app = serve(inputs, host="127.0.0.1", port=_free_port())
+    app = serve(inputs, host="127.0.0.1", port=free_port())
     figures: dict[str, float | str] = {}
     try:
         with sync_playwright() as p:

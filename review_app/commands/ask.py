@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
-from datetime import datetime
 from pathlib import Path
-from zoneinfo import ZoneInfo
 
 from review_app.errors import QueryError
 from review_app.questions import ROLES
@@ -49,26 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def parse_at(text: str | None, tz: str) -> float | None:
-    """``--at``: epoch seconds or an ISO date-time (naive: in ``tz``)."""
-    if text is None:
-        return None
-    try:
-        return float(text)
-    except ValueError:
-        pass
-    try:
-        when = datetime.fromisoformat(text)
-    except ValueError as exc:
-        raise QueryError(
-            f"--at {text!r}: give epoch seconds or an ISO date-time such as 2024-09-30T09:15:00"
-        ) from exc
-    if when.tzinfo is None:
-        when = when.replace(tzinfo=ZoneInfo(tz))
-    return when.timestamp()
-
-
 def run(args: argparse.Namespace) -> int:
+    from review_app.commands.records import parse_time
     from review_app.explain import ask, memory_timezone
     from review_app.llm import resolve_model
     from review_app.memory import Memory
@@ -82,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         )
     resolve_model(args.llm)  # a bad --llm fails before any work, whatever the question
     memory = Memory.open(args.memory, create=False)
-    at = parse_at(args.at, memory_timezone(memory))
+    at = parse_time(args.at, memory_timezone(memory), "--at")
     heard = question_from_args(args)
     question = heard.text if heard is not None else args.question
     answer = ask(memory, question, role=args.role, at=at, llm=args.llm)
