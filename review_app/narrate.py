@@ -1013,8 +1013,12 @@ def _derived_steps(
 
 
 def _step_highlight(step: _Step, objects: set[str]) -> tuple[Any, Any, Any, tuple[str, ...]]:
-    hand = step.params.get("hand") or None
-    objs = tuple(v for k, v in step.params.items() if k in ("object", "target") and v in objects)
+    params = step.params
+    hand = params.get("hand") or None
+    if "object" in params or "target" in params:
+        objs = tuple(v for k, v in params.items() if (k == "object" or k == "target") and v in objects)
+    else:
+        objs = ()
     return (
         (step.t_start, step.t_stop) if step.has_base else None,
         hand,
@@ -1028,12 +1032,14 @@ def _action_items(
 ) -> list[_Item]:
     known = set(objects.names)
     containers = {name: f.container for name, f in kitchen.facilities.items()}
+    level_slots = _levels_slots(levels)
+    rels: dict[str, str] = {}
     items = []
     for s in steps:
         obj = s.params.get("object", "")
         inst = (objects.state_at(obj, s.t_start) or objects.initial(obj)) if obj else None
         values = {
-            **_levels_slots(levels),
+            **level_slots,
             "count": 1,
             "duration_s": s.t_stop - s.t_start,
             "action": s.name,
@@ -1049,9 +1055,12 @@ def _action_items(
             "characteristic": inst.characteristic if inst else "",
             "location_container": bool(containers.get(s.params.get("location", ""), False)),
         }
-        rel = f"action/{s.name}.j2"
-        if not lang.has(rel):
-            rel = "action/default.j2"
+        rel = rels.get(s.name)
+        if rel is None:
+            rel = f"action/{s.name}.j2"
+            if not lang.has(rel):
+                rel = "action/default.j2"
+            rels[s.name] = rel
         base, hand, tcp, objs = _step_highlight(s, known)
         items.append(_Item("action", rel, values, s.t_start, s.t_stop, list(s.ids), base, hand, tcp, objs))
     return items
