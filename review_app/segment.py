@@ -436,6 +436,17 @@ def _base_motion(
     return _merge_runs(t, np.concatenate((la, aa)), np.concatenate((lb, ab)), merge_gap_s)
 
 
+def _platform_record(episode: Episode, i0: int, i1: int) -> PlatformRecord:
+    """The platform record of the base move from sample ``i0`` to sample ``i1``."""
+    return PlatformRecord(
+        pose_start=_pose(episode, i0),
+        pose_stop=_pose(episode, i1),
+        t_start=float(episode.t[i0]),
+        t_stop=float(episode.t[i1]),
+        episode_id=episode.meta.episode_id,
+    )
+
+
 def _pose(episode: Episode, k: int) -> tuple[float, float, float]:
     x, y, th = episode.base_poses[k]
     return (float(x), float(y), float(th))
@@ -468,15 +479,7 @@ def _platform_from_targets(episode: Episode, params: SegmentParams) -> list[Plat
         ends = b[: np.searchsorted(a, e, side="left")]
         ends = ends[ends > s]
         stop = int(min(ends.max(), e)) if ends.size else s
-        out.append(
-            PlatformRecord(
-                pose_start=_pose(episode, s),
-                pose_stop=_pose(episode, stop),
-                t_start=float(t[s]),
-                t_stop=float(t[stop]),
-                episode_id=episode.meta.episode_id,
-            )
-        )
+        out.append(_platform_record(episode, s, stop))
     return out
 
 
@@ -525,15 +528,7 @@ def _platform_from_poses(episode: Episode, params: SegmentParams) -> list[Platfo
             continue
         vertices = idx[_douglas_peucker(pts, params.base_straight_tolerance_m)]
         for v0, v1 in zip(vertices[:-1].tolist(), vertices[1:].tolist(), strict=True):
-            out.append(
-                PlatformRecord(
-                    pose_start=_pose(episode, v0),
-                    pose_stop=_pose(episode, v1),
-                    t_start=float(t[v0]),
-                    t_stop=float(t[v1]),
-                    episode_id=episode.meta.episode_id,
-                )
-            )
+            out.append(_platform_record(episode, v0, v1))
     return out
 
 
