@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from review_app.paths import data_dir
 
-from .serve import _wait, add_server_arguments, load_review, serve
+from .serve import add_server_arguments, load_review, serve_until_interrupted
 
 __all__ = ["DEMO_EPISODE", "demo_episode_path", "register"]
 
@@ -45,11 +44,5 @@ def run(args: argparse.Namespace) -> int:
         maps_dir=args.maps,
         scenes_dir=args.scenes,
     )
-    app = serve(inputs, host=args.host, port=args.port)
-    print(f"\nReview app on the demo episode: http://{args.host}:{args.port}  (Ctrl-C to stop)", flush=True)
-    try:
-        _wait()
-    finally:
-        app.stop()
-    print("stopped", file=sys.stderr)
-    return 0
+    print(flush=True)
+    return serve_until_interrupted(inputs, host=args.host, port=args.port, what="the demo episode")

@@ -20,7 +20,14 @@ if TYPE_CHECKING:
     from review_app.memory import Memory
     from review_app.robot import Robot
 
-__all__ = ["ReviewInputs", "add_server_arguments", "load_review", "register", "serve"]
+__all__ = [
+    "ReviewInputs",
+    "add_server_arguments",
+    "load_review",
+    "register",
+    "serve",
+    "serve_until_interrupted",
+]
 
 
 def add_server_arguments(p: argparse.ArgumentParser) -> None:
@@ -164,8 +171,13 @@ def run(args: argparse.Namespace) -> int:
         print(f"The page at http://{args.host}:{args.port} shows this error. Ctrl-C to stop.", flush=True)
         _wait()
         return 2
-    app = serve(inputs, host=args.host, port=args.port)
-    print(f"Review app for {inputs.title}: http://{args.host}:{args.port}  (Ctrl-C to stop)", flush=True)
+    return serve_until_interrupted(inputs, host=args.host, port=args.port, what=inputs.title)
+
+
+def serve_until_interrupted(inputs: ReviewInputs, *, host: str, port: int, what: str) -> int:
+    """Serve ``inputs``, print the URL, and stop cleanly on Ctrl-C."""
+    app = serve(inputs, host=host, port=port)
+    print(f"Review app for {what}: http://{host}:{port}  (Ctrl-C to stop)", flush=True)
     try:
         _wait()
     finally:
