@@ -16,12 +16,7 @@ import pytest
 from review_app.alfred_import import import_alfred, read_traj_data
 from review_app.errors import EpisodeFileError
 from review_app.kitchen import load_kitchen
-from review_app.paths import realdata_dir
 from review_app.robot import load_robot
-
-ALFRED_DIR = realdata_dir() / "alfred"
-SAMPLES = sorted(ALFRED_DIR.glob("*.traj_data.json")) if ALFRED_DIR.is_dir() else []
-needs_samples = pytest.mark.skipif(len(SAMPLES) < 2, reason="ALFRED samples not present")
 
 
 @pytest.fixture(scope="module")
@@ -39,11 +34,9 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-@needs_samples
-@pytest.mark.parametrize("sample", SAMPLES, ids=lambda p: p.name.split("-")[1])
-def test_sample_imports_with_every_plan_step(sample, robot, tmp_path):
-    doc = json.loads(sample.read_text())
-    result = import_alfred(sample, map_root=tmp_path, robot=robot)
+def test_sample_imports_with_every_plan_step(alfred_sample, robot, tmp_path):
+    doc = json.loads(alfred_sample.read_text())
+    result = import_alfred(alfred_sample, map_root=tmp_path, robot=robot)
     ep = result.episode
     high = [h for h in doc["plan"]["high_pddl"] if h["discrete_action"]["action"] != "NoOp"]
     assert [s.name for s in ep.plan] == ["move", "grasp", "move", "put-down"]
@@ -84,9 +77,8 @@ def test_sample_imports_with_every_plan_step(sample, robot, tmp_path):
     assert states[-1].facility == put.parameters[2] and states[-1].held_by == ""
 
 
-@needs_samples
-def test_sample_map_is_generated_and_loads(robot, tmp_path):
-    result = import_alfred(SAMPLES[0], map_root=tmp_path, robot=robot)
+def test_sample_map_is_generated_and_loads(robot, alfred_samples, tmp_path):
+    result = import_alfred(alfred_samples[0], map_root=tmp_path, robot=robot)
     ep = result.episode
     map_dir = Path(ep.meta.map)
     assert map_dir.parent == tmp_path / "maps"
@@ -104,10 +96,9 @@ def test_sample_map_is_generated_and_loads(robot, tmp_path):
     assert np.all((ep.base_poses[:, 1] > y0) & (ep.base_poses[:, 1] < y1))
 
 
-@needs_samples
-def test_sample_segments_grasp_and_release_of_the_object(robot, tmp_path):
+def test_sample_segments_grasp_and_release_of_the_object(robot, alfred_samples, tmp_path):
     segment = pytest.importorskip("review_app.segment")
-    result = import_alfred(SAMPLES[1], map_root=tmp_path, robot=robot)
+    result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
     ep = result.episode
     kitchen = load_kitchen(ep.meta.map)
     records = segment.segment_episode(ep, robot, kitchen)
@@ -118,11 +109,10 @@ def test_sample_segments_grasp_and_release_of_the_object(robot, tmp_path):
     assert platform, "the base moves"
 
 
-@needs_samples
-def test_sample_narrates_every_plan_step(robot, tmp_path):
+def test_sample_narrates_every_plan_step(robot, alfred_samples, tmp_path):
     segment = pytest.importorskip("review_app.segment")
     narrate = pytest.importorskip("review_app.narrate")
-    result = import_alfred(SAMPLES[0], map_root=tmp_path, robot=robot)
+    result = import_alfred(alfred_samples[0], map_root=tmp_path, robot=robot)
     ep = result.episode
     kitchen = load_kitchen(ep.meta.map)
     records = segment.segment_episode(ep, robot, kitchen)
@@ -138,15 +128,13 @@ def test_sample_narrates_every_plan_step(robot, tmp_path):
         assert word in text, text
 
 
-def test_cli_imports_alfred(tmp_path):
-    if not SAMPLES:
-        pytest.skip("ALFRED samples not present")
+def test_cli_imports_alfred(alfred_samples, tmp_path):
     pytest.importorskip("review_app.episode_io")
     from review_app.episode_io import read_episode
 
     out = tmp_path / "ep" / "kettle.mcap"
     proc = subprocess.run(
-        [sys.executable, "-m", "review_app.cli", "import", str(SAMPLES[0]), "--out", str(out)],
+        [sys.executable, "-m", "review_app.cli", "import", str(alfred_samples[0]), "--out", str(out)],
         capture_output=True,
         text=True,
         timeout=120,
@@ -163,7 +151,7 @@ def test_cli_imports_alfred(tmp_path):
             "-m",
             "review_app.cli",
             "import",
-            str(SAMPLES[0]),
+            str(alfred_samples[0]),
             "--out",
             str(out),
             "--topics",
@@ -353,14 +341,13 @@ def test_bad_object_id_is_refused(robot, tmp_path):
         import_alfred(src, map_root=tmp_path, robot=robot)
 
 
-@needs_samples
-def test_imported_episode_ingests_narrates_and_replays(robot, tmp_path):
+def test_imported_episode_ingests_narrates_and_replays(robot, alfred_samples, tmp_path):
     """Through the file: write, read back, ingest into a memory, narrate its plan, build the replay."""
     episode_io = pytest.importorskip("review_app.episode_io")
     memory_mod = pytest.importorskip("review_app.memory")
     narrate = pytest.importorskip("review_app.narrate")
     replay_mod = pytest.importorskip("review_app.replay")
-    result = import_alfred(SAMPLES[1], map_root=tmp_path, robot=robot)
+    result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
     path = tmp_path / "pot.mcap"
     episode_io.write_episode(result.episode, path)
     ep = episode_io.read_episode(path)
@@ -376,8 +363,7 @@ def test_imported_episode_ingests_narrates_and_replays(robot, tmp_path):
     assert replay.t_start == pytest.approx(ep.t[0])
 
 
-@needs_samples
-def test_map_path_in_the_metadata_is_absolute(robot, tmp_path, monkeypatch):
+def test_map_path_in_the_metadata_is_absolute(robot, alfred_samples, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    ep = import_alfred(SAMPLES[0], map_root="rel", robot=robot).episode
+    ep = import_alfred(alfred_samples[0], map_root="rel", robot=robot).episode
     assert Path(ep.meta.map).is_absolute() and Path(ep.meta.map).is_dir()

@@ -13,7 +13,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from review_app.errors import DataFileError, EpisodeFileError
-from review_app.paths import realdata_dir
 from review_app.robot import load_robot
 from review_app.rosbag_import import (
     ImportResult,
@@ -21,9 +20,6 @@ from review_app.rosbag_import import (
     import_rosbag,
     load_topic_config,
 )
-
-REAL_BAG = realdata_dir() / "pr2_pr1012_sensors.bag"
-needs_real_bag = pytest.mark.skipif(not REAL_BAG.is_file(), reason="real PR2 bag not present")
 
 # The 45 joints the real PR2 publishes (19 of them are not in the URDF).
 PR2_LOG_JOINTS = (
@@ -63,11 +59,9 @@ def robot():
 
 
 @pytest.fixture(scope="module")
-def real(robot):
+def real(robot, pr2_bag):
     """The real PR2 bag imported once for the tests that only look at the result."""
-    if not REAL_BAG.is_file():
-        pytest.skip("real PR2 bag not present")
-    return import_rosbag(REAL_BAG, robot=robot)
+    return import_rosbag(pr2_bag, robot=robot)
 
 
 # ----------------------------------------------------------------- the pick
@@ -251,7 +245,6 @@ def narrate_grasp(records):
 
 
 # ----------------------------------------------------------------- real bag
-@needs_real_bag
 def test_real_pr2_bag_accounts_for_all_45_joints(robot, real):
     result = real
     rep, ep = result.report, result.episode
@@ -274,7 +267,6 @@ def test_real_pr2_bag_accounts_for_all_45_joints(robot, real):
     assert any("right fingertip pressure: 319 readings" in n for n in rep.notes)
 
 
-@needs_real_bag
 def test_real_pr2_bag_invents_no_grasp(robot, real):
     ep = real.episode
     for hand in ("left", "right"):
@@ -284,22 +276,20 @@ def test_real_pr2_bag_invents_no_grasp(robot, real):
     assert grasps == []
 
 
-@needs_real_bag
-def test_real_bag_odometry_source(robot, tmp_path):
+def test_real_bag_odometry_source(robot, pr2_bag, tmp_path):
     cfg = tmp_path / "odom.toml"
     text = load_topic_config().path
     cfg.write_text(
         Path(text).read_text().replace('sources = ["tf", "odometry", "tf_odom"]', 'sources = ["odometry"]')
     )
-    result = import_rosbag(REAL_BAG, robot=robot, topics=cfg)
+    result = import_rosbag(pr2_bag, robot=robot, topics=cfg)
     assert result.report.base_source == "odometry /base_odometry/odom (frame odom)"
     assert any("odometry frame 'odom', taken as the map frame" in w for w in result.episode.warnings)
     assert np.abs(result.episode.base_poses[:, :2]).max() < 0.01
 
 
-@needs_real_bag
-def test_real_bag_cut_off_opens_up_to_last_message(robot, real, tmp_path):
-    data = REAL_BAG.read_bytes()
+def test_real_bag_cut_off_opens_up_to_last_message(robot, real, pr2_bag, tmp_path):
+    data = pr2_bag.read_bytes()
     cut = tmp_path / "cut.bag"
     cut.write_bytes(data[: int(len(data) * 0.6)])
     full = real.episode
@@ -714,7 +704,6 @@ def test_benchmark_smoke():
     assert figures["import_to_rosbags_ratio"] > 0
 
 
-@needs_real_bag
 def test_real_bag_round_trips_and_replays(robot, real, tmp_path):
     episode_io = pytest.importorskip("review_app.episode_io")
     replay_mod = pytest.importorskip("review_app.replay")

@@ -15,12 +15,9 @@ from review_app.benchmarks.synthetic import EpisodeBuilder, synthetic_day
 from review_app.episode import Episode, PlanStep
 from review_app.errors import DataFileError
 from review_app.kitchen import Kitchen, load_kitchen
-from review_app.paths import realdata_dir
 from review_app.records import EndEffectorRecord, GraspRecord, PlatformRecord
 from review_app.robot import Robot, load_robot
 from review_app.segment import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
-
-REAL_BAG = realdata_dir() / "pr2_pr1012_sensors.bag"
 
 
 @cache
@@ -271,10 +268,9 @@ def test_bad_action_table_is_refused_with_its_path(tmp_path: Path) -> None:
         load_action_table(bad)
 
 
-@pytest.mark.skipif(not REAL_BAG.is_file(), reason="real PR2 bag not present")
-def test_real_pr2_bag_invents_no_grasps() -> None:
+def test_real_pr2_bag_invents_no_grasps(pr2_bag: Path) -> None:
     rosbag_import = pytest.importorskip("review_app.rosbag_import")
-    episode = rosbag_import.import_rosbag(REAL_BAG, robot=robot()).episode
+    episode = rosbag_import.import_rosbag(pr2_bag, robot=robot()).episode
     records = segment_episode(episode, robot(), kitchen())
     assert _of(records, GraspRecord) == []
     for r in records:

@@ -1,0 +1,48 @@
+"""Fixtures the tests share.
+
+The real recordings the tests read live in ``tests/data/`` (sources and licences in
+``tests/data/README.md``), so a fresh clone runs every test with nothing beside it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+DATA_DIR = Path(__file__).resolve().parent / "data"
+PR2_BAG = "pr2_pr1012_sensors.bag"
+ALFRED_SAMPLES = (
+    "alfred/pick_and_place_simple-Kettle-None-Shelf-1.traj_data.json",
+    "alfred/pick_and_place_simple-Pot-None-SinkBasin-2.traj_data.json",
+)
+
+
+def _data_file(relative: str) -> Path:
+    """The test data file ``relative`` under ``tests/data/``; a missing one fails the test, loudly."""
+    path = DATA_DIR / relative
+    if not path.is_file():
+        pytest.fail(
+            f"test data file {path} is missing: it ships with the repository "
+            "(see tests/data/README.md for its source)"
+        )
+    return path
+
+
+@pytest.fixture(scope="session")
+def pr2_bag() -> Path:
+    """The real PR2 ROS 1 bag (13.45 s, 45 joints, grippers open all the time)."""
+    return _data_file(PR2_BAG)
+
+
+@pytest.fixture(scope="session")
+def alfred_samples() -> tuple[Path, Path]:
+    """The two real ALFRED trajectories: the kettle to the shelf, then the pot to the sink."""
+    kettle, pot = (_data_file(name) for name in ALFRED_SAMPLES)
+    return kettle, pot
+
+
+@pytest.fixture(scope="session", params=ALFRED_SAMPLES, ids=lambda name: name.split("-")[1])
+def alfred_sample(request: pytest.FixtureRequest) -> Path:
+    """Each real ALFRED trajectory in turn (ids ``Kettle``, ``Pot``)."""
+    return _data_file(request.param)
