@@ -27,17 +27,15 @@ def data_dir(name: str) -> Path:
 
 
 def realdata_dir() -> Path:
-    """The shared folder of real recordings (``shared/realdata``) used by tests and benchmarks.
+    """The folder of real recordings (a PR2 bag, ALFRED samples) the benchmarks read.
 
-    ``REVIEW_APP_REALDATA`` wins; else ``../shared/realdata`` beside the checkout;
-    else the team machine's ``/work/shared/realdata``.
+    ``REVIEW_APP_REALDATA`` wins; else the checkout's ``tests/data`` (see its README for
+    sources and licences). An installed wheel ships no recordings, so there the folder
+    may not exist and the benchmarks that need it say so.
     """
     import os
 
     env = os.environ.get("REVIEW_APP_REALDATA")
     if env:
         return Path(env)
-    beside = _PACKAGE_DIR.parent.parent / "shared" / "realdata"
-    if beside.is_dir():
-        return beside
-    return Path("/work/shared/realdata")
+    return _PACKAGE_DIR.parent / "tests" / "data"

@@ -1,13 +1,13 @@
 """Which spatial relations people use (ALFRED step descriptions) vs which ours use.
 
 Counts relation words in the human annotations of the ALFRED samples in
-``shared/realdata/alfred/`` (goal sentences and one sentence per plan step)
+``tests/data/alfred/`` (goal sentences and one sentence per plan step)
 and the directions of the RDT chains our describer produces for every object
 in random layouts of the bundled kitchens. Figures are shares of all relation
 mentions, in percent, plus how many relations a description carries. Turning
 instructions ("turn left") are navigation, not spatial relations between
-things, and are counted apart. Set ``REVIEW_APP_REALDATA`` to the realdata
-folder when it is not at ``../shared/realdata`` beside the checkout.
+things, and are counted apart. Set ``REVIEW_APP_REALDATA`` to another folder
+of recordings (with an ``alfred/`` inside) to count those instead.
 """
 
 from __future__ import annotations
