@@ -96,3 +96,73 @@ def test_serve_cli_on_a_non_episode_says_why_in_the_terminal(tmp_path):
     finally:
         proc.terminate()
         proc.communicate(timeout=30)
+
+
+@pytest.mark.parametrize("port", ["70000", "65536", "-1", "eighty", "8.5", ""])
+def test_a_port_out_of_range_or_not_a_number_is_a_clear_error(port, capsys):
+    from review_app.cli import main
+
+    for command in ("serve", "demo"):
+        with pytest.raises(SystemExit) as exited:
+            main([command, f"--port={port}"])
+        assert exited.value.code == 2
+        err = capsys.readouterr().err
+        assert (
+            f"review-app {command}: error: argument --port: '{port}' is not a port: "
+            "give a whole number from 0 to 65535 (0 picks a free port)"
+        ) in err
+        assert "Traceback" not in err
+
+
+def _serve_port_zero(*args: str) -> tuple[subprocess.Popen, str]:
+    """Start `review-app serve ... --port 0`; returns the process and the line that gives the URL."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "review_app.cli", "serve", *args, "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    seen = []
+    for line in proc.stdout:  # viser's own banner comes first
+        seen.append(line)
+        if "Ctrl-C to stop" in line:
+            return proc, line
+    return proc, "".join(seen)
+
+
+def _http_status(url: str) -> int:
+    import urllib.request
+
+    with urllib.request.urlopen(url, timeout=30) as response:
+        return response.status
+
+
+def test_serve_port_0_picks_a_free_port_and_prints_its_real_url():
+    import re
+
+    proc, line = _serve_port_zero(str(demo_episode_path()))
+    try:
+        found = re.search(r"Review app for .*: http://127\.0\.0\.1:(\d+)  \(Ctrl-C to stop\)", line)
+        assert found, line
+        port = int(found.group(1))
+        assert port != 0
+        assert _http_status(f"http://127.0.0.1:{port}") == 200
+    finally:
+        proc.terminate()
+        proc.communicate(timeout=30)
+
+
+def test_the_error_page_on_port_0_prints_its_real_url(tmp_path):
+    import re
+
+    bogus = tmp_path / "notes.mcap"
+    bogus.write_text("not an episode")
+    proc, line = _serve_port_zero(str(bogus))
+    try:
+        found = re.search(r"The page at http://127\.0\.0\.1:(\d+) shows this error", line)
+        assert found, line
+        assert int(found.group(1)) != 0
+        assert _http_status(f"http://127.0.0.1:{found.group(1)}") == 200
+    finally:
+        proc.terminate()
+        proc.communicate(timeout=30)

@@ -27,14 +27,42 @@ __all__ = [
     "register",
     "serve",
     "serve_until_interrupted",
+    "url",
 ]
+
+#: Ports a server can bind; 0 asks the system for a free one.
+PORT_RANGE = (0, 65535)
+
+
+def port_number(text: str) -> int:
+    """``--port``'s value as a port number; argparse shows the message of a bad one."""
+    lo, hi = PORT_RANGE
+    try:
+        port = int(text)
+    except ValueError:
+        port = -1
+    if not lo <= port <= hi:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a port: give a whole number from {lo} to {hi} (0 picks a free port)"
+        )
+    return port
+
+
+def url(host: str, port: int) -> str:
+    """The address people open: ``http://host:port`` (IPv6 hosts in brackets)."""
+    return f"http://[{host}]:{port}" if ":" in host else f"http://{host}:{port}"
 
 
 def add_server_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--host", default="127.0.0.1", help="address to serve on (default: 127.0.0.1, this machine only)"
     )
-    p.add_argument("--port", type=int, default=8080, help="port to serve on (default: 8080)")
+    p.add_argument(
+        "--port",
+        type=port_number,
+        default=8080,
+        help="port to serve on, 0 for any free one (default: 8080)",
+    )
     p.add_argument(
         "--robot", type=Path, help="robot description (.toml or .urdf); default: the episode's own"
     )
@@ -167,8 +195,8 @@ def run(args: argparse.Namespace) -> int:
     except ReviewAppError as exc:
         check_port(args.host, args.port)
         print(f"review-app serve: error: {exc}", file=sys.stderr)
-        start_error_page(args.host, args.port, str(args.episode_file or args.episode), str(exc))
-        print(f"The page at http://{args.host}:{args.port} shows this error. Ctrl-C to stop.", flush=True)
+        page = start_error_page(args.host, args.port, str(args.episode_file or args.episode), str(exc))
+        print(f"The page at {url(args.host, page.get_port())} shows this error. Ctrl-C to stop.", flush=True)
         _wait()
         return 2
     return serve_until_interrupted(inputs, host=args.host, port=args.port, what=inputs.title)
@@ -177,7 +205,7 @@ def run(args: argparse.Namespace) -> int:
 def serve_until_interrupted(inputs: ReviewInputs, *, host: str, port: int, what: str) -> int:
     """Serve ``inputs``, print the URL, and stop cleanly on Ctrl-C."""
     app = serve(inputs, host=host, port=port)
-    print(f"Review app for {what}: http://{host}:{port}  (Ctrl-C to stop)", flush=True)
+    print(f"Review app for {what}: {url(host, app.server.get_port())}  (Ctrl-C to stop)", flush=True)
     try:
         _wait()
     finally:
