@@ -105,6 +105,14 @@ class Kitchen:
     map_dir: Path
     scene_path: Path
 
+    @property
+    def reference(self) -> str:
+        """What :func:`load_kitchen` takes to load this map again: the bundled name, else the folder."""
+        bundled = data_dir("maps") / self.name
+        if bundled.is_dir() and bundled.resolve() == self.map_dir.resolve():
+            return self.name
+        return str(self.map_dir.resolve())
+
     def facility(self, name: str) -> Facility:
         if name not in self.facilities:
             raise UnknownNameError("facility", name, list(self.facilities))
@@ -134,9 +142,29 @@ def _scale(doc: dict[str, Any], path: Path) -> float:
 
 
 def _vector(value: Any, n: int, scale: float, where: str) -> tuple[float, ...]:
-    if not isinstance(value, list) or len(value) != n or not all(isinstance(v, int | float) for v in value):
+    if (
+        not isinstance(value, list)
+        or len(value) != n
+        or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    ):
         raise DataFileError(f"{where}: expected a list of {n} numbers, got {value!r}")
+    if not all(math.isfinite(v) for v in value):
+        raise DataFileError(f"{where}: expected {n} finite numbers, got {_shown(value)}")
     return tuple(float(v) * scale for v in value)
+
+
+def _number(table: dict[str, Any], key: str, default: float, where: str) -> float:
+    value = table.get(key, default)
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise DataFileError(f"{where}: field {key!r} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise DataFileError(f"{where}: field {key!r} must be a finite number, got {value}")
+    return float(value)
+
+
+def _shown(values: list[Any]) -> str:
+    """A TOML-like list: nan and inf as TOML writes them."""
+    return "[" + ", ".join(str(v) for v in values) + "]"
 
 
 def _field(table: dict[str, Any], key: str, where: str) -> Any:
@@ -204,8 +232,8 @@ def load_kitchen(
             position=_vector(point, 2, k_scale, f"{kitchen_doc_path}: facility {fname!r}"),  # type: ignore[arg-type]
             center=_vector(_field(shape, "center", where), 2, s_scale, where),  # type: ignore[arg-type]
             size=_vector(_field(shape, "size", where), 3, s_scale, where),  # type: ignore[arg-type]
-            yaw=math.radians(float(shape.get("yaw_deg", 0.0))),
-            front=math.radians(float(shape.get("front_deg", 0.0))),
+            yaw=math.radians(_number(shape, "yaw_deg", 0.0, where)),
+            front=math.radians(_number(shape, "front_deg", 0.0, where)),
             color=str(shape.get("color", "#999999")),
             kind=str(shape.get("kind", "furniture")),
             container=bool(shape.get("container", False)),
