@@ -10,7 +10,9 @@ File IO (the native MCAP format) lives in :mod:`review_app.episode_io`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -21,6 +23,9 @@ __all__ = [
     "EpisodeMeta",
     "ObjectState",
     "PlanStep",
+    "Repair",
+    "fill_nonfinite",
+    "nonfinite_warning",
     "readonly",
 ]
 
@@ -32,6 +37,67 @@ def readonly(array: np.ndarray) -> np.ndarray:
     out = np.ascontiguousarray(array)
     out.setflags(write=False)
     return out
+
+
+class Repair(NamedTuple):
+    """What :func:`fill_nonfinite` did to a block of columns."""
+
+    #: The values with their NaN and infinite samples filled (a copy).
+    values: np.ndarray
+    #: (K,) number of samples filled in each column.
+    n_filled: np.ndarray
+    #: (K,) columns without a single finite sample: left as they were.
+    empty: np.ndarray
+
+
+def fill_nonfinite(t: np.ndarray, values: np.ndarray, *, where: np.ndarray | None = None) -> Repair:
+    """Fill the NaN and infinite samples of each column from its finite neighbours.
+
+    The one repair both the episode reader and ``review-app import`` apply:
+    each non-finite sample becomes the linear interpolation in ``t`` between
+    the column's nearest finite samples before and after it (the first or
+    last finite value before the first or after the last one).
+
+    Args:
+        t: (N,) increasing times of the rows.
+        values: (N, K) samples, one column per signal (an (N,) array is one column).
+        where: optional (N, K) mask of the entries that are samples at all
+            (False: the signal was not published in that row); other entries
+            are neither used nor filled.
+
+    Returns:
+        The filled copy, the count filled per column, and the columns that
+        have no finite sample (nothing to fill from; left unchanged).
+    """
+    out = np.array(values, dtype=np.float64, copy=True)
+    column = out.ndim == 1
+    block = out[:, None] if column else out
+    t = np.asarray(t, dtype=np.float64)
+    mask = (
+        np.ones(block.shape, dtype=bool)
+        if where is None
+        else np.asarray(where, dtype=bool).reshape(block.shape)
+    )
+    finite = np.isfinite(block)
+    bad = mask & ~finite
+    good = mask & finite
+    n_filled = np.zeros(block.shape[1], dtype=np.int64)
+    empty = np.zeros(block.shape[1], dtype=bool)
+    for j in np.flatnonzero(bad.any(axis=0)):
+        ok = good[:, j]
+        if not ok.any():
+            empty[j] = True
+            continue
+        rows = bad[:, j]
+        block[rows, j] = np.interp(t[rows], t[ok], block[ok, j])
+        n_filled[j] = int(rows.sum())
+    return Repair(out, n_filled, empty)
+
+
+def nonfinite_warning(what: str, counts: Mapping[str, int]) -> str:
+    """The warning for samples :func:`fill_nonfinite` filled: ``what`` and per name how many."""
+    shown = ", ".join(f"{n} ({c})" for n, c in sorted(counts.items()))
+    return f"{what} that were NaN or infinite, interpolated from their neighbours: {shown}"
 
 
 @dataclass(frozen=True)

@@ -35,8 +35,11 @@ times, which float64 holds to 0.24 us anyway), and it is idempotent:
 complete message, with a warning in :attr:`Episode.warnings`. Joint states and
 transforms in our own CDR layout are decoded in bulk with numpy; other
 layouts fall back to a per-message decoder (the standard ``mcap_ros2`` one
-when the schema is not the standard definition). Files that cannot be an
-episode raise :class:`EpisodeFileError` naming the problem.
+when the schema is not the standard definition). NaN and infinite joint
+positions and base poses are filled from their neighbours, as
+``review-app import`` fills them (:func:`review_app.episode.fill_nonfinite`),
+and listed in the warnings. Files that cannot be an episode raise
+:class:`EpisodeFileError` naming the problem.
 """
 
 from __future__ import annotations
@@ -59,7 +62,17 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
+from .episode import (
+    OUTCOMES,
+    BaseTarget,
+    CausalEvent,
+    Episode,
+    EpisodeMeta,
+    ObjectState,
+    PlanStep,
+    fill_nonfinite,
+    nonfinite_warning,
+)
 from .errors import EpisodeFileError
 from .paths import data_dir
 
@@ -76,6 +89,7 @@ __all__ = [
     "episode_summary",
     "ns_to_seconds",
     "read_episode",
+    "read_episode_summary",
     "seconds_to_ns",
     "write_episode",
 ]
@@ -197,7 +211,7 @@ JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {
                 "parameters": {"type": "array", "items": {"type": "string"}},
                 "t_start_ns": _NS_INT,
                 "t_stop_ns": _NS_INT,
-                "outcome": {"type": "string", "enum": ["success", "failure", "aborted"]},
+                "outcome": {"type": "string", "enum": list(OUTCOMES)},
             },
             ["name", "parameters", "t_start_ns", "t_stop_ns", "outcome"],
         ),
@@ -1553,14 +1567,20 @@ def _order(keys: np.ndarray, *arrays: np.ndarray) -> list[np.ndarray]:
 
 def _joint_columns(
     blocks: list[tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray]],
-) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray]:
-    """Keys, stamps, names and positions of all joint-state messages."""
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray, np.ndarray | None]:
+    """Keys, stamps, names and positions of all joint-state messages.
+
+    The last item is None when every message names the same joints; else the
+    (N, J) mask of the entries a message published (the union of the names).
+    """
     keys = np.concatenate([b[0] for b in blocks])
     stamps = np.concatenate([b[1] for b in blocks])
     first = blocks[0][2]
+    published: np.ndarray | None = None
     if all(b[2] == first for b in blocks):
         names = first
         positions = np.concatenate([b[3] for b in blocks], axis=0)
+        keys, stamps, positions = _order(keys, keys, stamps, positions)
     else:
         # Messages name different joints: take the union, carry each joint's last value.
         order: dict[str, int] = {}
@@ -1569,31 +1589,75 @@ def _joint_columns(
                 order.setdefault(n, len(order))
         names = tuple(order)
         positions = np.full((stamps.shape[0], len(names)), np.nan)
+        published = np.zeros(positions.shape, dtype=bool)
         row = 0
         for b in blocks:
             k = b[3].shape[0]
             cols = [order[n] for n in b[2]]
             positions[row : row + k, cols] = b[3]
+            published[row : row + k, cols] = True
             row += k
-    keys, stamps, positions = _order(keys, keys, stamps, positions)
-    return keys, stamps, names, positions
+        keys, stamps, positions, published = _order(keys, keys, stamps, positions, published)
+    return keys, stamps, names, positions, published
 
 
-def _fill_gaps(positions: np.ndarray) -> np.ndarray:
-    """Forward-fill NaN gaps left by merging, then back-fill the leading ones."""
+def _fill_gaps(positions: np.ndarray, published: np.ndarray) -> np.ndarray:
+    """Forward-fill the entries no message published, then back-fill the leading ones."""
     out = positions.copy()
     for j in range(out.shape[1]):
         col = out[:, j]
-        missing = np.isnan(col)
+        missing = ~published[:, j]
         if not missing.any():
             continue
         idx = np.where(~missing, np.arange(col.size), 0)
         np.maximum.accumulate(idx, out=idx)
         col[:] = col[idx]
-        first = np.flatnonzero(~np.isnan(col))
+        first = np.flatnonzero(~missing)
         if first.size:
             col[: first[0]] = col[first[0]]
     return out
+
+
+def _repair_joints(
+    name: str,
+    js_ns: np.ndarray,
+    joint_names: tuple[str, ...],
+    positions: np.ndarray,
+    published: np.ndarray | None,
+    repairs: list[str],
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """Joint positions with NaN/inf filled as ``review-app import`` fills them (noted in ``repairs``).
+
+    A joint without a single finite position is left out, as import leaves
+    out a joint the log lacks; gaps between messages naming other joints are
+    then carried over from the joint's last value.
+    """
+    finite = np.isfinite(positions)
+    bad = ~finite if published is None else published & ~finite
+    if bad.any():
+        repair = fill_nonfinite((js_ns - js_ns[0]).astype(np.float64), positions, where=published)
+        positions = repair.values
+        counts = {joint_names[j]: int(repair.n_filled[j]) for j in np.flatnonzero(repair.n_filled)}
+        if counts:
+            i = int(np.flatnonzero(bad[:, repair.n_filled > 0].any(axis=1))[0])
+            repairs.append(
+                f"{name}: {TOPIC_JOINT_STATES}: {nonfinite_warning('joint positions', counts)} "
+                f"(the first at {_where(js_ns, i)})"
+            )
+        if repair.empty.any():
+            gone = [joint_names[j] for j in np.flatnonzero(repair.empty)]
+            repairs.append(
+                f"{name}: {TOPIC_JOINT_STATES}: not one finite position for {', '.join(gone)}: "
+                "left out of the episode (the robot model holds them at their default value)"
+            )
+            keep = ~repair.empty
+            joint_names = tuple(n for n, k in zip(joint_names, keep, strict=True) if k)
+            positions = positions[:, keep]
+            if published is not None:
+                published = published[:, keep]
+    if published is not None:
+        positions = _fill_gaps(positions, published)
+    return joint_names, positions
 
 
 def _json_field(obj: Any, key: str, kind: type | tuple[type, ...], where: str) -> Any:
@@ -1750,7 +1814,7 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
             "a recording with a longer transform chain imports with `review-app import`"
         )
 
-    _, js_ns, joint_names, positions = _joint_columns(s.js_blocks)
+    _, js_ns, joint_names, positions, published = _joint_columns(s.js_blocks)
     bad = _first_bad_step(js_ns, strict=True)
     if bad is not None:
         verb = "repeats the time of" if js_ns[bad] == js_ns[bad - 1] else "goes back in time from"
@@ -1758,15 +1822,8 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
             f"{name}: time going backwards in {TOPIC_JOINT_STATES}: {_where(js_ns, bad)} {verb} the message before, "
             f"by {(int(js_ns[bad - 1]) - int(js_ns[bad])) / 1e9:.9f} s"
         )
-    merged = np.isnan(positions).any() and len({b[2] for b in s.js_blocks}) > 1
-    if merged:
-        positions = _fill_gaps(positions)
-    if not np.all(np.isfinite(positions)):
-        i, j = (int(v[0]) for v in np.nonzero(~np.isfinite(positions)))
-        value = "NaN" if np.isnan(positions[i, j]) else str(positions[i, j])
-        raise EpisodeFileError(
-            f"{name}: {value} in {TOPIC_JOINT_STATES}: joint {joint_names[j]!r} at {_where(js_ns, i)}"
-        )
+    repairs: list[str] = []
+    joint_names, positions = _repair_joints(name, js_ns, joint_names, positions, published, repairs)
 
     tf_keys = np.concatenate([b[0] for b in s.tf_blocks])
     tf_ns = np.concatenate([b[1] for b in s.tf_blocks])
@@ -1778,9 +1835,13 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
             f"{name}: time going backwards in {TOPIC_TF}: {_where(tf_ns, bad)} is "
             f"{(int(tf_ns[bad - 1]) - int(tf_ns[bad])) / 1e9:.9f} s before the message before"
         )
-    if not np.all(np.isfinite(xf)):
-        i = int(np.flatnonzero(~np.isfinite(xf).all(axis=1))[0])
-        raise EpisodeFileError(f"{name}: NaN in the base pose ({TOPIC_TF}) at {_where(tf_ns, i)}")
+    # x, y and the rotation: a transform with any of them NaN or infinite is a gap.
+    pose_ok = np.isfinite(xf[:, [0, 1, 3, 4, 5, 6]]).all(axis=1)
+    if not pose_ok.any():
+        raise EpisodeFileError(
+            f"{name}: no usable base pose in {TOPIC_TF}: all {tf_ns.shape[0]:,} transforms "
+            f"{MAP_FRAME} -> {base_frame} have NaN or infinite values"
+        )
 
     warnings: list[str] = []
     dropped = 0
@@ -1799,21 +1860,37 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
         raise EpisodeFileError(f"{name}: metadata base_yaw_turns is not a list of index:turns") from None
     wrapped = meta_items.get("base_yaw") == "wrapped"
     try:
-        yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], turns=turns)
+        if pose_ok.all():
+            yaw = _yaw_from_quaternion(xf[:, 3], xf[:, 4], xf[:, 5], xf[:, 6], turns=turns)
+        else:
+            kept = np.flatnonzero(pose_ok)
+            # A turn noted at a gap counts from the next usable transform.
+            kept_turns = {int(np.searchsorted(kept, i)): k for i, k in turns.items()}
+            yaw = np.full(tf_ns.shape[0], np.nan)
+            yaw[kept] = _yaw_from_quaternion(*(xf[kept, c] for c in (3, 4, 5, 6)), turns=kept_turns)
     except ValueError as exc:
         raise EpisodeFileError(f"{name}: {TOPIC_TF}: {exc}") from None
+    pose = np.column_stack([xf[:, 0], xf[:, 1], yaw])
+    if not pose_ok.all():
+        pose = fill_nonfinite((tf_ns - tf_ns[0]).astype(np.float64), pose).values
+        pose[:, 2] = _yaw_steps(pose[:, 2]).astype(np.float64) * YAW_STEP_RAD
+        counts = {f"{MAP_FRAME} -> {base_frame}": int((~pose_ok).sum())}
+        repairs.append(
+            f"{name}: {TOPIC_TF}: {nonfinite_warning('base poses', counts)} "
+            f"(the first at {_where(tf_ns, int(np.flatnonzero(~pose_ok)[0]))})"
+        )
     if js_ns.shape == tf_ns.shape and np.array_equal(js_ns, tf_ns):
-        base = np.column_stack([xf[:, 0], xf[:, 1], yaw])
+        base = pose
     else:
         # Different clocks (imports): interpolate the base pose onto the joint-state times.
         tq = (js_ns - js_ns[0]).astype(np.float64)
         tp = (tf_ns - js_ns[0]).astype(np.float64)
         if tp.size > 1:
             keep_tf = np.concatenate([[True], np.diff(tp) > 0])
-            tp, xf, yaw = tp[keep_tf], xf[keep_tf], yaw[keep_tf]
-        theta = np.interp(tq, tp, yaw)
+            tp, pose = tp[keep_tf], pose[keep_tf]
+        theta = np.interp(tq, tp, pose[:, 2])
         theta = _yaw_steps(theta).astype(np.float64) * YAW_STEP_RAD
-        base = np.column_stack([np.interp(tq, tp, xf[:, 0]), np.interp(tq, tp, xf[:, 1]), theta])
+        base = np.column_stack([np.interp(tq, tp, pose[:, 0]), np.interp(tq, tp, pose[:, 1]), theta])
     if wrapped:
         base[:, 2] = _wrap_steps(_yaw_steps(base[:, 2])).astype(np.float64) * YAW_STEP_RAD
 
@@ -1845,6 +1922,7 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
     except json.JSONDecodeError:
         recorded = [f"{name}: metadata 'warnings' is not a JSON list; ignored"]
     warnings.extend(str(w) for w in recorded if str(w) not in warnings)
+    warnings.extend(w for w in repairs if w not in warnings)
 
     if s.truncation:
         n_msgs = sum(s.counts.values())
@@ -1857,18 +1935,10 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
             text += f" ({dropped} last joint state{'s' if dropped > 1 else ''} without a base pose dropped)"
         warnings.append(text)
     if robot is not None:
-        known = set(robot.joint_names)
-        unknown = [j for j in joint_names if j not in known]
-        if unknown:
-            raise EpisodeFileError(
-                f"{name}: joints not in the URDF {robot.urdf_path.name}: {', '.join(unknown)}"
-            )
-        absent = [j for j in robot.required_joints if j not in joint_names]
-        if absent:
-            warnings.append(
-                f"{name}: {len(absent)} joints of {robot.urdf_path.name} are not in the log and are "
-                f"held at their neutral value: {', '.join(absent)}"
-            )
+        from .ingest_validation import joint_report
+
+        report = joint_report(robot, joint_names)
+        warnings.extend(f"{name}: {w}" for w in (report.refusal(), *report.warnings()) if w)
     return Episode(
         meta=meta,
         t=t,
@@ -1926,22 +1996,34 @@ def read_episode(path: str | Path, *, robot: Robot | None = None) -> Episode:
 
     Args:
         path: the ``.mcap`` file.
-        robot: when given, the joint names are checked against its URDF.
+        robot: when given, the joint names are checked against its URDF
+            (joints it lacks, joints the log lacks: warnings).
 
     Returns:
         The episode. A truncated file opens up to its last complete message,
         with a warning in :attr:`Episode.warnings` saying how much was recovered.
 
     Raises:
-        EpisodeFileError: not MCAP, empty, required channels missing, NaN,
-            time going backwards, joints the URDF lacks, or a corrupt record.
+        EpisodeFileError: not MCAP, empty, required channels missing, no
+            finite base pose, time going backwards, or a corrupt record.
+            NaN and infinite joint positions and base poses are filled from
+            their neighbours as ``review-app import`` fills them, with a warning.
     """
     return _scan(path, robot)[1]
 
 
 def episode_summary(path: str | Path) -> dict[str, Any]:
     """What ``review-app info`` shows: metadata, duration, joints, channels, plan, warnings."""
+    return read_episode_summary(path)[1]
+
+
+def read_episode_summary(path: str | Path) -> tuple[Episode, dict[str, Any]]:
+    """The episode and its :func:`episode_summary`, from one read of the file."""
     scan, ep = _scan(path, None)
+    return ep, _summary(path, scan, ep)
+
+
+def _summary(path: str | Path, scan: _Scan, ep: Episode) -> dict[str, Any]:
     t0 = ep.t_start
     n = ep.n_samples
     rate = (n - 1) / ep.duration_s if n > 1 and ep.duration_s > 0 else 0.0

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .episode import Episode, EpisodeMeta
+from .episode import Episode, EpisodeMeta, fill_nonfinite, nonfinite_warning
 from .errors import DataFileError, EpisodeFileError
 from .kitchen import read_toml
 from .paths import data_dir
@@ -971,31 +971,29 @@ def _joint_columns(
         st, mat = st[order], mat[order]
         keep = np.append(np.diff(st) > 0, True)
         st, mat = st[keep], mat[keep]
+        repair = fill_nonfinite(st, mat)
         for k, name in enumerate(names):
             urdf_name = config.rename.get(name, name)
             if urdf_name not in urdf:
                 if name not in unknown:
                     unknown.append(name)
                 continue
-            values = mat[:, k]
-            ok = np.isfinite(values)
-            if not ok.all():
-                nan_count[urdf_name] += int((~ok).sum())
-            if not ok.any():
+            if repair.empty[k]:  # not one finite value: as if not published
+                nan_count[urdf_name] += st.size
                 continue
+            nan_count[urdf_name] += int(repair.n_filled[k])
+            values = repair.values[:, k]
             if urdf_name in series:  # the same joint from two publishers: merge
                 t0, v0 = series[urdf_name]
-                st2 = np.concatenate([t0, st[ok]])
-                v2 = np.concatenate([v0, values[ok]])
+                st2 = np.concatenate([t0, st])
+                v2 = np.concatenate([v0, values])
                 o2 = np.argsort(st2, kind="stable")
                 series[urdf_name] = (st2[o2], v2[o2])
             else:
-                series[urdf_name] = (st[ok], values[ok])
+                series[urdf_name] = (st, values)
+    nan_count = +nan_count  # drop the zero counts
     if nan_count:
-        shown = ", ".join(f"{n} ({c})" for n, c in sorted(nan_count.items()))
-        warnings.append(
-            f"joint positions that were NaN or infinite, interpolated from their neighbours: {shown}"
-        )
+        warnings.append(nonfinite_warning("joint positions", nan_count))
     columns = {}
     late = []
     for name, (st, values) in series.items():

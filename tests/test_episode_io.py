@@ -19,7 +19,16 @@ from mcap_ros2.writer import Writer as Ros2Writer
 
 import review_app.episode_io as episode_io
 from review_app.cli import main
-from review_app.episode import OUTCOMES, BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
+from review_app.episode import (
+    OUTCOMES,
+    BaseTarget,
+    CausalEvent,
+    Episode,
+    EpisodeMeta,
+    ObjectState,
+    PlanStep,
+    fill_nonfinite,
+)
 from review_app.episode_io import (
     JOINT_STATE_MSGDEF,
     TF_MESSAGE_MSGDEF,
@@ -452,15 +461,67 @@ def test_base_pose_without_map_frame_is_refused_with_the_frames_found(robot, tmp
         read_episode(path)
 
 
-def test_nan_position_is_refused_with_joint_and_sample(robot, tmp_path):
+def test_nan_and_inf_positions_are_filled_as_import_fills_them(robot, tmp_path):
     frames = _frames(robot)
-    stamp, names, positions, tf_stamp, pose = frames[7]
-    positions = list(positions)
-    positions[3] = float("nan")
-    frames[7] = (stamp, names, positions, tf_stamp, pose)
+    names = frames[0][1]
+    for i, value in ((7, float("nan")), (8, float("inf"))):
+        stamp, _, positions, tf_stamp, pose = frames[i]
+        positions = list(positions)
+        positions[3] = value
+        frames[i] = (stamp, names, positions, tf_stamp, pose)
     path = tmp_path / "nan.mcap"
     _ros2_file(path, frames)
-    with pytest.raises(EpisodeFileError, match=rf"NaN in /joint_states: joint '{names[3]}' at message 7 "):
+    ep = read_episode(path)
+    # the neighbours were 0.06 and 0.09: linear in time between them, as `review-app import` fills
+    np.testing.assert_allclose(ep.joint(names[3])[6:10], [0.06, 0.07, 0.08, 0.09])
+    (warning,) = ep.warnings
+    assert warning.startswith(
+        f"nan.mcap: /joint_states: joint positions that were NaN or infinite, interpolated from their "
+        f"neighbours: {names[3]} (2) (the first at message 7 "
+    )
+
+
+def test_shared_repair_fills_from_finite_neighbours_and_names_empty_columns():
+    values = np.array(
+        [[np.nan, 1.0, np.nan], [2.0, np.inf, np.nan], [np.nan, 3.0, np.nan], [4.0, 5.0, np.nan]]
+    )
+    repair = fill_nonfinite(np.array([0.0, 1.0, 2.0, 3.0]), values)
+    np.testing.assert_array_equal(repair.values[:, :2], [[2.0, 1.0], [2.0, 2.0], [3.0, 3.0], [4.0, 5.0]])
+    assert repair.n_filled.tolist() == [2, 1, 0] and repair.empty.tolist() == [False, False, True]
+    assert np.isnan(values[0, 0])  # a copy: the input is left as it was
+
+
+def test_a_joint_without_one_finite_value_is_left_out(robot, tmp_path):
+    frames = [(s, n, [float("nan")] + list(p[1:]), ts, pose) for s, n, p, ts, pose in _frames(robot)]
+    path = tmp_path / "dead.mcap"
+    _ros2_file(path, frames)
+    ep = read_episode(path, robot=robot)
+    gone = frames[0][1][0]
+    assert gone not in ep.joint_names and len(ep.joint_names) == len(frames[0][1]) - 1
+    assert (
+        f"dead.mcap: /joint_states: not one finite position for {gone}: left out of the episode"
+        in ep.warnings[0]
+    )
+    assert any(f"held at its default value: {gone} = 0" in w for w in ep.warnings)
+
+
+def test_nan_base_poses_are_filled_and_an_all_nan_base_refused(robot, tmp_path):
+    frames = _frames(robot)
+    frames[5] = frames[5][:4] + ((float("nan"), 0.0, 0.25),)
+    path = tmp_path / "base.mcap"
+    _ros2_file(path, frames)
+    ep = read_episode(path)
+    np.testing.assert_allclose(ep.base_poses[4:7, 0], [0.4, 0.5, 0.6])
+    np.testing.assert_allclose(ep.base_poses[4:7, 2], [0.2, 0.25, 0.3], atol=1e-9)
+    assert (
+        "base.mcap: /tf: base poses that were NaN or infinite, interpolated from their neighbours: "
+        in ep.warnings[0]
+    )
+    frames = [f[:4] + ((0.0, float("inf"), 0.0),) for f in frames]
+    _ros2_file(path, frames)
+    with pytest.raises(
+        EpisodeFileError, match=r"no usable base pose in /tf: all 40 transforms map -> base_footprint"
+    ):
         read_episode(path)
 
 
@@ -491,11 +552,13 @@ def test_joint_names_the_urdf_lacks_are_named(robot, tmp_path):
     odd = Episode(ep.meta, ep.t, names, np.zeros((20, len(names))), ep.base_poses)
     path = tmp_path / "odd.mcap"
     write_episode(odd, path)
-    read_episode(path)  # without a robot there is nothing to check against
-    with pytest.raises(
-        EpisodeFileError, match=r"joints not in the URDF pr2\.urdf: wing_flap_joint, tail_joint"
-    ):
-        read_episode(path, robot=robot)
+    assert read_episode(path).warnings == ()  # without a robot there is nothing to check against
+    warnings = read_episode(path, robot=robot).warnings
+    assert (
+        "odd.mcap: 2 joints in the log that the URDF pr2.urdf lacks, ignored: wing_flap_joint, tail_joint"
+        in warnings
+    )
+    assert len(warnings) == 1  # every URDF joint is in the log (torso_lift_joint replaces the first)
 
 
 def test_writer_refuses_what_the_reader_would_refuse(robot, tmp_path):
