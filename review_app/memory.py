@@ -22,6 +22,7 @@ import sqlite3
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from dataclasses import replace as replace_fields
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -570,24 +571,34 @@ class Memory:
         replace: bool = False,
         source_path: str | Path | None = None,
         progress: Progress | None = None,
+        force: bool = False,
     ) -> IngestReport:
         """Segment ``episode`` and store it with its causal events and object states.
 
-        The robot and kitchen default to those the episode's metadata names.
+        The robot and kitchen default to those the episode's metadata names;
+        the memory records the map it was segmented with. The episode is
+        checked first (:func:`review_app.ingest_validation.validate_for_ingest`);
+        ``force`` stores it even when its hands cannot be placed.
         One transaction: on any error or interrupt the memory stays as it was.
 
         Raises:
             MemoryStoreError: the episode is already stored and ``replace`` is False.
+            EpisodeFileError: the episode is refused (plan outside its samples,
+                outcome outside the enum, facility the map lacks, no hand placeable).
         """
+        from .ingest_validation import kitchen_for, robot_for, validate_for_ingest
         from .segment import segment_episode
 
         eid = episode.meta.episode_id
         if not replace and self._has_episode(eid):
             raise self._already(eid)
         if robot is None:
-            robot = _robot_for(episode.meta, source_path)
+            robot = robot_for(episode.meta, source_path)
         if kitchen is None:
-            kitchen = _kitchen_for(episode.meta, source_path)
+            kitchen = kitchen_for(episode.meta, source_path)
+        checked = validate_for_ingest(episode, robot, kitchen, force=force)
+        # One value: the map segmentation uses is the map the memory records.
+        meta = replace_fields(episode.meta, map=kitchen.reference if kitchen is not None else "")
         if progress:
             progress("segment", 0, 1)
         t0 = time.perf_counter()
@@ -596,7 +607,7 @@ class Memory:
         if progress:
             progress("segment", 1, 1)
         report = self.ingest_records(
-            episode.meta,
+            meta,
             records,
             causal=episode.causal,
             objects=episode.objects,
@@ -615,7 +626,7 @@ class Memory:
             replaced=report.replaced,
             segment_s=segment_s,
             write_s=report.write_s,
-            warnings=tuple(episode.warnings),
+            warnings=(*episode.warnings, *(w for w in checked if w not in episode.warnings)),
         )
 
     def _has_episode(self, episode_id: str) -> bool:
@@ -1061,31 +1072,3 @@ def _with_episode(r: Record, episode_id: str) -> Record:
     import dataclasses
 
     return dataclasses.replace(r, episode_id=episode_id)
-
-
-def _beside(name: str, source_path: str | Path | None) -> str:
-    """A relative path in the metadata is relative to the episode file when it exists there."""
-    path = Path(name)
-    if source_path is not None and not path.is_absolute():
-        candidate = Path(source_path).parent / path
-        if candidate.exists():
-            return str(candidate)
-    return name
-
-
-def _robot_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Robot:
-    """The robot the metadata names: "pr2" (or none) is the bundled PR2, else a description path."""
-    from .robot import load_robot
-
-    if meta.robot in ("", "pr2"):
-        return load_robot()
-    return load_robot(_beside(meta.robot, source_path))
-
-
-def _kitchen_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Kitchen | None:
-    """The kitchen the metadata names (bundled name or map folder); None when it names none."""
-    from .kitchen import load_kitchen
-
-    if not meta.map:
-        return None
-    return load_kitchen(_beside(meta.map, source_path))

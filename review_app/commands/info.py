@@ -7,9 +7,11 @@ import json
 from pathlib import Path
 from typing import Any
 
-from review_app.episode_io import episode_summary
+from review_app.episode import Episode
+from review_app.episode_io import read_episode_summary
+from review_app.errors import ReviewAppError
 
-__all__ = ["format_summary", "register", "run"]
+__all__ = ["episode_checks", "format_summary", "register", "run"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,7 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="show an episode file: robot, map, times, joints, channels, plan steps, warnings",
         description="Show what an episode file (MCAP) holds: robot, map, scene, task, start time, "
         "duration, sample rate, joints, channels with message counts, plan steps and any warnings "
-        "(e.g. a recording cut off by a crash).",
+        "(e.g. a recording cut off by a crash, NaN samples filled, joints the robot's URDF lacks or the "
+        "log lacks, and what `review-app ingest` would refuse).",
     )
     p.add_argument("file", type=Path, help="episode file (.mcap)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON instead of text")
@@ -73,8 +76,33 @@ def format_summary(info: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def episode_checks(episode: Episode, path: Path) -> list[str]:
+    """What ingest would warn about or refuse, against the robot and map the metadata names."""
+    from review_app.ingest_validation import check_episode, kitchen_for, robot_for
+
+    meta = episode.meta
+    try:
+        robot = robot_for(meta, path)
+    except ReviewAppError as exc:
+        return [f"ingest refuses it: the robot {meta.robot or 'pr2'!r} cannot be loaded: {exc}"]
+    out = []
+    try:
+        kitchen = kitchen_for(meta, path)
+    except ReviewAppError as exc:
+        out.append(
+            f"ingest refuses it unless --map names another: the map {meta.map!r} cannot be loaded: {exc}"
+        )
+        kitchen = None
+    check = check_episode(episode, robot, kitchen)
+    messages = check.messages()
+    if out:  # the map is missing: its own checks did not run
+        messages = [m for m in messages if not m.startswith("no map:")]
+    return out + messages
+
+
 def run(args: argparse.Namespace) -> int:
-    info = episode_summary(args.file)
+    episode, info = read_episode_summary(args.file)
+    info["warnings"].extend(w for w in episode_checks(episode, args.file) if w not in info["warnings"])
     if args.json:
         print(json.dumps(info, indent=2))
     else:

@@ -16,7 +16,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Read each episode file, run the log-file generator (platform, endEffector, grasp/release "
         "and action records) and store the records, causal events and object states in the memory, one "
         "transaction per episode: a bad file or Ctrl-C leaves the memory as it was. The robot and map come "
-        "from each episode's metadata unless --robot/--map say otherwise. A .log file in the paper's "
+        "from each episode's metadata unless --robot/--map say otherwise; the memory records the map used. "
+        "Each episode is checked first: joints the URDF lacks or the log lacks are warned about; a plan "
+        "step outside the samples, an outcome outside success/failure/aborted, a facility the map lacks, "
+        "or hands whose TCP cannot be computed (unless --force) refuse it, and nothing is stored. A .log file in the paper's "
         "one-line format (review-app records --format log) is stored as it is, as one episode named "
         "after the file.",
     )
@@ -35,6 +38,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--timezone",
         default="UTC",
         help="timezone of the human times in .log files, and of their episode (default: UTC)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="store an episode even when its hands' TCP cannot be computed (none of an arm's joints "
+        "are in the log); other refusals (plan outside the samples, unknown outcome, facility the "
+        "map lacks) still refuse",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -111,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
                     replace=args.replace,
                     source_path=path.resolve(),
                     progress=progress,
+                    force=args.force,
                 )
             except ReviewAppError as exc:
                 bar.close()
