@@ -700,6 +700,8 @@ def test_benchmark_smoke():
     from review_app.benchmarks import import_speed
 
     figures = import_speed.run(quick=True)
+    assert figures["import_source"] == "real PR2 bag pr2_pr1012_sensors.bag"  # it ships in tests/data
+    assert "alfred_note" not in figures
     assert figures["import_msgs_per_s"] > 0 and figures["rosbags_alone_msgs_per_s"] > 0
     assert figures["import_to_rosbags_ratio"] > 0
 

@@ -506,9 +506,9 @@ def test_usage_benchmark_compares_with_alfred():
     assert figures["ours_descriptions"] > 10
     shares = [v for k, v in figures.items() if k.startswith("ours_share_")]
     assert sum(shares) == pytest.approx(100.0)
-    if "alfred_note" not in figures:
-        assert figures["alfred_sentences"] >= 30
-        assert figures["alfred_share_on_pct"] > 0 and figures["alfred_share_left_pct"] > 0
+    assert "alfred_note" not in figures, figures["alfred_note"]  # the samples ship in tests/data
+    assert figures["alfred_sentences"] >= 30
+    assert figures["alfred_share_on_pct"] > 0 and figures["alfred_share_left_pct"] > 0
 
 
 def test_an_object_far_from_everything_still_gets_a_direction():
