@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -47,23 +48,49 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+#: The epoch seconds a time option accepts: the days every timezone can show (0001-01-02 to 9999-12-31 UTC).
+TIME_RANGE_S = (
+    dt.datetime(1, 1, 2, tzinfo=dt.UTC).timestamp(),
+    dt.datetime(9999, 12, 31, tzinfo=dt.UTC).timestamp(),
+)
+
+
 def parse_time(text: str | None, tz: str, what: str) -> float | None:
-    """Epoch seconds or an ISO date-time (naive: in ``tz``)."""
+    """Epoch seconds or an ISO date-time (naive: in ``tz``); the one parser of every time option.
+
+    Raises:
+        QueryError: ``text`` is neither, or is not a finite time in :data:`TIME_RANGE_S`
+            (``nan``, ``inf``, ``1e20``); the message names the option ``what`` and what is valid.
+    """
     if text is None:
         return None
+    lo, hi = TIME_RANGE_S
+    valid = (
+        f"give epoch seconds from {lo:.0f} (0001-01-02T00:00Z) to {hi:.0f} (9999-12-31T00:00Z) "
+        "or an ISO date-time (2017-03-28T23:24:48)"
+    )
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
-        pass
-    try:
-        when = dt.datetime.fromisoformat(text)
-    except ValueError:
-        raise QueryError(
-            f"{what} {text!r} is neither epoch seconds nor an ISO date-time (2017-03-28T23:24:48)"
-        ) from None
-    if when.tzinfo is None:
-        when = when.replace(tzinfo=_zone(tz))
-    return when.timestamp()
+        try:
+            when = dt.datetime.fromisoformat(text)
+        except ValueError:
+            raise QueryError(
+                f"{what} {text!r} is neither epoch seconds nor an ISO date-time: {valid}"
+            ) from None
+        if when.tzinfo is None:
+            when = when.replace(tzinfo=_zone(tz))
+        try:
+            value = when.timestamp()
+        except (OverflowError, ValueError):  # a date at the very edge of the calendar
+            value = float("inf")
+    if math.isnan(value):
+        raise QueryError(f"{what} {text!r} is not a number: {valid}")
+    if math.isinf(value):
+        raise QueryError(f"{what} {text!r} is infinite: {valid}")
+    if not lo <= value <= hi:
+        raise QueryError(f"{what} {text!r} is out of range: {valid}")
+    return value
 
 
 def _summary(r: Record) -> str:

@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import datetime as dt
 import json
 from pathlib import Path
+from typing import Any
+
+from review_app.errors import QueryError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -49,6 +53,13 @@ def run(args: argparse.Namespace) -> int:
     with Memory.open(args.memory, create=False) as memory:
         zones = memory.timezones()
         at = parse_time(args.at, zones[0] if len(zones) == 1 else "UTC", "--at")
+        before = _before_memory(memory, at, args.episode)
+        if before is not None:
+            if args.json:
+                print(json.dumps({"text": before, "location": None, "at": at, "chain": []}, indent=2))
+            else:
+                print(before)
+            return 0
         description = where(
             memory,
             args.object,
@@ -71,3 +82,33 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(description.text)
     return 0
+
+
+def _before_memory(memory: Any, at: float | None, episode_id: str | None) -> str | None:
+    """The honest answer when ``at`` is before everything the memory (or the episode) holds, else None.
+
+    Raises:
+        QueryError: the memory holds no episodes at all.
+    """
+    from review_app.memory import _zone
+
+    episodes = memory.episodes()
+    if not episodes:
+        raise QueryError(
+            f"the memory {memory.path} holds no episodes, so it knows nowhere any object was; "
+            f"ingest one first: review-app ingest FILE.mcap --memory {memory.path}"
+        )
+    if at is None:
+        return None
+    if episode_id is not None:
+        episodes = [e for e in episodes if e.episode_id == episode_id]
+        if not episodes:
+            return None  # where() names the unknown episode with the known ones
+    first = min(episodes, key=lambda e: e.t_start)
+    if at >= first.t_start:
+        return None
+    when = dt.datetime.fromtimestamp(first.t_start, _zone(first.timezone))
+    shown = f"{when:%Y-%m-%d %H:%M:%S} {first.timezone}"
+    if episode_id is not None:
+        return f"I have no memory of episode {episode_id} before {shown}, when it begins."
+    return f"I have no memory before {shown}, when my first episode ({first.episode_id}) begins."
