@@ -13,8 +13,10 @@ __all__ = [
     "RobotModelError",
     "UnknownNameError",
     "MemoryStoreError",
+    "MemoryDamagedError",
     "QueryError",
     "TemplateError",
+    "TemplateSandboxError",
 ]
 
 
@@ -61,9 +63,24 @@ class MemoryStoreError(ReviewAppError):
     """The episodic memory file is unusable, or an ingest was refused."""
 
 
+class MemoryDamagedError(MemoryStoreError):
+    """The memory file is damaged (corrupt pages, truncated, empty, overwritten header).
+
+    The message names the file, what is wrong and what can be done.
+    """
+
+
 class QueryError(ReviewAppError):
     """A query (time range, record type, level) is malformed."""
 
 
 class TemplateError(ReviewAppError):
     """A narration template is missing, has an unknown slot, or a slot is unfilled."""
+
+
+class TemplateSandboxError(TemplateError):
+    """A template did what the sandbox refuses.
+
+    A path outside its templates folder, a binary file, output, loops, macro
+    nesting or render time past the limits.
+    """
