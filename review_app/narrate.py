@@ -11,9 +11,11 @@ landmarks, 3 moving tendency and rough region) and specificity S how much
 characteristics). Consecutive similar primitives are aggregated at S <= 2.
 
 Sentences come from Jinja2 templates in ``templates/<lang>/`` (one file per
-record type and level), rendered in a sandbox with ``StrictUndefined``; a
-template using a slot that does not exist, or leaving one unfilled, raises
-:class:`TemplateError` naming the template and the slot. Each language has a
+record type and level), rendered in the shared sandbox of
+:mod:`review_app.templating` (``StrictUndefined``, files only from the
+language's folder, bounded output, loops and time); a template using a slot
+that does not exist, or leaving one unfilled, raises :class:`TemplateError`
+naming the template, the slot and the line. Each language has a
 ``lang.toml`` with its number format, unit plurals, counts, direction words
 and display names, so a new language needs no code.
 
@@ -28,7 +30,7 @@ import numbers
 import re
 import time
 import tomllib
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import date
 from pathlib import Path
@@ -36,10 +38,9 @@ from typing import Any
 
 import jinja2
 import numpy as np
-from jinja2 import meta as jinja_meta
-from jinja2.sandbox import SandboxedEnvironment
+from jinja2 import nodes as jinja_nodes
 
-from .errors import DataFileError, QueryError, TemplateError, UnknownNameError
+from .errors import DataFileError, QueryError, TemplateError, TemplateSandboxError, UnknownNameError
 from .fusion import (
     FusionConfig,
     GraspFacts,
@@ -54,6 +55,7 @@ from .fusion import (
 from .kitchen import Kitchen, load_kitchen
 from .paths import data_dir
 from .records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
+from .templating import TemplateSandbox
 
 __all__ = [
     "LEVEL_RANGE",
@@ -242,21 +244,6 @@ def format_number(value: float, *, decimal_point: str = ".", thousands_separator
     return text.replace(",", "\0").replace(".", decimal_point).replace("\0", thousands_separator)
 
 
-class _Sandbox(SandboxedEnvironment):
-    """The sandbox, with a fast path for the narrator's own helper functions.
-
-    Templates may call only the helpers in ``trusted`` without the sandbox's
-    per-call checks; any other call goes through them as usual.
-    """
-
-    trusted: frozenset[int] = frozenset()
-
-    def call(__self, __context: Any, __obj: Any, *args: Any, **kwargs: Any) -> Any:  # noqa: N805
-        if id(__obj) in __self.trusted:
-            return __obj(*args, **kwargs)
-        return SandboxedEnvironment.call(__self, __context, __obj, *args, **kwargs)
-
-
 class _Language:
     """One language's templates and words (``templates/<lang>/``)."""
 
@@ -289,15 +276,7 @@ class _Language:
             raise DataFileError(
                 f"{lang_path}: [unlisted_names] pattern is not a regular expression ({exc})"
             ) from None
-        self.env = _Sandbox(
-            loader=jinja2.FileSystemLoader(str(self.folder)),
-            undefined=jinja2.StrictUndefined,
-            autoescape=False,
-            trim_blocks=True,
-            lstrip_blocks=True,
-            auto_reload=False,
-        )
-        helpers = dict(
+        helpers: dict[str, Callable[..., Any]] = dict(
             num=self.num,
             qty=self.qty,
             times=self.count_times,
@@ -308,8 +287,11 @@ class _Language:
             words=self.words_of,
             number_word=self.number_word,
         )
-        self.env.globals.update(helpers)
-        self.env.trusted = frozenset(id(f) for f in helpers.values())
+        # The shared sandbox (review_app.templating), confined to this language's folder; the
+        # helpers are called without its per-call checks.
+        self.env = TemplateSandbox(
+            self.folder, helpers=helpers, trim_blocks=True, lstrip_blocks=True, auto_reload=False
+        )
         self._templates: dict[str, jinja2.Template] = {}
         self._exists: dict[str, bool] = {}
 
@@ -371,57 +353,80 @@ class _Language:
         return f"{', '.join(items[:-1])} {self.and_word} {items[-1]}"
 
     # -- templates
-    def _source(self, rel: str, slots: frozenset[str], depth: int = 0) -> str:
-        """Template ``rel``'s text with its includes inlined, each file checked for unknown slots."""
-        path = self.folder / rel
-        if not path.is_file():
-            raise TemplateError(f"template {path} is missing (language {self.lang!r})")
-        if depth > 8:
-            raise TemplateError(f"template {path}: includes nest deeper than 8 (an include loop?)")
-        source = path.read_text(encoding="utf-8")
+    def _source(
+        self, rel: str, slots: frozenset[str], depth: int = 0, included_from: tuple[Path, int] | None = None
+    ) -> tuple[str, list[tuple[str, int]]]:
+        """Template ``rel``'s text with its includes inlined, each file checked for unknown slots.
+
+        Returns the text and, for each of its lines, the file and line it comes from.
+        """
+        where = f" (included from {included_from[0]}, line {included_from[1]})" if included_from else ""
         try:
-            ast = self.env.parse(source, name=rel, filename=str(path))
-        except jinja2.TemplateSyntaxError as exc:
-            raise TemplateError(
-                f"template {path}: syntax error on line {exc.lineno}: {exc.message}"
+            path = self.env.resolve(rel)
+            if not path.is_file():
+                raise TemplateError(f"template {path} is missing (language {self.lang!r}){where}")
+            if depth > 8:
+                raise TemplateError(f"template {path}: includes nest deeper than 8 (an include loop?){where}")
+            path, source = self.env.read(rel)
+        except TemplateSandboxError as exc:
+            if included_from is None:
+                raise TemplateSandboxError(f"template {exc}") from None
+            raise TemplateSandboxError(
+                f"template {included_from[0]}: {exc} (line {included_from[1]})"
             ) from None
-        unknown = sorted(jinja_meta.find_undeclared_variables(ast) - slots - set(self.env.globals))
+        file = str(path)
+        ast = self.env.parse_source(source, origin=lambda n: (file, n))
+        unknown = sorted(
+            self.env.undeclared_names(ast, origin=lambda n: (file, n)) - slots - set(self.env.globals)
+        )
         if unknown:
+            line = min(
+                (n.lineno for n in ast.find_all(jinja_nodes.Name) if n.name == unknown[0]), default=None
+            )
             raise TemplateError(
                 f"template {path}: unknown slot {unknown[0]!r}; slots of this template: {', '.join(sorted(slots))}"
+                + (f" (line {line})" if line else "")
             )
-
-        def inline(m: re.Match[str]) -> str:
-            return self._source(m.group(1), slots, depth + 1)
-
-        return _INCLUDE.sub(inline, source)
+        parts: list[str] = []
+        lines = [(file, 1)]
+        pos = 0
+        line = 1
+        for m in _INCLUDE.finditer(source):
+            literal = source[pos : m.start()]
+            parts.append(literal)
+            for _ in range(literal.count("\n")):
+                line += 1
+                lines.append((file, line))
+            text, origins = self._source(m.group(1), slots, depth + 1, included_from=(path, line))
+            parts.append(text)
+            if not literal.rpartition("\n")[2].strip():  # the include starts its line
+                lines[-1] = origins[0]
+            lines.extend(origins[1:])
+            line += m.group(0).count("\n")
+            pos = m.end()
+        literal = source[pos:]
+        parts.append(literal)
+        for _ in range(literal.count("\n")):
+            line += 1
+            lines.append((file, line))
+        return "".join(parts), lines
 
     def template(self, rel: str, slots: frozenset[str]) -> jinja2.Template:
         """Load (once) and validate template ``rel``: every name it uses must be a slot or a helper.
 
-        Includes (``{% include "x.j2" %}`` with a literal name) are inlined at load time.
+        Includes (``{% include "x.j2" %}`` with a literal name) are inlined at load time; errors
+        name the file and line they come from.
         """
         tpl = self._templates.get(rel)
         if tpl is None:
-            source = self._source(rel, slots)
-            try:
-                tpl = self.env.from_string(source)
-                tpl.globals = dict(tpl.globals)  # a plain dict: each render copies it
-            except jinja2.TemplateSyntaxError as exc:
-                raise TemplateError(f"template {self.folder / rel}: syntax error: {exc.message}") from None
+            source, lines = self._source(rel, slots)
+            tpl = self.env.compile_source(source, origin=lambda n: lines[min(max(n, 1), len(lines)) - 1])
+            tpl.globals = dict(tpl.globals)  # a plain dict: each render copies it
             self._templates[rel] = tpl
         return tpl
 
     def render(self, rel: str, slots: frozenset[str], values: Mapping[str, Any]) -> str:
-        tpl = self.template(rel, slots)
-        try:
-            text = tpl.render(values)
-        except jinja2.UndefinedError as exc:
-            m = re.search(r"'([^']+)' is undefined", str(exc))
-            slot = m.group(1) if m else str(exc)
-            raise TemplateError(f"template {self.folder / rel}: slot {slot!r} is not filled") from None
-        except jinja2.TemplateError as exc:
-            raise TemplateError(f"template {self.folder / rel}: {exc}") from None
+        text = self.env.render_template(self.template(rel, slots), values)
         text = " ".join(text.split())
         if _PUNCT_HINT.search(text) is None:
             return text
@@ -431,7 +436,7 @@ class _Language:
         """Whether template ``rel`` exists in this language (cached)."""
         hit = self._exists.get(rel)
         if hit is None:
-            hit = self._exists[rel] = (self.folder / rel).is_file()
+            hit = self._exists[rel] = self.env.is_template(rel)
         return hit
 
 
