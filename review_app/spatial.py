@@ -53,6 +53,7 @@ from .episode import ObjectState
 from .errors import DataFileError, QueryError, TemplateError, UnknownNameError
 from .kitchen import Kitchen, load_kitchen, read_toml
 from .paths import data_dir
+from .templating import TemplateSandbox
 
 __all__ = [
     "DIRECTIONS",
@@ -142,10 +143,14 @@ class SpatialTemplates:
     pair: np.ndarray
 
     def render(self, template: jinja2.Template, where: str, **slots: Any) -> str:
-        try:
-            return template.render(**slots)
-        except jinja2.UndefinedError as exc:
-            raise TemplateError(f"{self.path}: template {where}: {exc.message}") from None
+        """Render one of these templates (``where`` names it: ``[direction].on``) in its sandbox.
+
+        Errors name the file, the template and the line (:mod:`review_app.templating`).
+        """
+        env = template.environment
+        if not isinstance(env, TemplateSandbox):
+            raise TemplateError(f"{self.path}: template {where} was not compiled by the template sandbox")
+        return env.render_template(template, slots)
 
 
 def _table(doc: Mapping[str, Any], key: str, path: Path) -> dict[str, Any]:
@@ -155,21 +160,39 @@ def _table(doc: Mapping[str, Any], key: str, path: Path) -> dict[str, Any]:
     return value
 
 
+def _toml_line(lines: Sequence[str], where: str) -> int | None:
+    """The line (1-based) of ``lines`` that sets ``[table].key`` (``where``), or ``None``."""
+    m = re.fullmatch(r"\[([^\]]+)\]\.(.+)", where)
+    if m is None:
+        return None
+    table, key = m.groups()
+    inside = False
+    setter = re.compile(rf"\s*[\"']?{re.escape(key)}[\"']?\s*=")
+    for i, text in enumerate(lines, 1):
+        header = re.fullmatch(r"\s*\[([^\]]+)\]\s*(#.*)?", text)
+        if header:
+            inside = header.group(1).strip() == table
+        elif inside and setter.match(text):
+            return i
+    return None
+
+
 @functools.lru_cache(maxsize=8)
 def _load_templates(path: Path) -> SpatialTemplates:
     try:
         doc = read_toml(path)
     except DataFileError as exc:
         raise TemplateError(str(exc)) from None
-    env = jinja2.Environment(undefined=jinja2.StrictUndefined, autoescape=False, keep_trailing_newline=False)
+    # The shared sandbox (review_app.templating), confined to the folder of the file.
+    env = TemplateSandbox(path.parent, keep_trailing_newline=False)
+    toml_lines = path.read_text(encoding="utf-8").splitlines()
 
     def compile_(text: Any, where: str) -> jinja2.Template:
         if not isinstance(text, str):
             raise TemplateError(f"{path}: {where} must be a string, got {text!r}")
-        try:
-            return env.from_string(text)
-        except jinja2.TemplateSyntaxError as exc:
-            raise TemplateError(f"{path}: {where}: {exc.message}") from None
+        first = _toml_line(toml_lines, where)
+        shown = f"{path} {where}"
+        return env.compile_source(text, origin=lambda n: (shown, n if first is None else first + n - 1))
 
     sentence_doc = _table(doc, "sentence", path)
     sentence: dict[str, jinja2.Template] = {}
