@@ -177,6 +177,8 @@ class TemplateSandbox(ImmutableSandboxedEnvironment):
         if self.folder is None or self._root is None:
             raise TemplateSandboxError(f"template {name!r} cannot be read: these templates have no folder")
         inside = f"templates may read only files inside {self.folder}"
+        if "\0" in name:
+            raise TemplateSandboxError(f"{name!r} is refused: a file name cannot hold a NUL character")
         posix = name.replace("\\", "/")
         if posix.startswith("/") or re.match(r"[A-Za-z]:", posix) or Path(name).is_absolute():
             raise TemplateSandboxError(f"{name!r} is refused: an absolute path; {inside}")

@@ -103,6 +103,8 @@ def test_a_log_action_name_cannot_reach_outside_the_folder(
     )
     text = narrate_records([hostile], kitchen, Levels(2, 1, 1), templates_dir=root)[0].text
     assert "LEAKED" not in text and text  # told with action/default.j2
+    nul = dataclasses.replace(hostile, name="move\0")
+    assert narrate_records([nul], kitchen, Levels(2, 1, 1), templates_dir=root)[0].text
 
 
 def test_binary_and_non_utf8_includes_are_clear_errors(root: Path, kitchen: Kitchen) -> None:
