@@ -17,7 +17,9 @@ from __future__ import annotations
 import bisect
 import datetime as dt
 import functools
+import inspect
 import json
+import shlex
 import sqlite3
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -29,7 +31,7 @@ from typing import Any
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 from .episode import CausalEvent, Episode, EpisodeMeta, ObjectState
-from .errors import MemoryStoreError, QueryError, UnknownNameError
+from .errors import MemoryDamagedError, MemoryStoreError, QueryError, UnknownNameError
 from .kitchen import Kitchen
 from .records import (
     RECORD_TYPES,
@@ -465,7 +467,147 @@ def _zone(name: str) -> dt.tzinfo:
         return dt.UTC
 
 
+#: Tables each schema version adds (a memory of version v holds those of every version up to v).
+_TABLES_OF_VERSION: dict[int, tuple[str, ...]] = {
+    1: ("episodes", "records", "causal_events", "object_states"),
+    2: ("record_objects",),
+}
+
+
+# --------------------------------------------------------------------- damage
+#: The first bytes of every SQLite database file.
+_SQLITE_MAGIC = b"SQLite format 3\0"
+
+
+def _is_damage(exc: BaseException) -> bool:
+    """Whether an error reading the file means the file itself is damaged (not busy, full or read-only)."""
+    if isinstance(exc, json.JSONDecodeError):  # a stored list that no longer parses
+        return True
+    if not isinstance(exc, sqlite3.DatabaseError):
+        return False
+    name = getattr(exc, "sqlite_errorname", None) or ""
+    text = str(exc)
+    return (
+        name.startswith(("SQLITE_CORRUPT", "SQLITE_NOTADB"))
+        or "malformed" in text
+        or text.startswith(("Could not decode to UTF-8", "no such table", "no such column"))
+    )
+
+
+def _damage_detail(path: Path, exc: BaseException | None) -> str:
+    """What is wrong with a damaged file, from its size and SQLite's header when they tell more than ``exc``."""
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as f:
+            header = f.read(100)
+    except OSError:
+        size, header = -1, b""
+    if size == 0:
+        return "it is empty (0 bytes), and even a new memory holds its schema"
+    if size > 0 and not header.startswith(_SQLITE_MAGIC):
+        return (
+            "it is not an SQLite database: its first bytes are not SQLite's header "
+            "(they were overwritten, or it never was a review-app memory)"
+        )
+    if 0 < size < 100:
+        return f"it is truncated: {size} bytes, shorter than SQLite's 100-byte header"
+    if size > 0:
+        page_size = int.from_bytes(header[16:18], "big")
+        page_size = 65536 if page_size == 1 else page_size
+        n_pages = int.from_bytes(header[28:32], "big")
+        in_header_size_valid = header[24:28] == header[92:96]
+        if in_header_size_valid and n_pages and size < n_pages * page_size:
+            return (
+                f"it is truncated: its header says {n_pages} pages of {page_size} bytes "
+                f"({n_pages * page_size:,} bytes), the file has {size:,} bytes"
+            )
+    if isinstance(exc, json.JSONDecodeError):
+        return f"a stored list of a record or causal event does not parse ({exc})"
+    return f"SQLite reports {str(exc)!r}" if exc is not None else "it cannot be read"
+
+
+def _episode_sources(conn: sqlite3.Connection | None) -> list[str]:
+    """The episode files of a (damaged) memory that still exist, when its episodes table can still be read."""
+    if conn is None:
+        return []
+    try:
+        rows = conn.execute("SELECT source_path FROM episodes ORDER BY t_start").fetchall()
+    except (sqlite3.Error, ValueError):
+        return []
+    return [str(r[0]) for r in rows if r[0] and Path(str(r[0])).is_file()]
+
+
+def _damaged(path: Path, detail: str, conn: sqlite3.Connection | None = None) -> MemoryDamagedError:
+    """The one message for a damaged memory file: what is wrong and what can be done."""
+    sources = _episode_sources(conn)
+    shown = " ".join(shlex.quote(s) for s in sources[:4]) + (" ..." if len(sources) > 4 else "")
+    files = shown if sources else "FILE.mcap ..."
+    advice = (
+        f"restore it from a backup; or re-ingest its episodes into a new memory "
+        f"(review-app ingest {files} --memory NEW.sqlite)"
+    )
+    try:
+        with path.open("rb") as f:
+            header = f.read(100)
+    except OSError:
+        header = b""
+    if len(header) == 100 and header.startswith(_SQLITE_MAGIC):  # SQLite's own recovery needs SQLite's header
+        advice += (
+            f"; or, as a last resort, copy out what SQLite can still read "
+            f"(sqlite3 {shlex.quote(str(path))} .recover | sqlite3 NEW.sqlite; rows may be missing or wrong)"
+        )
+    return MemoryDamagedError(f"the memory file {path} is damaged: {detail}. What can be done: {advice}")
+
+
+def _unusable(path: Path, exc: sqlite3.Error) -> MemoryStoreError | None:
+    """A clear error for SQLite failures the user can act on that are not damage (busy, full, read-only, I/O)."""
+    name = getattr(exc, "sqlite_errorname", None) or ""
+    if name.startswith(("SQLITE_BUSY", "SQLITE_LOCKED")):
+        return MemoryStoreError(
+            f"the memory file {path} is busy: another process holds it ({exc}); try again when it has finished"
+        )
+    if name.startswith("SQLITE_FULL"):
+        return MemoryStoreError(f"the memory file {path} cannot grow: the disk is full ({exc})")
+    if name.startswith("SQLITE_READONLY"):
+        return MemoryStoreError(f"the memory file {path} cannot be written: it is read-only ({exc})")
+    if name.startswith(("SQLITE_IOERR", "SQLITE_CANTOPEN")):
+        return MemoryStoreError(f"the memory file {path} cannot be read or written: {exc}")
+    return None
+
+
+def _guard(method: Callable[..., Any]) -> Callable[..., Any]:
+    """``method`` with SQLite's errors from a damaged (busy, full, read-only) file as clear messages."""
+
+    @functools.wraps(method)
+    def guarded(self: Memory, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return method(self, *args, **kwargs)
+        except (sqlite3.DatabaseError, json.JSONDecodeError) as exc:
+            if _is_damage(exc):
+                raise _damaged(self.path, _damage_detail(self.path, exc), self._conn) from None
+            plain = _unusable(self.path, exc) if isinstance(exc, sqlite3.Error) else None
+            if plain is not None:
+                raise plain from None
+            raise
+
+    return guarded
+
+
+def _guard_public_methods(cls: type[Memory]) -> type[Memory]:
+    """Guard every public method of the memory, so no query anywhere shows a damaged file as a traceback."""
+    for name, value in list(vars(cls).items()):
+        if not name.startswith("_") and inspect.isfunction(value):
+            setattr(cls, name, _guard(value))
+    return cls
+
+
+def _quoted(name: str) -> str:
+    """An SQL identifier in double quotes (the memory's own table and column names)."""
+    return '"' + name.replace('"', '""') + '"'
+
+
 # --------------------------------------------------------------------- memory
+@_guard_public_methods
 class Memory:
     """One memory file. Open with :meth:`open`; use as a context manager."""
 
@@ -481,8 +623,11 @@ class Memory:
         ``target_version`` is for tests of the migration path only.
 
         Raises:
-            MemoryStoreError: the file is missing (with ``create=False``), is not
-                SQLite, is another program's database, or is from a newer version.
+            MemoryStoreError: the file is missing (with ``create=False``), is
+                another program's database, or is from a newer version.
+            MemoryDamagedError: the file is damaged: empty, truncated, not SQLite,
+                corrupt pages, its header or schema overwritten (the message
+                says what can be done).
         """
         path = Path(path)
         if not path.exists() and not create:
@@ -491,6 +636,11 @@ class Memory:
             )
         if path.is_dir():
             raise MemoryStoreError(f"{path} is a folder, not a memory file")
+        if path.is_file() and path.stat().st_size == 0:
+            # SQLite would take it for a new database; a memory, even a new one, never is empty
+            raise _damaged(
+                path, _damage_detail(path, None) + " (to start a new memory there, delete it first)"
+            )
         try:
             conn = sqlite3.connect(str(path), isolation_level=None, check_same_thread=False)
         except sqlite3.Error as exc:
@@ -501,26 +651,55 @@ class Memory:
             version = int(conn.execute("PRAGMA user_version").fetchone()[0])
             app_id = int(conn.execute("PRAGMA application_id").fetchone()[0])
             n_tables = conn.execute("SELECT count(*) FROM sqlite_master").fetchone()[0]
+            tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
         except sqlite3.DatabaseError as exc:
             conn.close()
-            raise MemoryStoreError(
-                f"{path} is not a review-app memory: not an SQLite database ({exc})"
-            ) from None
+            raise (_unusable(path, exc) or _damaged(path, _damage_detail(path, exc))) from None
         try:
             if version == 0 and n_tables == 0:
                 conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
             elif app_id != APPLICATION_ID:
+                if set(_TABLES_OF_VERSION[1]) <= tables:
+                    raise _damaged(
+                        path,
+                        f"its header is overwritten: it holds a memory's tables, but its application id is "
+                        f"{app_id:#x}, not review-app's {APPLICATION_ID:#x}",
+                        conn,
+                    )
                 raise MemoryStoreError(
                     f"{path} is an SQLite database of another program (application_id {app_id:#x}), "
                     "not a review-app memory; give a new file name"
+                )
+            if version < 0 or (version == 0 and n_tables > 0):
+                raise _damaged(
+                    path,
+                    f"its header is overwritten: it holds tables, but its schema version is {version}",
+                    conn,
                 )
             if version > SCHEMA_VERSION:
                 raise MemoryStoreError(
                     f"{path} was written by a newer review-app (memory schema {version}); "
                     f"this one reads schema {SCHEMA_VERSION} and older: upgrade review-app"
                 )
+            missing = sorted(
+                {t for v, names in _TABLES_OF_VERSION.items() if v <= version for t in names} - tables
+            )
+            if missing:
+                raise _damaged(
+                    path, f"its schema (version {version}) lacks the table(s) {', '.join(missing)}", conn
+                )
             if version < target_version:
                 cls._migrate(conn, path, version, target_version)
+            # read the episode list once: a damaged page there would fail every command
+            conn.execute("SELECT count(*), max(t_stop), max(max_record_s) FROM episodes").fetchone()
+        except sqlite3.DatabaseError as exc:
+            error = _unusable(path, exc) or (
+                _damaged(path, _damage_detail(path, exc), conn) if _is_damage(exc) else None
+            )
+            conn.close()
+            if error is None:
+                raise
+            raise error from None
         except BaseException:
             conn.close()
             raise
@@ -539,6 +718,8 @@ class Memory:
             conn.execute("COMMIT")
         except sqlite3.Error as exc:
             conn.execute("ROLLBACK")
+            if _is_damage(exc):
+                raise _damaged(path, _damage_detail(path, exc), conn) from None
             raise MemoryStoreError(
                 f"{path}: migrating memory schema {version} -> {target} failed: {exc}"
             ) from None
@@ -742,6 +923,8 @@ class Memory:
         except sqlite3.Error as exc:
             if conn.in_transaction:
                 conn.execute("ROLLBACK")
+            if _is_damage(exc):
+                raise _damaged(self.path, _damage_detail(self.path, exc), conn) from None
             raise MemoryStoreError(
                 f"storing episode {eid!r} in {self.path} failed, memory unchanged: {exc}"
             ) from None
@@ -762,12 +945,67 @@ class Memory:
             write_s=time.perf_counter() - t0,
         )
 
-    def remove(self, episode_id: str) -> None:
-        """Forget one episode (its records, causal events and object states)."""
-        if not self._has_episode(episode_id):
-            raise UnknownNameError("episode", episode_id, [e.episode_id for e in self.episodes()])
-        with self._transaction():
-            self._conn.execute("DELETE FROM episodes WHERE episode_id = ?", (episode_id,))
+    def remove(self, episode_id: str) -> dict[str, int]:
+        """Forget one episode: its row and every row keyed by it, in one transaction.
+
+        Every table with the episode's id (records, causal events, object
+        states, ...) and every table keyed by its records (their object links)
+        loses those rows, found from the schema, so a table a later version
+        adds goes too. On any error the memory stays as it was.
+
+        Returns:
+            Rows removed, by table (``records``, ``causal_events``, ``object_states``, ...).
+
+        Raises:
+            UnknownNameError: no such episode (lists the known ones).
+            MemoryStoreError: the removal failed; the memory is unchanged.
+        """
+        conn = self._conn
+        removed: dict[str, int] = {}
+        try:
+            with self._transaction():
+                if not self._has_episode(episode_id):
+                    raise UnknownNameError("episode", episode_id, self._episode_ids())
+                by_record, by_episode = self._keys_of_episode_rows()
+                for table, column in by_record:
+                    removed[table] = conn.execute(
+                        f"DELETE FROM {_quoted(table)} WHERE {_quoted(column)} IN "
+                        "(SELECT id FROM records WHERE episode_id = ?)",
+                        (episode_id,),
+                    ).rowcount
+                for table, column in by_episode:
+                    removed[table] = conn.execute(
+                        f"DELETE FROM {_quoted(table)} WHERE {_quoted(column)} = ?", (episode_id,)
+                    ).rowcount
+                conn.execute("DELETE FROM episodes WHERE episode_id = ?", (episode_id,))
+        except sqlite3.Error as exc:
+            if _is_damage(exc) or _unusable(self.path, exc) is not None:
+                raise  # the guard names the damage
+            raise MemoryStoreError(
+                f"removing episode {episode_id!r} from {self.path} failed, memory unchanged: {exc}"
+            ) from None
+        return removed
+
+    def _keys_of_episode_rows(self) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+        """``(table, column)`` pairs whose column holds a record id, and those holding an episode id."""
+        conn = self._conn
+        by_record: list[tuple[str, str]] = []
+        by_episode: list[tuple[str, str]] = []
+        tables = conn.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' ORDER BY name"
+        ).fetchall()
+        for (table,) in tables:
+            if table == "episodes":
+                continue
+            # foreign_key_list rows: id, seq, referenced table, from column, to column, ...
+            refs = [(fk[2], fk[3]) for fk in conn.execute(f"PRAGMA foreign_key_list({_quoted(table)})")]
+            columns = {c[1] for c in conn.execute(f"PRAGMA table_info({_quoted(table)})")}
+            by_record += [(table, col) for target, col in refs if target == "records"]
+            episode_columns = {col for target, col in refs if target == "episodes"}
+            if "episode_id" in columns:
+                episode_columns.add("episode_id")
+            by_episode += [(table, col) for col in sorted(episode_columns)]
+        return by_record, by_episode
 
     def _transaction(self) -> _Transaction:
         return _Transaction(self._conn)

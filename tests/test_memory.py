@@ -18,7 +18,7 @@ import review_app.memory as memory_module
 from review_app.benchmarks.synthetic import EpisodeBuilder
 from review_app.cli import main
 from review_app.episode import CausalEvent, Episode, EpisodeMeta
-from review_app.errors import MemoryStoreError, QueryError, UnknownNameError
+from review_app.errors import MemoryDamagedError, MemoryStoreError, QueryError, UnknownNameError
 from review_app.kitchen import Kitchen, load_kitchen
 from review_app.memory import SCHEMA_VERSION, Memory, object_links, record_from_dict, record_to_dict
 from review_app.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord
@@ -273,9 +273,11 @@ def test_a_file_that_is_not_sqlite_is_refused(tmp_path: Path) -> None:
     path = tmp_path / "notes.sqlite"
     path.write_text("shopping list: milk, cereal\n" * 50)
     with pytest.raises(
-        MemoryStoreError, match=r"notes\.sqlite is not a review-app memory: not an SQLite database"
-    ):
+        MemoryDamagedError, match=r"notes\.sqlite is damaged: it is not an SQLite database"
+    ) as refused:
         Memory.open(path)
+    assert "restore it from a backup" in str(refused.value)
+    assert ".recover" not in str(refused.value)  # SQLite cannot recover what has no SQLite header
     assert path.read_text().startswith("shopping list")
 
 
@@ -494,3 +496,43 @@ def test_cli_round_trip_through_a_paper_format_log(
         main(["ingest", str(log), "--memory", str(other), "--timezone", "America/New_York", "--quiet"]) == 2
     )
     assert "already in the memory" in capsys.readouterr().err
+
+
+def test_remove_takes_the_rows_of_every_table_keyed_by_the_episode(tmp_path: Path) -> None:
+    path = tmp_path / "m.sqlite"
+    with Memory.open(path) as mem:
+        _ingest(mem, episode())
+        _ingest(mem, episode("ep2", T0 + 3600, hand="left", obj="greencup"))
+        n_ep1 = len(mem.query(episode_id="ep1"))
+    with sqlite3.connect(path) as conn:  # tables a later version might add, keyed by episode or by record
+        conn.execute("CREATE TABLE notes (episode_id TEXT NOT NULL, text TEXT)")
+        conn.execute("CREATE TABLE record_notes (record_id INTEGER REFERENCES records(id), text TEXT)")
+        conn.executemany("INSERT INTO notes VALUES (?, 'seen')", [("ep1",), ("ep2",)])
+        conn.execute("INSERT INTO record_notes SELECT id, 'checked' FROM records")
+    with Memory.open(path) as mem:
+        removed = mem.remove("ep1")
+        assert removed["records"] == n_ep1 and removed["record_notes"] == n_ep1 and removed["notes"] == 1
+        assert removed["object_states"] > 0 and removed["causal_events"] == 1
+        assert [e.episode_id for e in mem.episodes()] == ["ep2"]
+    with sqlite3.connect(path) as conn:
+        assert conn.execute("SELECT episode_id FROM notes").fetchall() == [("ep2",)]
+        left = "SELECT count(*) FROM record_notes WHERE record_id NOT IN (SELECT id FROM records)"
+        assert conn.execute(left).fetchone() == (0,)
+
+
+def test_a_page_damaged_after_opening_is_named_by_the_query_that_reads_it(tmp_path: Path) -> None:
+    path = tmp_path / "m.sqlite"
+    with Memory.open(path) as mem:
+        _ingest(mem, episode())
+    with sqlite3.connect(path) as conn:
+        root = conn.execute("SELECT rootpage FROM sqlite_master WHERE name = 'records'").fetchone()[0]
+    with Memory.open(path, create=False) as mem:
+        with path.open("r+b") as f:  # another process, or the disk, spoils the records' first page
+            f.seek((root - 1) * 4096)
+            f.write(b"\xa5" * 4096)
+        with pytest.raises(MemoryDamagedError, match=r"m\.sqlite is damaged: SQLite reports") as refused:
+            mem.query()
+        assert "restore it from a backup" in str(refused.value)
+        assert isinstance(
+            refused.value, MemoryStoreError
+        )  # callers that catch the memory's errors get it too
