@@ -5,12 +5,14 @@ own robot, objects, highlights and GUI in ``client.scene``/``client.gui``, so
 one reviewer's scrubbing never moves another's robot. Callbacks are glue:
 they call :mod:`review_app.replay`, :mod:`review_app.narrate` and friends, and
 set handles. Only this module (and :mod:`review_app.app_robot`) imports viser.
+viser renders markdown with raw HTML, so every string from a log, a map, a
+memory or a question passes through :mod:`review_app.markup` on its way into
+markdown or HTML here.
 """
 
 from __future__ import annotations
 
 import contextlib
-import html
 import socket
 import threading
 import time
@@ -25,6 +27,7 @@ import viser.uplot
 from .app_robot import RobotDrawing
 from .errors import ReviewAppError
 from .kitchen import Kitchen
+from .markup import html_text, md
 from .narration_bridge import NarrationSource
 from .replay import Replay
 
@@ -97,7 +100,7 @@ def start_error_page(host: str, port: int, title: str, message: str) -> viser.Vi
     """Serve a page that shows why the episode could not be opened."""
     server = viser.ViserServer(host=host, port=port, verbose=False)
     server.gui.configure_theme(titlebar_content=None, control_width="large")
-    server.gui.add_markdown(f"## Cannot open the episode\n\n**{title}**\n\n{message}")
+    server.gui.add_markdown(f"## Cannot open the episode\n\n**{md(title)}**\n\n{md(message)}")
     return server
 
 
@@ -274,7 +277,7 @@ class Session:
         gui = self.client.gui
         r = self.replay
         duration = r.t_stop - r.t_start
-        gui.add_markdown(f"**{self.app.title}**")
+        gui.add_markdown(f"**{md(self.app.title)}**")
         with gui.add_folder("Timeline"):
             marks = tuple((round(m.t - r.t_start, 2), m.label) for m in r.timeline_marks()[:40])
             self.time_slider = gui.add_slider(
@@ -351,7 +354,7 @@ class Session:
 
     def _events_markdown(self) -> str:
         r = self.replay
-        rows = [f"| {m.t - r.t_start:.2f} s | {m.kind} | {m.label} |" for m in r.timeline_marks()]
+        rows = [f"| {m.t - r.t_start:.2f} s | {md(m.kind)} | {md(m.label)} |" for m in r.timeline_marks()]
         if not rows:
             return "**Events**: none"
         return "**Events**\n\n| time | kind | event |\n|---:|---|---|\n" + "\n".join(rows)
@@ -413,7 +416,7 @@ class Session:
     def _clock_text(self) -> str:
         tz = ZoneInfo(self.app.timezone)
         wall = datetime.fromtimestamp(self.t, tz).strftime("%Y-%m-%d %H:%M:%S.%f")[:-3]
-        return f"`{self.t - self.replay.t_start:8.2f} s` · {wall} {self.app.timezone}"
+        return f"`{self.t - self.replay.t_start:8.2f} s` · {wall} {md(self.app.timezone)}"
 
     def _plot_data(self) -> tuple[np.ndarray, ...]:
         series = self.replay.speed_series()
@@ -451,7 +454,7 @@ class Session:
             segments = narration.narrate(t_from, t_to, objects, levels)
             status = f"E={levels[0]} A={levels[1]} S={levels[2]} · {len(segments)} segments"
         except ReviewAppError as exc:
-            segments, status = [], f"**{exc}**"
+            segments, status = [], f"**{md(exc)}**"
         with self.client.atomic():
             self.segments = segments
             self.chosen = None
@@ -522,11 +525,11 @@ class Session:
         for k, seg in enumerate(self.segments):
             when = f"{seg.t_start - self.replay.t_start:6.1f} s"
             if k == self.current:
-                lines.append(f"- ▶ **`{when}` {seg.text}**")
+                lines.append(f"- ▶ **`{when}` {md(seg.text)}**")
             elif k == self.chosen:
-                lines.append(f"- ◆ _`{when}` {seg.text}_")
+                lines.append(f"- ◆ _`{when}` {md(seg.text)}_")
             else:
-                lines.append(f"- `{when}` {seg.text}")
+                lines.append(f"- `{when}` {md(seg.text)}")
         return "\n".join(lines)
 
     def _show_highlight(self, index: int | None) -> None:
@@ -568,14 +571,12 @@ class Session:
         try:
             url = speech_data_url(text)
         except ReviewAppError as exc:
-            self.audio.content = f"<p>no speech: {html.escape(str(exc))}</p>"
+            self.audio.content = f"<p>no speech: {html_text(exc)}</p>"
             return
         if self._speech_request != text:
             return  # a newer sentence is already on its way
         self.spoken.append(text)
-        self.audio.content = (
-            f'<audio autoplay src="{url}" data-text="{html.escape(text, quote=True)}"></audio>'
-        )
+        self.audio.content = f'<audio autoplay src="{html_text(url)}" data-text="{html_text(text)}"></audio>'
 
     # ---------------------------------------------------------------- export
     def transcript(self, fmt: str) -> bytes:
@@ -604,18 +605,18 @@ class Session:
         try:
             answer = narration.ask(question, llm)
         except ReviewAppError as exc:
-            self.ask_answer.content = f"**{exc}**"
+            self.ask_answer.content = f"**{md(exc)}**"
             return
         self.last_answer = answer
         r = self.replay
         spans = [p for p in answer.provenance if r.t_start - 1e-6 <= p.t_start <= r.t_stop + 1e-6]
         lines = [
-            answer.text,
+            md(answer.text),
             "",
-            f"_{answer.kind} · event: {answer.event} · role: {answer.role} · {answer.refined_by}_",
+            f"_{md(answer.kind)} · event: {md(answer.event)} · role: {md(answer.role)} · {md(answer.refined_by)}_",
         ]
         if spans:
-            rests = ", ".join(f"{p.label or p.kind} at {p.t_start - r.t_start:.1f} s" for p in spans[:8])
+            rests = ", ".join(f"{md(p.label or p.kind)} at {p.t_start - r.t_start:.1f} s" for p in spans[:8])
             lines += ["", f"Rests on: {rests}"]
         self.ask_answer.content = "\n".join(lines)
         if self.ask_speak.value:
