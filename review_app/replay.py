@@ -9,7 +9,9 @@ it here lets tests and benchmarks call it without a browser.
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -55,6 +57,10 @@ class LinkPoses:
 class Replay:
     """Everything the viewer needs from one episode, precomputed where cheap.
 
+    One Replay serves every browser tab at once: what it precomputes (paths,
+    speeds, timeline marks) is computed once and handed out read-only, and
+    :meth:`link_poses` computes one frame on demand, safe from many threads.
+
     Args:
         episode: the episode to replay.
         robot: its robot model.
@@ -69,6 +75,8 @@ class Replay:
         self.t = episode.t
         self._build = robot.configuration_builder(episode.joint_names)
         self._data = robot.model.createData()
+        #: One Pinocchio data buffer is shared by every tab's seeks; FK on it is serialized.
+        self._fk_lock = threading.Lock()
         #: Model joints drawn as moving frames: every joint after the planar base.
         self.joint_ids = tuple(range(2, robot.model.njoints))
         self.joint_names = tuple(robot.model.names[j] for j in self.joint_ids)
@@ -89,6 +97,8 @@ class Replay:
             )
             for hand in robot.hands:
                 self.tcp_paths[hand] = robot.tcp_positions(qs, hand)
+        for array in (self.path_index, self.path_t, self.base_path, *self.tcp_paths.values()):
+            array.setflags(write=False)
         self._objects = self._index_objects()
 
     # ------------------------------------------------------------------ time
@@ -110,14 +120,15 @@ class Replay:
         """Joint frame poses relative to the base, and the base pose, at ``t``."""
         i = self.index_at(t)
         q = self._build(self.episode.joint_positions[i])  # base at the origin
-        pin.forwardKinematics(self.robot.model, self._data, q)
-        omi = self._data.oMi
         positions = np.empty((len(self.joint_ids), 3))
         rotations = np.empty((len(self.joint_ids), 3, 3))
-        for k, j in enumerate(self.joint_ids):
-            placement = omi[j]
-            positions[k] = placement.translation
-            rotations[k] = placement.rotation
+        with self._fk_lock:
+            pin.forwardKinematics(self.robot.model, self._data, q)
+            omi = self._data.oMi
+            for k, j in enumerate(self.joint_ids):
+                placement = omi[j]
+                positions[k] = placement.translation
+                rotations[k] = placement.rotation
         x, y, theta = self.episode.base_poses[i]
         return LinkPoses(
             positions=positions,
@@ -147,11 +158,17 @@ class Replay:
 
     # ---------------------------------------------------------------- speeds
     def speed_series(self) -> dict[str, np.ndarray]:
-        """Base and TCP speeds (m/s) on the path time grid, for the plots."""
+        """Base and TCP speeds (m/s) on the path time grid, for the plots (computed once, read-only)."""
+        return dict(self._speed_series)
+
+    @cached_property
+    def _speed_series(self) -> dict[str, np.ndarray]:
         t = self.path_t
         out = {"t": t - self.t_start, "base": _speed(t, self.base_path[:, :2])}
         for hand, path in self.tcp_paths.items():
             out[f"tcp_{hand}"] = _speed(t, path)
+        for array in out.values():
+            array.setflags(write=False)
         return out
 
     # --------------------------------------------------------------- objects
@@ -190,6 +207,10 @@ class Replay:
     # -------------------------------------------------------------- timeline
     def timeline_marks(self) -> list[TimelineMark]:
         """Plan steps, grasps and releases (held_by changes) and causal events."""
+        return list(self._timeline_marks)
+
+    @cached_property
+    def _timeline_marks(self) -> tuple[TimelineMark, ...]:
         marks = [TimelineMark(s.t_start, "action", s.name) for s in self.episode.plan]
         for name, (times, _, held) in self._objects.items():
             for k in range(1, len(times)):
@@ -198,7 +219,7 @@ class Replay:
                 elif held[k - 1] and not held[k]:
                     marks.append(TimelineMark(float(times[k]), "release", f"release {name}"))
         marks += [TimelineMark(c.t, "causal", c.event) for c in self.episode.causal]
-        return sorted(marks, key=lambda m: m.t)
+        return tuple(sorted(marks, key=lambda m: m.t))
 
 
 def _speed(t: np.ndarray, points: np.ndarray) -> np.ndarray:
