@@ -6,8 +6,10 @@ with their causes (Table 2); the semantic memory describes each event pattern
 recent occurrence of the asked event before the time of asking and builds the
 *raw explanation* ("Cause: ... Effect: ..."). A language model may rephrase it
 for the asker's role (:mod:`review_app.llm`), but only through
-:func:`check_rephrasing`: every cause must still be there and no number,
-object, place or time may appear that the facts lack.
+:func:`check_rephrasing` (:mod:`review_app.guard`), which compares the structure
+of the two: every cause and the effect must still be there, with who did what
+to whom and what was negated, and nothing (no event, object, place, number or
+time) may appear that the facts lack, whatever the question says.
 
 Beside the causal log, causal links come from the executed plan itself: the
 domain file (``data/domain.toml``) gives each action's preconditions and
@@ -35,6 +37,7 @@ from typing import Any, Protocol
 from zoneinfo import ZoneInfo
 
 from .errors import DataFileError, QueryError, ReviewAppError, UnknownNameError
+from .guard import GuardResult, check_rephrasing
 from .paths import data_dir
 from .questions import Lexicon, ParsedQuestion, load_examples, narration_levels, parse_question
 
@@ -226,6 +229,8 @@ class RawExplanation:
     causes: tuple[Cause, ...]
     t: float
     provenance: tuple[Provenance, ...]
+    #: Word groups a rephrasing must keep to still state the effect (as for a cause).
+    effect_keywords: tuple[tuple[str, ...], ...] = ()
 
     @property
     def text(self) -> str:
@@ -280,7 +285,7 @@ def explain_event(
         return None
     i = hits[-1]
     ev = log[i]
-    effect, _ = sem.describe(str(ev.event))
+    effect, effect_keywords = sem.describe(str(ev.event))
     causes = []
     for name in _split_causes(ev.causes):
         text, keywords = sem.describe(name)
@@ -288,7 +293,7 @@ def explain_event(
         cited = (_causal_provenance(log[own[-1]], own[-1]),) if own else ()
         causes.append(Cause(name, text, keywords, cited))
     prov = (_causal_provenance(ev, i),) + tuple(p for c in causes for p in c.provenance)
-    return RawExplanation(str(ev.event), effect, tuple(causes), float(ev.t), prov)
+    return RawExplanation(str(ev.event), effect, tuple(causes), float(ev.t), prov, effect_keywords)
 
 
 # ---------------------------------------------------------------------------
@@ -502,6 +507,16 @@ def _step_keywords(step: Step, domain: Domain, lexicon: Lexicon | None) -> tuple
     return tuple(groups)
 
 
+#: What a rephrasing must say to keep "it was a step of my task ...": that there was a task, and which.
+_TASK_WORDS = ("task", "job", "plan", "assignment", "mission", "chore", "step of", "part of")
+
+
+def _first_word_stem(task: str) -> str:
+    """The task's first word, without an ending ("prepare" -> "prepar"), to match "preparing" too."""
+    word = re.split(r"[_\s]+", task.strip())[0].lower()
+    return word[:-1] if word.endswith("e") and len(word) > 4 else word
+
+
 def explain_step(
     steps: Sequence[Step],
     index: int,
@@ -560,122 +575,13 @@ def explain_step(
             Cause(
                 f"task {task}",
                 f"it was a step of my task {task.replace('_', ' ')}",
-                ((task.split("_")[0].lower(),),),
+                (_TASK_WORDS, (_first_word_stem(task),)),
             )
         )
     prov = (step.provenance(),) + tuple(p for c in causes for p in c.provenance)
-    return RawExplanation(f"action {step.name}", effect, tuple(causes), step.t_start, prov)
-
-
-# ---------------------------------------------------------------------------
-# The fact guard
-# ---------------------------------------------------------------------------
-
-_NUMBER_WORDS = {
-    "zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
-    "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "twenty": 20, "hundred": 100, "first": 1, "second": 2,
-    "third": 3, "twice": 2, "once": 1, "dozen": 12, "half": 0.5, "several": -1, "couple": -2,
-}  # fmt: skip
-_TIME_WORDS = (
-    r"yesterday|today|tomorrow|tonight|morning|afternoon|evening|night|noon|midnight|o'?clock|"
-    r"a\.?m\.?|p\.?m\.?|monday|tuesday|wednesday|thursday|friday|saturday|sunday|january|february|"
-    r"march|april|june|july|august|september|october|november|december|seconds?|minutes?|hours?|"
-    r"days?|weeks?|months?|years?|ago"
-)
-_PEOPLE = (
-    "therapist", "technician", "resident", "familiar", "nurse", "doctor", "caregiver", "patient",
-    "mother", "father", "mom", "mum", "dad", "grandmother", "grandfather", "grandma", "grandpa",
-    "son", "daughter", "wife", "husband", "visitor", "staff",
-)  # fmt: skip
-_GENERIC_PLACES = (
-    "kitchen", "room", "bedroom", "bathroom", "corridor", "hallway", "hall", "garden", "office",
-    "station", "charger", "charging", "door", "elevator", "stairs", "gym", "ward", "table", "shelf",
-    "cupboard", "drawer", "counter", "oven", "microwave", "bed",
-)  # fmt: skip
-
-
-#: Pieces of the prompt a rephrasing must not echo.
-_SCAFFOLDING = ("asked:", "facts:", "cause:", "effect:", "draft answer", "rewrite", "question:", "[event")
-
-
-@dataclass(frozen=True)
-class GuardResult:
-    """Whether a rephrasing keeps to the facts, and what it got wrong."""
-
-    ok: bool
-    problems: tuple[str, ...]
-
-
-def _numbers(text: str) -> set[float]:
-    s = text.lower()
-    out = {float(x.replace(",", "")) for x in re.findall(r"\d+(?:[.,]\d+)?", s)}
-    out |= {float(v) for w, v in _NUMBER_WORDS.items() if re.search(rf"\b{w}\b", s)}
-    return out
-
-
-def _words(text: str) -> str:
-    return " " + re.sub(r"[^a-z0-9]+", " ", text.lower().replace("'s", "")) + " "
-
-
-def _mentions(text: str, word: str) -> bool:
-    """Word-prefix match ("detect" matches "detected"), multiword phrases too."""
-    return re.search(rf"(?<=[ ]){re.escape(word.lower().strip())}", _words(text)) is not None
-
-
-def check_rephrasing(
-    candidate: str,
-    raw: RawExplanation,
-    *,
-    question: str = "",
-    lexicon: Lexicon | None = None,
-) -> GuardResult:
-    """Check a rephrased answer against the raw facts.
-
-    It fails when a cause is lost (none of a cause's keywords of some group is
-    mentioned), or when it mentions a number, a known object or place, a person
-    or a time word that neither the raw explanation nor the question contains.
-    """
-    problems: list[str] = []
-    if not candidate.strip():
-        return GuardResult(False, ("the rephrasing is empty",))
-    facts = " ".join((raw.text, *(c.event for c in raw.causes), raw.event, question))
-    echoed = [w for w in _SCAFFOLDING if w in candidate.lower()]
-    if echoed:
-        problems.append("repeats the prompt (" + ", ".join(echoed) + ")")
-    sentences = [x.strip().lower() for x in re.split(r"(?<=[.!?])\s+", candidate) if x.strip()]
-    if len(sentences) != len(set(sentences)):
-        problems.append("repeats a sentence")
-    for cause in raw.causes:
-        for group in cause.keywords:
-            if group and not any(_mentions(candidate, w) for w in group):
-                problems.append(f"drops the cause {cause.description!r}")
-                break
-    extra = sorted(n for n in _numbers(candidate) - _numbers(facts) if n >= 0)
-    if extra:
-        problems.append("adds the number(s) " + ", ".join(f"{n:g}" for n in extra))
-    names: dict[str, str] = {p: p for p in (*_PEOPLE, *_GENERIC_PLACES)}
-    if lexicon is not None:
-        names.update({p: p for p in lexicon.objects})
-        names.update({p: p for p in lexicon.places})
-    fact_words = _words(facts)
-    added = sorted(
-        p for p in names if _mentions(candidate, p) and re.search(rf" {re.escape(p)}", fact_words) is None
+    return RawExplanation(
+        f"action {step.name}", effect, tuple(causes), step.t_start, prov, _step_keywords(step, dom, lexicon)
     )
-    # A longer phrase the facts have ("control table") covers its parts ("table").
-    added = [
-        p
-        for p in added
-        if not any(p != q and p in q and _mentions(candidate, q) for q in names if q not in added)
-    ]
-    if added:
-        problems.append("adds the name(s) " + ", ".join(added))
-    times = {
-        m.group(0) for m in re.finditer(rf"\b(?:{_TIME_WORDS})\b|\b\d{{1,2}}:\d{{2}}\b", candidate.lower())
-    }
-    new_times = sorted(t for t in times if not re.search(rf"\b{re.escape(t)}\b", facts.lower()))
-    if new_times:
-        problems.append("adds the time(s) " + ", ".join(new_times))
-    return GuardResult(not problems, tuple(problems))
 
 
 # ---------------------------------------------------------------------------
@@ -797,7 +703,7 @@ def refine(
     for strict in (False, True):
         system, prompt = build_prompt(raw, question=question, role=role, strict=strict)
         text = tidy(refiner(system, prompt))
-        verdict = check_rephrasing(text, raw, question=question, lexicon=lexicon)
+        verdict = check_rephrasing(text, raw, question=question, lexicon=lexicon, role=role)
         attempts.append((text, verdict))
         if verdict.ok:
             return Refinement(text, f"llm:{name}", tuple(attempts))

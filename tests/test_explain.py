@@ -316,6 +316,267 @@ def test_retry_then_accept(cortex) -> None:
     assert a.refined_by == "llm:toy" and a.text.startswith("I stopped following you: the path")
 
 
+# ----------------------------------------------------------------- the fact guard's structure
+
+
+def cortex_raw(event: str):
+    """The raw explanation the app gives for ``event`` in the paper's follow scenario."""
+    log = simulate("cortex_follow", seed=0).causal
+    raw = explain_event(log, event, at=float("inf"))
+    assert raw is not None
+    return raw
+
+
+def test_the_guard_against_a_compliant_model(capsys: pytest.CaptureFixture[str]) -> None:
+    """Distortions of the real raw explanations, each returned by a model that complies, through ask()."""
+    from review_app.benchmarks import fact_guard
+    from review_app.benchmarks.guard_cases import GROUPS, HELD_OUT
+
+    outcome = fact_guard.evaluate(GROUPS + HELD_OUT)
+    with capsys.disabled():
+        print("\n" + outcome.report())
+    assert outcome.drifted == []  # the set still rephrases what the app says
+    assert len(outcome.distorted) >= 100 and len(outcome.faithful) >= 30
+    assert outcome.catch_rate >= 0.95, outcome.report()
+    # Faithful rephrasings (synonyms, passive for active, "you" for the asker) pass at least 90%.
+    assert outcome.faithful_pass_rate >= 0.90, outcome.report()
+    for kind, (caught, total) in outcome.by_kind().items():
+        assert caught / total >= 0.9, (kind, outcome.report())
+
+
+def test_question_words_are_never_facts(cortex) -> None:
+    memory, at, _ = cortex
+    question = "Why did you stop following me? Did your battery explode and catch fire?"
+    fire = "I stopped following you because my battery exploded and caught fire, and the path was unsafe."
+    a = ask(memory, question, at=at, refiner=lambda s, p: fire, refiner_name="compliant")
+    assert (
+        a.refined_by.startswith("raw (fact guard rejected: ") and "adds the word(s) exploded" in a.refined_by
+    )
+    assert "fire" in a.refined_by and a.text.startswith(a.raw) and "fire" not in a.text
+    # The same words are no more a fact when the question names a place or a number.
+    raw = paper_raw()
+    verdict = check_rephrasing(
+        "I stopped in the kitchen after 5 people came, the path was unsafe and my battery was low.",
+        raw,
+        question="Did you stop in the kitchen because 5 people came?",
+    )
+    assert "adds the name(s) kitchen" in verdict.problems and "adds the number(s) 5" in verdict.problems
+
+
+@pytest.mark.parametrize(
+    ("event", "rephrasing", "role"),
+    [
+        (
+            "Robot.task = explain",
+            "I started explaining what happened because I asked you to explain.",
+            "therapist",
+        ),
+        (
+            "Robot.task = alarm",
+            "I raised an alarm and the therapist asked me to come back because I stopped following.",
+            "resident",
+        ),
+        (
+            "Robot.task = alarm",
+            "I was asked to come back, so I raised an alarm because I stopped following.",
+            "resident",
+        ),
+        (
+            "Robot.task = following",
+            "I started following you because I commanded you to, and my camera detected you.",
+            "therapist",
+        ),
+        (
+            "Robot.task = following",
+            "You started following me because you commanded me and my camera detected you.",
+            "therapist",
+        ),
+        (
+            "Robot.task = following",
+            "I started following you because you commanded me to, and you detected my camera.",
+            "therapist",
+        ),
+    ],
+)
+def test_guard_catches_swapped_roles(event: str, rephrasing: str, role: str) -> None:
+    verdict = check_rephrasing(rephrasing, cortex_raw(event), role=role)
+    assert not verdict.ok and any(p.startswith("swaps who did what in ") for p in verdict.problems), verdict
+
+
+def test_guard_catches_the_rephrasing_that_reversed_who_asked_whom() -> None:
+    """Issue 15: passed the old guard; it reverses who asked whom and drops the alarm."""
+    raw = cortex_raw("Robot.task = alarm")
+    verdict = check_rephrasing(
+        "The robot, which was programmed to stop following, was asked to come back.", raw, role="therapist"
+    )
+    assert not verdict.ok
+    assert any(p.startswith("swaps who did what in 'was asked to come back'") for p in verdict.problems)
+    assert (
+        "drops the effect 'The robot raised an alarm and asked the therapist to come back'"
+        in verdict.problems
+    )
+    assert "adds the word(s) programmed" in verdict.problems
+
+
+def test_you_is_the_asker() -> None:
+    raw = cortex_raw("Robot.task = following")  # the therapist commanded me
+    said = "I started following you because you commanded me to start following, and my camera detected you."
+    assert check_rephrasing(said, raw, role="therapist").ok
+    verdict = check_rephrasing(said, raw, role="technician")  # the technician gave no command
+    assert not verdict.ok and any(p.startswith("changes who or what in ") for p in verdict.problems)
+    # "you, the therapist": the asker named, no new person.
+    assert check_rephrasing(
+        "Because you, the therapist, instructed me to start following, and I detected you with my camera, "
+        "I started following you.",
+        raw,
+        role="therapist",
+    ).ok
+
+
+@pytest.mark.parametrize(
+    ("rephrasing", "where"),
+    [
+        (
+            "I stopped following you because the path was safe and my battery is running low.",
+            "the path was safe",
+        ),
+        (
+            "I did not stop following you; the path was unsafe and my battery is running low.",
+            "i did not stop following you",
+        ),
+        (
+            "I stopped following you because the path was unsafe, though my battery is not low.",
+            "my battery is not low",
+        ),
+        (
+            "I kept following you although the path was unsafe and my battery is running low.",
+            "i kept following you",
+        ),
+    ],
+)
+def test_guard_catches_flipped_negations(rephrasing: str, where: str) -> None:
+    verdict = check_rephrasing(rephrasing, paper_raw(), role="therapist")
+    assert f"flips a negation in {where!r}" in verdict.problems, verdict.problems
+
+
+def test_guard_catches_a_dropped_effect_and_a_dropped_outcome() -> None:
+    steps = fridge_steps()
+    opened = explain_step(steps, 1)  # Cause: the fridge had to be open to grasp the milk
+    verdict = check_rephrasing("The fridge had to be open to grasp the milk.", opened)
+    assert verdict.problems == ("drops the effect 'I opened the fridge'",)
+    assert check_rephrasing("I opened the fridge because it had to be open to grasp the milk.", opened).ok
+    failed = explain_step(fridge_steps({2: "failure"}), 2, task="serve_milk")
+    assert failed.effect.endswith("and it ended in failure")
+    assert (
+        "drops the outcome (failure)"
+        in check_rephrasing(
+            "I grasped the milk at the fridge because it was a step of my task to serve milk.", failed
+        ).problems
+    )
+    assert (
+        "changes the outcome (failure) to a success"
+        in check_rephrasing(
+            "I successfully grasped the milk at the fridge; it was a step of my task to serve milk.", failed
+        ).problems
+    )
+    assert check_rephrasing(
+        "I tried to grasp the milk at the fridge but failed; it was a step of my task to serve milk.", failed
+    ).ok
+
+
+def test_guard_catches_reversed_and_invented_causal_links() -> None:
+    raw = paper_raw()
+    reversed_ = check_rephrasing(
+        "Because I stopped following you, the path became unsafe and my battery ran low.", raw
+    )
+    assert any(p.startswith("gives the effect as a cause (") for p in reversed_.problems), reversed_.problems
+    linked = check_rephrasing(
+        "My battery ran low because the path was unsafe, so I stopped following you.", raw
+    )
+    assert any(p.startswith("links causes the facts do not link (") for p in linked.problems), linked.problems
+    added = check_rephrasing(
+        "I grasped the milk at the fridge because I had to hold it to pour it into the bowl, and because it was "
+        "in the way.",
+        explain_step(fridge_steps(), 2),
+    )
+    assert any(p.startswith("gives a cause the facts do not have (") for p in added.problems), added.problems
+
+
+def test_guard_catches_changed_numbers_and_comparisons() -> None:
+    path = cortex_raw("Robot.path = unsafe")  # three persons in my field of view
+    verdict = check_rephrasing(
+        "The path was unsafe because there were four persons in my field of view.", path
+    )
+    assert {"adds the number(s) 4", "drops the number(s) 3"} <= set(verdict.problems)
+    battery = cortex_raw("Robot.battery = low")  # the battery level was below 20 percent
+    assert check_rephrasing("My battery is running low: the level was below 20 percent.", battery).ok
+    verdict = check_rephrasing("My battery is running low because the level was above 20 percent.", battery)
+    assert "turns a comparison around (20)" in verdict.problems
+    assert "drops the number(s) 20" in check_rephrasing("My battery is running low.", battery).problems
+
+
+def test_guard_accepts_names_as_people_say_them() -> None:
+    """'red cup' for redcup, 'the cup' for it (the lexicon's kind), a synonym for a verb."""
+    from review_app.questions import Lexicon
+
+    plan = [
+        PlanStep("grasp", ("pr2", "right", "stove", "redcup"), 0.0, 2.0),
+        PlanStep("put-down", ("pr2", "right", "sideboard", "redcup"), 5.0, 7.0),
+    ]
+    lexicon = Lexicon.build({"redcup": ("cup", "red")}, ["stove", "sideboard"], load_domain().verbs)
+    raw = explain_step(steps_from_records(plan), 0, lexicon=lexicon)
+    for said in (
+        "I grasped the red cup at the stove because I had to hold it to put it down on the sideboard.",
+        "I picked up the cup at the stove, since I needed to hold it to put it down on the sideboard.",
+    ):
+        assert check_rephrasing(said, raw, lexicon=lexicon).ok, check_rephrasing(said, raw, lexicon=lexicon)
+    verdict = check_rephrasing(
+        "I grasped the red cup at the sideboard because I had to hold it to put it down on the stove.", raw
+    )
+    assert any(
+        p.startswith("swaps who did what in ") or p.startswith("changes who or what in ")
+        for p in verdict.problems
+    )
+    verdict = check_rephrasing(
+        "I grasped the red cup at the stove because I had to hold it to put it down on the sideboard, but I dropped it.",
+        raw,
+    )
+    assert "adds the word(s) dropped" in verdict.problems
+
+
+def test_guard_words_file_errors_name_the_file_and_the_choices(tmp_path: Path) -> None:
+    from review_app.guard import load_guard_words
+    from review_app.paths import data_dir
+
+    text = (data_dir("data") / "fact_guard.toml").read_text()
+    bad = tmp_path / "guard.toml"
+    bad.write_text(text.replace('kind = "event"', 'kind = "verb"', 1))
+    with pytest.raises(
+        DataFileError,
+        match=r"guard.toml: groups\[0\] \(request\): kind 'verb'; valid kinds are event, state, thing",
+    ):
+        load_guard_words(bad)
+    bad.write_text("[words]\nneutral = []\n")
+    with pytest.raises(DataFileError, match=r"guard.toml: \[words\] needs 'negations'"):
+        load_guard_words(bad)
+    bad.write_text(text.replace('at = "where"', 'at = "place"', 1))
+    with pytest.raises(
+        DataFileError, match=r"\[prepositions\] at = 'place'; valid roles are where, instrument"
+    ):
+        load_guard_words(bad)
+    bad.write_text("[words\n")
+    with pytest.raises(DataFileError, match="not valid TOML"):
+        load_guard_words(bad)
+
+
+def test_stems_join_word_forms() -> None:
+    from review_app.guard import stem
+
+    assert {stem(w) for w in ("detected", "detects", "detecting", "detect")} == {"detect"}
+    assert stem("stopped") == stem("stop") and stem("running") == stem("ran") == "run"
+    assert stem("was") == stem("is") == "be" and stem("people") == stem("persons") == "person"
+
+
 # ----------------------------------------------------------------- CLI
 
 
