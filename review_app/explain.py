@@ -687,6 +687,46 @@ class Refinement:
     text: str
     refined_by: str
     attempts: tuple[tuple[str, GuardResult], ...]
+    #: What the user should know: the question was cut to fit the model, or did not fit at all.
+    notes: tuple[str, ...] = ()
+
+
+def _fit_question(raw: RawExplanation, question: str, role: str, refiner: Refiner) -> tuple[str, str] | None:
+    """The question as the model can read it, and a note when it had to be cut.
+
+    A refiner with ``fits(system, prompt)`` (the local model) is asked whether
+    the longer (strict) prompt leaves room for an answer; the question is cut
+    at a word boundary, keeping its start, until it does. None when not even
+    the explanation without the question fits.
+    """
+    fits = getattr(refiner, "fits", None)
+    if not callable(fits):
+        return question, ""
+
+    def ok(q: str) -> bool:
+        return bool(fits(*build_prompt(raw, question=q, role=role, strict=True)))
+
+    if ok(question):
+        return question, ""
+    if not ok(""):
+        return None
+    lo, hi = 0, len(question)
+    while lo < hi:  # the longest start of the question that fits
+        mid = (lo + hi + 1) // 2
+        if ok(question[:mid] + " [...]"):
+            lo = mid
+        else:
+            hi = mid - 1
+    kept = question[:lo]
+    if " " in kept.strip() and lo < len(question) and not question[lo].isspace():
+        kept = kept.rsplit(" ", 1)[0]
+    kept = kept.rstrip()
+    limit = getattr(refiner, "context_tokens", None)
+    room = f" (its context holds {limit} tokens)" if limit else ""
+    return kept + " [...]", (
+        f"the question is {len(question)} characters long; the language model read only its first "
+        f"{len(kept)}{room}"
+    )
 
 
 def refine(
@@ -698,17 +738,39 @@ def refine(
     name: str,
     lexicon: Lexicon | None = None,
 ) -> Refinement:
-    """Rephrase with ``refiner``; keep it only if the fact guard passes (one retry, stricter)."""
+    """Rephrase with ``refiner``; keep it only if the fact guard passes (one retry, stricter).
+
+    A question too long for the model's context is cut (with a note); when
+    even the explanation does not fit, or the model refuses the prompt as too
+    long, the answer is the template's, with a note saying why.
+    """
+    from .llm import PromptTooLongError
+
+    fitted = _fit_question(raw, question, role, refiner)
+    if fitted is None:
+        why = "the explanation is too long for the language model's context, so I answered from my template"
+        return Refinement(template_answer(raw, role=role), "template (too long for the model)", (), (why,))
+    asked, note = fitted
+    notes = (note,) if note else ()
     attempts: list[tuple[str, GuardResult]] = []
     for strict in (False, True):
-        system, prompt = build_prompt(raw, question=question, role=role, strict=strict)
-        text = tidy(refiner(system, prompt))
+        system, prompt = build_prompt(raw, question=asked, role=role, strict=strict)
+        try:
+            reply = refiner(system, prompt)
+        except PromptTooLongError as exc:
+            return Refinement(
+                template_answer(raw, role=role),
+                "template (too long for the model)",
+                tuple(attempts),
+                (*notes, f"{exc}; I answered from my template"),
+            )
+        text = tidy(reply)
         verdict = check_rephrasing(text, raw, question=question, lexicon=lexicon, role=role)
         attempts.append((text, verdict))
         if verdict.ok:
-            return Refinement(text, f"llm:{name}", tuple(attempts))
+            return Refinement(text, f"llm:{name}", tuple(attempts), notes)
     why = "; ".join(attempts[-1][1].problems)
-    return Refinement(raw.text, f"raw (fact guard rejected: {why})", tuple(attempts))
+    return Refinement(raw.text, f"raw (fact guard rejected: {why})", tuple(attempts), notes)
 
 
 # ---------------------------------------------------------------------------
@@ -1004,6 +1066,7 @@ def ask(
             raw, question=question, role=parsed.role, refiner=loaded[0], name=loaded[1], lexicon=ctx.lexicon
         )
         text, refined_by = result.text, result.refined_by
+        notes += result.notes
         if result.refined_by.startswith("raw"):
             text = f"{raw.text} (I could not rephrase this without changing the facts, so these are the recorded facts.)"
     return Answer(

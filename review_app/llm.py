@@ -25,6 +25,7 @@ __all__ = [
     "Generation",
     "LLMUnavailableError",
     "LlamaRefiner",
+    "PromptTooLongError",
     "default_model_path",
     "default_threads",
     "llama_available",
@@ -35,6 +36,15 @@ __all__ = [
 
 class LLMUnavailableError(ReviewAppError):
     """llama-cpp-python or the model file is missing."""
+
+
+class PromptTooLongError(ReviewAppError):
+    """The prompt and the answer do not fit the model's context window."""
+
+
+#: Tokens a chat template adds around the system and user messages (role markers, the assistant
+#: header); SmolLM2's ChatML adds 11, Llama 3's about 20. A margin, so the estimate errs long.
+CHAT_TEMPLATE_TOKENS = 32
 
 
 def llama_available() -> bool:
@@ -122,6 +132,8 @@ class LlamaRefiner:
         self.path = path
         self.name = path.stem
         self.max_tokens = max_tokens
+        #: The context window in tokens: prompt and answer together.
+        self.context_tokens = n_ctx
         self.last = Generation()
         threads = n_threads or default_threads()
         try:
@@ -139,24 +151,49 @@ class LlamaRefiner:
         if llm is not None:
             llm.close()
 
+    def prompt_tokens(self, system: str, prompt: str) -> int:
+        """Tokens the chat prompt takes in the context (an estimate that errs long)."""
+        if self._llm is None:
+            raise LLMUnavailableError(f"{self.path}: the model was closed")
+        n = len(self._llm.tokenize((system + "\n" + prompt).encode(), add_bos=True, special=True))
+        return n + CHAT_TEMPLATE_TOKENS
+
+    def fits(self, system: str, prompt: str) -> bool:
+        """Whether the prompt leaves room in the context for an answer of ``max_tokens``."""
+        return self.prompt_tokens(system, prompt) + self.max_tokens <= self.context_tokens
+
+    def _too_long(self, n: int) -> PromptTooLongError:
+        return PromptTooLongError(
+            f"{self.name}: the prompt takes about {n} tokens and the answer up to {self.max_tokens}, but the "
+            f"model's context holds {self.context_tokens}; ask a shorter question (or use --llm none)"
+        )
+
     def __call__(self, system: str, prompt: str) -> str:
         if self._llm is None:
             raise LLMUnavailableError(f"{self.path}: the model was closed")
+        n = self.prompt_tokens(system, prompt)
+        if n + self.max_tokens > self.context_tokens:
+            raise self._too_long(n)
         t0 = time.perf_counter()
         first = 0.0
         pieces: list[str] = []
-        for chunk in self._llm.create_chat_completion(
-            messages=[{"role": "system", "content": system}, {"role": "user", "content": prompt}],
-            max_tokens=self.max_tokens,
-            temperature=0.0,
-            top_k=1,
-            seed=0,
-            stream=True,
-        ):
-            text = chunk["choices"][0]["delta"].get("content") or ""
-            if text:
-                first = first or time.perf_counter() - t0
-                pieces.append(text)
+        try:
+            for chunk in self._llm.create_chat_completion(
+                messages=[{"role": "system", "content": system}, {"role": "user", "content": prompt}],
+                max_tokens=self.max_tokens,
+                temperature=0.0,
+                top_k=1,
+                seed=0,
+                stream=True,
+            ):
+                text = chunk["choices"][0]["delta"].get("content") or ""
+                if text:
+                    first = first or time.perf_counter() - t0
+                    pieces.append(text)
+        except ValueError as exc:  # llama.cpp's own check, should the estimate be short
+            if "context window" in str(exc):
+                raise self._too_long(n) from exc
+            raise
         seconds = time.perf_counter() - t0
         reply = "".join(pieces)
         self.last = Generation(
