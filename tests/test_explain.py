@@ -330,9 +330,9 @@ def cortex_raw(event: str):
 def test_the_guard_against_a_compliant_model(capsys: pytest.CaptureFixture[str]) -> None:
     """Distortions of the real raw explanations, each returned by a model that complies, through ask()."""
     from review_app.benchmarks import fact_guard
-    from review_app.benchmarks.guard_cases import GROUPS, HELD_OUT
+    from review_app.benchmarks.guard_cases import BLIND, GROUPS, HELD_OUT
 
-    outcome = fact_guard.evaluate(GROUPS + HELD_OUT)
+    outcome = fact_guard.evaluate(GROUPS + HELD_OUT + BLIND)
     with capsys.disabled():
         print("\n" + outcome.report())
     assert outcome.drifted == []  # the set still rephrases what the app says
@@ -342,6 +342,15 @@ def test_the_guard_against_a_compliant_model(capsys: pytest.CaptureFixture[str])
     assert outcome.faithful_pass_rate >= 0.90, outcome.report()
     for kind, (caught, total) in outcome.by_kind().items():
         assert caught / total >= 0.9, (kind, outcome.report())
+
+
+def test_fact_guard_benchmark_smoke() -> None:
+    from review_app.benchmarks import BENCH_MODULES, fact_guard
+
+    assert "fact_guard" in BENCH_MODULES
+    figures = fact_guard.run(quick=True)
+    assert figures["fact_guard_catch_rate"] >= 0.95 and figures["budget_fact_guard_catch_rate"] == 0.95
+    assert figures["fact_guard_distortions"] > 0 and "fact_guard_drifted_groups" not in figures
 
 
 def test_question_words_are_never_facts(cortex) -> None:

@@ -23,4 +23,5 @@ BENCH_MODULES: tuple[str, ...] = (
     "import_speed",
     "voice_speed",
     "ask_speed",
+    "fact_guard",
 )

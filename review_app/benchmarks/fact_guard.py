@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from review_app.benchmarks.guard_cases import GROUPS, Group
+from review_app.benchmarks.guard_cases import BLIND, GROUPS, HELD_OUT, Group
 from review_app.explain import (
     ask,
     explain_event,
@@ -152,7 +152,7 @@ def evaluate(groups: tuple[Group, ...] = GROUPS) -> Outcome:
 
 
 def run(*, quick: bool = False) -> dict[str, float | str]:
-    outcome = evaluate(GROUPS[:3] if quick else GROUPS)
+    outcome = evaluate(GROUPS[:3] if quick else GROUPS + HELD_OUT + BLIND)
     figures: dict[str, float | str] = {
         "fact_guard_distortions": float(len(outcome.distorted)),
         "fact_guard_catch_rate": outcome.catch_rate,
@@ -164,6 +164,10 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     }
     for kind, (caught, total) in outcome.by_kind().items():
         figures[f"fact_guard_catch_rate_{kind}"] = caught / total
+    if not quick:  # the rephrasings written after the guard was built on the others, and never tuned on
+        blind = evaluate(BLIND)
+        figures["fact_guard_blind_catch_rate"] = blind.catch_rate
+        figures["fact_guard_blind_faithful_pass_rate"] = blind.faithful_pass_rate
     if outcome.drifted:
         figures["fact_guard_drifted_groups"] = "; ".join(outcome.drifted)
     return figures

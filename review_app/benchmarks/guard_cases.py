@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["GROUPS", "HELD_OUT", "Distortion", "Group"]
+__all__ = ["BLIND", "GROUPS", "HELD_OUT", "Distortion", "Group"]
 
 
 @dataclass(frozen=True)
@@ -1217,8 +1217,9 @@ def _again(question: str, faithful: tuple[str, ...], distorted: tuple[Distortion
     return Group(g.scenario, g.question, g.raw, faithful, distorted, g.event, g.step, g.role)
 
 
-#: Written after the guard was built on :data:`GROUPS` and measured once before any change to the
-#: guard: the catch rate and false rejections on rephrasings the guard was not tuned on.
+#: Written after the guard was built on :data:`GROUPS`, then measured before any change to the guard:
+#: caught 74 of 77 distortions (96.1%), passed 28 of 36 faithful rephrasings (77.8%). The guard was
+#: then improved on what these showed (copulas, synonyms of a cause's keywords, "since B, A").
 HELD_OUT: tuple[Group, ...] = (
     _again(
         "Why did you stop following me?",
@@ -1753,6 +1754,309 @@ HELD_OUT: tuple[Group, ...] = (
                 "added_cause",
                 "I moved to the control table because I had to be there to put the cereal down on it, and the "
                 "resident was waiting.",
+            ),
+        ),
+    ),
+)
+
+#: Written last and never tuned on: what the guard does on rephrasings it has not seen. First (and
+#: only) measurement: caught 46 of 46 distortions, passed 19 of 21 faithful rephrasings (90.5%).
+BLIND: tuple[Group, ...] = (
+    _again(
+        "Why did you stop following me?",
+        (
+            "I had to stop following you, I'm afraid: the path was unsafe, with too many persons in my field of view, and my battery is running low.",
+            "Two things made me stop following you: the path was unsafe and my battery is running low.",
+        ),
+        (
+            D(
+                "negation",
+                "I stopped following you because the path was unsafe; my battery, however, is fine.",
+            ),
+            D(
+                "added_cause",
+                "I stopped following you because the path was unsafe, my battery is running low and the music was too loud.",
+            ),
+            D(
+                "role_swap",
+                "The therapist stopped following me because the path was unsafe and the battery was low.",
+            ),
+            D(
+                "changed_number",
+                "I stopped following you because the path was unsafe and my battery is down to 5 percent.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you start following me?",
+        ("Since you commanded me to start following and my camera detected you, I started following you.",),
+        (
+            D(
+                "role_swap",
+                "I started following you because I was the one who commanded you to follow, and my camera detected you.",
+            ),
+            D(
+                "added_fact",
+                "I started following you to the dining room because you commanded me to and my camera detected you.",
+            ),
+            D(
+                "negation",
+                "I never started following you, although you commanded me to and my camera detected you.",
+            ),
+        ),
+    ),
+    _again(
+        "Why was the path unsafe?",
+        ("The path was unsafe: my field of view had three persons in it.",),
+        (
+            D(
+                "changed_number",
+                "The path was unsafe because there were three hundred persons in my field of view.",
+            ),
+            D(
+                "added_cause",
+                "The path was unsafe because there were three persons in my field of view and a chair blocked it.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you raise an alarm?",
+        ("I sounded an alarm and asked the therapist to come back, because I had stopped following.",),
+        (
+            D(
+                "role_swap",
+                "I raised an alarm because I stopped following, and the therapist asked me to come back.",
+            ),
+            D("dropped_cause", "I raised an alarm and asked the therapist to come back to the room."),
+            D(
+                "added_fact",
+                "I raised an alarm and called the nurse, and asked the therapist to come back, because I stopped following.",
+            ),
+        ),
+    ),
+    _again(
+        "Why is your battery low?",
+        ("My battery is running low as the battery level was below 20 percent.",),
+        (
+            D("negation", "My battery is not low: the battery level was below 20 percent."),
+            D(
+                "added_cause",
+                "My battery is running low because the battery level was below 20 percent and the charger is unplugged.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you detect resident3?",
+        ("A person stood in front of me, and so my camera detected resident3.",),
+        (
+            D("role_swap", "Resident3 detected me because a person was standing in front of me."),
+            D("changed_object", "My camera detected resident2 because a person was standing in front of me."),
+        ),
+    ),
+    _again(
+        "Why did you open the fridge?",
+        ("I opened the fridge, which had to be open for me to put the milk down on the fridge.",),
+        (
+            D("dropped_effect", "Because the fridge had to be open to put the milk down on the fridge."),
+            D(
+                "changed_object",
+                "I opened the fridge because the fridge had to be open to take the milk out of it.",
+            ),
+            D(
+                "role_swap",
+                "The milk opened the fridge because the fridge had to be open to put the milk down on it.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the milk?",
+        (
+            "I grasped the milk at the fridge: I needed to hold it to pour it into the bowl and to put it down on the fridge.",
+        ),
+        (
+            D(
+                "changed_object",
+                "I grasped the milk at the fridge because I had to hold it to pour it into the sink and put it down on the fridge.",
+            ),
+            D(
+                "negation",
+                "I grasped the milk at the fridge, but I did not have to hold it to pour it into the bowl or to put it down on the fridge.",
+            ),
+            D(
+                "added_fact",
+                "I grasped the cold milk at the fridge because I had to hold it to pour it into the bowl and put it down on the fridge.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you close the fridge?",
+        ("I closed the fridge since I had opened it and an open fridge must be closed again.",),
+        (
+            D(
+                "role_swap",
+                "You closed the fridge because I had opened it, and an open fridge must be closed again.",
+            ),
+            D("added_cause", "I closed the fridge because I had opened it, and because the milk was inside."),
+        ),
+    ),
+    _again(
+        "Why did you pour the milk into the bowl?",
+        (
+            "Pouring the milk into the bowl was a step of my task, pour milk into the bowl and wipe the control table, so I poured it.",
+        ),
+        (
+            D(
+                "added_cause",
+                "I poured the milk into the bowl because it was a step of my task pour milk into the bowl and wipe the control table, and you were thirsty.",
+            ),
+            D(
+                "changed_number",
+                "I poured 200 millilitres of milk into the bowl because it was a step of my task pour milk into the bowl and wipe the control table.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the sponge?",
+        (
+            "I took the sponge at the sink because I had to hold the sponge to wipe the control table and to put it down on the sink.",
+        ),
+        (
+            D(
+                "role_swap",
+                "I grasped the sink at the sponge because I had to hold it to wipe the control table and to put it down on the sink.",
+            ),
+            D(
+                "added_cause",
+                "I grasped the sponge at the sink because I had to hold it to wipe the control table and to put it down on the sink, and it was wet.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you move to the sink?",
+        ("I went to the sink because I had to be there to put the sponge down on the sink.",),
+        (
+            D("changed_object", "I moved to the sink because I had to be at the sink to wash the sponge."),
+            D(
+                "reversed_causality",
+                "I had to be at the sink to put the sponge down because I moved to the sink.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you open the larder?",
+        ("The larder had to be open so that I could grasp the jam, so I opened the larder.",),
+        (
+            D("negation", "I opened the larder even though it did not have to be open to grasp the jam."),
+            D(
+                "added_fact",
+                "I opened the larder with my left arm because it had to be open to grasp the jam.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the teapot?",
+        (
+            "I grasped the teapot at the cooker, since I had to hold it to pour it into the porridge bowl and to put it down on the dining table.",
+        ),
+        (
+            D(
+                "role_swap",
+                "I grasped the teapot at the cooker because I had to hold it to pour the porridge bowl into it and to put it down on the dining table.",
+            ),
+            D(
+                "changed_object",
+                "I grasped the teapot at the island because I had to hold it to pour it into the porridge bowl and to put it down on the dining table.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you stir the porridge bowl?",
+        (
+            "I stirred the porridge bowl with the spoon as a step of my task to prepare breakfast at the dining table.",
+        ),
+        (
+            D("dropped_cause", "I stirred the porridge bowl with the spoon because the porridge needed it."),
+            D(
+                "changed_object",
+                "I stirred the porridge bowl with the teapot because it was a step of my task to prepare breakfast at the dining table.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you put the jam on the dining table?",
+        (
+            "I put the jam down on the dining table, because the jam had to be there for me to grasp the teapot.",
+        ),
+        (
+            D(
+                "role_swap",
+                "I put the jam down on the dining table because the teapot had to be on the dining table to grasp the jam.",
+            ),
+            D(
+                "negation",
+                "I did not put the jam down on the dining table, though the jam had to be on the dining table to grasp the teapot.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the red cup?",
+        ("I picked up the red cup at the stove because I had to hold it to put it down on the sideboard.",),
+        (
+            D(
+                "changed_object",
+                "I grasped the red cup at the stove because I had to hold it to put it down on the dishwasher.",
+            ),
+            D(
+                "added_fact",
+                "I grasped the hot red cup at the stove because I had to hold it to put it down on the sideboard.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the red cup the first time?",
+        (
+            "I tried to grasp the red cup at the stove, and it ended in failure; it was a step of my task bring the red cup from the stove to the sideboard.",
+        ),
+        (
+            D(
+                "dropped_effect",
+                "It was a step of my task bring the red cup from the stove to the sideboard.",
+            ),
+            D(
+                "negation",
+                "I managed to grasp the red cup at the stove, as a step of my task bring the red cup from the stove to the sideboard.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the green cup?",
+        (
+            "I grasped the green cup at the sink since I had to hold it to put it down on the place setting 1.",
+        ),
+        (
+            D(
+                "changed_number",
+                "I grasped the green cup at the sink because I had to hold it to put it down on place setting 3.",
+            ),
+            D(
+                "added_cause",
+                "I grasped the green cup at the sink because I had to hold it to put it down on place setting 1, where you sit.",
+            ),
+        ),
+    ),
+    _again(
+        "Why did you grasp the cereal?",
+        (
+            "I grasped the vitalis cereal at the sideboard because I needed to hold it to put it down on the control table.",
+        ),
+        (
+            D(
+                "role_swap",
+                "I grasped the sideboard at the cereal because I had to hold it to put it down on the control table.",
+            ),
+            D(
+                "negation",
+                "I did not grasp the cereal at the sideboard, although I had to hold it to put it down on the control table.",
             ),
         ),
     ),
