@@ -13,9 +13,13 @@ markdown or HTML here.
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import gc
 import socket
 import threading
 import time
+import warnings
+from collections import OrderedDict, deque
 from dataclasses import dataclass, field
 from datetime import datetime
 from zoneinfo import ZoneInfo
@@ -48,6 +52,11 @@ NO_SEGMENTS = "(no segments)"
 #: Answer styles of the ask box: template facts, or rephrased by the bundled local LLM.
 ASK_STYLES = ("as the facts say", "rephrased by the local LLM")
 FPS = 30.0
+#: While seeks stream in, the plot's playhead and the segment under the playhead are redrawn
+#: at most this often (seconds); the last seek's are always drawn.
+REFRESH_S = 0.2
+#: Narrations kept for reuse by every tab (the default query is the same for all).
+NARRATION_CACHE = 8
 
 
 def _rgb(color: str) -> tuple[int, int, int]:
@@ -104,9 +113,68 @@ def start_error_page(host: str, port: int, title: str, message: str) -> viser.Vi
     return server
 
 
+def _segment_label(k: int, seg, t_start: float) -> str:
+    text = seg.text if len(seg.text) <= 70 else seg.text[:69] + "…"
+    return f"{k + 1}. {seg.t_start - t_start:.1f} s · {text}"
+
+
+@dataclass(frozen=True)
+class Narrated:
+    """One query's narration, shared read-only by every tab that shows it."""
+
+    segments: tuple
+    #: The segment dropdown's options.
+    labels: tuple[str, ...]
+    #: Each segment's start as the narration panel shows it, its text escaped for markdown,
+    #: and its line in the panel when it is neither current nor chosen.
+    whens: tuple[str, ...]
+    texts_md: tuple[str, ...]
+    lines: tuple[str, ...]
+    #: Spans under which the playhead counts as inside a segment (epoch s).
+    starts: np.ndarray
+    ends: np.ndarray
+    status: str
+
+    @classmethod
+    def of(cls, segments, levels: tuple[int, int, int], t_start: float) -> Narrated:
+        starts = np.array([seg.t_start for seg in segments], dtype=float)
+        ends = np.array([max(seg.t_stop, seg.t_start + 0.05) for seg in segments], dtype=float)
+        starts.setflags(write=False)
+        ends.setflags(write=False)
+        whens = tuple(f"{seg.t_start - t_start:6.1f} s" for seg in segments)
+        texts_md = tuple(md(seg.text) for seg in segments)
+        return cls(
+            segments=tuple(segments),
+            labels=tuple(_segment_label(k, seg, t_start) for k, seg in enumerate(segments)),
+            whens=whens,
+            texts_md=texts_md,
+            lines=tuple(f"- `{when}` {text}" for when, text in zip(whens, texts_md, strict=True)),
+            starts=starts,
+            ends=ends,
+            status=f"E={levels[0]} A={levels[1]} S={levels[2]} · {len(segments)} segments",
+        )
+
+
+_NOTHING_NARRATED = Narrated((), (), (), (), (), np.zeros(0), np.zeros(0), "")
+
+
+def _give_back_freed_memory() -> None:
+    """Collect cycles, then hand freed heap pages back to the OS (glibc; a no-op elsewhere)."""
+    gc.collect()
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL(None).malloc_trim(0)
+
+
 @dataclass
 class ReviewApp:
-    """The server side: one episode, its replay data, and the sessions."""
+    """The server side: one episode, its replay data, and the sessions.
+
+    What every tab shows alike is held once here and shared read-only: the
+    replay (episode arrays, paths, speeds) and the narrations of recent
+    queries. A tab's own state lives in its :class:`Session`, which is
+    closed and dropped when the tab disconnects, also when it leaves while
+    its session is still being built.
+    """
 
     server: viser.ViserServer
     replay: Replay
@@ -116,6 +184,10 @@ class ReviewApp:
     timezone: str = "UTC"
     sessions: dict[int, Session] = field(default_factory=dict)
     _stop: threading.Event = field(default_factory=threading.Event)
+    _sessions_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+    _narrated: OrderedDict[tuple, Narrated] = field(default_factory=OrderedDict, repr=False)
+    _narrate_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+    _collect_timer: threading.Timer | None = field(default=None, repr=False)
 
     def start(self) -> None:
         """Draw the shared scene, accept clients, and run playback."""
@@ -138,19 +210,93 @@ class ReviewApp:
             thickness=2.0,
             thickness_units="screen",
         )
+        # A tab that reloads while its session is still being built gets a few of that build's
+        # messages queued to its closed connection (the session is closed as soon as its build
+        # sees the client gone); viser warns about each such connection, which is expected here.
+        warnings.filterwarnings("ignore", r"Queued a \w+ on a closed connection", UserWarning, "viser")
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
         threading.Thread(target=self._playback_loop, name="review-app-playback", daemon=True).start()
 
     def stop(self) -> None:
         self._stop.set()
+        for session in list(self.sessions.values()):
+            session.close()
+        self.sessions.clear()
         self.server.stop()
 
-    def _disconnect(self, client: viser.ClientHandle) -> None:
-        self.sessions.pop(client.client_id, None)
-
     def _connect(self, client: viser.ClientHandle) -> None:
-        self.sessions[client.client_id] = Session(self, client)
+        # viser runs this on a worker thread, and the tab may leave (a reload does) before its
+        # session is built: viser forgets the client before it calls _disconnect, so a session
+        # is kept only if its client is still connected once built, checked under the same lock
+        # that _disconnect takes.
+        try:
+            session = Session(self, client)
+        except Exception:
+            if self.departed(client.client_id):
+                return  # what failed was the build writing to a tab that had already gone
+            raise
+        with self._sessions_lock:
+            kept = not self.departed(client.client_id)
+            if kept:
+                self.sessions[client.client_id] = session
+        if not kept:
+            session.close()
+            self._collect_soon()
+
+    def _disconnect(self, client: viser.ClientHandle) -> None:
+        with self._sessions_lock:
+            session = self.sessions.pop(client.client_id, None)
+        if session is not None:
+            session.close()
+            self._collect_soon()
+
+    def departed(self, client_id: int) -> bool:
+        """Whether this client has left (its session, if any, is being or has been closed)."""
+        return client_id not in self.server.get_clients()
+
+    def _collect_soon(self) -> None:
+        """Give a closed session's memory back a second from now (once for a burst of disconnects)."""
+        with self._sessions_lock:
+            if self._collect_timer is not None or self._stop.is_set():
+                return
+            self._collect_timer = threading.Timer(1.0, self._collect)
+            self._collect_timer.daemon = True
+            self._collect_timer.start()
+
+    def _collect(self) -> None:
+        with self._sessions_lock:
+            self._collect_timer = None
+        _give_back_freed_memory()
+
+    def narrated(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> Narrated:
+        """The narration of ``query``, computed once and shared by every tab that asks for it.
+
+        Raises:
+            ReviewAppError: the narrator's error (not kept, so a retry narrates again).
+        """
+        assert self.narration is not None
+        with self._narrate_lock:
+            hit = self._narrated.get(query)
+            if hit is not None:
+                self._narrated.move_to_end(query)
+                return hit
+            t_from, t_to, objects, levels = query
+            narrated = Narrated.of(
+                self.narration.narrate(t_from, t_to, objects, levels), levels, self.replay.t_start
+            )
+            self._narrated[query] = narrated
+            while len(self._narrated) > NARRATION_CACHE:
+                self._narrated.popitem(last=False)
+            return narrated
+
+    def _tick(self, dt: float) -> None:
+        # A function of its own, so that no loop variable outlives the tick and keeps a closed
+        # session alive.
+        for session in list(self.sessions.values()):
+            if session.playing:
+                session.advance(dt)
+            session.refresh_pending()
 
     def _playback_loop(self) -> None:
         """Advance every playing session at FPS frames a second, on a fixed schedule."""
@@ -159,9 +305,7 @@ class ReviewApp:
         while not self._stop.is_set():
             now = time.perf_counter()
             dt, last = now - last, now
-            for session in list(self.sessions.values()):
-                if session.playing:
-                    session.advance(dt)
+            self._tick(dt)
             next_frame = max(next_frame + period, time.perf_counter())
             time.sleep(max(0.0, next_frame - time.perf_counter()))
 
@@ -213,10 +357,12 @@ class Session:
         self.t = self.replay.t_start
         self.playing = False
         self.speed = 1.0
-        self.segments: list = []
+        #: The segments on show (shared read-only with other tabs showing the same query).
+        self.segments: tuple = ()
         self.chosen: int | None = None
         self.current: int | None = None
-        self._last_plot = 0.0
+        #: Set when the tab has disconnected: nothing more is drawn or sent.
+        self.closed = False
         #: Frames drawn (seeks), for the playback-rate benchmark.
         self.frames_drawn = 0
         #: The query the shown narration answers (None before the first).
@@ -233,10 +379,49 @@ class Session:
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         self._updating_dropdown = False
         self._lock = threading.RLock()
-        self._build_scene()
-        self._build_gui()
-        self.renarrate()
+        #: The shared narration on show (segments, labels, escaped texts, spans).
+        self._narrated = _NOTHING_NARRATED
+        self._object_positions_sent: dict[str, np.ndarray] = {}
+        #: Plot playhead and segment under the playhead: when last drawn, and whether a later
+        #: seek still has to draw them.
+        self._last_refresh = 0.0
+        self._refresh_due = False
+        #: Seeks from the page, coalesced: only the newest is drawn (see request_seek).
+        self._pending_lock = threading.Lock()
+        self._pending_t: float | None = None
+        self._pending_delta = 0.0
+        self._pending_from_slider = False
+        self._pending_arrivals: list[float] = []
+        self._seeking = False
+        #: Server-side seconds from each seek request's arrival to its poses queued (recent ones).
+        self.seek_latencies_s: deque[float] = deque(maxlen=10_000)
+        # Building takes a while on a long day; stop early if the tab has already left.
+        for stage in (self._build_scene, self._build_gui, self.renarrate):
+            if self.app.departed(client.client_id):
+                return
+            stage()
         self.seek(self.replay.t_start)
+
+    def close(self) -> None:
+        """The tab has gone: stop its work and let go of what only it holds.
+
+        Pending seeks are dropped and nothing more is drawn; a frame or
+        narration in flight finishes first. The GUI and scene handles go with
+        viser's client; the app collects the cycles they form soon after.
+        """
+        with self._pending_lock:
+            self.closed = True
+            self._pending_arrivals = []
+        self.playing = False
+        self._speech_request = ""
+        with self._lock:
+            self._narrated = _NOTHING_NARRATED
+            self.segments = ()
+            self._segment_options = (NO_SEGMENTS,)
+            self.last_answer = None
+            self.spoken = []
+            self._object_positions_sent = {}
+            self.seek_latencies_s.clear()
 
     # ----------------------------------------------------------------- scene
     def _build_scene(self) -> None:
@@ -340,9 +525,9 @@ class Session:
                 self.ask_answer = gui.add_markdown("")
                 self.ask_button.on_click(lambda _: self.ask(self.ask_text.value))
 
-        self.time_slider.on_update(lambda _: self._on_time_slider())
+        self.time_slider.on_update(self._slider_moved)
         self.play_button.on_click(lambda _: self.toggle_play())
-        self.step_buttons.on_click(lambda event: self.step(-1 if "back" in event.target.value else 1))
+        self.step_buttons.on_click(self._step_pressed)
         self.speed_dropdown.on_update(lambda _: self._set_speed(self.speed_dropdown.value))
         for handle in (self.range_slider, self.object_dropdown, self.e_slider, self.a_slider, self.s_slider):
             handle.on_update(lambda _: self.renarrate())
@@ -360,33 +545,101 @@ class Session:
         return "**Events**\n\n| time | kind | event |\n|---:|---|---|\n" + "\n".join(rows)
 
     # -------------------------------------------------------------- timeline
-    def _on_time_slider(self) -> None:
+    async def _slider_moved(self, _event) -> None:
+        # On viser's event loop, as the update arrives: note it; a worker thread draws it.
         value = float(self.time_slider.value)
         if value == self._slider_sent:
             return  # our own update coming back, not the reviewer's
-        t = self.replay.t_start + value
-        if abs(t - self.t) > 1e-6:
-            self.seek(t, from_slider=True)
+        self.request_seek(self.replay.t_start + value, from_slider=True)
+
+    async def _step_pressed(self, event) -> None:
+        self.request_seek(delta=(-1 if "back" in event.target.value else 1) * 0.1 * self.speed)
+
+    def request_seek(self, t: float | None = None, *, delta: float = 0.0, from_slider: bool = False) -> None:
+        """Ask for a seek to ``t`` (epoch s), or by ``delta`` seconds; returns at once.
+
+        Seeks are coalesced per tab: one worker draws the newest pending
+        request, so a fast drag never queues up frames the reviewer has
+        already scrubbed past. A ``delta`` adds to the pending target (or
+        the playhead), so quick step presses all count.
+        """
+        with self._pending_lock:
+            if self.closed:
+                return
+            if t is not None:
+                self._pending_t, self._pending_delta, self._pending_from_slider = t, 0.0, from_slider
+            else:
+                self._pending_delta += delta
+                self._pending_from_slider = False  # a step moves the slider too
+            self._pending_arrivals.append(time.time())
+            if self._seeking:
+                return  # the running worker picks it up
+            self._seeking = True
+        threading.Thread(target=self._draw_pending_seeks, name="review-app-seek", daemon=True).start()
+
+    def _draw_pending_seeks(self) -> None:
+        while True:
+            # Take the pending request only once this tab's lock is ours, so that requests
+            # arriving while another frame or a narration holds it still coalesce into one.
+            with self._lock:
+                with self._pending_lock:
+                    arrivals = self._pending_arrivals
+                    if not arrivals or self.closed:
+                        self._seeking = False
+                        self._pending_arrivals = []
+                        return
+                    t, delta, from_slider = self._pending_t, self._pending_delta, self._pending_from_slider
+                    self._pending_t, self._pending_delta, self._pending_arrivals = None, 0.0, []
+                target = (self.t if t is None else t) + delta
+                if abs(target - self.t) > 1e-6:
+                    self._draw_frame(target, from_slider=from_slider)
+                queued = time.time()
+                self.seek_latencies_s.extend(queued - arrived for arrived in arrivals)
+                self._refresh()
 
     def seek(self, t: float, *, from_slider: bool = False) -> None:
         """Move this tab's playhead to ``t`` (epoch s) and redraw."""
-        r = self.replay
         with self._lock:
-            self.t = min(max(t, r.t_start), r.t_stop)
-            with self.client.atomic():
-                self.robot.show(r.link_poses(self.t))
-                self.frames_drawn += 1
-                for name, position in r.object_positions(self.t).items():
+            self._draw_frame(t, from_slider=from_slider)
+            self._refresh()
+
+    def _draw_frame(self, t: float, *, from_slider: bool) -> None:
+        """Robot, objects, slider and clock at ``t``: one frame, only the poses that changed."""
+        r = self.replay
+        if self.closed:
+            return
+        self.t = min(max(t, r.t_start), r.t_stop)
+        with self.client.atomic():
+            self.robot.show(r.link_poses(self.t))
+            self.frames_drawn += 1
+            for name, position in r.object_positions(self.t).items():
+                sent = self._object_positions_sent.get(name)
+                if sent is None or not np.array_equal(sent, position):
                     self.objects[name].position = position
-                if not from_slider:
-                    self._slider_sent = round(self.t - r.t_start, 2)
-                    self.time_slider.value = self._slider_sent  # type: ignore[misc]  # viser's handles do set values at run time
-                self.clock.content = self._clock_text()
-                self._mark_current()
-            now = time.perf_counter()
-            if not self.playing or now - self._last_plot > 0.25:
-                self._last_plot = now
-                self.plot.data = self._plot_data()
+                    self._object_positions_sent[name] = position
+            if not from_slider:
+                self._slider_sent = round(self.t - r.t_start, 2)
+                self.time_slider.value = self._slider_sent  # type: ignore[misc]  # viser's handles do set values at run time
+            self.clock.content = self._clock_text()
+
+    def _refresh(self) -> None:
+        """Plot playhead and segment under the playhead, at most every REFRESH_S while seeks stream in."""
+        if self.closed:
+            return
+        now = time.perf_counter()
+        if now - self._last_refresh < REFRESH_S:
+            self._refresh_due = True  # the playback loop draws it once REFRESH_S has passed
+            return
+        self._refresh_due = False
+        self._last_refresh = now
+        self.plot.data = self._plot_data()
+        self._mark_current()
+
+    def refresh_pending(self) -> None:
+        """Draw a plot playhead and segment mark that a recent seek left for later (playback loop)."""
+        if self._refresh_due and time.perf_counter() - self._last_refresh >= REFRESH_S:
+            with self._lock:
+                self._refresh()
 
     def advance(self, dt: float) -> None:
         r = self.replay
@@ -449,20 +702,21 @@ class Session:
             self.narration_status.content = "_Narration is unavailable for this episode._"
             return
         started = self.last_narrate_started = time.perf_counter()
-        t_from, t_to, objects, levels = self.query()
+        t_from, t_to, objects, levels = query = self.query()
         try:
-            segments = narration.narrate(t_from, t_to, objects, levels)
-            status = f"E={levels[0]} A={levels[1]} S={levels[2]} · {len(segments)} segments"
+            narrated = self.app.narrated(query)  # shared with every tab showing this query
+            status = narrated.status
         except ReviewAppError as exc:
-            segments, status = [], f"**{md(exc)}**"
-        with self.client.atomic():
-            self.segments = segments
+            narrated, status = _NOTHING_NARRATED, f"**{md(exc)}**"
+        with self._lock, self.client.atomic():
+            if self.closed:
+                return
+            self._narrated = narrated
+            self.segments = narrated.segments
             self.chosen = None
             self.current = None
             self.narration_status.content = status
-            self._segment_options = tuple(self._segment_label(k) for k in range(len(segments))) or (
-                NO_SEGMENTS,
-            )
+            self._segment_options = narrated.labels or (NO_SEGMENTS,)
             self._updating_dropdown = True
             self.segment_dropdown.options = self._segment_options
             self.segment_dropdown.value = self._segment_options[0]  # type: ignore[misc]  # viser's handles do set values at run time
@@ -471,11 +725,6 @@ class Session:
             self._mark_current(force=True)
         self.narrated_query = (t_from, t_to, objects, levels)
         self.last_narrate_s = time.perf_counter() - started
-
-    def _segment_label(self, k: int) -> str:
-        seg = self.segments[k]
-        text = seg.text if len(seg.text) <= 70 else seg.text[:69] + "…"
-        return f"{k + 1}. {seg.t_start - self.replay.t_start:.1f} s · {text}"
 
     def _on_segment_dropdown(self) -> None:
         if self._updating_dropdown or not self.segments:
@@ -503,11 +752,9 @@ class Session:
 
     def segment_under_playhead(self) -> int | None:
         """Index of the last segment whose span holds the playhead, or None."""
-        current = None
-        for k, seg in enumerate(self.segments):
-            if seg.t_start <= self.t <= max(seg.t_stop, seg.t_start + 0.05):
-                current = k
-        return current
+        n = self._narrated
+        inside = np.flatnonzero((n.starts <= self.t) & (self.t <= n.ends))
+        return int(inside[-1]) if inside.size else None
 
     def _mark_current(self, *, force: bool = False) -> None:
         current = self.segment_under_playhead()
@@ -521,15 +768,14 @@ class Session:
             self._show_highlight(current)
 
     def _narration_markdown(self) -> str:
-        lines = []
-        for k, seg in enumerate(self.segments):
-            when = f"{seg.t_start - self.replay.t_start:6.1f} s"
-            if k == self.current:
-                lines.append(f"- ▶ **`{when}` {md(seg.text)}**")
-            elif k == self.chosen:
-                lines.append(f"- ◆ _`{when}` {md(seg.text)}_")
-            else:
-                lines.append(f"- `{when}` {md(seg.text)}")
+        # The shared narration holds every segment's line ready; only the chosen and the
+        # current one are written here.
+        n = self._narrated
+        lines = list(n.lines)
+        if self.chosen is not None and self.chosen < len(lines):
+            lines[self.chosen] = f"- ◆ _`{n.whens[self.chosen]}` {n.texts_md[self.chosen]}_"
+        if self.current is not None and self.current < len(lines):
+            lines[self.current] = f"- ▶ **`{n.whens[self.current]}` {n.texts_md[self.current]}**"
         return "\n".join(lines)
 
     def _show_highlight(self, index: int | None) -> None:
@@ -573,8 +819,8 @@ class Session:
         except ReviewAppError as exc:
             self.audio.content = f"<p>no speech: {html_text(exc)}</p>"
             return
-        if self._speech_request != text:
-            return  # a newer sentence is already on its way
+        if self._speech_request != text or self.closed:
+            return  # a newer sentence is already on its way, or the tab has gone
         self.spoken.append(text)
         self.audio.content = f'<audio autoplay src="{html_text(url)}" data-text="{html_text(text)}"></audio>'
 
@@ -584,7 +830,7 @@ class Session:
         if narration is None:
             raise ReviewAppError("narration is unavailable for this episode")
         t_from, t_to, objects, levels = self.query()
-        return narration.transcript(self.segments, fmt, t_from, t_to, objects, levels)
+        return narration.transcript(list(self.segments), fmt, t_from, t_to, objects, levels)
 
     def export(self, fmt: str) -> None:
         try:

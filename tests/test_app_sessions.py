@@ -1,0 +1,152 @@
+"""The app's tabs over real websockets, without a browser: sessions freed on disconnect, seeks coalesced.
+
+Clients are :class:`~review_app.benchmarks.app_clients.HeadlessClient`: they
+speak viser's protocol as the page does, so connects and disconnects go
+through viser's real paths (also a tab that leaves while its session is still
+being built, as a reload does). Memory is checked by live objects and by
+tracemalloc, never by timing.
+"""
+
+from __future__ import annotations
+
+import gc
+import time
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from review_app.app import Session
+from review_app.benchmarks.app_browser import free_port
+from review_app.benchmarks.app_clients import HeadlessClient
+from review_app.commands.demo import demo_episode_path
+from review_app.commands.serve import load_review, serve
+
+
+@pytest.fixture(scope="module")
+def app():
+    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
+    running = serve(inputs, host="127.0.0.1", port=free_port())
+    yield running
+    running.stop()
+
+
+def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        time.sleep(0.02)
+
+
+def _open(app) -> tuple[HeadlessClient, Session]:
+    """A tab whose session is built."""
+    before = set(app.sessions)
+    client = HeadlessClient(app.server.get_port())
+    _wait_for(lambda: set(app.sessions) - before, "the new tab's session")
+    (cid,) = set(app.sessions) - before
+    return client, app.sessions[cid]
+
+
+def _live_sessions() -> list[Session]:
+    gc.collect()
+    return [o for o in gc.get_objects() if isinstance(o, Session)]
+
+
+def _close_all(app, clients: list[HeadlessClient]) -> None:
+    for client in clients:
+        client.close()
+    _wait_for(lambda: not app.sessions, "every session dropped")
+
+
+def test_sessions_are_closed_and_freed_when_tabs_leave_also_mid_build(app):
+    kept = [_open(app) for _ in range(3)]
+    assert len(app.sessions) == 3
+    # Tabs that leave as soon as the page has its first controls (their session still being built).
+    for _ in range(4):
+        client = HeadlessClient(app.server.get_port())
+        client.wait_for_input("time (s)")
+        client.close()
+    sessions = [session for _, session in kept]
+    _close_all(app, [client for client, _ in kept])
+    assert all(session.closed for session in sessions)
+    del sessions, kept
+    time.sleep(1.0)  # a tab that left mid-build finishes building, sees it, and closes itself
+    _wait_for(lambda: not _live_sessions(), "no Session object left alive", timeout=60)
+    assert app.sessions == {}
+
+
+def test_memory_of_many_reconnects_is_given_back(app):
+    _close_all(app, [_open(app)[0]])  # warm up: the shared narration, meshes and caches
+    gc.collect()
+    tracemalloc.start()
+    try:
+        gc.collect()
+        base = tracemalloc.get_traced_memory()[0]
+        client = _open(app)[0]  # keep no reference to its session
+        gc.collect()
+        one_tab = tracemalloc.get_traced_memory()[0] - base
+        _close_all(app, [client])
+        for k in range(12):
+            client = HeadlessClient(app.server.get_port())
+            client.wait_for_input("time (s)")
+            if k % 2 == 0:
+                _wait_for(lambda: app.sessions, "the session built")
+            _close_all(app, [client])
+        _wait_for(lambda: not _live_sessions(), "no Session object left alive", timeout=60)
+        gc.collect()
+        growth = tracemalloc.get_traced_memory()[0] - base
+    finally:
+        tracemalloc.stop()
+    assert one_tab > 100_000, f"one open tab holds {one_tab} bytes: the measurement missed it"
+    assert growth < one_tab / 2, (
+        f"after 13 tabs came and went the server holds {growth / 1e6:.2f} MB more; "
+        f"one open tab holds {one_tab / 1e6:.2f} MB"
+    )
+
+
+def test_tabs_showing_the_same_query_share_one_narration(app):
+    (a, session_a), (b, session_b) = _open(app), _open(app)
+    try:
+        assert session_a.segments, "the demo narrates"
+        assert session_a.query() == session_b.query()
+        assert session_a.segments is session_b.segments
+        assert session_a._segment_options is session_b._segment_options
+    finally:
+        _close_all(app, [a, b])
+
+
+def test_a_burst_of_seeks_draws_only_the_newest_and_steps_add_up(app):
+    client, session = _open(app)
+    try:
+        r = session.replay
+        drawn = session.frames_drawn
+        answered = len(session.seek_latencies_s)
+        targets = np.linspace(r.t_start + 1.0, r.t_start + 20.0, 40)
+        with session._lock:  # a frame in flight: the burst queues up behind it
+            for t in targets:
+                session.request_seek(float(t), from_slider=True)
+            for _ in range(3):
+                session.request_seek(delta=0.1)
+        _wait_for(lambda: len(session.seek_latencies_s) == answered + 43, "every request answered")
+        assert session.frames_drawn - drawn == 1, "one frame for the whole burst"
+        assert session.t == pytest.approx(targets[-1] + 0.3)
+        assert session.time_slider.value == pytest.approx(round(targets[-1] + 0.3 - r.t_start, 2))
+    finally:
+        _close_all(app, [client])
+
+
+def test_segment_under_playhead_is_the_last_segment_spanning_it(app):
+    client, session = _open(app)
+    try:
+        segments = session.segments
+        r = session.replay
+        for t in np.linspace(r.t_start, r.t_stop, 157):
+            session.seek(float(t))
+            expected = None
+            for k, seg in enumerate(segments):
+                if seg.t_start <= session.t <= max(seg.t_stop, seg.t_start + 0.05):
+                    expected = k
+            assert session.segment_under_playhead() == expected
+    finally:
+        _close_all(app, [client])
