@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -38,6 +41,36 @@ def test_link_poses_compose_to_world_fk(robot, replay):
             composed = t_world_base * t_base_joint
             assert np.allclose(composed.translation, data.oMi[j].translation, atol=1e-9)
             assert np.allclose(composed.rotation, data.oMi[j].rotation, atol=1e-6)  # drawing precision
+
+
+def test_link_poses_from_many_tabs_at_once_match_one_at_a_time(replay):
+    """Every tab's seeks share one Replay; concurrent FK must not mix frames."""
+    times = [float(t) for t in replay.t[::9]]
+    expected = [replay.link_poses(t) for t in times]
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # switch threads as often as possible, to provoke a mix-up
+    try:
+        with ThreadPoolExecutor(max_workers=8) as pool:
+            got = list(pool.map(replay.link_poses, times * 6))
+    finally:
+        sys.setswitchinterval(interval)
+    for want, poses in zip(expected * 6, got, strict=True):
+        assert np.array_equal(poses.positions, want.positions)
+        assert np.array_equal(poses.wxyzs, want.wxyzs)
+        assert np.array_equal(poses.base_position, want.base_position)
+
+
+def test_shared_replay_arrays_are_read_only(replay):
+    for name, array in {
+        "base_path": replay.base_path,
+        "path_t": replay.path_t,
+        **{f"tcp_paths[{h}]": a for h, a in replay.tcp_paths.items()},
+        **{f"speed_series[{k}]": a for k, a in replay.speed_series().items()},
+    }.items():
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 0.0
+        assert not array.flags.writeable, name
+    assert replay.speed_series()["base"] is replay.speed_series()["base"], "computed once"
 
 
 def test_quaternion_batch_matches_pinocchio():
