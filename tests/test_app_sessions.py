@@ -150,3 +150,15 @@ def test_segment_under_playhead_is_the_last_segment_spanning_it(app):
             assert session.segment_under_playhead() == expected
     finally:
         _close_all(app, [client])
+
+
+def test_the_seek_load_benchmark_runs_and_leaves_no_session_behind(tmp_path, monkeypatch):
+    from review_app.benchmarks import app_seek_load
+
+    monkeypatch.setenv("REVIEW_APP_CACHE", str(tmp_path))  # the generated day goes here, not ~/.cache
+    figures = app_seek_load.run(quick=True)
+    assert figures["seek_server_count"] > 0 and figures["seek_client_count"] > 0
+    assert figures["seeks_unanswered"] == 0, "every seek a client sent was answered"
+    assert figures["live_sessions_after_clients_closed"] == 0
+    assert figures["live_sessions_after_reconnects"] == 0
+    assert list((tmp_path / "bench").glob("day-0.25h-seed1-*.mcap")), "the generated day is cached"

@@ -15,6 +15,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "mcap_read",
     "app_step",
     "app_browser",
+    "app_seek_load",
     "segmentation",
     "memory_query",
     "spatial_speed",
