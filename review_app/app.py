@@ -217,6 +217,7 @@ class ReviewApp:
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
         threading.Thread(target=self._playback_loop, name="review-app-playback", daemon=True).start()
+        _give_back_freed_memory()  # what loading and ingesting the episode used and let go
 
     def stop(self) -> None:
         self._stop.set()
