@@ -9,8 +9,8 @@ demo: setup
 	.venv/bin/review-app demo
 
 lint: setup
-	.venv/bin/ruff check review_app tests
-	.venv/bin/ruff format --check review_app tests
+	.venv/bin/ruff check review_app benchmarks tests
+	.venv/bin/ruff format --check review_app benchmarks tests
 	.venv/bin/mypy
 
 test: lint

@@ -1,7 +1,7 @@
 """review_app: a browser-based 3D review tool for robot experience.
 
 The core modules (episode, robot, kitchen, memory, narrate, explain, spatial,
-voice) are pure libraries; only ``review_app.app`` imports viser.
+voice) are pure libraries; only ``review_app.viewer.app`` imports viser.
 """
 
 __all__ = ["__version__"]

@@ -9,11 +9,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["DATA_FOLDERS", "data_dir", "realdata_dir"]
+__all__ = ["DATA_FOLDERS", "checkout_dir", "data_dir", "realdata_dir"]
 
 DATA_FOLDERS = ("robots", "scenes", "maps", "templates", "data")
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def checkout_dir() -> Path | None:
+    """The source checkout the package runs from (its ``pyproject.toml`` beside it), or None when installed."""
+    root = _PACKAGE_DIR.parent
+    return root if (root / "pyproject.toml").is_file() else None
 
 
 def data_dir(name: str) -> Path:

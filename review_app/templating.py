@@ -43,7 +43,7 @@ from jinja2.runtime import LoopContext, Macro, markup_join
 from jinja2.sandbox import ImmutableSandboxedEnvironment
 from jinja2.visitor import NodeTransformer
 
-from .errors import ReviewAppError, TemplateError, TemplateSandboxError
+from review_app.errors import ReviewAppError, TemplateError, TemplateSandboxError
 
 __all__ = ["DEFAULT_LIMITS", "Origin", "SandboxLimits", "TemplateSandbox"]
 

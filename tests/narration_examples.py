@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import math
 
-from review_app.episode import ObjectState
-from review_app.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
+from review_app.episode.model import ObjectState
+from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
 
 T0 = 1490757888.0  # the paper's grasp time, 03/28/17 23:24:48 (New York)
 

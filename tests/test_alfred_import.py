@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from review_app.alfred_import import import_alfred, read_traj_data
 from review_app.errors import EpisodeFileError
-from review_app.kitchen import load_kitchen
-from review_app.robot import load_robot
+from review_app.importers.alfred import import_alfred, read_traj_data
+from review_app.robot.model import load_robot
+from review_app.world.kitchen import load_kitchen
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +97,7 @@ def test_sample_map_is_generated_and_loads(robot, alfred_samples, tmp_path):
 
 
 def test_sample_segments_grasp_and_release_of_the_object(robot, alfred_samples, tmp_path):
-    segment = pytest.importorskip("review_app.segment")
+    segment = pytest.importorskip("review_app.memory.segment")
     result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
     ep = result.episode
     kitchen = load_kitchen(ep.meta.map)
@@ -110,8 +110,8 @@ def test_sample_segments_grasp_and_release_of_the_object(robot, alfred_samples, 
 
 
 def test_sample_narrates_every_plan_step(robot, alfred_samples, tmp_path):
-    segment = pytest.importorskip("review_app.segment")
-    narrate = pytest.importorskip("review_app.narrate")
+    segment = pytest.importorskip("review_app.memory.segment")
+    narrate = pytest.importorskip("review_app.narrate.narrator")
     result = import_alfred(alfred_samples[0], map_root=tmp_path, robot=robot)
     ep = result.episode
     kitchen = load_kitchen(ep.meta.map)
@@ -129,8 +129,8 @@ def test_sample_narrates_every_plan_step(robot, alfred_samples, tmp_path):
 
 
 def test_cli_imports_alfred(alfred_samples, tmp_path):
-    pytest.importorskip("review_app.episode_io")
-    from review_app.episode_io import read_episode
+    pytest.importorskip("review_app.episode.mcap")
+    from review_app.episode.mcap import read_episode
 
     out = tmp_path / "ep" / "kettle.mcap"
     proc = subprocess.run(
@@ -343,10 +343,10 @@ def test_bad_object_id_is_refused(robot, tmp_path):
 
 def test_imported_episode_ingests_narrates_and_replays(robot, alfred_samples, tmp_path):
     """Through the file: write, read back, ingest into a memory, narrate its plan, build the replay."""
-    episode_io = pytest.importorskip("review_app.episode_io")
-    memory_mod = pytest.importorskip("review_app.memory")
-    narrate = pytest.importorskip("review_app.narrate")
-    replay_mod = pytest.importorskip("review_app.replay")
+    episode_io = pytest.importorskip("review_app.episode.mcap")
+    memory_mod = pytest.importorskip("review_app.memory.store")
+    narrate = pytest.importorskip("review_app.narrate.narrator")
+    replay_mod = pytest.importorskip("review_app.viewer.replay")
     result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
     path = tmp_path / "pot.mcap"
     episode_io.write_episode(result.episode, path)

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from review_app.benchmarks.app_browser import CHROMIUM_ARGS, free_port
-from review_app.commands.demo import demo_episode_path
-from review_app.commands.serve import load_review, serve
+from benchmarks.app_browser import CHROMIUM_ARGS, free_port
+from review_app.cli.commands.demo import demo_episode_path
+from review_app.cli.commands.serve import load_review, serve
 
 pytestmark = pytest.mark.browser
 
@@ -274,7 +274,7 @@ def test_two_tabs_scrub_independently(browser, app):
 
 
 def test_an_episode_that_cannot_open_shows_why_in_the_page(browser):
-    from review_app.app import start_error_page
+    from review_app.viewer.app import start_error_page
 
     server = start_error_page("127.0.0.1", free_port(), "ep.mcap", "URDF not found: /gone/robot.urdf")
     try:

@@ -18,11 +18,11 @@ from pathlib import Path
 import pytest
 from test_app import TIMEOUT_MS, _choose, _field, _narration_lines, _wait_for, browser  # noqa: F401
 
-from review_app.benchmarks.app_browser import free_port
-from review_app.commands.demo import demo_episode_path
-from review_app.commands.serve import load_review, serve
-from review_app.episode import CausalEvent
-from review_app.episode_io import read_episode, write_episode
+from benchmarks.app_browser import free_port
+from review_app.cli.commands.demo import demo_episode_path
+from review_app.cli.commands.serve import load_review, serve
+from review_app.episode.mcap import read_episode, write_episode
+from review_app.episode.model import CausalEvent
 
 pytestmark = pytest.mark.browser
 
@@ -137,7 +137,7 @@ def test_hostile_names_show_as_text_and_nothing_in_them_runs(browser, hostile_ap
 
 
 def test_the_error_page_shows_a_hostile_message_as_text(browser):  # noqa: F811
-    from review_app.app import start_error_page
+    from review_app.viewer.app import start_error_page
 
     title = "<b id=pwned>ep.mcap</b>"
     message = f"unknown object {IFRAME} in /plan; see [the docs](http://evil.example/d)"

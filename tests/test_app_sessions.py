@@ -1,6 +1,6 @@
 """The app's tabs over real websockets, without a browser: sessions freed on disconnect, seeks coalesced.
 
-Clients are :class:`~review_app.benchmarks.app_clients.HeadlessClient`: they
+Clients are :class:`~benchmarks.app_clients.HeadlessClient`: they
 speak viser's protocol as the page does, so connects and disconnects go
 through viser's real paths (also a tab that leaves while its session is still
 being built, as a reload does). Memory is checked by live objects and by
@@ -16,11 +16,11 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from review_app.app import Session
-from review_app.benchmarks.app_browser import free_port
-from review_app.benchmarks.app_clients import HeadlessClient
-from review_app.commands.demo import demo_episode_path
-from review_app.commands.serve import load_review, serve
+from benchmarks.app_browser import free_port
+from benchmarks.app_clients import HeadlessClient
+from review_app.cli.commands.demo import demo_episode_path
+from review_app.cli.commands.serve import load_review, serve
+from review_app.viewer.app import Session
 
 
 @pytest.fixture(scope="module")
@@ -153,7 +153,7 @@ def test_segment_under_playhead_is_the_last_segment_spanning_it(app):
 
 
 def test_the_seek_load_benchmark_runs_and_leaves_no_session_behind(tmp_path, monkeypatch):
-    from review_app.benchmarks import app_seek_load
+    from benchmarks import app_seek_load
 
     monkeypatch.setenv("REVIEW_APP_CACHE", str(tmp_path))  # the generated day goes here, not ~/.cache
     figures = app_seek_load.run(quick=True)

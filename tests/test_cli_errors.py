@@ -1,6 +1,6 @@
 """Broken inputs on the command line: bad times, damaged memory files, removing an episode.
 
-Every case runs the real CLI (``review_app.cli.main``) on a memory built from a
+Every case runs the real CLI (``review_app.cli.program.main``) on a memory built from a
 bundled scenario, and checks what the user reads: the option or file named, what
 is valid or what can be done, a non-zero exit, no traceback.
 """
@@ -19,12 +19,12 @@ from zoneinfo import ZoneInfo
 
 import pytest
 
-from review_app.cli import main
-from review_app.commands.serve import load_review
-from review_app.episode import EpisodeMeta
+from review_app.cli.commands.serve import load_review
+from review_app.cli.program import main
+from review_app.episode.model import EpisodeMeta
 from review_app.errors import MemoryDamagedError
-from review_app.memory import SCHEMA_VERSION, Memory
-from review_app.records import ActionRecord
+from review_app.memory.records import ActionRecord
+from review_app.memory.store import SCHEMA_VERSION, Memory
 
 
 @pytest.fixture(scope="module")

@@ -17,19 +17,9 @@ from mcap.writer import CompressionType
 from mcap_ros2.decoder import DecoderFactory
 from mcap_ros2.writer import Writer as Ros2Writer
 
-import review_app.episode_io as episode_io
-from review_app.cli import main
-from review_app.episode import (
-    OUTCOMES,
-    BaseTarget,
-    CausalEvent,
-    Episode,
-    EpisodeMeta,
-    ObjectState,
-    PlanStep,
-    fill_nonfinite,
-)
-from review_app.episode_io import (
+import review_app.episode.mcap as episode_io
+from review_app.cli.program import main
+from review_app.episode.mcap import (
     JOINT_STATE_MSGDEF,
     TF_MESSAGE_MSGDEF,
     YAW_STEP_RAD,
@@ -39,8 +29,18 @@ from review_app.episode_io import (
     seconds_to_ns,
     write_episode,
 )
+from review_app.episode.model import (
+    OUTCOMES,
+    BaseTarget,
+    CausalEvent,
+    Episode,
+    EpisodeMeta,
+    ObjectState,
+    PlanStep,
+    fill_nonfinite,
+)
 from review_app.errors import EpisodeFileError
-from review_app.robot import load_robot
+from review_app.robot.model import load_robot
 
 T0 = 1_490_757_888.011  # the paper's grasp time, 2017-03-29 03:24:48 UTC
 
@@ -811,7 +811,7 @@ def test_info_command_shows_truncation_and_refuses_bad_files(robot, tmp_path, ca
 
 
 def test_benchmark_smoke():
-    from review_app.benchmarks import mcap_read
+    from benchmarks import mcap_read
 
     figures = mcap_read.run(quick=True)
     assert figures["read_samples_per_s"] > 0 and figures["write_samples_per_s"] > 0
@@ -822,7 +822,7 @@ def test_warnings_given_to_the_writer_survive_in_the_file(tmp_path):
     """An import's notes (joints ignored, derived, held neutral) are still there when the file is opened."""
     import dataclasses
 
-    from review_app.commands.demo import demo_episode_path
+    from review_app.cli.commands.demo import demo_episode_path
 
     episode = read_episode(demo_episode_path())
     noted = dataclasses.replace(episode, warnings=("3 joints the URDF lacks were ignored: a, b, c",))

@@ -7,11 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from review_app.benchmarks import ask_days
-from review_app.cli import main
-from review_app.episode import CausalEvent, PlanStep
-from review_app.errors import DataFileError, QueryError
-from review_app.explain import (
+from benchmarks import ask_days
+from review_app.ask.explain import (
     ask,
     check_rephrasing,
     explain_event,
@@ -21,8 +18,11 @@ from review_app.explain import (
     plan_links,
     steps_from_records,
 )
-from review_app.memory import Memory
-from review_app.simulate import simulate
+from review_app.cli.program import main
+from review_app.episode.model import CausalEvent, PlanStep
+from review_app.errors import DataFileError, QueryError
+from review_app.memory.store import Memory
+from review_app.simulate.run import simulate
 
 
 @pytest.fixture(scope="module")
@@ -329,8 +329,8 @@ def cortex_raw(event: str):
 
 def test_the_guard_against_a_compliant_model(capsys: pytest.CaptureFixture[str]) -> None:
     """Distortions of the real raw explanations, each returned by a model that complies, through ask()."""
-    from review_app.benchmarks import fact_guard
-    from review_app.benchmarks.guard_cases import BLIND, GROUPS, HELD_OUT
+    from benchmarks import fact_guard
+    from benchmarks.guard_cases import BLIND, GROUPS, HELD_OUT
 
     outcome = fact_guard.evaluate(GROUPS + HELD_OUT + BLIND)
     with capsys.disabled():
@@ -345,7 +345,7 @@ def test_the_guard_against_a_compliant_model(capsys: pytest.CaptureFixture[str])
 
 
 def test_fact_guard_benchmark_smoke() -> None:
-    from review_app.benchmarks import BENCH_MODULES, fact_guard
+    from benchmarks import BENCH_MODULES, fact_guard
 
     assert "fact_guard" in BENCH_MODULES
     figures = fact_guard.run(quick=True)
@@ -526,7 +526,7 @@ def test_guard_catches_changed_numbers_and_comparisons() -> None:
 
 def test_guard_accepts_names_as_people_say_them() -> None:
     """'red cup' for redcup, 'the cup' for it (the lexicon's kind), a synonym for a verb."""
-    from review_app.questions import Lexicon
+    from review_app.ask.questions import Lexicon
 
     plan = [
         PlanStep("grasp", ("pr2", "right", "stove", "redcup"), 0.0, 2.0),
@@ -554,7 +554,7 @@ def test_guard_accepts_names_as_people_say_them() -> None:
 
 
 def test_guard_words_file_errors_name_the_file_and_the_choices(tmp_path: Path) -> None:
-    from review_app.guard import load_guard_words
+    from review_app.ask.guard import load_guard_words
     from review_app.paths import data_dir
 
     text = (data_dir("data") / "fact_guard.toml").read_text()
@@ -579,7 +579,7 @@ def test_guard_words_file_errors_name_the_file_and_the_choices(tmp_path: Path) -
 
 
 def test_stems_join_word_forms() -> None:
-    from review_app.guard import stem
+    from review_app.ask.guard import stem
 
     assert {stem(w) for w in ("detected", "detects", "detecting", "detect")} == {"detect"}
     assert stem("stopped") == stem("stop") and stem("running") == stem("ran") == "run"
@@ -618,7 +618,7 @@ def test_cli_bad_input_exits_2_with_a_message(cortex, capsys: pytest.CaptureFixt
 
 
 def test_tidy_cuts_repeats_framing_and_unfinished_sentences() -> None:
-    from review_app.explain import tidy
+    from review_app.ask.explain import tidy
 
     assert tidy("I stopped. I stopped.\nI stopped because") == "I stopped."
     assert tidy('" The robot responded: "The therapist commanded me. " The robot continued: "I saw you.') == (
@@ -638,7 +638,7 @@ def test_guard_rejects_echoed_prompts() -> None:
 
 def test_template_answers_always_pass_the_guard(cortex) -> None:
     """The robot's own template never breaks its own fact guard (every logged event, every plan step)."""
-    from review_app.explain import template_answer
+    from review_app.ask.explain import template_answer
 
     memory, at, _ = cortex
     log = memory.causal_events()
@@ -670,7 +670,7 @@ def test_why_move_to_a_place_picks_the_move_that_ended_there(days) -> None:
 
 
 def test_ask_speed_benchmark_smoke(monkeypatch: pytest.MonkeyPatch) -> None:
-    from review_app.benchmarks import ask_speed
+    from benchmarks import ask_speed
 
     monkeypatch.setattr(ask_speed, "llama_available", lambda: False)  # the real model has its own test
     figures = ask_speed.run(quick=True)

@@ -8,11 +8,11 @@ from zoneinfo import ZoneInfo
 
 import pytest
 
-from review_app.benchmarks import ask_days
-from review_app.benchmarks.ask_days import AT, TZ, t_of
-from review_app.explain import ask
-from review_app.memory import Memory
-from review_app.simulate import simulate
+from benchmarks import ask_days
+from benchmarks.ask_days import AT, TZ, t_of
+from review_app.ask.explain import ask
+from review_app.memory.store import Memory
+from review_app.simulate.run import simulate
 
 
 @pytest.fixture(scope="module")

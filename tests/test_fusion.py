@@ -10,8 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from review_app.episode import ObjectState
-from review_app.fusion import (
+from review_app.episode.model import ObjectState
+from review_app.memory.records import EndEffectorRecord, GraspRecord, PlatformRecord
+from review_app.narrate.fusion import (
     COMPASS,
     FusionConfig,
     ObjectMap,
@@ -28,8 +29,7 @@ from review_app.fusion import (
     tcp_tendency,
     wrap_angle,
 )
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.records import EndEffectorRecord, GraspRecord, PlatformRecord
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 T0 = 1490757888.0
 

@@ -2,7 +2,7 @@
 
 For each bundled scenario (``review-app scenarios``) the module simulates it once,
 ingests the episode into a fresh memory and runs, in process through
-:func:`review_app.cli.main`: ``simulate``, ``ingest``, ``info``, ``episodes``,
+:func:`review_app.cli.program.main`: ``simulate``, ``ingest``, ``info``, ``episodes``,
 ``records --format log``, ``narrate`` at the levels in :data:`NARRATIONS` (English
 and German, text and JSON), ``where OBJECT`` and ``ask "WHY-QUESTION"`` (at a fixed
 ``--at``). Each output is compared with ``tests/golden/<scenario>/<name>.txt``,
@@ -42,7 +42,7 @@ from pathlib import Path
 
 import pytest
 
-from review_app.cli import main
+from review_app.cli.program import main
 
 GOLDEN_DIR = Path(__file__).resolve().parent / "golden"
 REPO = Path(__file__).resolve().parent.parent

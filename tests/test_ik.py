@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from review_app.ik import ArmIK, UnreachableError, grasp_rotation
-from review_app.robot import load_robot
+from review_app.robot.ik import ArmIK, UnreachableError, grasp_rotation
+from review_app.robot.model import load_robot
 
 ROBOT = load_robot()
 SOLVERS = {h: ArmIK(ROBOT, h) for h in ("left", "right")}

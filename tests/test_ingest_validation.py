@@ -13,16 +13,16 @@ import numpy as np
 import pytest
 from mcap_ros2.writer import Writer as Ros2Writer
 
-from review_app.benchmarks.synthetic import EpisodeBuilder
-from review_app.cli import main
-from review_app.episode import Episode, PlanStep
-from review_app.episode_io import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF, write_episode
+from benchmarks.synthetic import EpisodeBuilder
+from review_app.cli.program import main
+from review_app.episode.mcap import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF, write_episode
+from review_app.episode.model import Episode, PlanStep
 from review_app.errors import DataFileError
-from review_app.ingest_validation import check_episode, joint_report
-from review_app.kitchen import load_kitchen
-from review_app.memory import Memory
+from review_app.memory.store import Memory
+from review_app.memory.validation import check_episode, joint_report
 from review_app.paths import data_dir
-from review_app.robot import Robot, load_robot
+from review_app.robot.model import Robot, load_robot
+from review_app.world.kitchen import load_kitchen
 
 T0 = 1490757888.0  # 2017-03-28 23:24:48 in New York
 

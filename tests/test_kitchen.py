@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from review_app.errors import DataFileError, UnknownNameError
-from review_app.kitchen import available_kitchens, load_kitchen
 from review_app.paths import data_dir
+from review_app.world.kitchen import available_kitchens, load_kitchen
 
 
 def test_paper_static_kitchen_map_in_metres() -> None:

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from review_app.ask.llm import default_model_path, llama_available, resolve_model
 from review_app.errors import DataFileError
-from review_app.llm import default_model_path, llama_available, resolve_model
 
 needs_llama = pytest.mark.skipif(
     not llama_available(), reason="llama_cpp is not importable (pip install llama-cpp-python)"
@@ -43,7 +43,7 @@ def test_model_by_path_is_checked(tmp_path: Path) -> None:
 
 @needs_llama
 def test_a_file_that_is_not_gguf_is_refused(tmp_path: Path) -> None:
-    from review_app.llm import LlamaRefiner
+    from review_app.ask.llm import LlamaRefiner
 
     fake = tmp_path / "fake.gguf"
     fake.write_bytes(b"\0" * 64)
@@ -56,10 +56,10 @@ def test_a_file_that_is_not_gguf_is_refused(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     """The paper's question through the real SmolLM2 GGUF: accepted only if the guard agrees."""
-    from review_app.explain import ask, check_rephrasing
-    from review_app.llm import load_refiner
-    from review_app.memory import Memory
-    from review_app.simulate import simulate
+    from review_app.ask.explain import ask, check_rephrasing
+    from review_app.ask.llm import load_refiner
+    from review_app.memory.store import Memory
+    from review_app.simulate.run import simulate
 
     episode = simulate("cortex_follow", seed=0)
     memory = Memory.open(tmp_path / "m.sqlite")
@@ -74,7 +74,7 @@ def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     else:
         assert a.refined_by.startswith("raw (fact guard rejected: ") and a.text.startswith(a.raw)
     # Whatever the model wrote, what was shown keeps to the facts.
-    from review_app.explain import explain_event
+    from review_app.ask.explain import explain_event
 
     facts = explain_event(memory.causal_events(), "Robot.task = following", at=at)
     assert facts is not None and facts.text == a.raw
@@ -106,8 +106,8 @@ class _ShortContext:
 
 
 def _paper_raw():
-    from review_app.episode import CausalEvent
-    from review_app.explain import explain_event
+    from review_app.ask.explain import explain_event
+    from review_app.episode.model import CausalEvent
 
     log = [
         CausalEvent(1.0, "Robot.battery = low", ()),
@@ -120,7 +120,7 @@ def _paper_raw():
 
 
 def test_a_long_question_is_cut_to_fit_the_models_context() -> None:
-    from review_app.explain import refine
+    from review_app.ask.explain import refine
 
     question = "Why did you stop following me? " + " ".join(f"note{i}" for i in range(600))
     model = _ShortContext(400, "I stopped following you: the path was unsafe and my battery is low.")
@@ -138,7 +138,7 @@ def test_a_long_question_is_cut_to_fit_the_models_context() -> None:
 
 
 def test_an_explanation_too_long_for_the_model_is_answered_from_the_template() -> None:
-    from review_app.explain import refine, template_answer
+    from review_app.ask.explain import refine, template_answer
 
     raw = _paper_raw()
     result = refine(raw, question="Why?", role="therapist", refiner=_ShortContext(50), name="tiny")
@@ -150,8 +150,8 @@ def test_an_explanation_too_long_for_the_model_is_answered_from_the_template() -
 
 
 def test_a_model_that_refuses_the_prompt_as_too_long_gives_the_template_answer() -> None:
-    from review_app.explain import refine
-    from review_app.llm import PromptTooLongError
+    from review_app.ask.explain import refine
+    from review_app.ask.llm import PromptTooLongError
 
     def refuses(system: str, prompt: str) -> str:
         raise PromptTooLongError("model: the prompt takes about 2000 tokens; ask a shorter question")
@@ -166,7 +166,7 @@ def test_a_model_that_refuses_the_prompt_as_too_long_gives_the_template_answer()
 @needs_llama
 @needs_model
 def test_the_real_model_refuses_a_prompt_beyond_its_context_with_a_message() -> None:
-    from review_app.llm import PromptTooLongError, load_refiner
+    from review_app.ask.llm import PromptTooLongError, load_refiner
 
     refiner = load_refiner("default")
     long_prompt = "Rewrite: " + " ".join(f"id{i}x{i * 7 % 13}" for i in range(600))
@@ -185,9 +185,9 @@ def test_cli_ask_with_a_question_beyond_the_context_and_the_default_model(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """It used to fail with llama.cpp's "Requested tokens (1981) exceed context window of 1024"."""
-    from review_app.cli import main
-    from review_app.memory import Memory
-    from review_app.simulate import simulate
+    from review_app.cli.program import main
+    from review_app.memory.store import Memory
+    from review_app.simulate.run import simulate
 
     episode = simulate("cortex_follow", seed=0)
     memory = Memory.open(tmp_path / "m.sqlite")

@@ -1,4 +1,4 @@
-"""Log strings reach the page as text: markdown and HTML escaping (review_app.markup).
+"""Log strings reach the page as text: markdown and HTML escaping (review_app.viewer.markup).
 
 A CommonMark parser with raw HTML on (what viser's markdown does) must give
 back exactly the input text and no element at all. markdown-it-py comes with
@@ -14,7 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from markdown_it import MarkdownIt
 
-from review_app.markup import html_text, md
+from review_app.viewer.markup import html_text, md
 
 HOSTILE = (
     '<iframe srcdoc="<script>parent.alert(document.domain)</script>">',

@@ -14,16 +14,16 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import review_app.memory as memory_module
-from review_app.benchmarks.synthetic import EpisodeBuilder
-from review_app.cli import main
-from review_app.episode import CausalEvent, Episode, EpisodeMeta
+import review_app.memory.store as memory_module
+from benchmarks.synthetic import EpisodeBuilder
+from review_app.cli.program import main
+from review_app.episode.model import CausalEvent, Episode, EpisodeMeta
 from review_app.errors import MemoryDamagedError, MemoryStoreError, QueryError, UnknownNameError
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.memory import SCHEMA_VERSION, Memory, object_links, record_from_dict, record_to_dict
-from review_app.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord
-from review_app.robot import Robot, load_robot
-from review_app.segment import segment_episode
+from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord
+from review_app.memory.segment import segment_episode
+from review_app.memory.store import SCHEMA_VERSION, Memory, object_links, record_from_dict, record_to_dict
+from review_app.robot.model import Robot, load_robot
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 T0 = 1490757888.0  # 2017-03-28 23:24:48 in New York, 2017-03-29 03:24:48 UTC
 
@@ -408,7 +408,7 @@ def test_cli_errors_name_the_valid_choices(mem: Memory, capsys: pytest.CaptureFi
 
 
 def test_cli_ingest_reads_episode_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    episode_io = pytest.importorskip("review_app.episode_io")
+    episode_io = pytest.importorskip("review_app.episode.mcap")
     if not hasattr(episode_io, "read_episode") or not hasattr(episode_io, "write_episode"):
         pytest.skip("episode reader not there yet")
     f = tmp_path / "ep1.mcap"
@@ -423,7 +423,7 @@ def test_cli_ingest_reads_episode_files(tmp_path: Path, capsys: pytest.CaptureFi
 
 
 def test_memory_benchmark_smoke() -> None:
-    from review_app.benchmarks import memory_query
+    from benchmarks import memory_query
 
     figures = memory_query.run(quick=True)
     assert figures["memory_records"] >= 5000

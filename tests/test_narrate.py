@@ -14,13 +14,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from narration_examples import EXAMPLE1_TEXT, EXAMPLE2_TEXT, T0, example1, example2
 
-from review_app.benchmarks.narrate_speed import synthetic_story
-from review_app.episode import EpisodeMeta, ObjectState
+from benchmarks.narrate_speed import synthetic_story
+from review_app.episode.model import EpisodeMeta, ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
-from review_app.fusion import ObjectMap, nearest_facility, nearest_mark
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.memory import Memory, object_links
-from review_app.narrate import (
+from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
+from review_app.memory.store import Memory, object_links
+from review_app.narrate.fusion import ObjectMap, nearest_facility, nearest_mark
+from review_app.narrate.narrator import (
     Levels,
     NarrationQuery,
     Segment,
@@ -31,7 +31,7 @@ from review_app.narrate import (
     narrate_records,
 )
 from review_app.paths import data_dir
-from review_app.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 ALL_LEVELS = [Levels(e, a, s) for e in (1, 2, 3) for a in (1, 2, 3) for s in (1, 2, 3)]
 NUMBER = r"(-?[\d,]+(?:\.\d+)?)"
@@ -374,7 +374,7 @@ def test_unknown_language_lists_the_known_ones() -> None:
 @pytest.fixture(autouse=True)
 def _reload_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """Tests edit template files: let the narrator notice at once."""
-    import review_app.narrate as narrate_module
+    import review_app.narrate.narrator as narrate_module
 
     monkeypatch.setattr(narrate_module, "RELOAD_CHECK_S", 0.0)
 
@@ -421,7 +421,7 @@ def test_missing_template_and_missing_word_are_errors(tmp_path: Path) -> None:
 
 
 def test_unfilled_slot_is_an_error_naming_template_and_slot() -> None:
-    from review_app.narrate import _PLATFORM_SLOTS, _language
+    from review_app.narrate.narrator import _PLATFORM_SLOTS, _language
 
     lang = _language("en", None)
     with pytest.raises(TemplateError, match=r"platform/a1\.j2: slot 'count' is not filled"):
@@ -532,8 +532,8 @@ def test_editing_a_template_changes_the_narration(tmp_path: Path) -> None:
 
 
 def test_benchmark_smoke() -> None:
-    from review_app.benchmarks import BENCH_MODULES
-    from review_app.benchmarks.narrate_speed import run
+    from benchmarks import BENCH_MODULES
+    from benchmarks.narrate_speed import run
 
     assert "narrate_speed" in BENCH_MODULES
     figures = run(quick=True)
@@ -546,7 +546,7 @@ def test_benchmark_smoke() -> None:
 
 @pytest.fixture(scope="module")
 def simulated(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
-    from review_app.simulate import simulate
+    from review_app.simulate.run import simulate
 
     episode = simulate("pick_and_place")
     path = tmp_path_factory.mktemp("sim") / "mem.sqlite"
@@ -616,11 +616,11 @@ def test_sentences_are_separated_at_every_level_and_language():
     import itertools
     import re
 
-    from review_app.kitchen import load_kitchen
-    from review_app.narrate import Levels, narrate_records
-    from review_app.robot import load_robot
-    from review_app.segment import segment_episode
-    from review_app.simulate import simulate
+    from review_app.memory.segment import segment_episode
+    from review_app.narrate.narrator import Levels, narrate_records
+    from review_app.robot.model import load_robot
+    from review_app.simulate.run import simulate
+    from review_app.world.kitchen import load_kitchen
 
     robot, kitchen = load_robot(), load_kitchen("armar3")
     episode = simulate("pick_and_place", seed=0)

@@ -59,9 +59,9 @@ def test_installed_layout_runs_without_the_checkout(wheel, tmp_path):
     zipfile.ZipFile(wheel).extractall(site)
     script = (
         "import review_app.paths as p, sys\n"
-        "from review_app.robot import load_robot\n"
-        "from review_app.kitchen import load_kitchen\n"
-        "from review_app.simulate import simulate\n"
+        "from review_app.robot.model import load_robot\n"
+        "from review_app.world.kitchen import load_kitchen\n"
+        "from review_app.simulate.run import simulate\n"
         "assert '_data' in str(p.data_dir('maps')), p.data_dir('maps')\n"
         "assert str(p.data_dir('maps')).startswith(sys.argv[1]), p.data_dir('maps')\n"
         "r = load_robot(); k = load_kitchen('armar3')\n"

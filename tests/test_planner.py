@@ -9,14 +9,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.planner import (
+from review_app.simulate.planner import (
     BASE_HALF_EXTENT_M,
     BASE_RADIUS_M,
     BasePlanner,
     NoPathError,
     base_corners,
 )
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 KITCHENS = ("armar3", "loft")
 _PLANNERS: dict[str, BasePlanner] = {}

@@ -11,8 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from review_app.errors import DataFileError, UnknownNameError
-from review_app.questions import (
+from review_app.ask.questions import (
     ROLES,
     Lexicon,
     evaluate,
@@ -23,6 +22,7 @@ from review_app.questions import (
     resolve_time,
     role_classifier,
 )
+from review_app.errors import DataFileError, UnknownNameError
 
 TZ = "Europe/Madrid"
 #: Asked on Monday 2024-09-30 at 09:15 local time.
@@ -230,7 +230,7 @@ def test_parse_finds_order_outcome_anchor_and_hand() -> None:
 
 
 def test_trained_classifier_is_cached_and_a_broken_cache_retrains(tmp_path: Path, monkeypatch) -> None:
-    from review_app.questions import _trained
+    from review_app.ask.questions import _trained
 
     small = tmp_path / "roles.toml"
     lines = [

@@ -9,10 +9,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from review_app.benchmarks.app_step import demo_like_episode
-from review_app.episode import Episode, EpisodeMeta, ObjectState, PlanStep
-from review_app.replay import Replay, _wxyz_batch, wxyz_from_rotation
-from review_app.robot import load_robot
+from benchmarks.app_step import demo_like_episode
+from review_app.episode.model import Episode, EpisodeMeta, ObjectState, PlanStep
+from review_app.robot.model import load_robot
+from review_app.viewer.replay import Replay, _wxyz_batch, wxyz_from_rotation
 
 
 @pytest.fixture(scope="module")

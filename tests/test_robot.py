@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from review_app.errors import RobotModelError, UnknownNameError
-from review_app.robot import default_robot_path, load_robot
+from review_app.robot.model import default_robot_path, load_robot
 
 URDF = default_robot_path().parent / "urdf" / "pr2.urdf"
 

@@ -13,13 +13,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from review_app.errors import DataFileError, EpisodeFileError
-from review_app.robot import load_robot
-from review_app.rosbag_import import (
+from review_app.importers.ros import (
     ImportResult,
     detect_format,
     import_rosbag,
     load_topic_config,
 )
+from review_app.robot.model import load_robot
 
 # The 45 joints the real PR2 publishes (19 of them are not in the URDF).
 PR2_LOG_JOINTS = (
@@ -228,14 +228,14 @@ def assert_pick(result: ImportResult, robot) -> None:
 
 
 def segment_grasps(episode, robot):
-    segment = pytest.importorskip("review_app.segment")
+    segment = pytest.importorskip("review_app.memory.segment")
     records = segment.segment_episode(episode, robot)
     return records, [r for r in records if r.type == "grasp"]
 
 
 def narrate_grasp(records):
-    narrate = pytest.importorskip("review_app.narrate")
-    from review_app.kitchen import load_kitchen
+    narrate = pytest.importorskip("review_app.narrate.narrator")
+    from review_app.world.kitchen import load_kitchen
 
     try:
         segments = narrate.narrate_records(records, load_kitchen("armar3"), narrate.Levels(3, 2, 2))
@@ -327,8 +327,8 @@ def test_synthetic_pick_imports_and_segments_with_the_grasp(kind, robot, tmp_pat
 
 
 def test_cli_import_writes_an_episode_file(tmp_path):
-    pytest.importorskip("review_app.episode_io")
-    from review_app.episode_io import read_episode
+    pytest.importorskip("review_app.episode.mcap")
+    from review_app.episode.mcap import read_episode
 
     bag = write_ros1_bag(tmp_path / "pick.bag")
     out = tmp_path / "pick.mcap"
@@ -659,7 +659,7 @@ def test_no_base_pose_is_held_at_origin_with_a_warning(robot, tmp_path):
 @given(st.lists(st.floats(0.0, 5.0, allow_nan=False), min_size=2, max_size=40))
 def test_clock_is_strictly_increasing_whatever_the_stamps(stamps):
     """Any stamps (repeated, unordered) give a strictly increasing sample clock."""
-    from review_app.rosbag_import import TopicConfig, _Collected, _joint_clock
+    from review_app.importers.ros import TopicConfig, _Collected, _joint_clock
 
     col = _Collected()
     ns = [int(T0 * 1e9) + int(s * 1e9) for s in stamps]
@@ -697,7 +697,7 @@ def test_ros2_bag_without_stored_definitions_uses_standard_types(robot, tmp_path
 
 
 def test_benchmark_smoke():
-    from review_app.benchmarks import import_speed
+    from benchmarks import import_speed
 
     figures = import_speed.run(quick=True)
     assert figures["import_source"] == "real PR2 bag pr2_pr1012_sensors.bag"  # it ships in tests/data
@@ -707,8 +707,8 @@ def test_benchmark_smoke():
 
 
 def test_real_bag_round_trips_and_replays(robot, real, tmp_path):
-    episode_io = pytest.importorskip("review_app.episode_io")
-    replay_mod = pytest.importorskip("review_app.replay")
+    episode_io = pytest.importorskip("review_app.episode.mcap")
+    replay_mod = pytest.importorskip("review_app.viewer.replay")
     ep = real.episode
     path = tmp_path / "pr2.mcap"
     episode_io.write_episode(ep, path)

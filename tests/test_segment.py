@@ -11,13 +11,13 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from review_app.benchmarks.synthetic import EpisodeBuilder, synthetic_day
-from review_app.episode import Episode, PlanStep
+from benchmarks.synthetic import EpisodeBuilder, synthetic_day
+from review_app.episode.model import Episode, PlanStep
 from review_app.errors import DataFileError
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.records import EndEffectorRecord, GraspRecord, PlatformRecord
-from review_app.robot import Robot, load_robot
-from review_app.segment import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
+from review_app.memory.records import EndEffectorRecord, GraspRecord, PlatformRecord
+from review_app.memory.segment import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
+from review_app.robot.model import Robot, load_robot
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 
 @cache
@@ -269,7 +269,7 @@ def test_bad_action_table_is_refused_with_its_path(tmp_path: Path) -> None:
 
 
 def test_real_pr2_bag_invents_no_grasps(pr2_bag: Path) -> None:
-    rosbag_import = pytest.importorskip("review_app.rosbag_import")
+    rosbag_import = pytest.importorskip("review_app.importers.ros")
     episode = rosbag_import.import_rosbag(pr2_bag, robot=robot()).episode
     records = segment_episode(episode, robot(), kitchen())
     assert _of(records, GraspRecord) == []
@@ -343,7 +343,7 @@ SCENARIOS = ("pick_and_place", "green_cup", "failed_grasp", "table_setting", "co
 
 @cache
 def simulated(name: str) -> Episode:
-    simulate = pytest.importorskip("review_app.simulate")
+    simulate = pytest.importorskip("review_app.simulate.run")
     try:
         if name == "day":  # a quarter of an hour of the generated day: pour, wipe, stir, shift, ...
             return simulate.simulate("day", seed=0, hours=0.25)
@@ -430,7 +430,7 @@ def test_simulated_tcp_segments_cover_exactly_the_arm_motion(name: str) -> None:
 
 
 def test_segmentation_benchmark_smoke() -> None:
-    from review_app.benchmarks import segmentation
+    from benchmarks import segmentation
 
     figures = segmentation.run(quick=True)
     assert figures["samples"] > 10_000 and figures["records"] > 0

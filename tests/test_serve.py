@@ -9,12 +9,12 @@ import sys
 
 import pytest
 
-from review_app.app import check_port
-from review_app.commands.demo import demo_episode_path
-from review_app.commands.serve import load_review
-from review_app.episode_io import read_episode, write_episode
+from review_app.cli.commands.demo import demo_episode_path
+from review_app.cli.commands.serve import load_review
+from review_app.episode.mcap import read_episode, write_episode
 from review_app.errors import ReviewAppError, UnknownNameError
-from review_app.simulate import simulate
+from review_app.simulate.run import simulate
+from review_app.viewer.app import check_port
 
 
 def test_bundled_demo_is_what_the_simulator_makes_today():
@@ -100,7 +100,7 @@ def test_serve_cli_on_a_non_episode_says_why_in_the_terminal(tmp_path):
 
 @pytest.mark.parametrize("port", ["70000", "65536", "-1", "eighty", "8.5", ""])
 def test_a_port_out_of_range_or_not_a_number_is_a_clear_error(port, capsys):
-    from review_app.cli import main
+    from review_app.cli.program import main
 
     for command in ("serve", "demo"):
         with pytest.raises(SystemExit) as exited:

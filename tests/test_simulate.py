@@ -8,12 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from review_app.episode import Episode
+from review_app.episode.model import Episode
 from review_app.errors import DataFileError, UnknownNameError
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.planner import BASE_HALF_EXTENT_M
-from review_app.robot import Robot, load_robot
-from review_app.simulate import (
+from review_app.robot.model import Robot, load_robot
+from review_app.simulate.planner import BASE_HALF_EXTENT_M
+from review_app.simulate.run import (
     ACTION_PARAMETERS,
     GRIPPER_MAX_OPENING_M,
     ScenarioError,
@@ -23,6 +22,7 @@ from review_app.simulate import (
     simulate,
     simulate_scenario,
 )
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 FIXED = ["pick_and_place", "green_cup", "table_setting", "failed_grasp", "cortex_follow", "loft_breakfast"]
 
@@ -549,7 +549,7 @@ def test_simulate_scenario_accepts_a_parsed_scenario() -> None:
 
 # ---------------------------------------------------------------- CLI, data, bench
 def test_cli_scenarios_lists_every_scenario(capsys: pytest.CaptureFixture[str]) -> None:
-    from review_app.cli import main
+    from review_app.cli.program import main
 
     assert main(["scenarios"]) == 0
     out = capsys.readouterr().out
@@ -559,8 +559,8 @@ def test_cli_scenarios_lists_every_scenario(capsys: pytest.CaptureFixture[str]) 
 
 
 def test_cli_simulate_writes_an_episode_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from review_app.cli import main
-    from review_app.episode_io import read_episode
+    from review_app.cli.program import main
+    from review_app.episode.mcap import read_episode
 
     out = tmp_path / "pp.mcap"
     assert main(["simulate", "pick_and_place", "--out", str(out), "--seed", "0"]) == 0
@@ -572,7 +572,7 @@ def test_cli_simulate_writes_an_episode_file(tmp_path: Path, capsys: pytest.Capt
 
 
 def test_cli_simulate_bad_input_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from review_app.cli import main
+    from review_app.cli.program import main
 
     assert main(["simulate", "nope", "--out", str(tmp_path / "x.mcap")]) == 2
     err = capsys.readouterr().err
@@ -582,8 +582,8 @@ def test_cli_simulate_bad_input_is_one_line(tmp_path: Path, capsys: pytest.Captu
 
 
 def test_action_table_matches_the_memory_look_up_table() -> None:
-    from review_app.kitchen import read_toml
     from review_app.paths import data_dir
+    from review_app.world.kitchen import read_toml
 
     path = data_dir("data") / "action_parameters.toml"
     if not path.is_file():
@@ -593,8 +593,8 @@ def test_action_table_matches_the_memory_look_up_table() -> None:
 
 
 def test_simulate_speed_benchmark_smoke() -> None:
-    from review_app.benchmarks import BENCH_MODULES
-    from review_app.benchmarks.simulate_speed import run
+    from benchmarks import BENCH_MODULES
+    from benchmarks.simulate_speed import run
 
     assert "simulate_speed" in BENCH_MODULES
     figures = run(quick=True)

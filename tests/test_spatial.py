@@ -11,11 +11,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from spatial_resolver import Listener
 
-from review_app import spatial
-from review_app.episode import ObjectState
+from review_app.episode.model import ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
-from review_app.kitchen import Kitchen, available_kitchens, load_kitchen
-from review_app.spatial import describe_location, environment_model, relations, where
+from review_app.spatial import describer as spatial
+from review_app.spatial.describer import describe_location, environment_model, relations, where
+from review_app.world.kitchen import Kitchen, available_kitchens, load_kitchen
 
 KITCHENS = available_kitchens()
 COLOURS = ("blue", "orange", "purple", "black", "pink")
@@ -425,7 +425,7 @@ def test_narrator_gets_a_location_phrase():
 
 
 def test_benchmark_smoke():
-    from review_app.benchmarks import spatial_speed
+    from benchmarks import spatial_speed
 
     figures = spatial_speed.run(quick=True)
     assert figures["entities"] == 50.0
@@ -434,9 +434,9 @@ def test_benchmark_smoke():
 
 
 def _memory_file(tmp_path):
-    from review_app.episode import EpisodeMeta
-    from review_app.memory import Memory
-    from review_app.records import PlatformRecord
+    from review_app.episode.model import EpisodeMeta
+    from review_app.memory.records import PlatformRecord
+    from review_app.memory.store import Memory
 
     k = load_kitchen("armar3")
     t0 = 1_490_757_888.0
@@ -453,7 +453,7 @@ def _memory_file(tmp_path):
 
 
 def test_where_command_reads_the_memory(tmp_path, capsys):
-    from review_app.cli import main
+    from review_app.cli.program import main
 
     path, t0 = _memory_file(tmp_path)
     assert main(["where", "--memory", str(path), "greencup", "--at", str(t0 + 5)]) == 0
@@ -475,7 +475,7 @@ def test_where_command_reads_the_memory(tmp_path, capsys):
 
 
 def test_where_robot_viewpoint_before_any_move_is_a_clear_error(tmp_path):
-    from review_app.memory import Memory
+    from review_app.memory.store import Memory
 
     path, t0 = _memory_file(tmp_path)
     with Memory.open(path, create=False) as memory:
@@ -486,7 +486,7 @@ def test_where_robot_viewpoint_before_any_move_is_a_clear_error(tmp_path):
 
 
 def test_relation_words_are_counted_as_people_use_them():
-    from review_app.benchmarks.spatial_usage import count_relations
+    from benchmarks.spatial_usage import count_relations
 
     assert count_relations("Place the kettle on the middle shelf, to the left of the glove.") == {
         "on": 1,
@@ -500,7 +500,7 @@ def test_relation_words_are_counted_as_people_use_them():
 
 
 def test_usage_benchmark_compares_with_alfred():
-    from review_app.benchmarks import spatial_usage
+    from benchmarks import spatial_usage
 
     figures = spatial_usage.run(quick=True)
     assert figures["ours_descriptions"] > 10
@@ -534,8 +534,8 @@ def test_where_falls_back_to_the_dynamic_objects_map_for_objects_never_seen():
 
 
 def test_where_describes_an_object_in_its_own_kitchen_in_a_memory_of_two(tmp_path):
-    from review_app.episode import EpisodeMeta
-    from review_app.memory import Memory
+    from review_app.episode.model import EpisodeMeta
+    from review_app.memory.store import Memory
 
     path, t0 = _memory_file(tmp_path)
     loft = load_kitchen("loft")

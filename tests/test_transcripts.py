@@ -16,14 +16,20 @@ from hypothesis import strategies as st
 from mcap.reader import make_reader
 from narration_examples import T0, example1, example2
 
-from review_app.cli import main
-from review_app.episode import EpisodeMeta
+from review_app.cli.program import main
+from review_app.episode.model import EpisodeMeta
 from review_app.errors import QueryError
-from review_app.kitchen import Kitchen, load_kitchen
-from review_app.memory import Memory
-from review_app.narrate import Highlight, Levels, NarrationQuery, Segment, narrate_records
-from review_app.records import Record
-from review_app.transcripts import FORMATS, MIN_CUE_S, NARRATION_TOPIC, query_transcript, render_transcript
+from review_app.memory.records import Record
+from review_app.memory.store import Memory
+from review_app.narrate.narrator import Highlight, Levels, NarrationQuery, Segment, narrate_records
+from review_app.narrate.transcripts import (
+    FORMATS,
+    MIN_CUE_S,
+    NARRATION_TOPIC,
+    query_transcript,
+    render_transcript,
+)
+from review_app.world.kitchen import Kitchen, load_kitchen
 
 START = T0 - 20.0
 

@@ -1,0 +1,117 @@
+"""Questions about the robot's past: parsing, the causal log, answers, the LLM and its fact guard."""
+
+from __future__ import annotations
+
+from .explain import ActionSchema as ActionSchema
+from .explain import Answer as Answer
+from .explain import CausalLink as CausalLink
+from .explain import Cause as Cause
+from .explain import Domain as Domain
+from .explain import EventDescription as EventDescription
+from .explain import Provenance as Provenance
+from .explain import RawExplanation as RawExplanation
+from .explain import Refiner as Refiner
+from .explain import SemanticMemory as SemanticMemory
+from .explain import Step as Step
+from .explain import ask as ask
+from .explain import explain_event as explain_event
+from .explain import explain_step as explain_step
+from .explain import first_person as first_person
+from .explain import load_domain as load_domain
+from .explain import load_semantic_memory as load_semantic_memory
+from .explain import plan_links as plan_links
+from .explain import refine as refine
+from .explain import steps_from_records as steps_from_records
+from .explain import template_answer as template_answer
+from .explain import tidy as tidy
+from .facts import FactAnswer as FactAnswer
+from .facts import answer_fact as answer_fact
+from .facts import where_from_memory as where_from_memory
+from .guard import GuardResult as GuardResult
+from .guard import GuardWords as GuardWords
+from .guard import check_rephrasing as check_rephrasing
+from .guard import load_guard_words as load_guard_words
+from .guard import stem as stem
+from .llm import Generation as Generation
+from .llm import LlamaRefiner as LlamaRefiner
+from .llm import LLMUnavailableError as LLMUnavailableError
+from .llm import PromptTooLongError as PromptTooLongError
+from .llm import default_model_path as default_model_path
+from .llm import default_threads as default_threads
+from .llm import llama_available as llama_available
+from .llm import load_refiner as load_refiner
+from .llm import resolve_model as resolve_model
+from .questions import ROLES as ROLES
+from .questions import Anchor as Anchor
+from .questions import Evaluation as Evaluation
+from .questions import LevelChoice as LevelChoice
+from .questions import Lexicon as Lexicon
+from .questions import ParsedQuestion as ParsedQuestion
+from .questions import TextClassifier as TextClassifier
+from .questions import TimeWindow as TimeWindow
+from .questions import evaluate as evaluate
+from .questions import event_classifier as event_classifier
+from .questions import kind_of_label as kind_of_label
+from .questions import load_examples as load_examples
+from .questions import narration_levels as narration_levels
+from .questions import parse_question as parse_question
+from .questions import resolve_time as resolve_time
+from .questions import role_classifier as role_classifier
+
+__all__ = [
+    "ActionSchema",
+    "Anchor",
+    "Answer",
+    "CausalLink",
+    "Cause",
+    "Domain",
+    "Evaluation",
+    "EventDescription",
+    "FactAnswer",
+    "Generation",
+    "GuardResult",
+    "GuardWords",
+    "LLMUnavailableError",
+    "LevelChoice",
+    "Lexicon",
+    "LlamaRefiner",
+    "ParsedQuestion",
+    "PromptTooLongError",
+    "Provenance",
+    "ROLES",
+    "RawExplanation",
+    "Refiner",
+    "SemanticMemory",
+    "Step",
+    "TextClassifier",
+    "TimeWindow",
+    "answer_fact",
+    "ask",
+    "check_rephrasing",
+    "default_model_path",
+    "default_threads",
+    "evaluate",
+    "event_classifier",
+    "explain_event",
+    "explain_step",
+    "first_person",
+    "kind_of_label",
+    "llama_available",
+    "load_domain",
+    "load_examples",
+    "load_guard_words",
+    "load_refiner",
+    "load_semantic_memory",
+    "narration_levels",
+    "parse_question",
+    "plan_links",
+    "refine",
+    "resolve_model",
+    "resolve_time",
+    "role_classifier",
+    "stem",
+    "steps_from_records",
+    "template_answer",
+    "tidy",
+    "where_from_memory",
+]

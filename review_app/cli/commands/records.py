@@ -1,0 +1,143 @@
+"""``review-app records``: query the episodic memory by day, time, object and type."""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import json
+import math
+import sys
+from pathlib import Path
+
+from review_app.errors import QueryError
+from review_app.memory import RECORD_TYPES, Record
+from review_app.memory.store import _zone
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "records",
+        help="print the memory records of a day, a time window, an episode, objects or types",
+        description="Query the episodic memory. Every filter narrows the result; records that intersect the "
+        "window count. --object keeps the records that involve the object and the moves that lead to and "
+        "away from it. Times T are epoch seconds or ISO date-times (naive ones are in the memory's timezone, "
+        "UTC when its episodes use several).",
+    )
+    p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
+    p.add_argument("--day", default=None, help="a date YYYY-MM-DD, in each episode's own timezone")
+    p.add_argument("--from", dest="t_from", default=None, metavar="T", help="window start")
+    p.add_argument("--to", dest="t_to", default=None, metavar="T", help="window end")
+    p.add_argument("--episode", default=None, help="one episode id only")
+    p.add_argument(
+        "--object", dest="objects", action="append", default=[], metavar="NAME", help="object (repeatable)"
+    )
+    p.add_argument(
+        "--type",
+        dest="types",
+        action="append",
+        default=[],
+        metavar="TYPE",
+        help=f"record type (repeatable): {', '.join(RECORD_TYPES)}",
+    )
+    p.add_argument(
+        "--format",
+        choices=("log", "json", "table"),
+        default="log",
+        help="log: the paper's one-line format; json: with ids; table: for reading (default: log)",
+    )
+    p.set_defaults(func=run)
+
+
+#: The epoch seconds a time option accepts: the days every timezone can show (0001-01-02 to 9999-12-31 UTC).
+TIME_RANGE_S = (
+    dt.datetime(1, 1, 2, tzinfo=dt.UTC).timestamp(),
+    dt.datetime(9999, 12, 31, tzinfo=dt.UTC).timestamp(),
+)
+
+
+def parse_time(text: str | None, tz: str, what: str) -> float | None:
+    """Epoch seconds or an ISO date-time (naive: in ``tz``); the one parser of every time option.
+
+    Raises:
+        QueryError: ``text`` is neither, or is not a finite time in :data:`TIME_RANGE_S`
+            (``nan``, ``inf``, ``1e20``); the message names the option ``what`` and what is valid.
+    """
+    if text is None:
+        return None
+    lo, hi = TIME_RANGE_S
+    valid = (
+        f"give epoch seconds from {lo:.0f} (0001-01-02T00:00Z) to {hi:.0f} (9999-12-31T00:00Z) "
+        "or an ISO date-time (2017-03-28T23:24:48)"
+    )
+    try:
+        value = float(text)
+    except ValueError:
+        try:
+            when = dt.datetime.fromisoformat(text)
+        except ValueError:
+            raise QueryError(
+                f"{what} {text!r} is neither epoch seconds nor an ISO date-time: {valid}"
+            ) from None
+        if when.tzinfo is None:
+            when = when.replace(tzinfo=_zone(tz))
+        try:
+            value = when.timestamp()
+        except (OverflowError, ValueError):  # a date at the very edge of the calendar
+            value = float("inf")
+    if math.isnan(value):
+        raise QueryError(f"{what} {text!r} is not a number: {valid}")
+    if math.isinf(value):
+        raise QueryError(f"{what} {text!r} is infinite: {valid}")
+    if not lo <= value <= hi:
+        raise QueryError(f"{what} {text!r} is out of range: {valid}")
+    return value
+
+
+def _summary(r: Record) -> str:
+    d = vars(r) if r.type != "grasp" and r.type != "release" else {}
+    if r.type == "action":
+        return f"{d['name']}({', '.join(d['parameters'])}) {d['outcome']}"
+    if r.type == "platform":
+        (x0, y0, a0), (x1, y1, a1) = d["pose_start"], d["pose_stop"]
+        return f"({x0:.2f}, {y0:.2f}, {a0:.2f}) -> ({x1:.2f}, {y1:.2f}, {a1:.2f})"
+    if r.type == "endEffector":
+        p0, p1 = d["position_start_world"], d["position_stop_world"]
+        return f"{d['hand']} at {d['range'] or '?'}: ({p0[0]:.2f}, {p0[1]:.2f}, {p0[2]:.2f}) -> ({p1[0]:.2f}, {p1[1]:.2f}, {p1[2]:.2f})"
+    return f"{getattr(r, 'object', '')} {getattr(r, 'hand', '')}".strip()
+
+
+def run(args: argparse.Namespace) -> int:
+    from review_app.memory import Memory, format_record, record_to_dict
+
+    with Memory.open(args.memory, create=False) as memory:
+        zones = memory.timezones()
+        tz = zones[0] if len(zones) == 1 else "UTC"
+        day = None
+        if args.day is not None:
+            try:
+                day = dt.date.fromisoformat(args.day)
+            except ValueError:
+                raise QueryError(f"--day {args.day!r} is not a date YYYY-MM-DD") from None
+        records = memory.query(
+            day=day,
+            t_from=parse_time(args.t_from, tz, "--from"),
+            t_to=parse_time(args.t_to, tz, "--to"),
+            episode_id=args.episode,
+            objects=args.objects,
+            types=args.types,
+        )
+        zone_of = {e.episode_id: e.timezone for e in memory.episodes()}
+    if args.format == "json":
+        print(json.dumps([record_to_dict(r) for r in records], indent=2))
+    elif args.format == "log":
+        for r in records:
+            print(format_record(r, tz=zone_of.get(r.episode_id, "UTC")))
+    else:
+        print(f"{'id':>7s} {'type':11s} {'start':23s} {'duration':>9s}  what")
+        for r in records:
+            start = dt.datetime.fromtimestamp(r.t_start, _zone(zone_of.get(r.episode_id, "UTC")))
+            shown = start.strftime("%Y-%m-%d %H:%M:%S.") + f"{start.microsecond // 1000:03d}"
+            print(f"{r.id:7d} {r.type:11s} {shown:23s} {r.t_stop - r.t_start:8.2f}s  {_summary(r)}")
+    if not records:
+        print("no records match these filters", file=sys.stderr)
+    return 0

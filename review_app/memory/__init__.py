@@ -1,0 +1,77 @@
+"""The episodic memory: the paper's records, segmentation of episodes into them, the store."""
+
+from __future__ import annotations
+
+from .logline import format_record as format_record
+from .logline import format_time as format_time
+from .logline import parse_record as parse_record
+from .logline import parse_time as parse_time
+from .logline import read_log as read_log
+from .logline import write_log as write_log
+from .records import RECORD_TYPES as RECORD_TYPES
+from .records import ActionRecord as ActionRecord
+from .records import EndEffectorRecord as EndEffectorRecord
+from .records import GraspRecord as GraspRecord
+from .records import PlatformRecord as PlatformRecord
+from .records import Record as Record
+from .segment import UNKNOWN_OBJECT as UNKNOWN_OBJECT
+from .segment import ActionTable as ActionTable
+from .segment import SegmentParams as SegmentParams
+from .segment import load_action_table as load_action_table
+from .segment import segment_episode as segment_episode
+from .segment import sort_records as sort_records
+from .store import APPLICATION_ID as APPLICATION_ID
+from .store import SCHEMA_VERSION as SCHEMA_VERSION
+from .store import EpisodeInfo as EpisodeInfo
+from .store import IngestReport as IngestReport
+from .store import Memory as Memory
+from .store import StoredCausalEvent as StoredCausalEvent
+from .store import object_links as object_links
+from .store import record_from_dict as record_from_dict
+from .store import record_to_dict as record_to_dict
+from .validation import FACILITY_ROLES as FACILITY_ROLES
+from .validation import EpisodeCheck as EpisodeCheck
+from .validation import JointReport as JointReport
+from .validation import check_episode as check_episode
+from .validation import joint_report as joint_report
+from .validation import kitchen_for as kitchen_for
+from .validation import robot_for as robot_for
+from .validation import validate_for_ingest as validate_for_ingest
+
+__all__ = [
+    "APPLICATION_ID",
+    "ActionRecord",
+    "ActionTable",
+    "EndEffectorRecord",
+    "EpisodeCheck",
+    "EpisodeInfo",
+    "FACILITY_ROLES",
+    "GraspRecord",
+    "IngestReport",
+    "JointReport",
+    "Memory",
+    "PlatformRecord",
+    "RECORD_TYPES",
+    "Record",
+    "SCHEMA_VERSION",
+    "SegmentParams",
+    "StoredCausalEvent",
+    "UNKNOWN_OBJECT",
+    "check_episode",
+    "format_record",
+    "format_time",
+    "joint_report",
+    "kitchen_for",
+    "load_action_table",
+    "object_links",
+    "parse_record",
+    "parse_time",
+    "read_log",
+    "record_from_dict",
+    "record_to_dict",
+    "robot_for",
+    "segment_episode",
+    "sort_records",
+    "validate_for_ingest",
+    "write_log",
+]

@@ -1,0 +1,360 @@
+"""What ingest checks before it stores an episode: nothing wrong goes in silently.
+
+Segmentation trusts its inputs: a joint the URDF lacks is ignored and a URDF
+joint the log lacks is held at its default value (a renamed torso puts every
+hand 300 mm low); a plan step outside the samples, an outcome outside the
+schema's enum or a facility the map lacks give records that look right and
+are not. :func:`check_episode` finds these; :func:`validate_for_ingest`
+turns them into warnings and refusals (:class:`EpisodeFileError` naming what
+is wrong and what would be valid). ``review-app info`` shows the same list.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
+
+import numpy as np
+
+from review_app.episode.model import OUTCOMES, Episode, EpisodeMeta, PlanStep
+from review_app.errors import EpisodeFileError
+
+if TYPE_CHECKING:
+    from review_app.memory.segment import ActionTable
+    from review_app.robot import Robot
+    from review_app.world import Kitchen
+
+__all__ = [
+    "FACILITY_ROLES",
+    "EpisodeCheck",
+    "JointReport",
+    "check_episode",
+    "joint_report",
+    "kitchen_for",
+    "robot_for",
+    "validate_for_ingest",
+]
+
+#: Parameter meanings (the look-up table's) that name a facility of the map.
+FACILITY_ROLES = ("location", "from", "to")
+#: At most this many items are listed in one message.
+_MAX_LISTED = 8
+
+
+# ------------------------------------------------------------ robot and map
+def _beside(name: str, source_path: str | Path | None) -> str:
+    """A relative path in the metadata is relative to the episode file when it exists there."""
+    path = Path(name)
+    if source_path is not None and not path.is_absolute():
+        candidate = Path(source_path).parent / path
+        if candidate.exists():
+            return str(candidate)
+    return name
+
+
+def robot_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Robot:
+    """The robot the metadata names: "pr2" (or none) is the bundled PR2, else a description path."""
+    from review_app.robot import load_robot
+
+    if meta.robot in ("", "pr2"):
+        return load_robot()
+    return load_robot(_beside(meta.robot, source_path))
+
+
+def kitchen_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Kitchen | None:
+    """The kitchen the metadata names (bundled name or map folder); None when it names none."""
+    from review_app.world import load_kitchen
+
+    if not meta.map:
+        return None
+    return load_kitchen(_beside(meta.map, source_path))
+
+
+# ------------------------------------------------------------------ joints
+@dataclass(frozen=True)
+class JointReport:
+    """How a log's joint names meet a robot's URDF."""
+
+    urdf: str
+    #: Log joints the URDF lacks (segmentation and replay ignore them).
+    unknown: tuple[str, ...]
+    #: URDF joints (not mimics) the log lacks, with the value forward kinematics uses instead.
+    missing: tuple[tuple[str, float], ...]
+    #: hand -> the missing joints that move its TCP.
+    hands_partial: dict[str, tuple[str, ...]]
+    #: Hands none of whose own arm joints are in the log: their TCP cannot be computed.
+    hands_without_tcp: tuple[str, ...]
+    #: hand -> its gripper joint, for hands whose gripper joint the log lacks.
+    grippers_missing: dict[str, str]
+
+    def warnings(self) -> list[str]:
+        """One sentence per finding (hands without a TCP are left to :meth:`refusal`)."""
+        out = []
+        if self.unknown:
+            out.append(
+                f"{len(self.unknown)} joint{'s' * (len(self.unknown) != 1)} in the log that the URDF "
+                f"{self.urdf} lacks, ignored: {_listed(self.unknown)}"
+            )
+        if self.missing:
+            shown = [f"{n} = {v:g}" for n, v in self.missing]
+            one = len(self.missing) == 1
+            out.append(
+                f"{len(self.missing)} joint{'s' * (not one)} of the URDF {self.urdf} not in the log, held at "
+                f"{'its' if one else 'their'} default value: {_listed(shown)}"
+            )
+        by_joints: dict[tuple[str, ...], list[str]] = {}
+        for hand, joints in self.hands_partial.items():
+            if hand not in self.hands_without_tcp:
+                by_joints.setdefault(joints, []).append(hand)
+        for joints, hands in by_joints.items():
+            one = len(joints) == 1
+            out.append(
+                f"the {' and '.join(hands)} hand{'s' * (len(hands) > 1)}' positions are computed with "
+                f"{_listed(joints)} at {'its' if one else 'their'} default value, not the logged one: "
+                f"wrong by however far the robot moved {'it' if one else 'them'}"
+            )
+        for hand, joint in self.grippers_missing.items():
+            out.append(
+                f"no grasp or release records for the {hand} hand: the log lacks its gripper joint {joint}"
+            )
+        return out
+
+    def refusal(self) -> str:
+        """Why the hands cannot be placed ("" when they can)."""
+        if not self.hands_without_tcp:
+            return ""
+        hands = " and ".join(self.hands_without_tcp)
+        plural = len(self.hands_without_tcp) > 1
+        return (
+            f"the {hands} hand{'s' * plural}' TCP cannot be computed: the log has none of "
+            f"{'their' if plural else 'its'} arm joints in the URDF {self.urdf}"
+            + (f" (the log's joints the URDF lacks: {_listed(self.unknown)})" if self.unknown else "")
+        )
+
+
+def _chain(robot: Robot, frame: str) -> list[str]:
+    """Names of the joints between the base and ``frame``, tip first."""
+    model = robot.model
+    joint = model.frames[model.getFrameId(frame)].parentJoint
+    out = []
+    while joint > 1:  # 0 is the universe, 1 the planar base
+        out.append(str(model.names[joint]))
+        joint = model.parents[joint]
+    return out
+
+
+def _default_values(robot: Robot) -> dict[str, float]:
+    """The value forward kinematics uses for a joint the log lacks (Pinocchio's neutral)."""
+    import pinocchio as pin
+
+    model = robot.model
+    q = pin.neutral(model)
+    out = {}
+    for name in robot.joint_names:
+        jid = model.getJointId(name)
+        iq, nq = int(model.idx_qs[jid]), int(model.nqs[jid])
+        out[name] = float(q[iq]) if nq == 1 else float(np.arctan2(q[iq + 1], q[iq]))
+    return out
+
+
+def joint_report(robot: Robot, joint_names: Sequence[str]) -> JointReport:
+    """Compare a log's joint names with ``robot``'s URDF (see :class:`JointReport`)."""
+    logged = set(joint_names)
+    urdf = set(robot.joint_names)
+    derived = {n for n, m in robot.mimics.items() if m.source in logged}
+    present = (logged & urdf) | derived
+    defaults = _default_values(robot)
+    missing = tuple((n, defaults[n]) for n in robot.required_joints if n not in present)
+    chains = {hand: _chain(robot, spec.tcp_frame) for hand, spec in robot.hands.items()}
+    partial: dict[str, tuple[str, ...]] = {}
+    without: list[str] = []
+    for hand, chain in chains.items():
+        shared = {j for other, c in chains.items() if other != hand for j in c}
+        own = [j for j in chain if j not in shared and j not in robot.mimics]
+        absent = tuple(j for j in reversed(chain) if j not in present)
+        if absent:
+            partial[hand] = absent
+        if own and not any(j in present for j in own):
+            without.append(hand)
+    grippers = {h: s.gripper_joint for h, s in robot.hands.items() if s.gripper_joint not in logged}
+    return JointReport(
+        urdf=robot.urdf_path.name,
+        unknown=tuple(n for n in joint_names if n not in urdf),
+        missing=missing,
+        hands_partial=partial,
+        hands_without_tcp=tuple(without),
+        grippers_missing=grippers,
+    )
+
+
+# -------------------------------------------------------------------- plan
+def _zone(tz: str) -> dt.tzinfo:
+    try:
+        return ZoneInfo(tz)
+    except (ZoneInfoNotFoundError, ValueError):
+        return dt.UTC
+
+
+def _clock(t: float, zone: dt.tzinfo, day: dt.date | None) -> str:
+    """``HH:MM:SS.mmm``, with the date in front when it is not ``day``."""
+    when = dt.datetime.fromtimestamp(t, zone)
+    text = when.strftime("%H:%M:%S.") + f"{when.microsecond // 1000:03d}"
+    return text if when.date() == day else f"{when.date().isoformat()} {text}"
+
+
+def _step_text(i: int, step: PlanStep) -> str:
+    return f"plan step {i + 1} {step.name}({', '.join(step.parameters)})"
+
+
+def _listed(items: Sequence[str]) -> str:
+    shown = ", ".join(items[:_MAX_LISTED])
+    more = len(items) - _MAX_LISTED
+    return shown + (f" and {more} more" if more > 0 else "")
+
+
+def _plan_outside(episode: Episode) -> str:
+    t = episode.t
+    if not episode.plan or episode.n_samples == 0:
+        return ""
+    dt_s = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    tolerance = max(1e-3, dt_s)  # a step may end at the sample still to come
+    t0, t1 = float(t[0]), float(t[-1])
+    outside = [
+        (i, s) for i, s in enumerate(episode.plan) if s.t_start < t0 - tolerance or s.t_stop > t1 + tolerance
+    ]
+    if not outside:
+        return ""
+    zone = _zone(episode.meta.timezone)
+    day = dt.datetime.fromtimestamp(t0, zone).date()
+    steps = [
+        f"{_step_text(i, s)} runs {_clock(s.t_start, zone, day)} .. {_clock(s.t_stop, zone, day)} "
+        f"({s.t_stop - s.t_start:.3f} s)"
+        for i, s in outside
+    ]
+    n = episode.n_samples
+    return (
+        f"{len(outside)} plan step{'s' * (len(outside) != 1)} outside the episode's samples: {_listed(steps)}; "
+        f"the joint states cover only {_clock(t0, zone, day)} .. {_clock(t1, zone, day)} "
+        f"({n:,} sample{'s' * (n != 1)}, {t1 - t0:.3f} s; {day.isoformat()}, {episode.meta.timezone}): "
+        "a plan cannot be longer than its episode"
+    )
+
+
+def _bad_outcomes(episode: Episode) -> str:
+    bad = [
+        f"{_step_text(i, s)} has {s.outcome!r}"
+        for i, s in enumerate(episode.plan)
+        if s.outcome not in OUTCOMES
+    ]
+    if not bad:
+        return ""
+    return f"plan outcome not in the schema's enum ({', '.join(OUTCOMES)}): {_listed(bad)}"
+
+
+def _missing_facilities(episode: Episode, kitchen: Kitchen, table: ActionTable) -> str:
+    uses: dict[str, list[str]] = {}
+    for i, s in enumerate(episode.plan):
+        for role, value in zip(table.roles(s.name, len(s.parameters)), s.parameters, strict=True):
+            if role in FACILITY_ROLES and value and value not in kitchen.facilities:
+                uses.setdefault(value, []).append(f"{_step_text(i, s)} as {role}")
+    if not uses:
+        return ""
+    shown = [f"{name!r} ({_listed(where)})" for name, where in uses.items()]
+    return (
+        f"the map {kitchen.name} ({kitchen.map_dir / 'static_kitchen.toml'}) lacks "
+        f"{'a facility' if len(uses) == 1 else 'facilities'} the plan uses: {_listed(shown)}; "
+        f"the map has: {', '.join(sorted(kitchen.facilities)) or '(none)'}"
+    )
+
+
+# ------------------------------------------------------------------- check
+@dataclass(frozen=True)
+class EpisodeCheck:
+    """What :func:`check_episode` found."""
+
+    warnings: tuple[str, ...]
+    #: Problems that refuse the episode.
+    refusals: tuple[str, ...]
+    #: Problems that refuse it unless forced (the hands cannot be placed).
+    refusals_unless_forced: tuple[str, ...]
+
+    def messages(self) -> list[str]:
+        """Everything, refusals first, as ``review-app info`` lists it."""
+        return [
+            *(f"ingest refuses it: {r}" for r in self.refusals),
+            *(f"ingest refuses it unless --force: {r}" for r in self.refusals_unless_forced),
+            *self.warnings,
+        ]
+
+
+def check_episode(
+    episode: Episode,
+    robot: Robot,
+    kitchen: Kitchen | None,
+    *,
+    action_table: ActionTable | None = None,
+) -> EpisodeCheck:
+    """Check ``episode`` against its robot, its map and the plan schema.
+
+    Args:
+        episode: the episode to store.
+        robot: the robot it is segmented with.
+        kitchen: the map it is segmented with (None: no map).
+        action_table: the parameter look-up table (default: bundled).
+    """
+    from review_app.memory.segment import load_action_table
+
+    joints = joint_report(robot, episode.joint_names)
+    warnings = joints.warnings()
+    forceable = [joints.refusal()] if joints.refusal() else []
+    refusals = [r for r in (_plan_outside(episode), _bad_outcomes(episode)) if r]
+    if kitchen is not None:
+        table = action_table if action_table is not None else load_action_table()
+        missing = _missing_facilities(episode, kitchen, table)
+        if missing:
+            refusals.append(missing)
+        lying = sorted(
+            {o.facility for o in episode.objects if o.facility and o.facility not in kitchen.facilities}
+        )
+        if lying:
+            warnings.append(
+                f"objects lie on facilities the map {kitchen.name} lacks: {_listed(lying)}; "
+                "spatial descriptions cannot place them"
+            )
+    elif episode.n_samples:
+        warnings.append("no map: the episode names none and none was given, so no record gets a range")
+    return EpisodeCheck(tuple(warnings), tuple(refusals), tuple(forceable))
+
+
+def validate_for_ingest(
+    episode: Episode,
+    robot: Robot,
+    kitchen: Kitchen | None,
+    *,
+    force: bool = False,
+    action_table: ActionTable | None = None,
+) -> tuple[str, ...]:
+    """Refuse what must not be stored; return the warnings to show with what is.
+
+    Raises:
+        EpisodeFileError: a plan step outside the samples, an outcome outside
+            the enum, a facility the map lacks, or (unless ``force``) hands
+            whose TCP cannot be computed. The message lists every problem.
+    """
+    check = check_episode(episode, robot, kitchen, action_table=action_table)
+    problems = list(check.refusals)
+    warnings = list(check.warnings)
+    if force:
+        warnings.extend(f"stored anyway (--force): {r}" for r in check.refusals_unless_forced)
+    else:
+        problems.extend(f"{r}; --force stores it anyway" for r in check.refusals_unless_forced)
+    if problems:
+        head = f"episode {episode.meta.episode_id!r} refused, nothing stored"
+        if len(problems) == 1:
+            raise EpisodeFileError(f"{head}: {problems[0]}")
+        raise EpisodeFileError(f"{head}:\n" + "\n".join(f"  - {p}" for p in problems))
+    return tuple(warnings)

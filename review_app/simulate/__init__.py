@@ -1,0 +1,45 @@
+"""A kinematic kitchen-task simulator that executes a symbolic plan and logs an episode."""
+
+from __future__ import annotations
+
+from .planner import BASE_HALF_EXTENT_M as BASE_HALF_EXTENT_M
+from .planner import BASE_RADIUS_M as BASE_RADIUS_M
+from .planner import BasePlanner as BasePlanner
+from .planner import NoPathError as NoPathError
+from .planner import StandPose as StandPose
+from .planner import base_corners as base_corners
+from .run import ACTION_PARAMETERS as ACTION_PARAMETERS
+from .run import SAMPLE_RATE_HZ as SAMPLE_RATE_HZ
+from .run import CausalSpec as CausalSpec
+from .run import FailureSpec as FailureSpec
+from .run import Scenario as Scenario
+from .run import ScenarioError as ScenarioError
+from .run import StepSpec as StepSpec
+from .run import available_scenarios as available_scenarios
+from .run import generate_day as generate_day
+from .run import load_scenario as load_scenario
+from .run import scenario_dir as scenario_dir
+from .run import simulate as simulate
+from .run import simulate_scenario as simulate_scenario
+
+__all__ = [
+    "ACTION_PARAMETERS",
+    "BASE_HALF_EXTENT_M",
+    "BASE_RADIUS_M",
+    "BasePlanner",
+    "CausalSpec",
+    "FailureSpec",
+    "NoPathError",
+    "SAMPLE_RATE_HZ",
+    "Scenario",
+    "ScenarioError",
+    "StandPose",
+    "StepSpec",
+    "available_scenarios",
+    "base_corners",
+    "generate_day",
+    "load_scenario",
+    "scenario_dir",
+    "simulate",
+    "simulate_scenario",
+]

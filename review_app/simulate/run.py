@@ -1,0 +1,2073 @@
+"""A kinematic kitchen-task simulator: runs a symbolic plan with the real robot model.
+
+A *scenario* (a TOML data file in ``scenes/scenarios/``) names a kitchen, a
+start, a fixed start time and plan steps in the narration paper's action
+domain (move, grasp, put-down, open, close, pour, shift-left, shift-right,
+stir, wipe), optionally with failures to inject and a schedule of causal
+events (CORTEX Table 2). :func:`simulate` executes it and returns an
+:class:`~review_app.episode.model.Episode` logged the way a robot logs:
+
+- joints at 100 Hz (``robot.required_joints``; mimic joints are left to readers),
+- the base pose at 100 Hz, moving along collision-free straight segments found
+  by :class:`~review_app.simulate.planner.BasePlanner`, rotate-then-drive with
+  trapezoidal velocity profiles; every change of the current straight-line
+  target is a :class:`~review_app.episode.model.BaseTarget` (the segmenter's ground truth),
+- arm motions solved by inverse kinematics at keyframes (approach, pre-grasp,
+  grasp, lift, carry, place, retreat) and interpolated in joint space with
+  quintic (minimum-jerk) profiles, so joint limits hold between keyframes too,
+- the gripper opening before an approach, closing to the object's width on a
+  grasp (fully, on nothing, when a grasp fails) and opening on release; the
+  head looks at what the hands work on; the torso stays at a fixed height,
+- object states: one instance per object at the start, one at every grasp and
+  release, and 10 Hz while held (``held_by`` = the hand; the object sits at the TCP),
+- plan steps with their real start, stop and outcome, and the causal events.
+
+Grasp and release ground truth: the times where an object's ``held_by``
+changes. A grasp happens when the gripper finishes closing; a release when it
+starts opening.
+
+Scenario files (see ``scenes/scenarios/*.toml``)::
+
+    name = "green_cup"
+    description = "one line for `review-app scenarios`"
+    kitchen = "armar3"
+    task = "bring the green cup to placesetting1"
+    start_time = 2017-03-29T10:15:00Z     # the clock the episode starts on
+    timezone = "Europe/Berlin"
+    start = "sideboard2"                  # stand at a facility, or
+    # start_pose = [1.5, 7.6, 180.0]      # x m, y m, theta deg (a free floor point)
+
+    [[steps]]
+    action = "move"
+    to = "sink"
+    [[steps]]
+    action = "grasp"
+    hand = "right"
+    location = "sink"
+    object = "greencup"
+
+    [[failures]]          # optional: the 2nd step misses once, then succeeds
+    step = 2
+    kind = "miss"         # or "abort" with after_s = 12.0 (a move stops early)
+
+    [[causal]]            # optional causal events
+    event = "Robot.task = following"
+    causes = ["Speech.command = follow"]
+    step = 3              # anchored to step 3 (1-based) ...
+    anchor = "start"      # ... its start (or "stop", the default)
+    offset_s = 0.0        # or: t_s = 12.0 seconds after the episode starts
+
+A ``wait`` step (``duration_s``) lets time pass without a plan step. The
+``day`` scenario is a generator (:func:`generate_day`): hours of random but
+valid tasks in any kitchen.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from review_app.episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
+from review_app.errors import DataFileError, ReviewAppError, UnknownNameError
+from review_app.paths import data_dir
+from review_app.robot import ArmIK, Robot, UnreachableError, default_robot_path, load_robot
+from review_app.simulate.planner import BASE_RADIUS_M, BasePlanner, NoPathError, StandPose
+from review_app.world import Kitchen, load_kitchen, read_toml
+
+__all__ = [
+    "ACTION_PARAMETERS",
+    "SAMPLE_RATE_HZ",
+    "CausalSpec",
+    "FailureSpec",
+    "Scenario",
+    "ScenarioError",
+    "StepSpec",
+    "available_scenarios",
+    "generate_day",
+    "load_scenario",
+    "scenario_dir",
+    "simulate",
+    "simulate_scenario",
+]
+
+SAMPLE_RATE_HZ = 100
+OBJECT_RATE_HZ = 10
+_DT = 1.0 / SAMPLE_RATE_HZ
+_OBJ_EVERY = SAMPLE_RATE_HZ // OBJECT_RATE_HZ
+
+#: Each action's parameter list, in order (the look-up table of the paper's
+#: action records). ``agent`` is the robot; the others come from the step.
+ACTION_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "move": ("agent", "from", "to"),
+    "grasp": ("agent", "hand", "location", "object"),
+    "put-down": ("agent", "hand", "location", "object"),
+    "open": ("agent", "hand", "location"),
+    "close": ("agent", "hand", "location"),
+    "pour": ("agent", "hand", "location", "object", "target"),
+    "stir": ("agent", "hand", "location", "object", "target"),
+    "wipe": ("agent", "hand", "location", "object"),
+    "shift-left": ("agent", "hand", "location", "object"),
+    "shift-right": ("agent", "hand", "location", "object"),
+}
+_PSEUDO_ACTIONS = ("wait",)
+_FAILURE_KINDS = ("miss", "abort")
+
+# Motion limits (SI). Seeds scale them a little so runs differ.
+_BASE_SPEED = 0.5
+_BASE_ACCEL = 0.5
+_DOCK_SPEED = 0.2
+_TURN_SPEED = 1.0
+_TURN_ACCEL = 1.5
+_JOINT_SPEED = 1.0  # rad/s peak of a minimum-jerk joint move
+_GRIPPER_S = 0.25
+#: Gripper opening (m) at the joint's upper limit; widths map linearly onto the joint.
+GRIPPER_MAX_OPENING_M = 0.09
+# Base distance to a facility's front face when working there.
+_STANDOFF_REACH = 0.39
+_STANDOFF_DOOR = 0.80
+#: Wanted horizontal distance from the base centre to a target the hand works on.
+_REACH_M = 0.70
+# Posture held fixed during a run (joints a robot lacks are ignored).
+_POSTURE = {"torso_lift_joint": 0.30, "head_tilt_joint": 0.55}
+#: Head pan and tilt joints: the head looks at what the hands work on.
+_HEAD_JOINTS = ("head_pan_joint", "head_tilt_joint")
+# The hand's carry/rest TCP in the base frame: forward, sideways (outwards), up.
+_CARRY_TCP = (0.55, 0.30, 1.10)
+
+
+class ScenarioError(DataFileError):
+    """A scenario file is malformed or asks for something the kitchen cannot do."""
+
+
+# ============================================================== scenario data
+@dataclass(frozen=True)
+class StepSpec:
+    """One plan step as the scenario states it."""
+
+    action: str
+    #: hand, location, object, to, from, target, as given.
+    fields: dict[str, str] = field(default_factory=dict)
+    #: Only for ``wait``: how long.
+    duration_s: float = 0.0
+    #: Steps of one task share a group (the day generator stops between groups).
+    group: int = 0
+
+
+@dataclass(frozen=True)
+class FailureSpec:
+    """A failure to inject: ``miss`` (a grasp misses, then a retry) or ``abort``."""
+
+    step: int  # 0-based index into Scenario.steps
+    kind: str
+    attempts: int = 1
+    after_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class CausalSpec:
+    """A causal event and when it happens (relative to a step or to the start)."""
+
+    event: str
+    causes: tuple[str, ...] = ()
+    step: int | None = None  # 0-based
+    anchor: str = "stop"
+    offset_s: float = 0.0
+    t_s: float | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A parsed scenario. Build with :func:`load_scenario` or :func:`generate_day`."""
+
+    name: str
+    description: str
+    kitchen: str
+    task: str
+    start_time: float
+    steps: tuple[StepSpec, ...]
+    timezone: str = "UTC"
+    start: str | None = None
+    start_pose: tuple[float, float, float] | None = None
+    failures: tuple[FailureSpec, ...] = ()
+    causal: tuple[CausalSpec, ...] = ()
+    #: Stop starting new task groups once this much time has passed (day generator).
+    duration_s: float | None = None
+    path: Path | None = None
+
+
+def scenario_dir() -> Path:
+    """The bundled scenario folder, ``scenes/scenarios/``."""
+    return data_dir("scenes") / "scenarios"
+
+
+def available_scenarios(folder: Path | None = None) -> dict[str, str]:
+    """Scenario names and their one-line descriptions, sorted by name."""
+    root = folder or scenario_dir()
+    out = {}
+    for p in sorted(root.glob("*.toml")):
+        doc = read_toml(p)
+        out[p.stem] = str(doc.get("description", "")).strip()
+    return out
+
+
+def _epoch(value: Any, where: str) -> float:
+    if isinstance(value, _dt.datetime):
+        if value.tzinfo is None:
+            value = value.replace(tzinfo=_dt.UTC)
+        return value.timestamp()
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return float(value)
+    raise ScenarioError(f"{where}: 'start_time' must be a TOML date-time or epoch seconds, got {value!r}")
+
+
+def _str_field(table: dict[str, Any], key: str, where: str, default: str | None = None) -> str:
+    if key not in table:
+        if default is not None:
+            return default
+        raise ScenarioError(f"{where}: missing field {key!r}")
+    value = table[key]
+    if not isinstance(value, str):
+        raise ScenarioError(f"{where}: field {key!r} must be a string, got {value!r}")
+    return value
+
+
+def _number(table: dict[str, Any], key: str, where: str, default: float | None = None) -> float:
+    if key not in table:
+        if default is not None:
+            return default
+        raise ScenarioError(f"{where}: missing field {key!r}")
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ScenarioError(f"{where}: field {key!r} must be a number, got {value!r}")
+    return float(value)
+
+
+def _step_index(table: dict[str, Any], n_steps: int, where: str) -> int:
+    value = table.get("step")
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= n_steps:
+        raise ScenarioError(f"{where}: 'step' must be a step number 1..{n_steps}, got {value!r}")
+    return value - 1
+
+
+def parse_scenario(doc: dict[str, Any], *, name: str, path: Path | None = None) -> Scenario:
+    """Build a :class:`Scenario` from a parsed TOML document (see the module docs)."""
+    where = str(path) if path else f"scenario {name!r}"
+    if doc.get("generator") is not None:
+        raise ScenarioError(f"{where}: is a generator ({doc['generator']!r}); use generate_day()")
+    raw_steps = doc.get("steps")
+    if not isinstance(raw_steps, list) or not raw_steps:
+        raise ScenarioError(f"{where}: needs at least one [[steps]] table")
+    steps = []
+    for k, table in enumerate(raw_steps, start=1):
+        swhere = f"{where}: step {k}"
+        if not isinstance(table, dict):
+            raise ScenarioError(f"{swhere}: must be a table")
+        action = _str_field(table, "action", swhere)
+        if action not in ACTION_PARAMETERS and action not in _PSEUDO_ACTIONS:
+            raise UnknownNameError("action", action, list(ACTION_PARAMETERS) + list(_PSEUDO_ACTIONS))
+        if action == "wait":
+            duration = _number(table, "duration_s", swhere)
+            if duration < 0:
+                raise ScenarioError(f"{swhere}: 'duration_s' must not be negative")
+            steps.append(StepSpec(action, {}, duration, int(table.get("group", k))))
+            continue
+        fields = {}
+        for role in ACTION_PARAMETERS[action]:
+            if role == "agent" or (action == "move" and role == "from"):
+                if role in table:
+                    fields[role] = _str_field(table, role, swhere)
+                continue
+            fields[role] = _str_field(table, role, swhere)
+        unknown = sorted(set(table) - set(ACTION_PARAMETERS[action]) - {"action", "group"})
+        if unknown:
+            raise ScenarioError(
+                f"{swhere} ({action}): unknown field(s) {', '.join(unknown)}; "
+                f"{action} takes {', '.join(r for r in ACTION_PARAMETERS[action] if r != 'agent')}"
+            )
+        steps.append(StepSpec(action, fields, 0.0, int(table.get("group", k))))
+    failures = []
+    for table in doc.get("failures", []):
+        fwhere = f"{where}: [[failures]]"
+        idx = _step_index(table, len(steps), fwhere)
+        kind = _str_field(table, "kind", fwhere, "miss")
+        if kind not in _FAILURE_KINDS:
+            raise UnknownNameError("failure kind", kind, _FAILURE_KINDS)
+        wanted = {"miss": "grasp", "abort": "move"}[kind]
+        if steps[idx].action != wanted:
+            raise ScenarioError(
+                f"{fwhere}: a {kind!r} failure needs a {wanted} step, step {idx + 1} is {steps[idx].action}"
+            )
+        attempts = int(_number(table, "attempts", fwhere, 1))
+        after = _number(table, "after_s", fwhere, 0.0 if kind == "miss" else None)
+        failures.append(FailureSpec(idx, kind, max(1, attempts), after))
+    causal = []
+    for table in doc.get("causal", []):
+        cwhere = f"{where}: [[causal]]"
+        event = _str_field(table, "event", cwhere)
+        causes = table.get("causes", [])
+        if not isinstance(causes, list) or not all(isinstance(c, str) for c in causes):
+            raise ScenarioError(f"{cwhere} {event!r}: 'causes' must be a list of strings")
+        if "t_s" in table:
+            causal.append(CausalSpec(event, tuple(causes), t_s=_number(table, "t_s", cwhere)))
+            continue
+        idx = _step_index(table, len(steps), f"{cwhere} {event!r}")
+        anchor = _str_field(table, "anchor", cwhere, "stop")
+        if anchor not in ("start", "stop"):
+            raise ScenarioError(f"{cwhere} {event!r}: 'anchor' must be 'start' or 'stop', got {anchor!r}")
+        causal.append(CausalSpec(event, tuple(causes), idx, anchor, _number(table, "offset_s", cwhere, 0.0)))
+    start = doc.get("start")
+    start_pose = None
+    if "start_pose" in doc:
+        sp = doc["start_pose"]
+        if not isinstance(sp, list) or len(sp) != 3 or not all(isinstance(v, int | float) for v in sp):
+            raise ScenarioError(f"{where}: 'start_pose' must be [x_m, y_m, theta_deg], got {sp!r}")
+        start_pose = (float(sp[0]), float(sp[1]), math.radians(float(sp[2])))
+    if start is None and start_pose is None:
+        raise ScenarioError(f"{where}: needs 'start' (a facility) or 'start_pose' ([x_m, y_m, theta_deg])")
+    return Scenario(
+        name=str(doc.get("name", name)),
+        description=str(doc.get("description", "")).strip(),
+        kitchen=_str_field(doc, "kitchen", where),
+        task=str(doc.get("task", "")),
+        start_time=_epoch(doc.get("start_time", 0.0), where),
+        timezone=str(doc.get("timezone", "UTC")),
+        start=str(start) if start is not None else None,
+        start_pose=start_pose,
+        steps=tuple(steps),
+        failures=tuple(failures),
+        causal=tuple(causal),
+        path=path,
+    )
+
+
+def _scenario_path(scenario: str | Path) -> Path:
+    path = Path(scenario)
+    if path.suffix == ".toml" or path.is_file():
+        if not path.is_file():
+            raise ScenarioError(f"scenario file not found: {path}")
+        return path
+    candidate = scenario_dir() / f"{scenario}.toml"
+    if not candidate.is_file():
+        raise UnknownNameError("scenario", str(scenario), list(available_scenarios()))
+    return candidate
+
+
+def load_scenario(scenario: str | Path) -> Scenario:
+    """Load a bundled scenario by name, or a scenario file by path."""
+    path = _scenario_path(scenario)
+    return parse_scenario(read_toml(path), name=path.stem, path=path)
+
+
+# ============================================================ motion profiles
+def _trapezoid(distance: float, speed: float, accel: float) -> tuple[float, float]:
+    """Duration and peak speed of a rest-to-rest trapezoidal profile."""
+    if distance <= 0:
+        return 0.0, 0.0
+    if distance <= speed * speed / accel:  # triangular
+        peak = math.sqrt(distance * accel)
+        return 2.0 * peak / accel, peak
+    return distance / speed + speed / accel, speed
+
+
+def _trapezoid_s(t: np.ndarray, distance: float, peak: float, accel: float) -> np.ndarray:
+    """Distance covered at times ``t`` (0..duration) of a trapezoidal profile."""
+    if distance <= 0:
+        return np.zeros_like(t)
+    t_acc = peak / accel
+    d_acc = 0.5 * peak * t_acc
+    t_cruise = (distance - 2 * d_acc) / peak if peak > 0 else 0.0
+    t_total = 2 * t_acc + t_cruise
+    t = np.clip(t, 0.0, t_total)
+    s = np.where(
+        t < t_acc,
+        0.5 * accel * t * t,
+        np.where(
+            t < t_acc + t_cruise,
+            d_acc + peak * (t - t_acc),
+            distance - 0.5 * accel * (t_total - t) ** 2,
+        ),
+    )
+    return np.asarray(s)
+
+
+def _wrap(angle: float | np.ndarray) -> Any:
+    return (np.asarray(angle) + math.pi) % (2 * math.pi) - math.pi
+
+
+@dataclass
+class _BaseMove:
+    """One base primitive: a turn in place or a straight drive, from tick ``t0``."""
+
+    t0: int
+    n: int
+    kind: str  # "turn" or "drive"
+    start: tuple[float, float, float]
+    end: tuple[float, float, float]
+    distance: float  # metres or radians (absolute)
+    peak: float
+    accel: float
+
+    def sample(self, ticks: np.ndarray) -> np.ndarray:
+        duration = _trapezoid(self.distance, self.peak if self.peak > 0 else 1.0, self.accel)[0]
+        scale = duration / (self.n * _DT) if self.n else 0.0
+        s = _trapezoid_s((ticks - self.t0) * _DT * scale, self.distance, self.peak, self.accel)
+        frac = s / self.distance if self.distance > 0 else np.ones_like(s)
+        out = np.empty((ticks.size, 3))
+        sx, sy, st = self.start
+        ex, ey, et = self.end
+        out[:, 0] = sx + frac * (ex - sx)
+        out[:, 1] = sy + frac * (ey - sy)
+        out[:, 2] = st + frac * (et - st)
+        return out
+
+
+# ============================================================== the executor
+@dataclass
+class _Obj:
+    name: str
+    position: np.ndarray
+    facility: str
+    held_by: str = ""
+
+
+@dataclass
+class _Contact:
+    """An interval where an object moves with a TCP: ``held`` or ``pushed``."""
+
+    obj: str
+    hand: str
+    mode: str
+    t0: int
+    t1: int | None
+    offset: np.ndarray
+    facility: str = ""
+
+
+@dataclass
+class _Key:
+    tick: int
+    q: np.ndarray
+    through: bool = False
+
+
+@dataclass(frozen=True)
+class _Shared:
+    """Per-robot things worth computing once: IK solvers, rest postures."""
+
+    ik: dict[str, ArmIK]
+    rest: np.ndarray  # (J,) rest/carry joint vector
+    shoulder_y: dict[str, float]  # lateral offset of each arm's first joint in the base frame
+    arm_columns: dict[str, np.ndarray]
+    gripper_column: dict[str, int]
+    wrist_roll_column: dict[str, int]
+    #: Horizontal reach of the carried arms from the base centre, metres (plus a margin).
+    arm_reach_m: float = 0.0
+    #: Facilities at least this tall are kept ``arm_reach_m`` from the base centre.
+    arm_low_z_m: float = math.inf
+    #: (K, 3) joint and TCP points of both arms at rest, base frame.
+    arm_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Columns of the head pan and tilt joints (-1 where the robot has none) and
+    #: the tilt axis position in the base frame, for looking at what the hands do.
+    head_columns: tuple[int, int] = (-1, -1)
+    head_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+_SHARED_CACHE: dict[int, tuple[Robot, _Shared]] = {}
+
+
+def _shared(robot: Robot) -> _Shared:
+    cached = _SHARED_CACHE.get(id(robot))
+    if cached is not None and cached[0] is robot:
+        return cached[1]
+    names = robot.required_joints
+    col = {n: i for i, n in enumerate(names)}
+    neutral = robot.neutral_joints()
+    rest = np.array([neutral[n] for n in names])
+    for n, v in _POSTURE.items():
+        if n in col:
+            lo, hi = robot.joint_limits(n)
+            rest[col[n]] = float(np.clip(v, lo, hi))
+    ik, shoulder_y, arm_cols, grip_col, roll_col = {}, {}, {}, {}, {}
+    for hand in sorted(robot.hands):
+        spec = robot.hand(hand)
+        solver = ArmIK(robot, hand)
+        ik[hand] = solver
+        arm_cols[hand] = np.array([col[j] for j in solver.joints])
+        grip_col[hand] = col[spec.gripper_joint]
+        roll_col[hand] = col[solver.joints[-1]]
+        rest[grip_col[hand]] = robot.joint_limits(spec.gripper_joint)[1]  # open at rest
+    q0 = robot.configuration(dict(zip(names, rest, strict=True)), (0.0, 0.0, 0.0))
+    data = robot.model.createData()
+    pin.forwardKinematics(robot.model, data, q0)
+    for hand, solver in ik.items():
+        first = robot.model.getJointId(solver.joints[0])
+        y = float(data.oMi[first].translation[1])
+        shoulder_y[hand] = y
+        side = 1.0 if y >= 0 else -1.0
+        target = np.array([_CARRY_TCP[0], side * _CARRY_TCP[1], _CARRY_TCP[2]])
+        try:
+            result = solver.reach(q0, target, (1.0, 0.0), what="its carry pose")
+            rest[arm_cols[hand]] = _arm_angles(robot, solver, result.q, rest[arm_cols[hand]])
+        except UnreachableError:
+            pass  # keep the neutral arm: a robot we do not know well
+    # How far the carried arms stick out, and from what height: furniture taller
+    # than that is kept further from the base, so a turning base does not sweep
+    # a hand or an elbow through it.
+    q_rest = robot.configuration(dict(zip(names, rest, strict=True)), (0.0, 0.0, 0.0))
+    pin.forwardKinematics(robot.model, data, q_rest)
+    points = []
+    for solver in ik.values():
+        points += [data.oMi[robot.model.getJointId(j)].translation.copy() for j in solver.joints]
+        points.append(solver.tcp_pose(q_rest).translation.copy())
+    arm_points = np.array(points)
+    reach = float(np.hypot(arm_points[:, 0], arm_points[:, 1]).max())
+    out = np.hypot(arm_points[:, 0], arm_points[:, 1]) > BASE_RADIUS_M + 0.02
+    low = float(arm_points[out, 2].min(initial=np.inf))
+    pan, tilt = col.get(_HEAD_JOINTS[0], -1), col.get(_HEAD_JOINTS[1], -1)
+    origin = (0.0, 0.0, 0.0)
+    if tilt >= 0:
+        t = data.oMi[robot.model.getJointId(_HEAD_JOINTS[1])].translation
+        origin = (float(t[0]), float(t[1]), float(t[2]))
+    shared = _Shared(
+        ik,
+        rest,
+        shoulder_y,
+        arm_cols,
+        grip_col,
+        roll_col,
+        reach + 0.03,
+        low - 0.05,
+        arm_points,
+        (pan, tilt),
+        origin,
+    )
+    _SHARED_CACHE[id(robot)] = (robot, shared)
+    return shared
+
+
+def _arm_angles(robot: Robot, solver: ArmIK, q: np.ndarray, previous: np.ndarray) -> np.ndarray:
+    """Joint angles of ``solver``'s arm in configuration ``q``; continuous joints unwrapped near ``previous``."""
+    model = robot.model
+    out = np.empty(len(solver.joints))
+    for k, name in enumerate(solver.joints):
+        jid = model.getJointId(name)
+        iq = model.idx_qs[jid]
+        if model.nqs[jid] == 1:
+            out[k] = q[iq]
+        else:
+            angle = math.atan2(q[iq + 1], q[iq])
+            out[k] = previous[k] + float(_wrap(angle - previous[k]))
+    return out
+
+
+def _can_line_up(
+    planner: BasePlanner,
+    shared: _Shared,
+    kitchen: Kitchen,
+    facility: str,
+    xy: np.ndarray,
+    depth: float,
+    hand: str,
+) -> bool:
+    """See :meth:`_Run._can_line_up`."""
+    f = kitchen.facility(facility)
+    theta = f.front + math.pi
+    normal = np.array([math.cos(f.front), math.sin(f.front)])
+    left = np.array([-math.sin(theta), math.cos(theta)])
+    standoff = max(_STANDOFF_REACH, _REACH_M - depth)
+    ideal = np.asarray(xy) + normal * (depth + standoff) - left * shared.shoulder_y[hand]
+    for off in (0.0, 0.05, -0.05, 0.1, -0.1, 0.15, -0.15):  # the arm copes with this much sideways
+        base = ideal + left * off
+        pose = (float(base[0]), float(base[1]), theta)
+        if (
+            not planner.base_overlaps(pose)
+            and planner.base_in_floor(pose)
+            and not planner.arms_inside(pose, skip=facility)
+        ):
+            return True
+    return False
+
+
+def _planner_for(kitchen: Kitchen, shared: _Shared) -> BasePlanner:
+    return BasePlanner(
+        kitchen,
+        reach_radius=shared.arm_reach_m,
+        reach_height=shared.arm_low_z_m,
+        arm_points=shared.arm_points,
+    )
+
+
+def _place_slots(kitchen: Kitchen, robot: Robot) -> dict[str, int]:
+    """How many objects each facility takes where every hand can reach them (a grid count)."""
+    shared = _shared(robot)
+    planner = _planner_for(kitchen, shared)
+    slots = {}
+    for f in kitchen.facilities.values():
+        normal = np.array([math.cos(f.front), math.sin(f.front)])
+        tangent = np.array([-normal[1], normal[0]])
+        center = np.array(f.center)
+        corners = np.array(f.footprint())
+        face = float(((corners - center) @ normal).max())
+        half = float(np.abs((corners - center) @ tangent).max())
+        depths = [d for d in (0.15, 0.32) if d + 0.08 <= 2 * face] or [face]
+        count = 0
+        for lateral in np.arange(-half + 0.1, half - 0.1 + 1e-9, 0.17):
+            for depth in depths:
+                xy = center + normal * (face - depth) + tangent * lateral
+                if all(_can_line_up(planner, shared, kitchen, f.name, xy, depth, h) for h in robot.hands):
+                    count += 1
+        slots[f.name] = count
+    return slots
+
+
+class _Run:
+    """Executes one scenario, accumulating keyframes and events; :meth:`episode` samples them."""
+
+    def __init__(self, scenario: Scenario, robot: Robot, kitchen: Kitchen, seed: int) -> None:
+        self.scenario = scenario
+        self.robot = robot
+        self.kitchen = kitchen
+        self.rng = np.random.default_rng(seed)
+        self.shared = _shared(robot)
+        self.names = robot.required_joints
+        self.col = {n: i for i, n in enumerate(self.names)}
+        try:
+            self.planner = _planner_for(kitchen, self.shared)
+        except NoPathError as exc:
+            raise ScenarioError(str(exc)) from None
+        self.agent = robot.name
+        self.tick = 0
+        self.q = self.shared.rest.copy()
+        self.keys: list[_Key] = [_Key(0, self.q.copy())]
+        self.base_moves: list[_BaseMove] = []
+        self.targets: list[tuple[int, float, float, float]] = []
+        self.plan: list[tuple[str, tuple[str, ...], int, int, str]] = []
+        self.contacts: list[_Contact] = []
+        self.step_spans: dict[int, tuple[int, int]] = {}
+        self.doors_open: set[str] = set()
+        self.objects = {
+            name: _Obj(name, np.array(spec.position, dtype=float), spec.facility)
+            for name, spec in kitchen.objects.items()
+        }
+        self.failures = {f.step: f for f in scenario.failures}
+        self._stands: dict[int, StandPose] = {}
+        self._places: dict[int, np.ndarray] = {}
+        self._tried_places: dict[int, list[np.ndarray]] = {}
+        self.step_index = -1
+        self.speed = 1.0
+        self.gaze: np.ndarray | None = None
+        # Where the run starts.
+        self.stand: StandPose | None = None
+        if scenario.start_pose is not None:
+            x, y, theta = scenario.start_pose
+            if not self.planner.is_free(x, y):
+                raise ScenarioError(
+                    f"{self._where()}: start_pose ({x:.2f}, {y:.2f}) m is too close to a facility or wall "
+                    f"(keep {self.planner.radius} m clear)"
+                )
+            self.pose = np.array([x, y, float(_wrap(theta))])
+            self.location = self._nearest_facility(x, y)
+        else:
+            assert scenario.start is not None
+            self.stand = self._stand(scenario.start, None, None, self._idle_standoff(scenario.start))
+            self.pose = np.array(self.stand.pose)
+            self.location = scenario.start
+        self.docked = scenario.start_pose is None
+        self._start_pose = tuple(float(v) for v in self.pose)
+
+    # ------------------------------------------------------------ helpers
+    def _where(self) -> str:
+        src = str(self.scenario.path) if self.scenario.path else f"scenario {self.scenario.name!r}"
+        if self.step_index >= 0:
+            step = self.scenario.steps[self.step_index]
+            return f"{src}: step {self.step_index + 1} ({step.action})"
+        return src
+
+    def _fail(self, message: str) -> ScenarioError:
+        return ScenarioError(f"{self._where()}: {message}")
+
+    def _nearest_facility(self, x: float, y: float) -> str:
+        return min(self.kitchen.facilities.values(), key=lambda f: math.dist(f.center, (x, y))).name
+
+    def _heading(self) -> np.ndarray:
+        return np.array([math.cos(self.pose[2]), math.sin(self.pose[2])])
+
+    def _left(self, theta: float) -> np.ndarray:
+        return np.array([-math.sin(theta), math.cos(theta)])
+
+    def _stand(
+        self, facility: str, target: np.ndarray | None, hand: str | None, standoff: float
+    ) -> StandPose:
+        """A stand pose at ``facility`` lining the ``hand``'s shoulder up with ``target``."""
+        f = self.kitchen.facility(facility)
+        theta = f.front + math.pi
+        align = None
+        if target is not None and standoff == _STANDOFF_REACH:
+            # Stand back from things near the front edge: the arm needs room to fold.
+            normal = np.array([math.cos(f.front), math.sin(f.front)])
+            corners = np.array(f.footprint())
+            face = float(((corners - np.array(f.center)) @ normal).max())
+            depth = face - float((np.asarray(target[:2]) - np.array(f.center)) @ normal)
+            standoff = max(standoff, _REACH_M - depth)
+        if target is not None:
+            align = np.asarray(target[:2], dtype=float)
+            if hand is not None:
+                align = align - self._left(theta) * self.shared.shoulder_y[hand]
+            jitter = float(self.rng.uniform(-0.02, 0.02))
+            align = align + self._left(theta) * jitter
+        try:
+            return self.planner.stand_pose(
+                facility, None if align is None else (float(align[0]), float(align[1])), standoff=standoff
+            )
+        except NoPathError as exc:
+            raise self._fail(str(exc)) from None
+
+    def _can_line_up(self, facility: str, xy: np.ndarray, depth: float, hand: str) -> bool:
+        """Whether the base could stand with ``hand``'s shoulder in line with floor point ``xy``.
+
+        Keeps put-down places where either hand can pick the object up again
+        (not, say, tucked against a wall beside a tall cupboard).
+        """
+        return _can_line_up(self.planner, self.shared, self.kitchen, facility, xy, depth, hand)
+
+    def _config(self, q: np.ndarray | None = None) -> np.ndarray:
+        values = self.q if q is None else q
+        return self.robot.configuration(dict(zip(self.names, values, strict=True)), tuple(self.pose))  # type: ignore[arg-type]
+
+    # ------------------------------------------------------------ joint track
+    def _hold(self) -> None:
+        if self.keys[-1].tick < self.tick:
+            self.keys.append(_Key(self.tick, self.q.copy()))
+
+    def _joint_move(
+        self, q_new: np.ndarray, *, min_s: float = 0.5, through: bool = False, speed: float = 1.0
+    ) -> None:
+        """Move all joints to ``q_new`` with a minimum-jerk profile."""
+        self._hold()
+        change = np.abs(q_new - self.q)
+        change[[c for c in self.shared.head_columns if c >= 0]] = 0.0  # the head keeps up with the arm
+        delta = float(change.max())
+        duration = max(min_s, 1.875 * delta / (_JOINT_SPEED * speed * self.speed))
+        n = max(1, int(round(duration / _DT)))
+        self.tick += n
+        self.q = np.array(q_new, dtype=float)
+        self.keys.append(_Key(self.tick, self.q.copy(), through))
+
+    def _arm_to(self, hand: str, angles: np.ndarray, *, look: bool = True, **kw: Any) -> None:
+        q_new = self.q.copy()
+        q_new[self.shared.arm_columns[hand]] = angles
+        pan, tilt = self.shared.head_columns
+        if pan >= 0 and tilt >= 0:
+            if look and self.gaze is not None:
+                q_new[pan], q_new[tilt] = self._look_at(self.gaze)
+            else:
+                q_new[pan], q_new[tilt] = self.shared.rest[pan], self.shared.rest[tilt]
+        self._joint_move(q_new, **kw)
+
+    def _rest(self, hand: str) -> None:
+        self._arm_to(hand, self.shared.rest[self.shared.arm_columns[hand]], min_s=0.8, look=False)
+
+    def _look_at(self, point: np.ndarray) -> tuple[float, float]:
+        """Head pan and tilt (within limits) that point the head at world ``point``."""
+        x, y, theta = self.pose
+        c, s = math.cos(theta), math.sin(theta)
+        dx, dy = point[0] - x, point[1] - y
+        bx, by = c * dx + s * dy, -s * dx + c * dy
+        ox, oy, oz = self.shared.head_origin
+        pan = math.atan2(by - oy, bx - ox)
+        tilt = math.atan2(oz - point[2], math.hypot(bx - ox, by - oy))
+        names = self.names
+        pan_col, tilt_col = self.shared.head_columns
+        lo, hi = self.robot.joint_limits(names[pan_col])
+        pan = float(np.clip(pan, lo, hi))
+        lo, hi = self.robot.joint_limits(names[tilt_col])
+        return pan, float(np.clip(tilt, lo, hi))
+
+    def _gaze_for(self, index: int, step: StepSpec) -> np.ndarray | None:
+        """What the head looks at during step ``index``: the object, place, handle or surface."""
+        f = step.fields
+        try:
+            if step.action in ("grasp", "shift-left", "shift-right"):
+                return self._object(f["object"]).position.copy()
+            if step.action in ("pour", "stir"):
+                return self._object(f["target"]).position.copy()
+            if step.action == "put-down":
+                return self._place_point(index, f["location"], f["object"]).copy()
+            if step.action in ("open", "close"):
+                return self._door_point(f["location"], 0.0)[0]
+            if step.action == "wipe":
+                fac = self.kitchen.facility(f["location"])
+                return np.array([fac.center[0], fac.center[1], fac.height])
+        except ReviewAppError:
+            return None  # the step itself reports what is wrong
+        return None
+
+    def _gripper(self, hand: str, value: float) -> None:
+        col = self.shared.gripper_column[hand]
+        if abs(self.q[col] - value) < 1e-9:
+            return
+        q_new = self.q.copy()
+        q_new[col] = value
+        self._joint_move(q_new, min_s=_GRIPPER_S * self.speed, speed=4.0)
+
+    def _gripper_limits(self, hand: str) -> tuple[float, float]:
+        return self.robot.joint_limits(self.robot.hand(hand).gripper_joint)
+
+    def _gripper_for_width(self, hand: str, width_m: float) -> float:
+        lo, hi = self._gripper_limits(hand)
+        return lo + (hi - lo) * float(np.clip(width_m / GRIPPER_MAX_OPENING_M, 0.05, 1.0))
+
+    def _wait(self, seconds: float) -> None:
+        self._hold()
+        self.tick += max(0, int(round(seconds / _DT)))
+
+    def _ik(
+        self,
+        hand: str,
+        position: np.ndarray,
+        approach: np.ndarray,
+        what: str,
+        pitches: tuple[float, ...] | None = None,
+        seed: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Arm angles putting ``hand``'s TCP at ``position``, seeded from ``seed`` (default: now)."""
+        solver = self.shared.ik[hand]
+        kw: dict[str, Any] = {"what": what}
+        if pitches is not None:
+            kw["pitches_rad"] = pitches
+        q_seed = self.q.copy()
+        if seed is not None:
+            q_seed[self.shared.arm_columns[hand]] = seed
+        config = self._config(q_seed)
+        try:
+            result = solver.reach(config, np.asarray(position, dtype=float), approach, **kw)
+        except UnreachableError as exc:
+            if pitches is None:
+                raise self._fail(f"{exc} from {self.location}") from None
+            try:  # the wanted pitch does not work here: any pitch will do
+                result = solver.reach(config, np.asarray(position, dtype=float), approach, what=what)
+            except UnreachableError:
+                raise self._fail(f"{exc} from {self.location}") from None
+        self._last_pitch = result.pitch_rad
+        return _arm_angles(self.robot, solver, result.q, q_seed[self.shared.arm_columns[hand]])
+
+    # ------------------------------------------------------------- base track
+    def _target(self, x: float, y: float, theta: float) -> None:
+        self.targets.append((self.tick, float(x), float(y), float(_wrap(theta))))
+
+    def _turn(self, theta: float) -> None:
+        start = tuple(self.pose)
+        delta = float(_wrap(theta - self.pose[2]))
+        if abs(delta) < 1e-4:
+            self.pose[2] = float(_wrap(theta))
+            return
+        speed = _TURN_SPEED * self.speed
+        duration, peak = _trapezoid(abs(delta), speed, _TURN_ACCEL)
+        n = max(1, int(math.ceil(duration / _DT)))
+        end = (start[0], start[1], start[2] + delta)
+        self.base_moves.append(_BaseMove(self.tick, n, "turn", start, end, abs(delta), peak, _TURN_ACCEL))  # type: ignore[arg-type]
+        self.tick += n
+        self.pose = np.array([end[0], end[1], float(_wrap(end[2]))])
+
+    def _drive(self, x: float, y: float, *, speed: float = _BASE_SPEED) -> None:
+        start = tuple(self.pose)
+        dist = math.dist(start[:2], (x, y))
+        if dist < 1e-4:
+            return
+        duration, peak = _trapezoid(dist, speed * self.speed, _BASE_ACCEL)
+        n = max(1, int(math.ceil(duration / _DT)))
+        end = (x, y, start[2])
+        self.base_moves.append(_BaseMove(self.tick, n, "drive", start, end, dist, peak, _BASE_ACCEL))  # type: ignore[arg-type]
+        self.tick += n
+        self.pose = np.array([x, y, self.pose[2]])
+
+    def _segment(
+        self,
+        x: float,
+        y: float,
+        theta_end: float | None = None,
+        *,
+        speed: float = _BASE_SPEED,
+        reverse: bool = False,
+    ) -> None:
+        """One straight-line target: turn towards it (unless reversing), drive, then turn to ``theta_end``."""
+        if math.dist(self.pose[:2], (x, y)) < 1e-3 and (
+            theta_end is None or abs(_wrap(theta_end - self.pose[2])) < 1e-3
+        ):
+            return
+        heading = math.atan2(y - self.pose[1], x - self.pose[0])
+        if reverse:
+            heading = float(self.pose[2])
+        self._hold()
+        self._target(x, y, heading if theta_end is None else theta_end)
+        if math.dist(self.pose[:2], (x, y)) >= 1e-3 and not reverse:
+            self._turn(heading)
+        self._drive(x, y, speed=speed)
+        if theta_end is not None:
+            self._turn(theta_end)
+
+    def _undock(self) -> None:
+        if self.docked and self.stand is not None:
+            ax, ay = self.stand.approach
+            self._segment(ax, ay, speed=_DOCK_SPEED, reverse=True)
+        self.docked = False
+        self.stand = None
+
+    def _go(self, stand: StandPose) -> None:
+        """Drive from wherever the base is to ``stand`` (undock, plan, dock)."""
+        if self.docked and self.stand is not None and self.stand.facility == stand.facility:
+            if self._reposition(stand):
+                return
+        self._undock()
+        try:
+            path = self.planner.plan(tuple(self.pose[:2]), stand.approach)  # type: ignore[arg-type]
+        except NoPathError as exc:
+            raise self._fail(str(exc)) from None
+        for x, y in path[1:]:
+            self._segment(x, y, speed=_BASE_SPEED)
+        px, py, pth = stand.pose
+        self._segment(px, py, pth, speed=_DOCK_SPEED)
+        self.docked = True
+        self.stand = stand
+        self.location = stand.facility
+
+    def _reposition(self, stand: StandPose) -> bool:
+        """Slide along a facility to a new stand pose in one straight line, if that is clear."""
+        px, py, pth = stand.pose
+        if math.dist(self.pose[:2], (px, py)) < 0.02 and abs(_wrap(pth - self.pose[2])) < 0.02:
+            self.stand = stand
+            return True
+        if abs(_wrap(pth - self.pose[2])) > 1e-3:
+            return False
+        n = max(2, int(math.dist(self.pose[:2], (px, py)) / 0.02) + 1)
+        for s in np.linspace(0.0, 1.0, n):
+            p = self.pose + s * (np.array(stand.pose) - self.pose)
+            if (
+                self.planner.base_overlaps(p)
+                or not self.planner.base_in_floor(p)
+                or self.planner.arms_inside(p, skip=stand.facility)
+            ):
+                return False
+        self._hold()
+        self._target(px, py, pth)
+        self._drive(px, py, speed=_DOCK_SPEED)
+        self.stand = stand
+        return True
+
+    # ---------------------------------------------------------- world state
+    def _object(self, name: str) -> _Obj:
+        if name not in self.objects:
+            raise UnknownNameError("object", name, list(self.objects))
+        return self.objects[name]
+
+    def _check_hand(self, hand: str) -> None:
+        if hand not in self.robot.hands:
+            raise UnknownNameError("hand", hand, list(self.robot.hands))
+
+    def _held(self, hand: str) -> str | None:
+        for c in self.contacts:
+            if c.hand == hand and c.mode == "held" and c.t1 is None:
+                return c.obj
+        return None
+
+    def _check_at(self, location: str) -> None:
+        self.kitchen.facility(location)
+        if self.location != location or not self.docked:
+            where = f"at {self.location}" if self.docked else "not standing at a facility"
+            raise self._fail(
+                f"works at {location!r} but the robot is {where}; add a move step to {location!r}"
+            )
+
+    def _check_reachable_inside(self, location: str) -> None:
+        f = self.kitchen.facility(location)
+        if f.container and location not in self.doors_open:
+            raise self._fail(f"{location!r} is closed; add an open step first")
+
+    @staticmethod
+    def _width(size: tuple[float, float, float]) -> float:
+        return min(size[0], size[1])
+
+    def _surface_z(self, facility: str, obj: str) -> float:
+        f = self.kitchen.facility(facility)
+        h = self.kitchen.objects[obj].size[2]
+        return f.height * 0.5 + h / 2 if f.container else f.height + h / 2
+
+    def _place_point(
+        self, index: int, facility: str, obj: str, *, near: np.ndarray | None = None, redo: bool = False
+    ) -> np.ndarray:
+        """Where ``obj`` goes on ``facility`` for step ``index`` (chosen once, free of other objects).
+
+        With ``near`` (a floor point), a fresh free point as close to it as
+        possible, for when the first choice turned out out of reach.
+        """
+        if index in self._places and not redo:
+            return self._places[index]
+        f = self.kitchen.facility(facility)
+        spec = self.kitchen.objects[obj]
+        normal = np.array([math.cos(f.front), math.sin(f.front)])
+        tangent = np.array([-normal[1], normal[0]])
+        center = np.array(f.center)
+        corners = np.array(f.footprint())
+        face = float(((corners - center) @ normal).max())
+        depth_box = 2 * face
+        half_face = float(np.abs((corners - center) @ tangent).max())
+        radius = 0.5 * math.hypot(spec.size[0], spec.size[1])
+        others = [
+            o for o in self.objects.values() if o.facility == facility and o.name != obj and not o.held_by
+        ]
+        lat_room = max(0.0, half_face - radius - 0.03)
+        d_lo = radius + 0.06
+        d_hi = max(d_lo, min(0.42, depth_box - radius - 0.03))
+        free = []
+        for _ in range(200 if near is None else 400):
+            depth = self.rng.uniform(d_lo, d_hi)
+            lateral = self.rng.uniform(-lat_room, lat_room)
+            xy = center + normal * (face - depth) + tangent * lateral
+            clear = all(
+                math.dist(xy, o.position[:2])
+                >= radius + 0.5 * math.hypot(*self.kitchen.objects[o.name].size[:2]) + 0.02
+                for o in others
+            )
+            if clear and all(self._can_line_up(facility, xy, depth, hand) for hand in self.robot.hands):
+                free.append(xy)
+                if near is None:
+                    break
+        if near is not None and free:
+            # the free point nearest to where the hand works comfortably, not one tried already
+            tried = self._tried_places.setdefault(index, [])
+            fresh = [xy for xy in free if all(math.dist(xy, t) > 0.03 for t in tried)] or free
+            xy = min(fresh, key=lambda xy: math.dist(xy, near[:2]))
+            tried.append(xy)
+            free = [xy]
+        if free:
+            point = np.array([free[0][0], free[0][1], self._surface_z(facility, obj)])
+            self._places[index] = point
+            return point
+        raise self._fail(f"no free room on {facility!r} to put {obj!r} down")
+
+    def _handle(self, facility: str) -> tuple[np.ndarray, np.ndarray, float]:
+        """Door handle point, hinge point (floor xy) and opening direction sign of a container."""
+        f = self.kitchen.facility(facility)
+        normal = np.array([math.cos(f.front), math.sin(f.front)])
+        tangent = np.array([-normal[1], normal[0]])
+        center = np.array(f.center)
+        corners = np.array(f.footprint())
+        face = float(((corners - center) @ normal).max())
+        half_face = float(np.abs((corners - center) @ tangent).max())
+        marks = [m for m in self.kitchen.marks.values() if m.facility == facility]
+        if marks:
+            mark = min(marks, key=lambda m: abs(float((np.array(m.position[:2]) - center) @ normal) - face))
+            handle = np.array(mark.position, dtype=float)
+        else:
+            foot = center + normal * face + tangent * 0.6 * half_face
+            handle = np.array([foot[0], foot[1], min(1.1, 0.6 * f.height)])
+        handle_lat = float((handle[:2] - center) @ tangent)
+        hinge_lat = -half_face if handle_lat >= 0 else half_face
+        hinge = center + normal * face + tangent * hinge_lat
+        # Rotating the handle about the hinge by +angle*sign moves it outwards (along +normal).
+        rel = handle[:2] - hinge
+        sign = 1.0 if (-rel[1] * normal[0] + rel[0] * normal[1]) > 0 else -1.0
+        return handle, hinge, sign
+
+    def _door_angles(self, facility: str) -> list[float]:
+        """Door angles of the keyframes of an opening: until the handle is 0.25 m out (36 deg at most)."""
+        handle, hinge, _ = self._handle(facility)
+        radius = float(np.linalg.norm(handle[:2] - hinge))
+        widest = min(math.radians(36), math.asin(min(1.0, 0.25 / max(radius, 1e-6))))
+        return [widest * k / 3 for k in range(4)]
+
+    def _door_point(self, facility: str, angle: float) -> tuple[np.ndarray, np.ndarray]:
+        """Handle position and gripper approach direction with the door open by ``angle`` rad."""
+        handle, hinge, sign = self._handle(facility)
+        f = self.kitchen.facility(facility)
+        a = sign * angle
+        c, s = math.cos(a), math.sin(a)
+        rel = handle[:2] - hinge
+        xy = hinge + np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1]])
+        inward = -np.array([math.cos(f.front + a), math.sin(f.front + a)])
+        return np.array([xy[0], xy[1], handle[2]]), inward
+
+    # ---------------------------------------------------------- stand lookup
+    def _stand_for(self, index: int) -> StandPose | None:
+        """The stand pose step ``index`` works from (chosen once per step)."""
+        if index in self._stands:
+            return self._stands[index]
+        step = self.scenario.steps[index]
+        fields = step.fields
+        if step.action in ("move", "wait"):
+            return None
+        location = fields["location"]
+        hand = fields["hand"]
+        self._check_hand(hand)
+        target: np.ndarray | None
+        standoff = _STANDOFF_REACH
+        if step.action in ("grasp", "shift-left", "shift-right"):
+            target = self._object(fields["object"]).position
+        elif step.action == "put-down":
+            target = self._place_point(index, location, fields["object"])
+        elif step.action in ("pour", "stir"):
+            target = self._object(fields["target"]).position
+        elif step.action in ("open", "close"):
+            target, _ = self._door_point(location, self._door_angles(location)[2] / 2)
+            standoff = _STANDOFF_DOOR
+        else:  # wipe: the middle of the front
+            f = self.kitchen.facility(location)
+            target = np.array([*f.center, 0.0])
+            hand = None  # type: ignore[assignment]
+        stand = self._stand(location, target, hand, standoff)
+        self._stands[index] = stand
+        return stand
+
+    def _stand_after_move(self, index: int, to: str) -> StandPose:
+        """Where a move to ``to`` should end: lined up for the next step that works there."""
+        for k in range(index + 1, len(self.scenario.steps)):
+            step = self.scenario.steps[k]
+            if step.action == "wait":
+                continue
+            if step.action == "move":
+                break
+            if step.fields.get("location") == to:
+                stand = self._stand_for(k)
+                if stand is not None:
+                    return stand
+            break
+        return self._stand(to, None, None, self._idle_standoff(to))
+
+    def _idle_standoff(self, facility: str) -> float:
+        """Standoff with nothing to do there: back from closed doors, so the carried hand stays outside."""
+        return _STANDOFF_DOOR if self.kitchen.facility(facility).container else _STANDOFF_REACH
+
+    def _ensure_stand(self, index: int) -> None:
+        stand = self._stand_for(index)
+        if stand is not None and self.stand is not None and stand.pose != self.stand.pose:
+            self._go(stand)
+
+    # -------------------------------------------------------------- actions
+    def run(self, progress: Callable[[float], None] | None = None) -> None:
+        """Execute every step; ``progress`` gets the episode seconds simulated so far."""
+        for index, step in enumerate(self.scenario.steps):
+            if (
+                self.scenario.duration_s is not None
+                and self.tick * _DT >= self.scenario.duration_s
+                and (index == 0 or step.group != self.scenario.steps[index - 1].group)
+            ):
+                break
+            self.step_index = index
+            self.speed = float(self.rng.uniform(0.9, 1.1))
+            self._hold()
+            t0 = self.tick
+            self.gaze = self._gaze_for(index, step)
+            getattr(self, "_do_" + step.action.replace("-", "_"))(index, step)
+            self.gaze = None
+            self._hold()
+            self.step_spans[index] = (t0, self.tick)
+            if progress is not None:
+                progress(self.tick * _DT)
+        self.step_index = -1
+        if self.scenario.duration_s is not None and self.tick * _DT < self.scenario.duration_s:
+            self._wait(self.scenario.duration_s - self.tick * _DT)
+        self._wait(1.0)
+
+    def _params(self, step: StepSpec, **extra: str) -> tuple[str, ...]:
+        values = {"agent": self.agent, **step.fields, **extra}
+        return tuple(values[r] for r in ACTION_PARAMETERS[step.action])
+
+    def _log(self, step: StepSpec, t0: int, outcome: str = "success", **extra: str) -> None:
+        self._hold()
+        t1 = max(self.tick, t0 + 1)
+        self.tick = t1
+        self.plan.append((step.action, self._params(step, **extra), t0, t1, outcome))
+
+    def _do_wait(self, index: int, step: StepSpec) -> None:
+        self._wait(step.duration_s)
+
+    def _do_move(self, index: int, step: StepSpec) -> None:
+        to = step.fields["to"]
+        self.kitchen.facility(to)
+        given_from = step.fields.get("from")
+        if given_from is not None and given_from != self.location:
+            raise self._fail(f"'from' is {given_from!r} but the robot is at {self.location!r}")
+        origin = self.location
+        stand = self._stand_after_move(index, to)
+        t0 = self.tick
+        n_moves = len(self.base_moves)
+        self._go(stand)
+        failure = self.failures.get(index)
+        outcome = "success"
+        if failure is not None and failure.kind == "abort":
+            t_abort = t0 + int(round(failure.after_s / _DT))
+            if t_abort < self.tick:
+                self._abort_base(t_abort, n_moves)
+                outcome = "aborted"
+        self._log(step, t0, outcome, **{"from": origin})
+
+    def _abort_base(self, t_abort: int, n_moves: int) -> None:
+        """Cut the current move's base motion at ``t_abort``: brake to a stop, drop the rest.
+
+        A drive in its speed-up or cruise phase brakes at the same deceleration
+        (the profile up to ``t_abort`` is unchanged); a turn, or a drive already
+        braking, completes.
+        """
+        kept = [m for m in self.base_moves[n_moves:] if m.t0 <= t_abort]
+        if kept and kept[-1].t0 + kept[-1].n > t_abort and kept[-1].kind == "drive":
+            m = kept[-1]
+            t_rel = (t_abort - m.t0) * _DT
+            total = _trapezoid(m.distance, m.peak, m.accel)[0]
+            t_acc = m.peak / m.accel
+            if t_rel < total - t_acc:
+                v_now = min(m.accel * t_rel, m.peak)
+                s_now = float(_trapezoid_s(np.array([t_rel]), m.distance, m.peak, m.accel)[0])
+                stop = min(m.distance, s_now + v_now * v_now / (2 * m.accel))
+                frac = stop / m.distance
+                end = (
+                    m.start[0] + frac * (m.end[0] - m.start[0]),
+                    m.start[1] + frac * (m.end[1] - m.start[1]),
+                    m.start[2],
+                )
+                duration, peak = _trapezoid(stop, m.peak, m.accel)
+                kept[-1] = _BaseMove(
+                    m.t0, max(1, int(math.ceil(duration / _DT))), "drive", m.start, end, stop, peak, m.accel
+                )
+        del self.base_moves[n_moves:]
+        self.base_moves.extend(kept)
+        if kept:
+            last = kept[-1]
+            self.pose = np.array([last.end[0], last.end[1], float(_wrap(last.end[2]))])
+            self.tick = max(t_abort, last.t0 + last.n)
+        else:
+            self.tick = t_abort
+        self.targets = [t for t in self.targets if t[0] <= t_abort]
+        self.keys = [k for k in self.keys if k.tick <= self.tick]
+        self.targets.append((t_abort, float(self.pose[0]), float(self.pose[1]), float(self.pose[2])))
+        self.docked = False
+        self.stand = None
+        self.location = self._nearest_facility(*self.pose[:2])
+
+    def _do_grasp(self, index: int, step: StepSpec) -> None:
+        hand, location, name = step.fields["hand"], step.fields["location"], step.fields["object"]
+        self._check_hand(hand)
+        obj = self._object(name)
+        if obj.held_by:
+            raise self._fail(f"{name!r} is already in the {obj.held_by} hand")
+        if obj.facility != location:
+            raise self._fail(f"{name!r} is on {obj.facility!r}, not {location!r}")
+        if self._held(hand):
+            raise self._fail(f"the {hand} hand already holds {self._held(hand)!r}")
+        self._check_at(location)
+        self._check_reachable_inside(location)
+        t_first = self.tick
+        self._ensure_stand(index)
+        failure = self.failures.get(index)
+        misses = failure.attempts if failure is not None and failure.kind == "miss" else 0
+        approach = self._heading()
+        lo, hi = self._gripper_limits(hand)
+        spec = self.kitchen.objects[name]
+        for attempt in range(misses + 1):
+            t0 = t_first if attempt == 0 else self.tick
+            miss = attempt < misses
+            p = obj.position.copy()
+            if miss:  # the object was perceived a little off to one side
+                side = self._left(float(self.pose[2])) * float(self.rng.choice([-1.0, 1.0]))
+                p[:2] += side * (self._width(spec.size) / 2 + 0.03)
+            q_grasp = self._ik(hand, p, approach, f"{name} on {location}")
+            pitch = (self._last_pitch,)
+            q_pre = self._ik(
+                hand, p - np.r_[approach * 0.08, 0.0], approach, f"the pre-grasp of {name}", pitch, q_grasp
+            )
+            q_app = self._ik(
+                hand, p - np.r_[approach * 0.15, -0.05], approach, f"the approach to {name}", pitch, q_pre
+            )
+            self._gripper(hand, hi)
+            self._arm_to(hand, q_app, min_s=1.0)
+            self._arm_to(hand, q_pre, min_s=0.8)
+            self._arm_to(hand, q_grasp, min_s=1.0, speed=0.5)
+            if miss:
+                self._gripper(hand, lo)
+                self._wait(0.3)
+                self._gripper(hand, hi)
+                self._arm_to(hand, q_pre, min_s=0.8)
+                self._rest(hand)
+                self._log(step, t0, "failure")
+                self._wait(float(self.rng.uniform(0.5, 1.5)))
+                continue
+            self._gripper(hand, self._gripper_for_width(hand, self._width(spec.size)))
+            self.contacts.append(_Contact(name, hand, "held", self.tick, None, np.zeros(3)))
+            obj.held_by, obj.facility = hand, ""
+            q_lift = self._ik(
+                hand, p + np.array([0.0, 0.0, 0.10]), approach, f"lifting {name}", pitch, q_grasp
+            )
+            self._arm_to(hand, q_lift, min_s=0.8, speed=0.6)
+            self._rest(hand)
+            self._log(step, t0)
+
+    def _release(self, hand: str, name: str, facility: str, position: np.ndarray) -> None:
+        for c in self.contacts:
+            if c.hand == hand and c.obj == name and c.t1 is None:
+                c.t1 = self.tick
+                c.facility = facility
+        obj = self.objects[name]
+        obj.held_by, obj.facility, obj.position = "", facility, np.array(position, dtype=float)
+
+    def _check_holding(self, hand: str, name: str) -> None:
+        self._check_hand(hand)
+        self._object(name)
+        if self._held(hand) != name:
+            held = self._held(hand)
+            raise self._fail(
+                f"the {hand} hand holds {held!r}, not {name!r}" if held else f"the {hand} hand holds nothing"
+            )
+
+    def _do_put_down(self, index: int, step: StepSpec) -> None:
+        hand, location, name = step.fields["hand"], step.fields["location"], step.fields["object"]
+        self._check_holding(hand, name)
+        self._check_at(location)
+        self._check_reachable_inside(location)
+        t0 = self.tick
+        self._ensure_stand(index)
+        p = self._place_point(index, location, name)
+        approach = self._heading()
+        shoulder = self.pose[:2] + self._left(float(self.pose[2])) * self.shared.shoulder_y[hand]
+        comfortable = shoulder + approach * 0.6
+        for attempt in range(8):
+            try:
+                q_place = self._ik(hand, p, approach, f"the place for {name} on {location}")
+                break
+            except ScenarioError:
+                if attempt == 7:
+                    raise
+                p = self._place_point(index, location, name, near=comfortable, redo=True)
+        pitch = (self._last_pitch,)
+        q_above = self._ik(
+            hand, p + np.array([0.0, 0.0, 0.10]), approach, f"above the place on {location}", pitch, q_place
+        )
+        q_back = self._ik(
+            hand, p - np.r_[approach * 0.04, -0.10], approach, f"the retreat from {location}", pitch, q_place
+        )
+        self._arm_to(hand, q_above, min_s=1.0)
+        self._arm_to(hand, q_place, min_s=1.0, speed=0.5)
+        self._release(hand, name, location, p)
+        self._gripper(hand, self._gripper_limits(hand)[1])
+        self._arm_to(hand, q_back, min_s=0.8)
+        self._rest(hand)
+        self._log(step, t0)
+
+    def _do_open(self, index: int, step: StepSpec, *, closing: bool = False) -> None:
+        hand, location = step.fields["hand"], step.fields["location"]
+        self._check_hand(hand)
+        f = self.kitchen.facility(location)
+        if not f.container:
+            raise self._fail(f"{location!r} has no door to {step.action} (it is not a container)")
+        if self._held(hand):
+            raise self._fail(f"the {hand} hand holds {self._held(hand)!r}; {step.action} needs a free hand")
+        if closing != (location in self.doors_open):
+            raise self._fail(f"{location!r} is already {'closed' if closing else 'open'}")
+        self._check_at(location)
+        t0 = self.tick
+        self._ensure_stand(index)
+        angles = self._door_angles(location)
+        if closing:
+            angles.reverse()
+        points = [self._door_point(location, a) for a in angles]
+        qs: list[np.ndarray] = []
+        for k, (p, inward) in enumerate(points):
+            qs.append(
+                self._ik(
+                    hand,
+                    p,
+                    inward,
+                    f"the {location} handle",
+                    None if k == 0 else (self._last_pitch,),
+                    qs[-1] if qs else None,
+                )
+            )
+        first_p, first_in = points[0]
+        q_pre = self._ik(
+            hand,
+            first_p - np.r_[first_in * (0.04 if closing else 0.10), -0.04],
+            first_in,
+            f"in front of the {location} handle",
+            None,
+            qs[0],
+        )
+        last_p, last_in = points[-1]
+        q_back = self._ik(
+            hand,
+            last_p - np.r_[last_in * (0.12 if closing else 0.05), -0.05],
+            last_in,
+            f"back from the {location} handle",
+            None,
+            qs[-1],
+        )
+        self._gripper(hand, self._gripper_limits(hand)[1])
+        self._arm_to(hand, q_pre, min_s=1.0)
+        self._arm_to(hand, qs[0], min_s=0.8, speed=0.5)
+        for k, q in enumerate(qs[1:], start=1):
+            self._arm_to(hand, q, min_s=0.6, speed=0.5, through=k < len(qs) - 1)
+        self._arm_to(hand, q_back, min_s=0.8)
+        self._rest(hand)
+        if closing:
+            self.doors_open.discard(location)
+        else:
+            self.doors_open.add(location)
+        self._log(step, t0)
+
+    def _do_close(self, index: int, step: StepSpec) -> None:
+        self._do_open(index, step, closing=True)
+
+    def _over_target(self, hand: str, name: str, target: str, location: str) -> tuple[np.ndarray, np.ndarray]:
+        self._check_holding(hand, name)
+        tgt = self._object(target)
+        if tgt.facility != location:
+            raise self._fail(f"{target!r} is on {tgt.facility or 'a hand'!r}, not {location!r}")
+        self._check_at(location)
+        tspec, ospec = self.kitchen.objects[target], self.kitchen.objects[name]
+        above = tgt.position + np.array([0.0, 0.0, tspec.size[2] / 2 + ospec.size[2] / 2 + 0.06])
+        return above, tgt.position
+
+    def _do_pour(self, index: int, step: StepSpec) -> None:
+        hand, location = step.fields["hand"], step.fields["location"]
+        name, target = step.fields["object"], step.fields["target"]
+        above, _ = self._over_target(hand, name, target, location)
+        t0 = self.tick
+        self._ensure_stand(index)
+        approach = self._heading()
+        q_above = self._ik(hand, above, approach, f"above {target}", (0.0, 0.2, -0.2))
+        self._arm_to(hand, q_above, min_s=1.2)
+        roll = self.shared.wrist_roll_column[hand]
+        side = 1.0 if self.shared.shoulder_y[hand] < 0 else -1.0
+        q_tilt = self.q.copy()
+        q_tilt[roll] += side * 1.9
+        self._joint_move(q_tilt, min_s=1.2, speed=0.5)
+        self._wait(float(self.rng.uniform(1.5, 3.0)))
+        q_back = self.q.copy()
+        q_back[roll] -= side * 1.9
+        self._joint_move(q_back, min_s=1.2, speed=0.5)
+        self._rest(hand)
+        self._log(step, t0)
+
+    def _do_stir(self, index: int, step: StepSpec) -> None:
+        hand, location = step.fields["hand"], step.fields["location"]
+        name, target = step.fields["object"], step.fields["target"]
+        above, center = self._over_target(hand, name, target, location)
+        t0 = self.tick
+        self._ensure_stand(index)
+        approach = self._heading()
+        q_above = self._ik(hand, above, approach, f"above {target}", (0.4, 0.6, 0.2, 0.8))
+        pitch = (self._last_pitch,)
+        tspec = self.kitchen.objects[target]
+        dip = center + np.array([0.0, 0.0, tspec.size[2] / 2 + 0.02])
+        ring: list[np.ndarray] = []
+        for k in range(8):
+            a = 2 * math.pi * k / 8
+            ring.append(
+                self._ik(
+                    hand,
+                    dip + 0.03 * np.array([math.cos(a), math.sin(a), 0.0]),
+                    approach,
+                    f"stirring {target}",
+                    pitch,
+                    ring[-1] if ring else q_above,
+                )
+            )
+        self._arm_to(hand, q_above, min_s=1.2)
+        self._arm_to(hand, ring[0], min_s=0.8, speed=0.5)
+        rounds = int(self.rng.integers(3, 6))
+        for r in range(rounds):
+            for k in range(1, 9):
+                last = r == rounds - 1 and k == 8
+                self._arm_to(hand, ring[k % 8], min_s=0.18, speed=3.0, through=not last)
+        self._arm_to(hand, q_above, min_s=0.8)
+        self._rest(hand)
+        self._log(step, t0)
+
+    def _do_wipe(self, index: int, step: StepSpec) -> None:
+        hand, location, name = step.fields["hand"], step.fields["location"], step.fields["object"]
+        self._check_holding(hand, name)
+        self._check_at(location)
+        f = self.kitchen.facility(location)
+        if f.container:
+            raise self._fail(f"cannot wipe inside {location!r}")
+        t0 = self.tick
+        self._ensure_stand(index)
+        approach = self._heading()
+        theta = float(self.pose[2])
+        left = self._left(theta)
+        z = f.height + self.kitchen.objects[name].size[2] / 2
+        center = np.array(f.center)
+        normal = -approach
+        corners = np.array(f.footprint())
+        face = float(((corners - center) @ normal).max())
+        half_face = float(np.abs((corners - center) @ left).max())
+        shoulder = self.pose[:2] + left * self.shared.shoulder_y[hand]
+        lat0 = float((shoulder - center) @ left)
+        span = min(0.12, max(0.05, half_face - 0.08))
+        lat0 = (
+            float(np.clip(lat0, -half_face + span + 0.05, half_face - span - 0.05))
+            if half_face > span + 0.05
+            else 0.0
+        )
+        points = []
+        for k, depth in enumerate((0.12, 0.17, 0.22, 0.27)):
+            for side in (-1, 1) if k % 2 == 0 else (1, -1):
+                xy = center + normal * (face - depth) + left * (lat0 + side * span)
+                points.append(np.array([xy[0], xy[1], z]))
+        qs = [self._ik(hand, points[0], approach, f"the top of {location}")]
+        pitch = (self._last_pitch,)
+        for p in points[1:]:
+            qs.append(self._ik(hand, p, approach, f"the top of {location}", pitch, qs[-1]))
+        q_above = self._ik(
+            hand, points[0] + np.array([0.0, 0.0, 0.08]), approach, f"above {location}", pitch, qs[0]
+        )
+        self._arm_to(hand, q_above, min_s=1.0)
+        self._arm_to(hand, qs[0], min_s=0.6, speed=0.5)
+        for k, q in enumerate(qs[1:], start=1):
+            self._arm_to(hand, q, min_s=0.5, speed=1.5, through=k < len(qs) - 1)
+        self._arm_to(hand, q_above, min_s=0.6)
+        self._rest(hand)
+        self._log(step, t0)
+
+    def _do_shift_left(self, index: int, step: StepSpec, *, direction: float = 1.0) -> None:
+        hand, location, name = step.fields["hand"], step.fields["location"], step.fields["object"]
+        self._check_hand(hand)
+        obj = self._object(name)
+        if obj.held_by or obj.facility != location:
+            raise self._fail(f"{name!r} is not standing on {location!r}")
+        if self._held(hand):
+            raise self._fail(f"the {hand} hand holds {self._held(hand)!r}; shifting needs a free hand")
+        self._check_at(location)
+        self._check_reachable_inside(location)
+        t0 = self.tick
+        self._ensure_stand(index)
+        approach = self._heading()
+        along = self._left(float(self.pose[2])) * direction
+        spec = self.kitchen.objects[name]
+        f = self.kitchen.facility(location)
+        center = np.array(f.center)
+        corners = np.array(f.footprint())
+        room = (
+            float(((corners - center) @ along).max() - (obj.position[:2] - center) @ along)
+            - spec.size[0] / 2
+            - 0.03
+        )
+        shift = float(np.clip(self.rng.uniform(0.10, 0.18), 0.0, max(0.0, room)))
+        contact = obj.position - np.r_[along * (self._width(spec.size) / 2 + 0.015), 0.0]
+        end = contact + np.r_[along * shift, 0.0]
+        q_side = self._ik(hand, contact, approach, f"beside {name}")
+        pitch = (self._last_pitch,)
+        up = np.array([0.0, 0.0, 0.10])
+        q_above = self._ik(hand, contact + up, approach, f"above {name}", pitch, q_side)
+        q_mid = self._ik(hand, (contact + end) / 2, approach, f"shifting {name}", pitch, q_side)
+        q_end = self._ik(hand, end, approach, f"shifting {name}", pitch, q_mid)
+        q_up = self._ik(hand, end + up, approach, f"above {name}", pitch, q_end)
+        self._gripper(hand, self._gripper_limits(hand)[1])
+        self._arm_to(hand, q_above, min_s=1.0)
+        self._arm_to(hand, q_side, min_s=0.8, speed=0.5)
+        offset = obj.position - contact
+        push = _Contact(name, hand, "pushed", self.tick, None, offset, location)
+        self.contacts.append(push)
+        self._arm_to(hand, q_mid, min_s=0.6, speed=0.4, through=True)
+        self._arm_to(hand, q_end, min_s=0.6, speed=0.4)
+        push.t1 = self.tick
+        obj.position = end + offset
+        self._arm_to(hand, q_up, min_s=0.6)
+        self._rest(hand)
+        self._log(step, t0)
+
+    def _do_shift_right(self, index: int, step: StepSpec) -> None:
+        self._do_shift_left(index, step, direction=-1.0)
+
+    # -------------------------------------------------------------- sampling
+    def episode(self, start_time: float, *, episode_id: str, robot_ref: str) -> Episode:
+        n = self.tick + 1
+        ticks = np.arange(n)
+        t = start_time + ticks * _DT
+        joints = self._sample_joints(n)
+        base = self._sample_base(n)
+        objects = self._object_states(t, joints, base)
+        plan = tuple(
+            PlanStep(name, params, float(t[t0]), float(t[min(t1, n - 1)]), outcome)
+            for name, params, t0, t1, outcome in self.plan
+        )
+        targets = tuple(BaseTarget(float(t[k]), x, y, th) for k, x, y, th in self.targets)
+        causal = self._causal(t)
+        meta = EpisodeMeta(
+            episode_id=episode_id,
+            robot=robot_ref,
+            map=self.kitchen.name,
+            scene=self.scenario.name,
+            task=self.scenario.task,
+            start_time=float(t[0]),
+            timezone=self.scenario.timezone,
+            source="simulate",
+        )
+        return Episode(
+            meta=meta,
+            t=t,
+            joint_names=self.names,
+            joint_positions=joints,
+            base_poses=base,
+            plan=plan,
+            objects=objects,
+            causal=causal,
+            base_targets=targets,
+        )
+
+    def _sample_joints(self, n: int) -> np.ndarray:
+        keys = self.keys
+        if keys[-1].tick < n - 1:
+            keys = keys + [_Key(n - 1, keys[-1].q.copy())]
+        out = np.empty((n, len(self.names)))
+        ticks = np.array([k.tick for k in keys])
+        qs = np.array([k.q for k in keys])
+        vel = np.zeros_like(qs)
+        for i, k in enumerate(keys):
+            if k.through and 0 < i < len(keys) - 1:
+                vel[i] = (qs[i + 1] - qs[i - 1]) / ((ticks[i + 1] - ticks[i - 1]) * _DT)
+        for i in range(len(keys) - 1):
+            a, b = ticks[i], ticks[i + 1]
+            if b <= a:
+                continue
+            if not vel[i].any() and not vel[i + 1].any() and np.array_equal(qs[i], qs[i + 1]):
+                out[a:b] = qs[i]
+                continue
+            span = (b - a) * _DT
+            tau = (np.arange(a, b) - a) / (b - a)
+            t3, t4, t5 = tau**3, tau**4, tau**5
+            h01 = 10 * t3 - 15 * t4 + 6 * t5
+            h10 = tau - 6 * t3 + 8 * t4 - 3 * t5
+            h11 = -4 * t3 + 7 * t4 - 3 * t5
+            out[a:b] = (
+                qs[i]
+                + np.outer(h01, qs[i + 1] - qs[i])
+                + np.outer(h10 * span, vel[i])
+                + np.outer(h11 * span, vel[i + 1])
+            )
+        out[ticks[-1] :] = qs[-1]
+        # Pass-through keyframes may overshoot a hair: keep every joint inside its limits.
+        for j, name in enumerate(self.names):
+            lo, hi = self.robot.joint_limits(name)
+            if math.isfinite(lo) or math.isfinite(hi):
+                np.clip(out[:, j], lo, hi, out=out[:, j])
+        return out
+
+    def _sample_base(self, n: int) -> np.ndarray:
+        out = np.empty((n, 3))
+        pose = np.array(self._start_pose, dtype=float)
+        cursor = 0
+        for m in self.base_moves:
+            out[cursor : m.t0] = pose
+            end = min(m.t0 + m.n, n)
+            ticks = np.arange(m.t0, end)
+            out[m.t0 : end] = m.sample(ticks)
+            pose = np.array(m.end, dtype=float)
+            cursor = end
+        out[cursor:] = pose
+        out[:, 2] = _wrap(out[:, 2])
+        return out
+
+    def _object_states(self, t: np.ndarray, joints: np.ndarray, base: np.ndarray) -> tuple[ObjectState, ...]:
+        states: list[ObjectState] = []
+        specs = self.kitchen.objects
+        for name, spec in specs.items():
+            states.append(
+                ObjectState(
+                    float(t[0]), name, spec.position, spec.facility, spec.characteristic, "", spec.kind
+                )
+            )
+        n = t.size
+        for c in self.contacts:
+            t1 = n - 1 if c.t1 is None else c.t1
+            ticks = np.arange(c.t0, t1 + 1)
+            ticks = ticks[(ticks == c.t0) | (ticks == t1) | (ticks % _OBJ_EVERY == 0)]
+            q = self.robot.configurations(self.names, joints[ticks], base[ticks])
+            tcp = self.robot.tcp_positions(q, c.hand) + c.offset
+            spec = specs[c.obj]
+            for k, tick in enumerate(ticks):
+                released = c.t1 is not None and tick == c.t1
+                if c.mode == "held" and not released:
+                    holder, facility = c.hand, ""
+                else:
+                    holder, facility = "", c.facility
+                states.append(
+                    ObjectState(
+                        float(t[tick]),
+                        c.obj,
+                        (float(tcp[k, 0]), float(tcp[k, 1]), float(tcp[k, 2])),
+                        facility,
+                        spec.characteristic,
+                        holder,
+                        spec.kind,
+                    )  # type: ignore[arg-type]
+                )
+        states.sort(key=lambda s: (s.t, s.name))
+        return tuple(states)
+
+    def _causal(self, t: np.ndarray) -> tuple[CausalEvent, ...]:
+        events = []
+        last = t.size - 1
+        for order, spec in enumerate(self.scenario.causal):
+            if spec.t_s is not None:
+                tick = int(round(spec.t_s / _DT))
+            else:
+                assert spec.step is not None
+                if spec.step not in self.step_spans:
+                    continue  # the step never ran (a day cut short)
+                t0, t1 = self.step_spans[spec.step]
+                tick = (t0 if spec.anchor == "start" else t1) + int(round(spec.offset_s / _DT))
+            tick = int(np.clip(tick, 0, last))
+            events.append((tick, order, CausalEvent(float(t[tick]), spec.event, spec.causes)))
+        events.sort(key=lambda e: (e[0], e[1]))
+        return tuple(e[2] for e in events)
+
+
+# ================================================================ entry points
+_DEFAULT_ROBOT: Robot | None = None
+
+
+def _default_robot() -> Robot:
+    global _DEFAULT_ROBOT
+    if _DEFAULT_ROBOT is None:
+        _DEFAULT_ROBOT = load_robot()
+    return _DEFAULT_ROBOT
+
+
+def _robot_ref(robot: Robot) -> str:
+    default_urdf = (default_robot_path().parent / "urdf" / "pr2.urdf").resolve()
+    return "pr2" if robot.urdf_path.resolve() == default_urdf else str(robot.urdf_path)
+
+
+def simulate_scenario(
+    scenario: Scenario,
+    *,
+    seed: int = 0,
+    robot: Robot | None = None,
+    start_time: float | None = None,
+    kitchen: Kitchen | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> Episode:
+    """Execute a parsed :class:`Scenario`; see :func:`simulate`."""
+    robot = robot or _default_robot()
+    kitchen = kitchen or load_kitchen(scenario.kitchen)
+    run = _Run(scenario, robot, kitchen, seed)
+    run.run(progress)
+    t0 = scenario.start_time if start_time is None else float(start_time)
+    episode_id = f"{scenario.name}-{kitchen.name}-seed{seed}-{int(round(t0))}"
+    return run.episode(t0, episode_id=episode_id, robot_ref=_robot_ref(robot))
+
+
+def simulate(
+    scenario: str | Path,
+    *,
+    seed: int = 0,
+    robot: Robot | None = None,
+    start_time: float | None = None,
+    hours: float | None = None,
+    kitchen: str | None = None,
+    progress: Callable[[float, float | None], None] | None = None,
+) -> Episode:
+    """Simulate a scenario and return the episode it logs.
+
+    Args:
+        scenario: a bundled scenario name (see :func:`available_scenarios`), a
+            scenario file path, or ``"day"`` for a generated day.
+        seed: varies speeds, pauses, where things are put down; the same seed
+            gives the same episode.
+        robot: the robot model (default: the bundled PR2).
+        start_time: absolute start, epoch seconds (default: the scenario's own
+            fixed date, so runs are reproducible).
+        hours: length of a generated day (``day`` only; default 1).
+        kitchen: kitchen of a generated day (``day`` only; default the file's).
+        progress: called after each step with the episode seconds simulated
+            so far and the expected total (a generated day's length, else None).
+    """
+    path = _scenario_path(scenario)
+    doc = read_toml(path)
+    if doc.get("generator") == "day":
+        day = generate_day(
+            1.0 if hours is None else hours,
+            seed,
+            kitchen or str(doc.get("kitchen", "armar3")),
+            config=doc,
+            path=path,
+        )
+        total = day.duration_s
+        report = None if progress is None else (lambda done: progress(done, total))
+        return simulate_scenario(day, seed=seed, robot=robot, start_time=start_time, progress=report)
+    if hours is not None or kitchen is not None:
+        raise ScenarioError(f"{path}: --hours and --kitchen apply only to generated scenarios such as 'day'")
+    report = None if progress is None else (lambda done: progress(done, None))
+    return simulate_scenario(
+        parse_scenario(doc, name=path.stem, path=path),
+        seed=seed,
+        robot=robot,
+        start_time=start_time,
+        progress=report,
+    )
+
+
+# ============================================================ day generator
+_DEFAULT_DAY = {
+    "pourable_kinds": ["milk", "juice", "teapot", "jug"],
+    "receptacle_kinds": ["bowl", "cup", "mug", "glass"],
+    "wiper_kinds": ["sponge", "cloth"],
+    "stirrer_kinds": ["spoon"],
+    "weights": {"pick_and_place": 5.0, "pour": 2.0, "wipe": 1.5, "stir": 1.0, "shift": 1.0, "patrol": 1.0},
+    "idle_s": [5.0, 90.0],
+}
+
+
+def generate_day(
+    hours: float,
+    seed: int,
+    kitchen: str | Kitchen = "armar3",
+    *,
+    config: dict[str, Any] | None = None,
+    path: Path | None = None,
+    robot: Robot | None = None,
+) -> Scenario:
+    """A random but valid scenario of about ``hours`` of varied kitchen tasks.
+
+    Tasks (pick-and-place, fetch-and-pour, wipe, stir, shift, patrol) are drawn
+    with the weights of ``scenes/scenarios/day.toml``; the generator tracks
+    where every object is, which hand holds what and which doors are open, so
+    every step is valid. The simulator stops starting tasks once ``hours``
+    have passed and idles to the full length.
+    """
+    if not hours > 0 or not math.isfinite(hours):
+        raise ScenarioError(f"hours must be a positive number, got {hours!r}")
+    if config is None:
+        day_path = scenario_dir() / "day.toml"
+        config = read_toml(day_path) if day_path.is_file() else {}
+        path = path or (day_path if day_path.is_file() else None)
+    cfg = {**_DEFAULT_DAY, **{k: v for k, v in config.items() if k in _DEFAULT_DAY}}
+    k = kitchen if isinstance(kitchen, Kitchen) else load_kitchen(kitchen)
+    rng = np.random.default_rng([seed, 7919])
+    gen = _DayGenerator(k, rng, cfg, _place_slots(k, robot or _default_robot()))
+    target_s = hours * 3600.0
+    # Over-generate: the executor stops at the first task boundary past target_s.
+    while gen.estimate_s < target_s * 1.6 + 120:
+        gen.task()
+    start = config.get("start") or gen.start
+    start_time = _epoch(config.get("start_time", 1490767200), str(path or "day"))
+    return Scenario(
+        name="day",
+        description=str(config.get("description", "a generated day of kitchen tasks")),
+        kitchen=k.name,
+        task=f"a day of kitchen work ({hours:g} h)",
+        start_time=start_time,
+        timezone=str(config.get("timezone", "UTC")),
+        start=str(start) if start in k.facilities else gen.start,
+        steps=tuple(gen.steps),
+        duration_s=target_s,
+        path=path,
+    )
+
+
+class _DayGenerator:
+    """Draws tasks against a symbolic world state so every step is valid."""
+
+    def __init__(
+        self, kitchen: Kitchen, rng: np.random.Generator, cfg: dict[str, Any], slots: dict[str, int]
+    ) -> None:
+        self.k = kitchen
+        #: Objects each facility takes where both hands reach them (see _place_slots).
+        self.slots = slots
+        self.rng = rng
+        self.cfg = cfg
+        self.where = {o.name: o.facility for o in kitchen.objects.values()}
+        #: Where each object starts: the only container it is ever put back into.
+        self.home = dict(self.where)
+        self.counts = {f: 0 for f in kitchen.facilities}
+        for f in self.where.values():
+            self.counts[f] += 1
+        # Start where there is something to do.
+        self.start = sorted(kitchen.facilities)[0]
+        self.at = self.start
+        self.steps: list[StepSpec] = []
+        self.group = 0
+        self.estimate_s = 0.0
+        kinds = {o.name: o.kind for o in kitchen.objects.values()}
+        self.kinds = kinds
+        width_ok = {
+            o.name for o in kitchen.objects.values() if min(o.size[:2]) <= GRIPPER_MAX_OPENING_M * 0.95
+        }
+        self.graspable = sorted(width_ok)
+        self.surfaces = sorted(f.name for f in kitchen.facilities.values() if not f.container)
+
+    def _add(self, action: str, seconds: float, **fields: str) -> None:
+        self.steps.append(StepSpec(action, dict(fields), 0.0, self.group))
+        self.estimate_s += seconds
+
+    def _move(self, to: str) -> None:
+        if to != self.at:
+            self._add("move", 12.0, to=to)
+            self.at = to
+
+    def _open_if(self, facility: str, hand: str) -> bool:
+        if self.k.facilities[facility].container:
+            self._add("open", 8.0, hand=hand, location=facility)
+            return True
+        return False
+
+    def _hand(self) -> str:
+        return str(self.rng.choice(["right", "left"]))
+
+    def _of_kinds(self, kinds: Iterable[str]) -> list[str]:
+        wanted = set(kinds)
+        return [o for o in self.graspable if self.kinds[o] in wanted]
+
+    def _footprint(self, name: str) -> float:
+        size = self.k.objects[name].size
+        return (math.hypot(size[0], size[1]) + 0.02) ** 2
+
+    def _room(self, facility: str, name: str | None = None) -> bool:
+        """Whether ``facility`` has clearly enough free top for one more object."""
+        f = self.k.facilities[facility]
+        along_x = abs(math.cos(f.front - f.yaw)) > 0.5
+        depth, width = (f.size[0], f.size[1]) if along_x else (f.size[1], f.size[0])
+        usable = width * min(depth, 0.45)
+        here = [o for o, where in self.where.items() if where == facility]
+        taken = sum(self._footprint(o) for o in here)
+        extra = self._footprint(name) if name else 0.06
+        # Conservative: the simulator places at random and keeps places both hands can reach.
+        return taken + extra <= 0.3 * usable and len(here) < self.slots.get(facility, 0) // 2
+
+    def _fits(self, facility: str, name: str) -> bool:
+        """Room on ``facility`` for ``name``; containers take back only their own things."""
+        if self.k.facilities[facility].container and self.home[name] != facility:
+            return False  # no cloth in the fridge: and fridges and larders are cramped
+        return self._room(facility, name)
+
+    def _home(self, name: str, preferred: str) -> str:
+        """Where to put ``name`` back: ``preferred`` if there is room, else the nearest facility with room."""
+        if self._fits(preferred, name):
+            return preferred
+        here = self.k.facilities[self.at].center
+        roomy = [f for f in self.k.facilities.values() if self._fits(f.name, name)]
+        return min(roomy, key=lambda f: math.dist(f.center, here)).name if roomy else preferred
+
+    def _fetch(self, name: str, hand: str) -> None:
+        src = self.where[name]
+        other = "left" if hand == "right" else "right"
+        self._move(src)
+        opened = self._open_if(src, other)
+        self._add("grasp", 9.0, hand=hand, location=src, object=name)
+        if opened:
+            self._add("close", 8.0, hand=other, location=src)
+        self.counts[src] -= 1
+        self.where[name] = ""
+
+    def _put(self, name: str, hand: str, dest: str) -> None:
+        other = "left" if hand == "right" else "right"
+        self._move(dest)
+        opened = self._open_if(dest, other)
+        self._add("put-down", 7.0, hand=hand, location=dest, object=name)
+        if opened:
+            self._add("close", 8.0, hand=other, location=dest)
+        self.where[name] = dest
+        self.counts[dest] += 1
+
+    def task(self) -> None:
+        self.group += 1
+        weights = self.cfg["weights"]
+        names = [
+            n for n in ("pick_and_place", "pour", "wipe", "stir", "shift", "patrol") if weights.get(n, 0) > 0
+        ]
+        p = np.array([float(weights[n]) for n in names])
+        choice = str(self.rng.choice(names, p=p / p.sum()))
+        done = getattr(self, "_task_" + choice)()
+        if not done:
+            self._task_patrol()
+        lo, hi = self.cfg["idle_s"]
+        idle = float(self.rng.uniform(lo, hi))
+        self.steps.append(StepSpec("wait", {}, idle, self.group))
+        self.estimate_s += idle
+
+    def _task_pick_and_place(self) -> bool:
+        if not self.graspable:
+            return False
+        name = str(self.rng.choice(self.graspable))
+        dests = [f for f in self.k.facilities if f != self.where[name] and self._fits(f, name)]
+        if not dests:
+            return False
+        dest = str(self.rng.choice(dests))
+        hand = self._hand()
+        self._fetch(name, hand)
+        self._put(name, hand, dest)
+        return True
+
+    def _task_pour(self) -> bool:
+        pourables = self._of_kinds(self.cfg["pourable_kinds"])
+        receptacles = [
+            o
+            for o in self.k.objects
+            if self.kinds[o] in set(self.cfg["receptacle_kinds"]) and self.where[o] in self.surfaces
+        ]
+        if not pourables or not receptacles:
+            return False
+        name = str(self.rng.choice(pourables))
+        target = str(self.rng.choice([r for r in receptacles if r != name] or receptacles))
+        if target == name:
+            return False
+        hand = self._hand()
+        src = self.where[name]
+        self._fetch(name, hand)
+        self._move(self.where[target])
+        self._add("pour", 10.0, hand=hand, location=self.at, object=name, target=target)
+        self._put(name, hand, self._home(name, src))
+        return True
+
+    def _task_wipe(self) -> bool:
+        wipers = self._of_kinds(self.cfg["wiper_kinds"])
+        if not wipers or not self.surfaces:
+            return False
+        name = str(self.rng.choice(wipers))
+        hand = self._hand()
+        src = self.where[name]
+        self._fetch(name, hand)
+        surface = str(self.rng.choice(self.surfaces))
+        self._move(surface)
+        self._add("wipe", 12.0, hand=hand, location=surface, object=name)
+        self._put(name, hand, self._home(name, src))
+        return True
+
+    def _task_stir(self) -> bool:
+        stirrers = self._of_kinds(self.cfg["stirrer_kinds"])
+        receptacles = [
+            o
+            for o in self.k.objects
+            if self.kinds[o] in set(self.cfg["receptacle_kinds"]) and self.where[o] in self.surfaces
+        ]
+        if not stirrers or not receptacles:
+            return False
+        name = str(self.rng.choice(stirrers))
+        target = str(self.rng.choice(receptacles))
+        hand = self._hand()
+        self._fetch(name, hand)
+        self._move(self.where[target])
+        self._add("stir", 10.0, hand=hand, location=self.at, object=name, target=target)
+        self._put(name, hand, self._home(name, self.at))
+        return True
+
+    def _task_shift(self) -> bool:
+        candidates = [o for o in self.graspable if self.where[o] in self.surfaces]
+        if not candidates:
+            return False
+        name = str(self.rng.choice(candidates))
+        self._move(self.where[name])
+        action = str(self.rng.choice(["shift-left", "shift-right"]))
+        self._add(action, 8.0, hand=self._hand(), location=self.at, object=name)
+        return True
+
+    def _task_patrol(self) -> bool:
+        choices = [f for f in self.k.facilities if f != self.at]
+        if choices:
+            self._move(str(self.rng.choice(choices)))
+        return True
