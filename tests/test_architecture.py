@@ -41,11 +41,8 @@ KNOWN_REACHES: set[str] = {
 KNOWN_CYCLES: set[str] = {
     "review_app.ask.explain -> review_app.ask.facts -> review_app.ask.explain",
     "review_app.ask.explain -> review_app.ask.guard -> review_app.ask.explain",
-    "review_app.memory -> review_app.memory.logline -> review_app.memory.segment -> review_app.episode -> review_app.episode.mcap -> review_app.memory",
 }
-KNOWN_UPWARD: set[str] = {
-    "review_app/episode/mcap.py imports review_app.memory",
-}
+KNOWN_UPWARD: set[str] = set()
 
 #: The stages, lowest first. Top-level modules (errors, paths, clock, ...) are the foundation.
 LAYERS = (

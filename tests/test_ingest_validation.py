@@ -19,8 +19,9 @@ from review_app.episode.mcap import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF, write
 from review_app.episode.model import Episode, PlanStep
 from review_app.errors import DataFileError
 from review_app.memory.store import Memory
-from review_app.memory.validation import check_episode, joint_report
+from review_app.memory.validation import check_episode
 from review_app.paths import data_dir
+from review_app.robot import joint_report
 from review_app.robot.model import Robot, load_robot
 from review_app.world.kitchen import load_kitchen
 

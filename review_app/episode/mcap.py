@@ -1935,7 +1935,7 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
             text += f" ({dropped} last joint state{'s' if dropped > 1 else ''} without a base pose dropped)"
         warnings.append(text)
     if robot is not None:
-        from review_app.memory import joint_report
+        from review_app.robot import joint_report
 
         report = joint_report(robot, joint_names)
         warnings.extend(f"{name}: {w}" for w in (report.refusal(), *report.warnings()) if w)

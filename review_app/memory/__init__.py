@@ -31,9 +31,7 @@ from .store import record_from_dict as record_from_dict
 from .store import record_to_dict as record_to_dict
 from .validation import FACILITY_ROLES as FACILITY_ROLES
 from .validation import EpisodeCheck as EpisodeCheck
-from .validation import JointReport as JointReport
 from .validation import check_episode as check_episode
-from .validation import joint_report as joint_report
 from .validation import kitchen_for as kitchen_for
 from .validation import robot_for as robot_for
 from .validation import validate_for_ingest as validate_for_ingest
@@ -48,7 +46,6 @@ __all__ = [
     "FACILITY_ROLES",
     "GraspRecord",
     "IngestReport",
-    "JointReport",
     "Memory",
     "PlatformRecord",
     "RECORD_TYPES",
@@ -60,7 +57,6 @@ __all__ = [
     "check_episode",
     "format_record",
     "format_time",
-    "joint_report",
     "kitchen_for",
     "load_action_table",
     "object_links",

@@ -1,4 +1,4 @@
-"""The robot: URDF loading with Pinocchio, forward kinematics, TCP and base frames, arm IK."""
+"""The robot: URDF loading with Pinocchio, FK, TCP and base frames, arm IK, a log's joints vs the URDF."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ from .ik import ArmIK as ArmIK
 from .ik import IKResult as IKResult
 from .ik import UnreachableError as UnreachableError
 from .ik import grasp_rotation as grasp_rotation
+from .joints import JointReport as JointReport
+from .joints import joint_report as joint_report
 from .model import HAND_NAMES as HAND_NAMES
 from .model import HandSpec as HandSpec
 from .model import Mimic as Mimic
@@ -18,10 +20,12 @@ __all__ = [
     "HAND_NAMES",
     "HandSpec",
     "IKResult",
+    "JointReport",
     "Mimic",
     "Robot",
     "UnreachableError",
     "default_robot_path",
     "grasp_rotation",
+    "joint_report",
     "load_robot",
 ]
