@@ -11,10 +11,8 @@ import pytest
 from review_app.episode.model import Episode
 from review_app.errors import DataFileError, UnknownNameError
 from review_app.robot.model import Robot, load_robot
-from review_app.simulate.planner import BASE_HALF_EXTENT_M
-from review_app.simulate.run import (
+from review_app.simulate import (
     ACTION_PARAMETERS,
-    GRIPPER_MAX_OPENING_M,
     ScenarioError,
     available_scenarios,
     generate_day,
@@ -22,6 +20,8 @@ from review_app.simulate.run import (
     simulate,
     simulate_scenario,
 )
+from review_app.simulate.planner import BASE_HALF_EXTENT_M
+from review_app.simulate.run import GRIPPER_MAX_OPENING_M
 from review_app.world.kitchen import Kitchen, load_kitchen
 
 FIXED = ["pick_and_place", "green_cup", "table_setting", "failed_grasp", "cortex_follow", "loft_breakfast"]

@@ -8,19 +8,19 @@ from .planner import BasePlanner as BasePlanner
 from .planner import NoPathError as NoPathError
 from .planner import StandPose as StandPose
 from .planner import base_corners as base_corners
-from .run import ACTION_PARAMETERS as ACTION_PARAMETERS
 from .run import SAMPLE_RATE_HZ as SAMPLE_RATE_HZ
-from .run import CausalSpec as CausalSpec
-from .run import FailureSpec as FailureSpec
-from .run import Scenario as Scenario
-from .run import ScenarioError as ScenarioError
-from .run import StepSpec as StepSpec
-from .run import available_scenarios as available_scenarios
 from .run import generate_day as generate_day
-from .run import load_scenario as load_scenario
-from .run import scenario_dir as scenario_dir
 from .run import simulate as simulate
 from .run import simulate_scenario as simulate_scenario
+from .scenario import ACTION_PARAMETERS as ACTION_PARAMETERS
+from .scenario import CausalSpec as CausalSpec
+from .scenario import FailureSpec as FailureSpec
+from .scenario import Scenario as Scenario
+from .scenario import ScenarioError as ScenarioError
+from .scenario import StepSpec as StepSpec
+from .scenario import available_scenarios as available_scenarios
+from .scenario import load_scenario as load_scenario
+from .scenario import scenario_dir as scenario_dir
 
 __all__ = [
     "ACTION_PARAMETERS",
