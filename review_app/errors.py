@@ -9,6 +9,7 @@ from __future__ import annotations
 __all__ = [
     "ReviewAppError",
     "DataFileError",
+    "TimezoneError",
     "EpisodeFileError",
     "RobotModelError",
     "UnknownNameError",
@@ -26,6 +27,10 @@ class ReviewAppError(Exception):
 
 class DataFileError(ReviewAppError):
     """A data file (map, scene, scenario, template table) is missing or malformed."""
+
+
+class TimezoneError(DataFileError):
+    """A timezone name (of an episode, a log, a memory, a question) that is not an IANA zone."""
 
 
 class EpisodeFileError(ReviewAppError):
