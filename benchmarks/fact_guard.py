@@ -18,16 +18,16 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.guard_cases import BLIND, GROUPS, HELD_OUT, Group
-from review_app.ask import parse_question
-from review_app.ask.explain import (
+from review_app.ask import (
     ask,
     explain_event,
     explain_step,
     memory_lexicon,
-    memory_timezone,
+    parse_question,
     refine,
     steps_from_records,
 )
+from review_app.ask.answer import memory_timezone
 from review_app.memory import Memory
 from review_app.simulate import simulate
 

@@ -1,7 +1,7 @@
 """Rephrasings of the raw explanations the app gives for the bundled scenarios, for the fact guard.
 
 Each group names a scenario and how its raw explanation is reached (a question
-to :func:`review_app.ask.explain.ask`, or a logged event or plan step where no
+to :func:`review_app.ask.ask`, or a logged event or plan step where no
 question reaches it), the raw explanation the app gives (checked, so the set
 follows the app), faithful rephrasings the guard must accept, and distortions
 it must reject. A distortion's kind says what it gets wrong:

@@ -16,10 +16,8 @@ PACKAGE = Path(__file__).resolve().parent.parent / "review_app"
 
 #: Today's violations, left from the flat layout (issue 13). Fix one, remove its entry; never add one.
 KNOWN_LARGE: set[str] = {
-    "review_app/ask/explain.py",
     "review_app/ask/guard.py",
     "review_app/ask/questions.py",
-    "review_app/episode/mcap.py",
     "review_app/importers/alfred.py",
     "review_app/importers/ros.py",
     "review_app/memory/segment.py",
@@ -31,17 +29,13 @@ KNOWN_LARGE: set[str] = {
     "review_app/voice/speech.py",
 }
 KNOWN_REACHES: set[str] = {
-    "review_app/ask/explain.py imports review_app.spatial.describer (use review_app.spatial)",
-    "review_app/cli/commands/ask.py imports review_app.ask.explain (use review_app.ask)",
+    "review_app/cli/commands/ask.py imports review_app.ask.answer (use review_app.ask)",
     "review_app/cli/commands/episodes.py imports private review_app.memory.store ['_zone']",
     "review_app/cli/commands/records.py imports private review_app.memory.store ['_zone']",
     "review_app/cli/commands/where.py imports private review_app.memory.store ['_zone']",
     "review_app/memory/validation.py imports review_app.episode.model (use review_app.episode)",
 }
-KNOWN_CYCLES: set[str] = {
-    "review_app.ask.explain -> review_app.ask.facts -> review_app.ask.explain",
-    "review_app.ask.explain -> review_app.ask.guard -> review_app.ask.explain",
-}
+KNOWN_CYCLES: set[str] = set()
 KNOWN_UPWARD: set[str] = set()
 
 #: The stages, lowest first. Top-level modules (errors, paths, clock, ...) are the foundation.

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from benchmarks import ask_days
-from review_app.ask.explain import (
+from review_app.ask import (
     ask,
     check_rephrasing,
     explain_event,
@@ -618,7 +618,7 @@ def test_cli_bad_input_exits_2_with_a_message(cortex, capsys: pytest.CaptureFixt
 
 
 def test_tidy_cuts_repeats_framing_and_unfinished_sentences() -> None:
-    from review_app.ask.explain import tidy
+    from review_app.ask import tidy
 
     assert tidy("I stopped. I stopped.\nI stopped because") == "I stopped."
     assert tidy('" The robot responded: "The therapist commanded me. " The robot continued: "I saw you.') == (
@@ -638,7 +638,7 @@ def test_guard_rejects_echoed_prompts() -> None:
 
 def test_template_answers_always_pass_the_guard(cortex) -> None:
     """The robot's own template never breaks its own fact guard (every logged event, every plan step)."""
-    from review_app.ask.explain import template_answer
+    from review_app.ask import template_answer
 
     memory, at, _ = cortex
     log = memory.causal_events()

@@ -10,7 +10,7 @@ import pytest
 
 from benchmarks import ask_days
 from benchmarks.ask_days import AT, TZ, t_of
-from review_app.ask.explain import ask
+from review_app.ask import ask
 from review_app.memory.store import Memory
 from review_app.simulate.run import simulate
 

@@ -56,7 +56,7 @@ def test_a_file_that_is_not_gguf_is_refused(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     """The paper's question through the real SmolLM2 GGUF: accepted only if the guard agrees."""
-    from review_app.ask.explain import ask, check_rephrasing
+    from review_app.ask import ask, check_rephrasing
     from review_app.ask.llm import load_refiner
     from review_app.memory.store import Memory
     from review_app.simulate.run import simulate
@@ -74,7 +74,7 @@ def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     else:
         assert a.refined_by.startswith("raw (fact guard rejected: ") and a.text.startswith(a.raw)
     # Whatever the model wrote, what was shown keeps to the facts.
-    from review_app.ask.explain import explain_event
+    from review_app.ask import explain_event
 
     facts = explain_event(memory.causal_events(), "Robot.task = following", at=at)
     assert facts is not None and facts.text == a.raw
@@ -106,7 +106,7 @@ class _ShortContext:
 
 
 def _paper_raw():
-    from review_app.ask.explain import explain_event
+    from review_app.ask import explain_event
     from review_app.episode.model import CausalEvent
 
     log = [
@@ -120,7 +120,7 @@ def _paper_raw():
 
 
 def test_a_long_question_is_cut_to_fit_the_models_context() -> None:
-    from review_app.ask.explain import refine
+    from review_app.ask import refine
 
     question = "Why did you stop following me? " + " ".join(f"note{i}" for i in range(600))
     model = _ShortContext(400, "I stopped following you: the path was unsafe and my battery is low.")
@@ -138,7 +138,7 @@ def test_a_long_question_is_cut_to_fit_the_models_context() -> None:
 
 
 def test_an_explanation_too_long_for_the_model_is_answered_from_the_template() -> None:
-    from review_app.ask.explain import refine, template_answer
+    from review_app.ask import refine, template_answer
 
     raw = _paper_raw()
     result = refine(raw, question="Why?", role="therapist", refiner=_ShortContext(50), name="tiny")
@@ -150,7 +150,7 @@ def test_an_explanation_too_long_for_the_model_is_answered_from_the_template() -
 
 
 def test_a_model_that_refuses_the_prompt_as_too_long_gives_the_template_answer() -> None:
-    from review_app.ask.explain import refine
+    from review_app.ask import refine
     from review_app.ask.llm import PromptTooLongError
 
     def refuses(system: str, prompt: str) -> str:

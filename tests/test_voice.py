@@ -302,9 +302,8 @@ def test_paper_questions_and_paraphrases_are_heard_as_the_typed_question(tmp_pat
 @needs_espeak
 def test_spoken_and_typed_questions_get_the_same_answer(tmp_path: Path) -> None:
     """The ask pipeline on the CORTEX scenario answers the spoken paper questions as the typed ones."""
-    explain = pytest.importorskip(
-        "review_app.ask.explain", reason="the ask feature (issue 6) is not there yet"
-    )
+    from review_app.ask import ask
+
     ask_days = pytest.importorskip(
         "benchmarks.ask_days",
         reason="the ask feature's CORTEX-day memory builder is not there yet",
@@ -312,8 +311,8 @@ def test_spoken_and_typed_questions_get_the_same_answer(tmp_path: Path) -> None:
     memory, _truth = ask_days.build(tmp_path / "memory.sqlite")
     for k, question in enumerate(PAPER_QUESTIONS):
         heard = voice.transcribe(espeak_wav(question, tmp_path / f"p{k}.wav")).text
-        typed_answer = explain.ask(memory, question, role="therapist", at=ask_days.AT)
-        heard_answer = explain.ask(memory, heard, role="therapist", at=ask_days.AT)
+        typed_answer = ask(memory, question, role="therapist", at=ask_days.AT)
+        heard_answer = ask(memory, heard, role="therapist", at=ask_days.AT)
         assert heard_answer.event == typed_answer.event
         assert heard_answer.text == typed_answer.text
 

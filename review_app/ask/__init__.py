@@ -2,28 +2,13 @@
 
 from __future__ import annotations
 
-from .explain import ActionSchema as ActionSchema
-from .explain import Answer as Answer
-from .explain import CausalLink as CausalLink
-from .explain import Cause as Cause
-from .explain import Domain as Domain
-from .explain import EventDescription as EventDescription
-from .explain import Provenance as Provenance
-from .explain import RawExplanation as RawExplanation
-from .explain import Refiner as Refiner
-from .explain import SemanticMemory as SemanticMemory
-from .explain import Step as Step
-from .explain import ask as ask
-from .explain import explain_event as explain_event
-from .explain import explain_step as explain_step
-from .explain import first_person as first_person
-from .explain import load_domain as load_domain
-from .explain import load_semantic_memory as load_semantic_memory
-from .explain import plan_links as plan_links
-from .explain import refine as refine
-from .explain import steps_from_records as steps_from_records
-from .explain import template_answer as template_answer
-from .explain import tidy as tidy
+from .answer import Answer as Answer
+from .answer import ask as ask
+from .answer import memory_lexicon as memory_lexicon
+from .explanation import Cause as Cause
+from .explanation import Provenance as Provenance
+from .explanation import RawExplanation as RawExplanation
+from .explanation import explain_event as explain_event
 from .facts import FactAnswer as FactAnswer
 from .facts import answer_fact as answer_fact
 from .facts import where_from_memory as where_from_memory
@@ -41,6 +26,19 @@ from .llm import default_threads as default_threads
 from .llm import llama_available as llama_available
 from .llm import load_refiner as load_refiner
 from .llm import resolve_model as resolve_model
+from .plan import ActionSchema as ActionSchema
+from .plan import CausalLink as CausalLink
+from .plan import Domain as Domain
+from .plan import Step as Step
+from .plan import explain_step as explain_step
+from .plan import load_domain as load_domain
+from .plan import plan_links as plan_links
+from .plan import steps_from_records as steps_from_records
+from .prompt import Refiner as Refiner
+from .prompt import first_person as first_person
+from .prompt import refine as refine
+from .prompt import template_answer as template_answer
+from .prompt import tidy as tidy
 from .questions import ROLES as ROLES
 from .questions import Anchor as Anchor
 from .questions import Evaluation as Evaluation
@@ -57,6 +55,9 @@ from .questions import narration_levels as narration_levels
 from .questions import parse_question as parse_question
 from .questions import resolve_time as resolve_time
 from .questions import role_classifier as role_classifier
+from .semantic_memory import EventDescription as EventDescription
+from .semantic_memory import SemanticMemory as SemanticMemory
+from .semantic_memory import load_semantic_memory as load_semantic_memory
 
 __all__ = [
     "ActionSchema",
@@ -102,6 +103,7 @@ __all__ = [
     "load_guard_words",
     "load_refiner",
     "load_semantic_memory",
+    "memory_lexicon",
     "narration_levels",
     "parse_question",
     "plan_links",

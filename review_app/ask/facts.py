@@ -6,7 +6,7 @@ How long did it take (on average)? How far did you move? Where did you put an
 object? Did anything go wrong? Each answer is a sentence filled from query
 results, with the records it rests on as provenance.
 
-The memory is a :class:`review_app.memory.store.Memory`: ``query(day=, t_from=,
+The memory is a :class:`review_app.memory.Memory`: ``query(day=, t_from=,
 t_to=, episode_id=, objects=, types=)`` returning records in time order,
 ``object_states(name=, t_to=, episode_id=)``, ``causal_events()``, ``episodes()``.
 """
@@ -20,9 +20,11 @@ from datetime import datetime
 from typing import Any
 from zoneinfo import ZoneInfo
 
-from review_app.ask.explain import Provenance, Step, load_semantic_memory, steps_from_records
-from review_app.ask.explain import _phrase as phrase_step
-from review_app.ask.questions import Anchor, ParsedQuestion
+from .explanation import Provenance
+from .plan import Step, steps_from_records
+from .plan import _phrase as phrase_step
+from .questions import Anchor, ParsedQuestion
+from .semantic_memory import load_semantic_memory
 
 __all__ = ["FactAnswer", "answer_fact", "where_from_memory"]
 

@@ -38,8 +38,8 @@ from review_app.errors import DataFileError
 from review_app.paths import data_dir
 
 if TYPE_CHECKING:
-    from review_app.ask.explain import RawExplanation
-    from review_app.ask.questions import Lexicon
+    from .explanation import RawExplanation
+    from .questions import Lexicon
 
 __all__ = ["GuardResult", "GuardWords", "check_rephrasing", "load_guard_words", "stem"]
 
@@ -165,7 +165,7 @@ def _phrase_stems(text: str) -> tuple[str, ...]:
 
 @lru_cache(maxsize=4)
 def _guard_words(path: Path) -> GuardWords:
-    from review_app.ask.explain import load_domain
+    from .plan import load_domain
 
     try:
         doc = tomllib.loads(path.read_text(encoding="utf-8"))

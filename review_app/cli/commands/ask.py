@@ -48,8 +48,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from review_app.ask import resolve_model
-    from review_app.ask.explain import ask, memory_timezone
+    from review_app.ask import ask, resolve_model
+    from review_app.ask.answer import memory_timezone
     from review_app.cli.commands.records import parse_time
     from review_app.memory import Memory
     from review_app.voice import question_from_args, speak_from_args

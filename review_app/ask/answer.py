@@ -1,0 +1,404 @@
+"""The whole pipeline over a memory: :func:`ask`.
+
+Question understanding (:mod:`review_app.ask.questions`), then a why-explanation
+(from the causal log, :mod:`review_app.ask.explanation`, or the plan's causal
+links, :mod:`review_app.ask.plan`), a factual answer (:mod:`review_app.ask.facts`,
+never the language model), a location, or a narration.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from datetime import datetime
+from typing import Any
+from zoneinfo import ZoneInfo
+
+from review_app.errors import QueryError, ReviewAppError
+
+from .explanation import Provenance, RawExplanation, explain_event
+from .facts import answer_fact, where_from_memory
+from .plan import Domain, explain_step, load_domain, steps_from_records
+from .prompt import Refiner, refine, template_answer
+from .questions import Lexicon, ParsedQuestion, load_examples, narration_levels, parse_question
+from .semantic_memory import SemanticMemory, load_semantic_memory
+
+__all__ = ["Answer", "ask", "memory_lexicon"]
+
+
+@dataclass(frozen=True)
+class Answer:
+    """An answer to one question, with what it rests on."""
+
+    text: str
+    #: The raw explanation or the facts the answer was made from.
+    raw: str
+    event: str
+    role: str
+    kind: str  # why | fact | narrate | where | unknown
+    provenance: tuple[Provenance, ...]
+    #: Verbalization levels of a narration request (narrate.Levels), else None.
+    levels: Any | None = None
+    refined_by: str = "template"
+    #: How sure the recognizers were, and any note (time window used, levels chosen).
+    notes: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        lv = self.levels
+        return {
+            "text": self.text,
+            "raw": self.raw,
+            "event": self.event,
+            "role": self.role,
+            "kind": self.kind,
+            "refined_by": self.refined_by,
+            "levels": None
+            if lv is None
+            else {"semantic": lv.semantic, "abstraction": lv.abstraction, "specificity": lv.specificity},
+            "provenance": [p.__dict__ for p in self.provenance],
+            "notes": list(self.notes),
+        }
+
+
+def examples_of_questions() -> tuple[str, ...]:
+    """A few questions the robot can answer, one per kind, for "I don't know" answers."""
+    ex = load_examples("events")
+    wanted = (
+        "Robot.task_abort = following",
+        "action",
+        "fact.what",
+        "fact.when",
+        "fact.how_often",
+        "where",
+        "narrate",
+    )
+    picked = []
+    for label in wanted:
+        qs = [q for q, lab in ex.train if lab == label]
+        if qs:
+            picked.append(qs[0])
+    return tuple(picked)
+
+
+def _dont_know(reason: str, parsed: ParsedQuestion, notes: tuple[str, ...] = ()) -> Answer:
+    examples = "; ".join(f'"{q}"' for q in examples_of_questions())
+    return Answer(
+        text=f"I don't know: {reason}. I can answer questions such as {examples}.",
+        raw="",
+        event=parsed.event,
+        role=parsed.role,
+        kind="unknown",
+        provenance=(),
+        refined_by="template",
+        notes=notes,
+    )
+
+
+@dataclass(frozen=True)
+class _Context:
+    memory: Any
+    at: float
+    tz: str
+    lexicon: Lexicon
+    domain: Domain
+    semantic: SemanticMemory
+
+
+def memory_timezone(memory: Any) -> str:
+    """The timezone of the memory's latest episode ("UTC" when it says none)."""
+    for e in reversed(list(_call(memory, "episodes") or [])):
+        tz = _field(e, "timezone")
+        if tz:
+            return str(tz)
+    return "UTC"
+
+
+def _field(obj: Any, key: str) -> Any:
+    if isinstance(obj, Mapping):
+        return obj.get(key)
+    meta = getattr(obj, "meta", None)
+    if meta is not None and hasattr(meta, key):
+        return getattr(meta, key)
+    return getattr(obj, key, None)
+
+
+def _call(obj: Any, method: str, **kwargs: Any) -> Any:
+    fn = getattr(obj, method, None)
+    return fn(**kwargs) if callable(fn) else None
+
+
+def memory_lexicon(memory: Any, domain: Domain | None = None) -> Lexicon:
+    """Names the memory and its kitchens know: objects (with kind and characteristic), places, verbs."""
+    maps = tuple(
+        sorted({str(_field(e, "map")) for e in (_call(memory, "episodes") or []) if _field(e, "map")})
+    )
+    names = tuple(_call(memory, "object_names") or ())
+    return _lexicon(maps or ("armar3",), names, domain or load_domain(), memory)
+
+
+def _lexicon(maps: tuple[str, ...], names: tuple[str, ...], domain: Domain, memory: Any) -> Lexicon:
+    key = (maps, names, id(domain))
+    if key in _LEXICONS:
+        return _LEXICONS[key]
+    from review_app.world import load_kitchen
+
+    objects: dict[str, tuple[str, str]] = {}
+    places: list[str] = []
+    for name in maps:
+        try:
+            k = load_kitchen(name)
+        except ReviewAppError:
+            continue
+        places += list(k.facilities)
+        objects.update({n: (o.kind, o.characteristic) for n, o in k.objects.items()})
+    for n in names:
+        if n not in objects:
+            states = _call(memory, "object_states", name=n) or []
+            objects[n] = (states[-1].kind, states[-1].characteristic) if states else ("", "")
+    lex = Lexicon.build(objects, places, domain.verbs)
+    if len(_LEXICONS) > 16:
+        _LEXICONS.clear()
+    _LEXICONS[key] = lex
+    return lex
+
+
+_LEXICONS: dict[tuple[Any, ...], Lexicon] = {}
+
+
+def _causal_log(memory: Any, at: float) -> list[Any]:
+    events = _call(memory, "causal_events") or []
+    return [e for e in events if float(e.t) <= at]
+
+
+def _why_event(parsed: ParsedQuestion, ctx: _Context) -> RawExplanation | None:
+    return explain_event(_causal_log(ctx.memory, ctx.at), parsed.event, at=ctx.at, semantic=ctx.semantic)
+
+
+def _why_action(parsed: ParsedQuestion, ctx: _Context) -> RawExplanation | None:
+    """The latest executed step that matches the question's verb, object and place."""
+    kwargs: dict[str, Any] = {"types": ["action"], "t_to": ctx.at}
+    if parsed.window:
+        kwargs.update(t_from=parsed.window.t_from, t_to=parsed.window.t_to)
+    records = [r for r in ctx.memory.query(**kwargs) if float(r.t_start) <= ctx.at]
+    wanted_objects = {n for names in parsed.objects for n in names}
+    best = None
+    for r in sorted(records, key=lambda r: float(r.t_start)):
+        values = {str(p) for p in r.parameters}
+        if parsed.actions and r.name not in parsed.actions:
+            continue
+        if wanted_objects and not values & wanted_objects:
+            continue
+        if parsed.places and not values & set(parsed.places):
+            continue
+        if (
+            r.name == "move"
+            and parsed.places
+            and r.parameter("to") not in parsed.places
+            and " from " not in f" {parsed.text.lower()} "
+        ):
+            continue  # "why did you move to the fridge": the move that ended there
+        if not parsed.actions and not wanted_objects and not parsed.places:
+            continue
+        best = r
+    if best is None:
+        return None
+    episode = str(getattr(best, "episode_id", ""))
+    plan = [r for r in ctx.memory.query(types=["action"], episode_id=episode)] if episode else records
+    steps = steps_from_records(plan, ctx.domain)
+    index = next(
+        (
+            s.index
+            for s in steps
+            if s.record_id == getattr(best, "id", -1) and s.t_start == float(best.t_start)
+        ),
+        next(s.index for s in steps if s.t_start == float(best.t_start) and s.name == best.name),
+    )
+    task = ""
+    meta = _call(ctx.memory, "episode_meta", episode_id=episode) if episode else None
+    if meta is not None:
+        task = str(_field(meta, "task") or "")
+    return explain_step(
+        steps, index, domain=ctx.domain, semantic=ctx.semantic, lexicon=ctx.lexicon, task=task
+    )
+
+
+def _load_refiner(llm: str) -> tuple[Refiner, str] | None:
+    if llm == "none":
+        return None
+    from .llm import load_refiner
+
+    r = load_refiner(llm)
+    return r, r.name
+
+
+def _format_time(t: float, tz: str) -> str:
+    return datetime.fromtimestamp(t, ZoneInfo(tz)).strftime("%Y-%m-%d %H:%M:%S")
+
+
+def ask(
+    memory: Any,
+    question: str,
+    *,
+    role: str = "auto",
+    at: float | None = None,
+    llm: str = "none",
+    refiner: Refiner | None = None,
+    refiner_name: str = "custom",
+) -> Answer:
+    """Answer ``question`` from ``memory`` as the robot, at time ``at`` (epoch s, default now).
+
+    Args:
+        memory: a :class:`review_app.memory.Memory` (query, causal_events, object_states, episodes).
+        question: the question in words.
+        role: "auto" (recognized from the words) or one of therapist, technician, resident, familiar.
+        at: the time of asking; only what happened before it is known.
+        llm: "none" (template answers), "default" (the bundled SmolLM2 GGUF) or a path to a .gguf.
+        refiner: a rephrasing callable to use instead of ``llm`` (tests use a wrong one).
+        refiner_name: its name in ``refined_by``.
+    """
+    if not question.strip():
+        raise QueryError('the question is empty; ask e.g. "Why did you stop following me?"')
+    at = time.time() if at is None else float(at)
+    tz = memory_timezone(memory)
+    dom = load_domain()
+    ctx = _Context(memory, at, tz, memory_lexicon(memory, dom), dom, load_semantic_memory())
+    parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+    notes = [
+        f"event {parsed.event} (p={parsed.event_confidence:.2f})",
+        f"role {parsed.role} ({'given' if parsed.role_given else f'p={parsed.role_confidence:.2f}'})",
+        f"asked at {_format_time(at, tz)} {tz}",
+    ]
+    if parsed.window:
+        notes.append(f"time: {parsed.window.label}")
+    if parsed.kind == "unknown":
+        return _dont_know("that is outside what I remember or can do", parsed, tuple(notes))
+    if parsed.kind == "fact":
+        fact = answer_fact(memory, parsed, at=at, tz=tz)
+        return Answer(
+            fact.text,
+            fact.raw,
+            parsed.event,
+            parsed.role,
+            "fact",
+            fact.provenance,
+            None,
+            "template",
+            tuple(notes),
+        )
+    if parsed.kind == "where":
+        return _answer_where(parsed, ctx, tuple(notes))
+    if parsed.kind == "narrate":
+        return _answer_narrate(parsed, ctx, tuple(notes))
+
+    raw = None
+    if parsed.event != "action":
+        raw = _why_event(parsed, ctx)
+    if raw is None and (parsed.actions or parsed.objects or parsed.places):
+        raw = _why_action(parsed, ctx)
+    if raw is None and parsed.event == "action":
+        return _dont_know(
+            f"I find no step of my plans before {_format_time(at, tz)} that matches {question.strip()!r}",
+            parsed,
+            tuple(notes),
+        )
+    if raw is None:
+        return _dont_know(
+            f"my causal log has no event {parsed.event!r} before {_format_time(at, tz)}", parsed, tuple(notes)
+        )
+    text, refined_by = template_answer(raw, role=parsed.role), "template"
+    loaded = (refiner, refiner_name) if refiner is not None else _load_refiner(llm)
+    if loaded is not None:
+        result = refine(
+            raw, question=question, role=parsed.role, refiner=loaded[0], name=loaded[1], lexicon=ctx.lexicon
+        )
+        text, refined_by = result.text, result.refined_by
+        notes += result.notes
+        if result.refined_by.startswith("raw"):
+            text = f"{raw.text} (I could not rephrase this without changing the facts, so these are the recorded facts.)"
+    return Answer(
+        text, raw.text, raw.event, parsed.role, "why", raw.provenance, None, refined_by, tuple(notes)
+    )
+
+
+# --------------------------------------------------------------------------- where and narrate
+
+
+def _one_object(parsed: ParsedQuestion) -> str | None:
+    names = [n for names in parsed.objects for n in names]
+    return names[0] if names else None
+
+
+def _answer_where(parsed: ParsedQuestion, ctx: _Context, notes: tuple[str, ...]) -> Answer:
+    """Route "where is X" to :func:`review_app.spatial.where`; fall back to the memory's last facility."""
+    if not parsed.objects:
+        return _dont_know("I do not know which object you mean", parsed, notes)
+    mention = parsed.objects[0]
+    candidates = [n for n in mention]
+    fact = where_from_memory(ctx.memory, candidates, at=ctx.at, tz=ctx.tz)
+    text = fact.text
+    how = "memory"
+    located = spatial_hook(ctx.memory, fact.object or candidates[0], at=ctx.at)
+    if located is not None and fact.provenance:
+        text, how = located + " " + fact.text, "spatial"
+    elif located is not None:  # never seen: the spatial describer falls back to the kitchen's map
+        name = fact.object or candidates[0]
+        text, how = (
+            f"I have not seen the {name} myself; by the kitchen map: {located}",
+            "spatial (kitchen map)",
+        )
+    return Answer(
+        text, fact.raw, "where", parsed.role, "where", fact.provenance, None, f"template ({how})", notes
+    )
+
+
+def spatial_hook(memory: Any, name: str, *, at: float) -> str | None:
+    """The spatial describer's sentence for object ``name`` at ``at``, or None where it cannot place it."""
+    from review_app.spatial import where
+
+    try:
+        return str(where(memory, name, at=at).text)
+    except ReviewAppError:
+        return None
+
+
+def _answer_narrate(parsed: ParsedQuestion, ctx: _Context, notes: tuple[str, ...]) -> Answer:
+    """A request for narration in words: choose levels, time and objects, then narrate."""
+    choice = narration_levels(parsed.text)
+    from review_app.narrate import Levels, NarrationQuery, narrate_query
+
+    levels = Levels(choice.semantic, choice.abstraction, choice.specificity)
+    objects = tuple(dict.fromkeys(n for names in parsed.objects for n in names))
+    known = set(_call(ctx.memory, "object_names") or objects)
+    objects = tuple(o for o in objects if o in known)
+    t_from = parsed.window.t_from if parsed.window else None
+    t_to = parsed.window.t_to if parsed.window else ctx.at
+    query = NarrationQuery(levels=levels, t_from=t_from, t_to=t_to, objects=objects)
+    try:
+        segments = narrate_query(ctx.memory, query)
+    except QueryError as exc:
+        return _dont_know(str(exc), parsed, notes)
+    if parsed.hands:
+        hand_segments = [s for s in segments if getattr(s.highlight, "hand", None) in parsed.hands]
+        segments = hand_segments or segments
+    chose = (
+        f"(semantic level {choice.semantic}, abstraction {choice.abstraction}, specificity "
+        f"{choice.specificity}: {'; '.join(choice.reasons)})"
+    )
+    body = " ".join(s.text for s in segments)
+    prov = tuple(
+        Provenance("record", rid, s.t_start, s.t_stop, "", "narration")
+        for s in segments
+        for rid in s.record_ids
+    )
+    return Answer(
+        f"{body} {chose}".strip(),
+        body,
+        "narrate",
+        parsed.role,
+        "narrate",
+        prov,
+        levels,
+        "template (narrator)",
+        (*notes, chose),
+    )
