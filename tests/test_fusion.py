@@ -12,24 +12,22 @@ from hypothesis import strategies as st
 
 from review_app.episode.model import ObjectState
 from review_app.memory.records import EndEffectorRecord, GraspRecord, PlatformRecord
-from review_app.narrate.fusion import (
+from review_app.narrate.fusion import FusionConfig, fuse_grasps, fuse_platforms, fuse_tcp
+from review_app.world import (
     COMPASS,
-    FusionConfig,
+    Kitchen,
     ObjectMap,
     angular_distance,
     base_tendency,
     compass,
-    fuse_grasps,
-    fuse_platforms,
-    fuse_tcp,
     heading_target,
+    load_kitchen,
     nearest_facility,
     nearest_mark,
     region,
     tcp_tendency,
     wrap_angle,
 )
-from review_app.world.kitchen import Kitchen, load_kitchen
 
 T0 = 1490757888.0
 

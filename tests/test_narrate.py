@@ -19,7 +19,6 @@ from review_app.episode.model import EpisodeMeta, ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
 from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
 from review_app.memory.store import Memory, object_links
-from review_app.narrate.fusion import ObjectMap, nearest_facility, nearest_mark
 from review_app.narrate.narrator import (
     Levels,
     NarrationQuery,
@@ -31,7 +30,7 @@ from review_app.narrate.narrator import (
     narrate_records,
 )
 from review_app.paths import data_dir
-from review_app.world.kitchen import Kitchen, load_kitchen
+from review_app.world import Kitchen, ObjectMap, load_kitchen, nearest_facility, nearest_mark
 
 ALL_LEVELS = [Levels(e, a, s) for e in (1, 2, 3) for a in (1, 2, 3) for s in (1, 2, 3)]
 NUMBER = r"(-?[\d,]+(?:\.\d+)?)"

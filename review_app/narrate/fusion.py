@@ -16,54 +16,43 @@ stop headings (the record holds no more): the paper's example
 Everything is vectorised over records with numpy; results are plain frozen
 dataclasses in SI units (metres, seconds, radians). Words are keys
 ("leftwards", "north-east") that the templates' language file translates.
+The geometry (nearest facility or mark, regions, headings, tendencies) and the
+dynamic objects map are :mod:`review_app.world`'s; this module applies them to records.
 """
 
 from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
 
 import numpy as np
 
 from review_app.memory import EndEffectorRecord, GraspRecord, PlatformRecord
-from review_app.world import Kitchen
+from review_app.world import (
+    Facing,
+    Kitchen,
+    Landmark,
+    ObjectMap,
+    base_tendency,
+    facing,
+    heading_target,
+    nearest_facility,
+    region,
+    tcp_tendency,
+    wrap_angle,
+)
 
 __all__ = [
-    "COMPASS",
-    "REGIONS",
-    "Facing",
     "FusionConfig",
     "GraspFacts",
-    "Landmark",
-    "ObjectInstance",
-    "ObjectMap",
     "PlatformFacts",
     "TcpFacts",
-    "angular_distance",
-    "base_tendency",
-    "compass",
     "fuse_grasps",
     "fuse_platforms",
     "fuse_tcp",
-    "heading_target",
-    "nearest_facility",
-    "nearest_mark",
-    "region",
-    "tcp_tendency",
-    "wrap_angle",
 ]
-
-#: Compass keys for a heading, counter-clockwise from +x (east); +y is north.
-COMPASS = ("east", "north-east", "north", "north-west", "west", "south-west", "south", "south-east")
-#: Rough-region keys of the floor's 3 x 3 grid, row by row from the south (small y).
-REGIONS = (
-    ("south-west", "south", "south-east"),
-    ("west", "centre", "east"),
-    ("north-west", "north", "north-east"),
-)
 
 
 @dataclass(frozen=True)
@@ -88,23 +77,6 @@ class FusionConfig:
     tendency_min_m: float = 0.005
     #: A tendency component counts when at least this share of the largest one.
     tendency_share: float = 0.5
-
-
-@dataclass(frozen=True)
-class Landmark:
-    """The nearest landmark to a point: its name, distance and whether under the threshold."""
-
-    name: str
-    distance_m: float
-    near: bool
-
-
-@dataclass(frozen=True)
-class Facing:
-    """Where the base looks: the facility it faces (or "") and the compass key."""
-
-    facility: str
-    compass: str
 
 
 @dataclass(frozen=True)
@@ -166,239 +138,6 @@ class GraspFacts:
     kind: str
 
 
-class _ObjectStateLike(Protocol):
-    t: float
-    name: str
-    position: tuple[float, float, float]
-    facility: str
-    characteristic: str
-    held_by: str
-
-
-@dataclass(frozen=True)
-class ObjectInstance:
-    """One object as the dynamic objects map has it at some time."""
-
-    name: str
-    position: tuple[float, float, float]
-    facility: str
-    characteristic: str
-    held_by: str
-    kind: str
-
-
-class ObjectMap:
-    """The dynamic objects map over time: the first instance plus later states."""
-
-    def __init__(self, kitchen: Kitchen, states: Iterable[_ObjectStateLike] | None = None) -> None:
-        self._initial = {
-            name: ObjectInstance(name, spec.position, spec.facility, spec.characteristic, "", spec.kind)
-            for name, spec in kitchen.objects.items()
-        }
-        per_name: dict[str, list[tuple[float, ObjectInstance]]] = {}
-        for s in states or ():
-            init = self._initial.get(s.name)
-            kind = str(getattr(s, "kind", "") or (init.kind if init else ""))
-            inst = ObjectInstance(
-                s.name,
-                tuple(float(v) for v in s.position),  # type: ignore[arg-type]
-                s.facility,
-                s.characteristic or (init.characteristic if init else ""),
-                s.held_by,
-                kind or s.name,
-            )
-            per_name.setdefault(s.name, []).append((float(s.t), inst))
-        self._times: dict[str, list[float]] = {}
-        self._states: dict[str, list[ObjectInstance]] = {}
-        for name, items in per_name.items():
-            items.sort(key=lambda it: it[0])
-            self._times[name] = [t for t, _ in items]
-            self._states[name] = [i for _, i in items]
-        changes = sorted({t for ts in self._times.values() for t in ts})
-        self._changes = np.asarray(changes, dtype=float)
-
-    @property
-    def names(self) -> list[str]:
-        return sorted(set(self._initial) | set(self._states))
-
-    def at(self, t: float) -> dict[str, ObjectInstance]:
-        """Every object's latest instance at or before ``t`` (the first instance before any state)."""
-        out = dict(self._initial)
-        for name, times in self._times.items():
-            i = bisect.bisect_right(times, t) - 1
-            if i >= 0:
-                out[name] = self._states[name][i]
-            elif name not in out:
-                out[name] = self._states[name][0]
-        return out
-
-    def initial(self, name: str) -> ObjectInstance | None:
-        """The object's first instance in the dynamic objects map, if it has one."""
-        return self._initial.get(name)
-
-    def state_at(self, name: str, t: float) -> ObjectInstance | None:
-        """The latest logged state of ``name`` at or before ``t`` (None before any state)."""
-        times = self._times.get(name)
-        if not times:
-            return None
-        i = bisect.bisect_right(times, t) - 1
-        return self._states[name][i] if i >= 0 else None
-
-    def version(self, t: np.ndarray) -> np.ndarray:
-        """Index of the map instance in force at each time (changes only at object state times)."""
-        return np.searchsorted(self._changes, t, side="right")
-
-    def version_time(self, version: int) -> float:
-        """A time at which instance ``version`` is in force."""
-        return -math.inf if version == 0 else float(self._changes[version - 1])
-
-
-def wrap_angle(a: np.ndarray | float) -> Any:
-    """Wrap angles to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
-
-
-def compass(theta: np.ndarray | float) -> list[str]:
-    """Compass key of each heading (0 = east = +x, counter-clockwise)."""
-    idx = np.mod(np.round(np.asarray(theta, dtype=float) / (np.pi / 4)).astype(int), 8)
-    return [COMPASS[i] for i in np.atleast_1d(idx)]
-
-
-def region(kitchen: Kitchen, xy: np.ndarray) -> list[str]:
-    """Rough region key (3 x 3 grid over the floor) of each point (N, 2)."""
-    xy = np.atleast_2d(np.asarray(xy, dtype=float))
-    x0, y0, x1, y1 = kitchen.floor
-    col = np.clip(((xy[:, 0] - x0) / max(x1 - x0, 1e-9) * 3).astype(int), 0, 2)
-    row = np.clip(((xy[:, 1] - y0) / max(y1 - y0, 1e-9) * 3).astype(int), 0, 2)
-    return [REGIONS[r][c] for r, c in zip(row, col, strict=True)]
-
-
-def _nearest(
-    points: np.ndarray, names: Sequence[str], query: np.ndarray, threshold_m: float
-) -> list[Landmark]:
-    if len(names) == 0:
-        return [Landmark("", math.inf, False) for _ in range(len(query))]
-    d = np.linalg.norm(query[:, None, :] - points[None, :, :], axis=2)
-    idx = np.argmin(d, axis=1)
-    best = d[np.arange(len(query)), idx]
-    return [Landmark(names[i], float(b), bool(b <= threshold_m)) for i, b in zip(idx, best, strict=True)]
-
-
-def nearest_facility(kitchen: Kitchen, xy: np.ndarray, *, threshold_m: float = 1.0) -> list[Landmark]:
-    """Nearest static-kitchen-map point to each base position (N, 2), by Euclidean distance."""
-    names = list(kitchen.facilities)
-    points = np.array([kitchen.facilities[n].position for n in names], dtype=float).reshape(-1, 2)
-    return _nearest(points, names, np.atleast_2d(np.asarray(xy, dtype=float)), threshold_m)
-
-
-def _mark_candidates(
-    kitchen: Kitchen, objects: Mapping[str, ObjectInstance] | None
-) -> tuple[list[str], np.ndarray]:
-    names = list(kitchen.marks)
-    points = [kitchen.marks[n].position for n in names]
-    for name, inst in (objects or {}).items():
-        if not inst.held_by:
-            names.append(name)
-            points.append(inst.position)
-    return names, np.array(points, dtype=float).reshape(-1, 3)
-
-
-def nearest_mark(
-    kitchen: Kitchen,
-    xyz: np.ndarray,
-    *,
-    threshold_m: float = 0.5,
-    objects: Mapping[str, ObjectInstance] | None = None,
-) -> list[Landmark]:
-    """Nearest static mark or (not held) kitchen accessory to each TCP position (N, 3)."""
-    names, points = _mark_candidates(kitchen, objects)
-    return _nearest(points, names, np.atleast_2d(np.asarray(xyz, dtype=float)), threshold_m)
-
-
-def angular_distance(start_xy: np.ndarray, stop_xy: np.ndarray, target_xy: np.ndarray) -> np.ndarray:
-    """Equations 1 to 3: the angle between the move and the start-to-target vector, radians.
-
-    Broadcasts: ``start_xy``/``stop_xy`` (N, 2), ``target_xy`` (M, 2) -> (N, M).
-    A zero-length vector gives pi (it heads for nothing).
-    """
-    r_tcp = np.atleast_2d(stop_xy) - np.atleast_2d(start_xy)  # (1)
-    r_obj = np.atleast_2d(target_xy)[None, :, :] - np.atleast_2d(start_xy)[:, None, :]  # (2)
-    dot = np.einsum("nk,nmk->nm", r_tcp, r_obj)
-    norm = np.linalg.norm(r_tcp, axis=1)[:, None] * np.linalg.norm(r_obj, axis=2)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cos = np.where(norm > 1e-12, dot / np.where(norm > 1e-12, norm, 1.0), -1.0)
-    return np.arccos(np.clip(cos, -1.0, 1.0))  # (3)
-
-
-def heading_target(
-    start_xy: np.ndarray,
-    stop_xy: np.ndarray,
-    names: Sequence[str],
-    targets_xy: np.ndarray,
-    *,
-    max_angle_rad: float,
-    max_range_m: float = math.inf,
-) -> list[str]:
-    """For each move, the candidate with the smallest angular distance under ``max_angle_rad``, or ""."""
-    start_xy = np.atleast_2d(np.asarray(start_xy, dtype=float))
-    stop_xy = np.atleast_2d(np.asarray(stop_xy, dtype=float))
-    if len(names) == 0:
-        return [""] * len(start_xy)
-    ang = angular_distance(start_xy, stop_xy, np.asarray(targets_xy, dtype=float))
-    rng = np.linalg.norm(np.asarray(targets_xy)[None, :, :] - start_xy[:, None, :], axis=2)
-    ang = np.where(rng <= max_range_m, ang, np.inf)
-    idx = np.argmin(ang, axis=1)
-    best = ang[np.arange(len(start_xy)), idx]
-    return [names[i] if b <= max_angle_rad else "" for i, b in zip(idx, best, strict=True)]
-
-
-def tcp_tendency(
-    start_base: np.ndarray, stop_base: np.ndarray, *, min_m: float = 0.005, share: float = 0.5
-) -> list[tuple[str, ...]]:
-    """Tendency keys of TCP moves in the arm-base frame (x forwards, y left, z up), largest first."""
-    d = np.atleast_2d(np.asarray(stop_base, dtype=float)) - np.atleast_2d(np.asarray(start_base, dtype=float))
-    words = (("forwards", "backwards"), ("leftwards", "rightwards"), ("upwards", "downwards"))
-    mag = np.abs(d)
-    keep = (mag >= share * mag.max(axis=1, keepdims=True)).tolist()
-    order = np.argsort(-mag, axis=1, kind="stable").tolist()
-    positive = (d > 0).tolist()
-    moved = (np.linalg.norm(d, axis=1) >= min_m).tolist()
-    return [
-        tuple(words[a][0 if pos[a] else 1] for a in o if k[a]) if m else ()
-        for o, k, pos, m in zip(order, keep, positive, moved, strict=True)
-    ]
-
-
-def base_tendency(start: np.ndarray, stop: np.ndarray, *, min_m: float = 0.005) -> list[str]:
-    """Direction of travel relative to the start heading: forwards|leftwards|backwards|rightwards|""."""
-    start = np.atleast_2d(np.asarray(start, dtype=float))
-    stop = np.atleast_2d(np.asarray(stop, dtype=float))
-    d = stop[:, :2] - start[:, :2]
-    rel = wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - start[:, 2])
-    idx = np.mod(np.round(rel / (np.pi / 2)).astype(int), 4)
-    keys = ("forwards", "leftwards", "backwards", "rightwards")
-    moved = np.linalg.norm(d, axis=1) >= min_m
-    return [keys[i] if m else "" for i, m in zip(idx, moved, strict=True)]
-
-
-def _facing(kitchen: Kitchen, poses: np.ndarray, config: FusionConfig) -> list[Facing]:
-    names = list(kitchen.facilities)
-    keys = compass(poses[:, 2])
-    if not names:
-        return [Facing("", k) for k in keys]
-    centers = np.array([kitchen.facilities[n].center for n in names], dtype=float)
-    rel = centers[None, :, :] - poses[:, None, :2]
-    ang = np.abs(wrap_angle(np.arctan2(rel[..., 1], rel[..., 0]) - poses[:, None, 2]))
-    dist = np.linalg.norm(rel, axis=2)
-    ang = np.where(dist <= config.facing_range_m, ang, np.inf)
-    idx = np.argmin(ang, axis=1)
-    best = ang[np.arange(len(poses)), idx]
-    return [
-        Facing(names[i] if b <= config.facing_max_angle_rad else "", k)
-        for i, b, k in zip(idx, best, keys, strict=True)
-    ]
-
-
 def fuse_platforms(
     kitchen: Kitchen, records: Sequence[PlatformRecord], config: FusionConfig | None = None
 ) -> list[PlatformFacts]:
@@ -422,7 +161,8 @@ def fuse_platforms(
     toward = heading_target(
         start[:, :2], stop[:, :2], names, points, max_angle_rad=cfg.base_heading_max_angle_rad
     )
-    fs, fe = _facing(kitchen, start, cfg), _facing(kitchen, stop, cfg)
+    look = {"max_angle_rad": cfg.facing_max_angle_rad, "range_m": cfg.facing_range_m}
+    fs, fe = facing(kitchen, start, **look), facing(kitchen, stop, **look)
     return [
         PlatformFacts(
             start=tuple(start[i]),  # type: ignore[arg-type]

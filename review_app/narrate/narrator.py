@@ -45,17 +45,15 @@ from review_app.memory import ActionRecord, EndEffectorRecord, GraspRecord, Plat
 from review_app.narrate.fusion import (
     FusionConfig,
     GraspFacts,
-    ObjectMap,
     PlatformFacts,
     TcpFacts,
     fuse_grasps,
     fuse_platforms,
     fuse_tcp,
-    nearest_facility,
 )
 from review_app.paths import data_dir
 from review_app.templating import TemplateSandbox
-from review_app.world import Kitchen, load_kitchen
+from review_app.world import Kitchen, ObjectMap, load_kitchen, nearest_facility
 
 __all__ = [
     "LEVEL_RANGE",

@@ -1,4 +1,9 @@
-"""The kitchen the robot works in: facilities, marks, objects, from the maps and scenes."""
+"""The kitchen the robot works in: facilities, marks, objects, and the places they give.
+
+One kitchen (:mod:`.kitchen`: the three maps and the scene), one dynamic objects
+map over time (:mod:`.objects`), one geometry of places (:mod:`.landmarks`: the
+nearest facility or mark, regions, headings, tendencies), shared by every stage.
+"""
 
 from __future__ import annotations
 
@@ -9,13 +14,53 @@ from .kitchen import ObjectSpec as ObjectSpec
 from .kitchen import available_kitchens as available_kitchens
 from .kitchen import load_kitchen as load_kitchen
 from .kitchen import read_toml as read_toml
+from .landmarks import COMPASS as COMPASS
+from .landmarks import FACILITY_MEASURES as FACILITY_MEASURES
+from .landmarks import REGIONS as REGIONS
+from .landmarks import FacilityMeasure as FacilityMeasure
+from .landmarks import Facing as Facing
+from .landmarks import Landmark as Landmark
+from .landmarks import angular_distance as angular_distance
+from .landmarks import base_tendency as base_tendency
+from .landmarks import compass as compass
+from .landmarks import facing as facing
+from .landmarks import heading_target as heading_target
+from .landmarks import nearest_facility as nearest_facility
+from .landmarks import nearest_mark as nearest_mark
+from .landmarks import region as region
+from .landmarks import tcp_tendency as tcp_tendency
+from .landmarks import wrap_angle as wrap_angle
+from .objects import ObjectInstance as ObjectInstance
+from .objects import ObjectMap as ObjectMap
+from .objects import ObjectStateLike as ObjectStateLike
+from .objects import latest_states as latest_states
 
 __all__ = [
+    "COMPASS",
+    "FACILITY_MEASURES",
+    "REGIONS",
     "Facility",
+    "FacilityMeasure",
+    "Facing",
     "Kitchen",
+    "Landmark",
     "Mark",
+    "ObjectInstance",
+    "ObjectMap",
     "ObjectSpec",
+    "ObjectStateLike",
+    "angular_distance",
     "available_kitchens",
+    "base_tendency",
+    "compass",
+    "facing",
+    "heading_target",
+    "latest_states",
     "load_kitchen",
+    "nearest_facility",
+    "nearest_mark",
     "read_toml",
+    "region",
+    "tcp_tendency",
+    "wrap_angle",
 ]
