@@ -20,8 +20,8 @@ from review_app.simulate import (
     simulate,
     simulate_scenario,
 )
+from review_app.simulate.body import GRIPPER_MAX_OPENING_M
 from review_app.simulate.planner import BASE_HALF_EXTENT_M
-from review_app.simulate.run import GRIPPER_MAX_OPENING_M
 from review_app.world.kitchen import Kitchen, load_kitchen
 
 FIXED = ["pick_and_place", "green_cup", "table_setting", "failed_grasp", "cortex_follow", "loft_breakfast"]

@@ -8,7 +8,7 @@ from .planner import BasePlanner as BasePlanner
 from .planner import NoPathError as NoPathError
 from .planner import StandPose as StandPose
 from .planner import base_corners as base_corners
-from .run import SAMPLE_RATE_HZ as SAMPLE_RATE_HZ
+from .profiles import SAMPLE_RATE_HZ as SAMPLE_RATE_HZ
 from .run import generate_day as generate_day
 from .run import simulate as simulate
 from .run import simulate_scenario as simulate_scenario

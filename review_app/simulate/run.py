@@ -30,19 +30,30 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 from review_app.episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
 from review_app.errors import ReviewAppError, UnknownNameError
-from review_app.robot import ArmIK, Robot, UnreachableError, default_robot_path, load_robot
+from review_app.robot import Robot, UnreachableError, default_robot_path
 from review_app.world import Kitchen, load_kitchen, read_toml
 
-from .planner import BASE_RADIUS_M, BasePlanner, NoPathError, StandPose
+from .body import GRIPPER_MAX_OPENING_M, _arm_angles, _default_robot, _planner_for, _Shared, _shared
+from .planner import BasePlanner, NoPathError, StandPose
+from .profiles import (
+    _DT,
+    SAMPLE_RATE_HZ,
+    _BaseMove,
+    _Key,
+    _sample_base,
+    _sample_joints,
+    _trapezoid,
+    _trapezoid_s,
+    _wrap,
+)
 from .scenario import (
     ACTION_PARAMETERS,
     Scenario,
@@ -55,15 +66,12 @@ from .scenario import (
 )
 
 __all__ = [
-    "SAMPLE_RATE_HZ",
     "generate_day",
     "simulate",
     "simulate_scenario",
 ]
 
-SAMPLE_RATE_HZ = 100
 OBJECT_RATE_HZ = 10
-_DT = 1.0 / SAMPLE_RATE_HZ
 _OBJ_EVERY = SAMPLE_RATE_HZ // OBJECT_RATE_HZ
 
 # Motion limits (SI). Seeds scale them a little so runs differ.
@@ -74,82 +82,11 @@ _TURN_SPEED = 1.0
 _TURN_ACCEL = 1.5
 _JOINT_SPEED = 1.0  # rad/s peak of a minimum-jerk joint move
 _GRIPPER_S = 0.25
-#: Gripper opening (m) at the joint's upper limit; widths map linearly onto the joint.
-GRIPPER_MAX_OPENING_M = 0.09
 # Base distance to a facility's front face when working there.
 _STANDOFF_REACH = 0.39
 _STANDOFF_DOOR = 0.80
 #: Wanted horizontal distance from the base centre to a target the hand works on.
 _REACH_M = 0.70
-# Posture held fixed during a run (joints a robot lacks are ignored).
-_POSTURE = {"torso_lift_joint": 0.30, "head_tilt_joint": 0.55}
-#: Head pan and tilt joints: the head looks at what the hands work on.
-_HEAD_JOINTS = ("head_pan_joint", "head_tilt_joint")
-# The hand's carry/rest TCP in the base frame: forward, sideways (outwards), up.
-_CARRY_TCP = (0.55, 0.30, 1.10)
-
-
-# ============================================================ motion profiles
-def _trapezoid(distance: float, speed: float, accel: float) -> tuple[float, float]:
-    """Duration and peak speed of a rest-to-rest trapezoidal profile."""
-    if distance <= 0:
-        return 0.0, 0.0
-    if distance <= speed * speed / accel:  # triangular
-        peak = math.sqrt(distance * accel)
-        return 2.0 * peak / accel, peak
-    return distance / speed + speed / accel, speed
-
-
-def _trapezoid_s(t: np.ndarray, distance: float, peak: float, accel: float) -> np.ndarray:
-    """Distance covered at times ``t`` (0..duration) of a trapezoidal profile."""
-    if distance <= 0:
-        return np.zeros_like(t)
-    t_acc = peak / accel
-    d_acc = 0.5 * peak * t_acc
-    t_cruise = (distance - 2 * d_acc) / peak if peak > 0 else 0.0
-    t_total = 2 * t_acc + t_cruise
-    t = np.clip(t, 0.0, t_total)
-    s = np.where(
-        t < t_acc,
-        0.5 * accel * t * t,
-        np.where(
-            t < t_acc + t_cruise,
-            d_acc + peak * (t - t_acc),
-            distance - 0.5 * accel * (t_total - t) ** 2,
-        ),
-    )
-    return np.asarray(s)
-
-
-def _wrap(angle: float | np.ndarray) -> Any:
-    return (np.asarray(angle) + math.pi) % (2 * math.pi) - math.pi
-
-
-@dataclass
-class _BaseMove:
-    """One base primitive: a turn in place or a straight drive, from tick ``t0``."""
-
-    t0: int
-    n: int
-    kind: str  # "turn" or "drive"
-    start: tuple[float, float, float]
-    end: tuple[float, float, float]
-    distance: float  # metres or radians (absolute)
-    peak: float
-    accel: float
-
-    def sample(self, ticks: np.ndarray) -> np.ndarray:
-        duration = _trapezoid(self.distance, self.peak if self.peak > 0 else 1.0, self.accel)[0]
-        scale = duration / (self.n * _DT) if self.n else 0.0
-        s = _trapezoid_s((ticks - self.t0) * _DT * scale, self.distance, self.peak, self.accel)
-        frac = s / self.distance if self.distance > 0 else np.ones_like(s)
-        out = np.empty((ticks.size, 3))
-        sx, sy, st = self.start
-        ex, ey, et = self.end
-        out[:, 0] = sx + frac * (ex - sx)
-        out[:, 1] = sy + frac * (ey - sy)
-        out[:, 2] = st + frac * (et - st)
-        return out
 
 
 # ============================================================== the executor
@@ -172,123 +109,6 @@ class _Contact:
     t1: int | None
     offset: np.ndarray
     facility: str = ""
-
-
-@dataclass
-class _Key:
-    tick: int
-    q: np.ndarray
-    through: bool = False
-
-
-@dataclass(frozen=True)
-class _Shared:
-    """Per-robot things worth computing once: IK solvers, rest postures."""
-
-    ik: dict[str, ArmIK]
-    rest: np.ndarray  # (J,) rest/carry joint vector
-    shoulder_y: dict[str, float]  # lateral offset of each arm's first joint in the base frame
-    arm_columns: dict[str, np.ndarray]
-    gripper_column: dict[str, int]
-    wrist_roll_column: dict[str, int]
-    #: Horizontal reach of the carried arms from the base centre, metres (plus a margin).
-    arm_reach_m: float = 0.0
-    #: Facilities at least this tall are kept ``arm_reach_m`` from the base centre.
-    arm_low_z_m: float = math.inf
-    #: (K, 3) joint and TCP points of both arms at rest, base frame.
-    arm_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    #: Columns of the head pan and tilt joints (-1 where the robot has none) and
-    #: the tilt axis position in the base frame, for looking at what the hands do.
-    head_columns: tuple[int, int] = (-1, -1)
-    head_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-
-_SHARED_CACHE: dict[int, tuple[Robot, _Shared]] = {}
-
-
-def _shared(robot: Robot) -> _Shared:
-    cached = _SHARED_CACHE.get(id(robot))
-    if cached is not None and cached[0] is robot:
-        return cached[1]
-    names = robot.required_joints
-    col = {n: i for i, n in enumerate(names)}
-    neutral = robot.neutral_joints()
-    rest = np.array([neutral[n] for n in names])
-    for n, v in _POSTURE.items():
-        if n in col:
-            lo, hi = robot.joint_limits(n)
-            rest[col[n]] = float(np.clip(v, lo, hi))
-    ik, shoulder_y, arm_cols, grip_col, roll_col = {}, {}, {}, {}, {}
-    for hand in sorted(robot.hands):
-        spec = robot.hand(hand)
-        solver = ArmIK(robot, hand)
-        ik[hand] = solver
-        arm_cols[hand] = np.array([col[j] for j in solver.joints])
-        grip_col[hand] = col[spec.gripper_joint]
-        roll_col[hand] = col[solver.joints[-1]]
-        rest[grip_col[hand]] = robot.joint_limits(spec.gripper_joint)[1]  # open at rest
-    q0 = robot.configuration(dict(zip(names, rest, strict=True)), (0.0, 0.0, 0.0))
-    data = robot.model.createData()
-    pin.forwardKinematics(robot.model, data, q0)
-    for hand, solver in ik.items():
-        first = robot.model.getJointId(solver.joints[0])
-        y = float(data.oMi[first].translation[1])
-        shoulder_y[hand] = y
-        side = 1.0 if y >= 0 else -1.0
-        target = np.array([_CARRY_TCP[0], side * _CARRY_TCP[1], _CARRY_TCP[2]])
-        try:
-            result = solver.reach(q0, target, (1.0, 0.0), what="its carry pose")
-            rest[arm_cols[hand]] = _arm_angles(robot, solver, result.q, rest[arm_cols[hand]])
-        except UnreachableError:
-            pass  # keep the neutral arm: a robot we do not know well
-    # How far the carried arms stick out, and from what height: furniture taller
-    # than that is kept further from the base, so a turning base does not sweep
-    # a hand or an elbow through it.
-    q_rest = robot.configuration(dict(zip(names, rest, strict=True)), (0.0, 0.0, 0.0))
-    pin.forwardKinematics(robot.model, data, q_rest)
-    points = []
-    for solver in ik.values():
-        points += [data.oMi[robot.model.getJointId(j)].translation.copy() for j in solver.joints]
-        points.append(solver.tcp_pose(q_rest).translation.copy())
-    arm_points = np.array(points)
-    reach = float(np.hypot(arm_points[:, 0], arm_points[:, 1]).max())
-    out = np.hypot(arm_points[:, 0], arm_points[:, 1]) > BASE_RADIUS_M + 0.02
-    low = float(arm_points[out, 2].min(initial=np.inf))
-    pan, tilt = col.get(_HEAD_JOINTS[0], -1), col.get(_HEAD_JOINTS[1], -1)
-    origin = (0.0, 0.0, 0.0)
-    if tilt >= 0:
-        t = data.oMi[robot.model.getJointId(_HEAD_JOINTS[1])].translation
-        origin = (float(t[0]), float(t[1]), float(t[2]))
-    shared = _Shared(
-        ik,
-        rest,
-        shoulder_y,
-        arm_cols,
-        grip_col,
-        roll_col,
-        reach + 0.03,
-        low - 0.05,
-        arm_points,
-        (pan, tilt),
-        origin,
-    )
-    _SHARED_CACHE[id(robot)] = (robot, shared)
-    return shared
-
-
-def _arm_angles(robot: Robot, solver: ArmIK, q: np.ndarray, previous: np.ndarray) -> np.ndarray:
-    """Joint angles of ``solver``'s arm in configuration ``q``; continuous joints unwrapped near ``previous``."""
-    model = robot.model
-    out = np.empty(len(solver.joints))
-    for k, name in enumerate(solver.joints):
-        jid = model.getJointId(name)
-        iq = model.idx_qs[jid]
-        if model.nqs[jid] == 1:
-            out[k] = q[iq]
-        else:
-            angle = math.atan2(q[iq + 1], q[iq])
-            out[k] = previous[k] + float(_wrap(angle - previous[k]))
-    return out
 
 
 def _can_line_up(
@@ -317,15 +137,6 @@ def _can_line_up(
         ):
             return True
     return False
-
-
-def _planner_for(kitchen: Kitchen, shared: _Shared) -> BasePlanner:
-    return BasePlanner(
-        kitchen,
-        reach_radius=shared.arm_reach_m,
-        reach_height=shared.arm_low_z_m,
-        arm_points=shared.arm_points,
-    )
 
 
 def _place_slots(kitchen: Kitchen, robot: Robot) -> dict[str, int]:
@@ -1312,8 +1123,8 @@ class _Run:
         n = self.tick + 1
         ticks = np.arange(n)
         t = start_time + ticks * _DT
-        joints = self._sample_joints(n)
-        base = self._sample_base(n)
+        joints = _sample_joints(self.keys, n, self.robot, self.names)
+        base = _sample_base(self.base_moves, self._start_pose, n)
         objects = self._object_states(t, joints, base)
         plan = tuple(
             PlanStep(name, params, float(t[t0]), float(t[min(t1, n - 1)]), outcome)
@@ -1342,59 +1153,6 @@ class _Run:
             causal=causal,
             base_targets=targets,
         )
-
-    def _sample_joints(self, n: int) -> np.ndarray:
-        keys = self.keys
-        if keys[-1].tick < n - 1:
-            keys = keys + [_Key(n - 1, keys[-1].q.copy())]
-        out = np.empty((n, len(self.names)))
-        ticks = np.array([k.tick for k in keys])
-        qs = np.array([k.q for k in keys])
-        vel = np.zeros_like(qs)
-        for i, k in enumerate(keys):
-            if k.through and 0 < i < len(keys) - 1:
-                vel[i] = (qs[i + 1] - qs[i - 1]) / ((ticks[i + 1] - ticks[i - 1]) * _DT)
-        for i in range(len(keys) - 1):
-            a, b = ticks[i], ticks[i + 1]
-            if b <= a:
-                continue
-            if not vel[i].any() and not vel[i + 1].any() and np.array_equal(qs[i], qs[i + 1]):
-                out[a:b] = qs[i]
-                continue
-            span = (b - a) * _DT
-            tau = (np.arange(a, b) - a) / (b - a)
-            t3, t4, t5 = tau**3, tau**4, tau**5
-            h01 = 10 * t3 - 15 * t4 + 6 * t5
-            h10 = tau - 6 * t3 + 8 * t4 - 3 * t5
-            h11 = -4 * t3 + 7 * t4 - 3 * t5
-            out[a:b] = (
-                qs[i]
-                + np.outer(h01, qs[i + 1] - qs[i])
-                + np.outer(h10 * span, vel[i])
-                + np.outer(h11 * span, vel[i + 1])
-            )
-        out[ticks[-1] :] = qs[-1]
-        # Pass-through keyframes may overshoot a hair: keep every joint inside its limits.
-        for j, name in enumerate(self.names):
-            lo, hi = self.robot.joint_limits(name)
-            if math.isfinite(lo) or math.isfinite(hi):
-                np.clip(out[:, j], lo, hi, out=out[:, j])
-        return out
-
-    def _sample_base(self, n: int) -> np.ndarray:
-        out = np.empty((n, 3))
-        pose = np.array(self._start_pose, dtype=float)
-        cursor = 0
-        for m in self.base_moves:
-            out[cursor : m.t0] = pose
-            end = min(m.t0 + m.n, n)
-            ticks = np.arange(m.t0, end)
-            out[m.t0 : end] = m.sample(ticks)
-            pose = np.array(m.end, dtype=float)
-            cursor = end
-        out[cursor:] = pose
-        out[:, 2] = _wrap(out[:, 2])
-        return out
 
     def _object_states(self, t: np.ndarray, joints: np.ndarray, base: np.ndarray) -> tuple[ObjectState, ...]:
         states: list[ObjectState] = []
@@ -1452,16 +1210,6 @@ class _Run:
 
 
 # ================================================================ entry points
-_DEFAULT_ROBOT: Robot | None = None
-
-
-def _default_robot() -> Robot:
-    global _DEFAULT_ROBOT
-    if _DEFAULT_ROBOT is None:
-        _DEFAULT_ROBOT = load_robot()
-    return _DEFAULT_ROBOT
-
-
 def _robot_ref(robot: Robot) -> str:
     default_urdf = (default_robot_path().parent / "urdf" / "pr2.urdf").resolve()
     return "pr2" if robot.urdf_path.resolve() == default_urdf else str(robot.urdf_path)
