@@ -17,18 +17,20 @@ from mcap.writer import CompressionType
 from mcap_ros2.decoder import DecoderFactory
 from mcap_ros2.writer import Writer as Ros2Writer
 
-import review_app.episode.mcap as episode_io
 from review_app.cli.program import main
 from review_app.episode.mcap import (
-    JOINT_STATE_MSGDEF,
-    TF_MESSAGE_MSGDEF,
     YAW_STEP_RAD,
     episode_summary,
     ns_to_seconds,
     read_episode,
+    reader,
     seconds_to_ns,
+    units,
+    walker,
     write_episode,
+    writer,
 )
+from review_app.episode.mcap.format import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF
 from review_app.episode.model import (
     OUTCOMES,
     BaseTarget,
@@ -151,7 +153,7 @@ def test_wrapped_yaw_stays_wrapped(robot, tmp_path):
 @given(st.floats(min_value=-4e9, max_value=4e9, allow_nan=False))
 def test_time_rounding_is_idempotent(t):
     ns = seconds_to_ns(t)
-    assert episode_io._ns(t) == ns and episode_io._sec(int(ns)) == ns_to_seconds(ns)
+    assert units._ns(t) == ns and units._sec(int(ns)) == ns_to_seconds(ns)
     assert abs(int(ns) - t * 1e9) <= 0.5 + abs(t) * 1e9 * 2**-52
     assert seconds_to_ns(ns_to_seconds(ns)) == ns
     if abs(t) > 1e7:  # float64 spacing > 1 ns: epoch times come back exactly
@@ -164,14 +166,14 @@ def test_time_rounding_is_idempotent(t):
 )
 def test_yaw_grid_is_a_fixed_point(theta0, dtheta):
     theta = np.array([theta0, theta0 + dtheta, theta0 + 2 * dtheta])
-    steps = episode_io._wrap_steps(episode_io._yaw_steps(theta))
+    steps = units._wrap_steps(units._yaw_steps(theta))
     half = steps * (YAW_STEP_RAD / 2)
-    yaw = episode_io._yaw_from_quaternion(np.zeros(3), np.zeros(3), np.sin(half), np.cos(half))
+    yaw = units._yaw_from_quaternion(np.zeros(3), np.zeros(3), np.sin(half), np.cos(half))
     # read back: same heading on the grid, unwrapped, first sample in [-pi, pi)
     assert -math.pi <= yaw[0] < math.pi
     np.testing.assert_allclose(np.diff(yaw), np.diff(theta), atol=2 * YAW_STEP_RAD)
     assert abs(math.remainder(yaw[0] - theta0, 2 * math.pi)) <= YAW_STEP_RAD
-    again = episode_io._wrap_steps(episode_io._yaw_steps(yaw))
+    again = units._wrap_steps(units._yaw_steps(yaw))
     np.testing.assert_array_equal(again, steps)
 
 
@@ -307,7 +309,7 @@ def test_file_opens_with_the_plain_mcap_reader_and_standard_ros2_decoder(robot, 
 
 def test_file_validates_and_its_indexes_work(robot, tmp_path, monkeypatch):
     """CRCs check out, and a time-window query through the chunk and message indexes finds the samples."""
-    monkeypatch.setattr(episode_io, "_CHUNK_BYTES", 16 * 1024)
+    monkeypatch.setattr(writer, "_CHUNK_BYTES", 16 * 1024)
     ep = make_episode(robot)
     path = tmp_path / "ep.mcap"
     write_episode(ep, path)
@@ -390,7 +392,7 @@ def test_reads_a_file_written_by_the_standard_ros2_writer(robot, tmp_path):
 def test_joint_states_with_velocity_and_effort_decode_in_bulk(robot, tmp_path):
     path = tmp_path / "real.mcap"
     _ros2_file(path, _frames(robot), with_velocity=True)
-    scan, ep = episode_io._scan(path, robot)
+    scan, ep = reader._scan(path, robot)
     assert {layout.kind for layout in scan.fast.values()} == {"js", "tf"}  # the bulk path took them
     np.testing.assert_array_equal(ep.joint_positions, np.array([f[2] for f in _frames(robot)]))
 
@@ -601,7 +603,7 @@ def test_corrupt_chunk_is_refused(robot, tmp_path):
 # ------------------------------------------------------------ truncation
 def test_every_prefix_opens_or_is_refused_cleanly(robot, tmp_path, monkeypatch):
     """A crash can cut the file anywhere: each prefix opens (with a warning) or raises EpisodeFileError."""
-    monkeypatch.setattr(episode_io, "_CHUNK_BYTES", 16 * 1024)  # several chunks in 3 s
+    monkeypatch.setattr(writer, "_CHUNK_BYTES", 16 * 1024)  # several chunks in 3 s
     ep = make_episode(robot)
     full = tmp_path / "full.mcap"
     write_episode(ep, full)
@@ -722,7 +724,7 @@ def test_standard_decoder_is_the_fallback_for_other_schemas(robot, tmp_path, mon
     path = tmp_path / "ep.mcap"
     ep = make_episode(robot, n=30)
     write_episode(ep, path)
-    monkeypatch.setattr(episode_io, "_is_standard", lambda schema, expected: False)
+    monkeypatch.setattr(walker, "_is_standard", lambda schema, expected: False)
     back = read_episode(path)
     np.testing.assert_array_equal(back.joint_positions, ep.joint_positions)
     np.testing.assert_array_equal(back.t, ep.t)

@@ -15,7 +15,8 @@ from mcap_ros2.writer import Writer as Ros2Writer
 
 from benchmarks.synthetic import EpisodeBuilder
 from review_app.cli.program import main
-from review_app.episode.mcap import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF, write_episode
+from review_app.episode.mcap import write_episode
+from review_app.episode.mcap.format import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF
 from review_app.episode.model import Episode, PlanStep
 from review_app.errors import DataFileError
 from review_app.memory.store import Memory
