@@ -47,14 +47,18 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
 
     from review_app.cli.commands.demo import demo_episode_path
     from review_app.cli.commands.serve import load_review, serve
-    from review_app.memory import Memory
+    from review_app.memory import Memory, ingest_episode
 
     workdir = Path(tempfile.mkdtemp(prefix="review-app-bench-"))
     memory_path = workdir / "memory.sqlite"
     inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
     with Memory.open(memory_path) as memory:
-        memory.ingest(
-            inputs.episode, robot=inputs.robot, kitchen=inputs.kitchen, source_path=str(demo_episode_path())
+        ingest_episode(
+            memory,
+            inputs.episode,
+            robot=inputs.robot,
+            kitchen=inputs.kitchen,
+            source_path=str(demo_episode_path()),
         )
     inputs = load_review(episode_file=None, memory_path=memory_path, episode_id=inputs.episode_id)
     app = serve(inputs, host="127.0.0.1", port=free_port())

@@ -18,7 +18,7 @@ from pathlib import Path
 from zoneinfo import ZoneInfo
 
 from review_app.episode import CausalEvent, EpisodeMeta, ObjectState
-from review_app.memory import ActionRecord, GraspRecord, PlatformRecord
+from review_app.memory import ActionRecord, GraspRecord, PlatformRecord, ingest_records
 from review_app.world import load_kitchen
 
 TZ = "Europe/Berlin"
@@ -147,14 +147,14 @@ def build(path: Path):
         ("day2-cup", "set_table", t_of(2, 9, 15), CUP),
     ):
         meta, records, objects, t1 = _episode(eid, task, t0, plan, where, pos)
-        memory.ingest_records(meta, records, objects=objects, t_start=t0, t_stop=t1)
+        ingest_records(memory, meta, records, objects=objects, t_start=t0, t_stop=t1)
         truth.actions.extend(r for r in records if isinstance(r, ActionRecord))
         truth.grasps.extend(r for r in records if isinstance(r, GraspRecord))
         truth.platforms.extend(r for r in records if isinstance(r, PlatformRecord))
     t0 = t_of(2, 15, 0)
     causal = [CausalEvent(t0 + dt, e, c) for dt, e, c in CORTEX]
     meta = EpisodeMeta("day2-follow", "pr2", "armar3", "cortex_follow", "following", t0, TZ, "simulate")
-    memory.ingest_records(meta, [], causal=causal, t_start=t0, t_stop=t0 + 1700.0)
+    ingest_records(memory, meta, [], causal=causal, t_start=t0, t_stop=t0 + 1700.0)
     truth.causal.extend(causal)
     return memory, truth
 

@@ -28,7 +28,7 @@ from review_app.ask import (
     steps_from_records,
 )
 from review_app.ask.answer import memory_timezone
-from review_app.memory import Memory
+from review_app.memory import Memory, ingest_episode
 from review_app.simulate import simulate
 
 __all__ = ["CompliantModel", "Outcome", "evaluate", "run"]
@@ -132,7 +132,7 @@ def evaluate(groups: tuple[Group, ...] = GROUPS) -> Outcome:
             if group.scenario not in memories:
                 episode = simulate(group.scenario, seed=0)
                 memory = Memory.open(Path(tmp) / f"{group.scenario}.sqlite")
-                memory.ingest(episode)
+                ingest_episode(memory, episode)
                 memories[group.scenario] = (memory, episode.t_stop + 60.0)
             memory, at = memories[group.scenario]
             for text in group.faithful:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks.segmentation import generated_hour
-from review_app.memory import GraspRecord, Memory, Record
+from review_app.memory import GraspRecord, Memory, Record, ingest_episode, ingest_records
 from review_app.robot import load_robot
 from review_app.world import load_kitchen
 
@@ -41,7 +41,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         path = Path(tmp) / "memory.sqlite"
         with Memory.open(path) as memory:
             w0 = time.perf_counter()
-            report = memory.ingest(episode, robot=robot, kitchen=kitchen)
+            report = ingest_episode(memory, episode, robot=robot, kitchen=kitchen)
             ingest_s = time.perf_counter() - w0
             base = memory.query(episode_id="hour-0")
             per_hour = len(base)
@@ -51,7 +51,8 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
                 day, hour = divmod(k, 8)
                 shift = day * 86400.0 + hour * hour_s
                 meta = dataclasses.replace(episode.meta, episode_id=f"hour-{k}", start_time=t0 + shift)
-                memory.ingest_records(
+                ingest_records(
+                    memory,
                     meta,
                     [_shift(r, shift) for r in base],
                     t_start=episode.t_start + shift,

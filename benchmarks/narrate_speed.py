@@ -18,7 +18,14 @@ from typing import Any
 import numpy as np
 
 from review_app.episode import EpisodeMeta, ObjectState
-from review_app.memory import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
+from review_app.memory import (
+    ActionRecord,
+    EndEffectorRecord,
+    GraspRecord,
+    PlatformRecord,
+    Record,
+    ingest_records,
+)
 from review_app.world import Kitchen, load_kitchen
 
 __all__ = ["run", "synthetic_story"]
@@ -199,7 +206,7 @@ def synthetic_memory(
                 kitchen, n_cycles=cycles_per_episode, t0=t, episode_id=eid, seed=d * 100 + e
             )
             meta = EpisodeMeta(eid, "pr2", "armar3", "", "pick and place", t, "UTC", "synthetic")
-            memory.ingest_records(meta, records, objects=states)
+            ingest_records(memory, meta, records, objects=states)
             out.append((eid, t, records[-1].t_stop))
             t = records[-1].t_stop + 5.0
     return out

@@ -344,7 +344,7 @@ def test_bad_object_id_is_refused(robot, tmp_path):
 def test_imported_episode_ingests_narrates_and_replays(robot, alfred_samples, tmp_path):
     """Through the file: write, read back, ingest into a memory, narrate its plan, build the replay."""
     episode_io = pytest.importorskip("review_app.episode.mcap")
-    memory_mod = pytest.importorskip("review_app.memory.store")
+    memory_mod = pytest.importorskip("review_app.memory")
     narrate = pytest.importorskip("review_app.narrate.narrator")
     replay_mod = pytest.importorskip("review_app.viewer.replay")
     result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
@@ -353,7 +353,7 @@ def test_imported_episode_ingests_narrates_and_replays(robot, alfred_samples, tm
     ep = episode_io.read_episode(path)
     assert [s.name for s in ep.plan] == ["move", "grasp", "move", "put-down"]
     with memory_mod.Memory.open(tmp_path / "mem.db") as memory:
-        report = memory.ingest(ep)
+        report = memory_mod.ingest_episode(memory, ep)
         assert report.record_counts.get("grasp") == 1 and report.record_counts.get("release") == 1
         query = narrate.NarrationQuery(levels=narrate.Levels(2, 2, 2), episode_id=ep.meta.episode_id)
         texts = [s.text for s in narrate.narrate_query(memory, query)]

@@ -22,7 +22,6 @@ KNOWN_LARGE: set[str] = {
     "review_app/importers/alfred.py",
     "review_app/importers/ros.py",
     "review_app/memory/segment.py",
-    "review_app/memory/store.py",
     "review_app/narrate/narrator.py",
     "review_app/simulate/run.py",
     "review_app/spatial/describer.py",

@@ -23,8 +23,8 @@ from review_app.cli.commands.serve import load_review
 from review_app.cli.program import main
 from review_app.episode.model import EpisodeMeta
 from review_app.errors import MemoryDamagedError
+from review_app.memory import SCHEMA_VERSION, Memory, ingest_records
 from review_app.memory.records import ActionRecord
-from review_app.memory.store import SCHEMA_VERSION, Memory
 
 
 @pytest.fixture(scope="module")
@@ -342,7 +342,7 @@ def _add_broken_episode(memory: Path) -> str:
         "exploded",
     )
     with Memory.open(memory, create=False) as m:
-        m.ingest_records(meta, [step])
+        ingest_records(m, meta, [step])
     return "broken"
 
 

@@ -21,7 +21,7 @@ from review_app.ask import (
 from review_app.cli.program import main
 from review_app.episode.model import CausalEvent, PlanStep
 from review_app.errors import DataFileError, QueryError
-from review_app.memory.store import Memory
+from review_app.memory import Memory, ingest_episode
 from review_app.simulate.run import simulate
 
 
@@ -30,7 +30,7 @@ def cortex(tmp_path_factory: pytest.TempPathFactory) -> tuple[Memory, float, Pat
     episode = simulate("cortex_follow", seed=0)
     path = tmp_path_factory.mktemp("cortex") / "memory.sqlite"
     memory = Memory.open(path)
-    memory.ingest(episode)
+    ingest_episode(memory, episode)
     return memory, episode.t_stop + 60.0, path
 
 

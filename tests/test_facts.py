@@ -11,7 +11,7 @@ import pytest
 from benchmarks import ask_days
 from benchmarks.ask_days import AT, TZ, t_of
 from review_app.ask import ask
-from review_app.memory.store import Memory
+from review_app.memory import Memory, ingest_episode
 from review_app.simulate.run import simulate
 
 
@@ -143,7 +143,7 @@ def test_narration_request_chooses_levels(days) -> None:
 def test_on_a_simulated_episode(tmp_path) -> None:
     episode = simulate("failed_grasp", seed=0)
     memory = Memory.open(tmp_path / "m.sqlite")
-    memory.ingest(episode)
+    ingest_episode(memory, episode)
     at = episode.t_stop + 10
     failed = [s for s in episode.plan if s.outcome != "success"]
     grasps = [s for s in episode.plan if s.name == "grasp"]

@@ -58,12 +58,12 @@ def test_end_to_end_with_the_real_default_model(tmp_path: Path) -> None:
     """The paper's question through the real SmolLM2 GGUF: accepted only if the guard agrees."""
     from review_app.ask import ask, check_rephrasing
     from review_app.ask.llm import load_refiner
-    from review_app.memory.store import Memory
+    from review_app.memory import Memory, ingest_episode
     from review_app.simulate.run import simulate
 
     episode = simulate("cortex_follow", seed=0)
     memory = Memory.open(tmp_path / "m.sqlite")
-    memory.ingest(episode)
+    ingest_episode(memory, episode)
     at = episode.t_stop + 60
     a = ask(memory, "Why did you start following me?", at=at, llm="default")
     refiner = load_refiner("default")
@@ -186,12 +186,12 @@ def test_cli_ask_with_a_question_beyond_the_context_and_the_default_model(
 ) -> None:
     """It used to fail with llama.cpp's "Requested tokens (1981) exceed context window of 1024"."""
     from review_app.cli.program import main
-    from review_app.memory.store import Memory
+    from review_app.memory import Memory, ingest_episode
     from review_app.simulate.run import simulate
 
     episode = simulate("cortex_follow", seed=0)
     memory = Memory.open(tmp_path / "m.sqlite")
-    memory.ingest(episode)
+    ingest_episode(memory, episode)
     memory.close()
     question = "Why did you stop following me? My notes: " + " ".join(
         f"id{i}x{i * 7 % 13}" for i in range(300)

@@ -14,14 +14,24 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import review_app.memory.store as memory_module
+import review_app.memory.schema as schema_module
 from benchmarks.synthetic import EpisodeBuilder
 from review_app.cli.program import main
 from review_app.episode.model import CausalEvent, Episode, EpisodeMeta
 from review_app.errors import MemoryDamagedError, MemoryStoreError, QueryError, UnknownNameError
-from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord
+from review_app.memory.ingest import ingest_episode, ingest_records
+from review_app.memory.links import object_links
+from review_app.memory.records import (
+    ActionRecord,
+    EndEffectorRecord,
+    GraspRecord,
+    PlatformRecord,
+    record_from_dict,
+    record_to_dict,
+)
+from review_app.memory.schema import SCHEMA_VERSION
 from review_app.memory.segment import segment_episode
-from review_app.memory.store import SCHEMA_VERSION, Memory, object_links, record_from_dict, record_to_dict
+from review_app.memory.store import Memory
 from review_app.robot.model import Robot, load_robot
 from review_app.world.kitchen import Kitchen, load_kitchen
 
@@ -74,7 +84,7 @@ def episode(
 
 
 def _ingest(mem: Memory, ep: Episode, **kw):
-    return mem.ingest(ep, robot=robot(), kitchen=kitchen(), **kw)
+    return ingest_episode(mem, ep, robot=robot(), kitchen=kitchen(), **kw)
 
 
 def _snapshot(path: Path) -> list:
@@ -328,7 +338,7 @@ def test_a_failing_migration_leaves_the_old_schema(tmp_path: Path, monkeypatch: 
         conn.execute("CREATE TABLE half_done (x)")
         raise sqlite3.OperationalError("disk full")
 
-    monkeypatch.setitem(memory_module._MIGRATIONS, 2, broken)
+    monkeypatch.setitem(schema_module._MIGRATIONS, 2, broken)
     with pytest.raises(MemoryStoreError, match=r"migrating memory schema 1 -> 2 failed: disk full"):
         Memory.open(path)
     with sqlite3.connect(path) as conn:
@@ -357,7 +367,7 @@ def test_links_of_an_object_held_until_the_end() -> None:
 def test_ingest_records_from_a_log_without_samples(tmp_path: Path) -> None:
     meta = EpisodeMeta("paper", "pr2", "armar3", "", "", T0, "America/New_York", "log")
     with Memory.open(tmp_path / "m.sqlite") as mem:
-        mem.ingest_records(meta, [GraspRecord("grasp", "vitaliscereal", T0 + 0.011)])
+        ingest_records(mem, meta, [GraspRecord("grasp", "vitaliscereal", T0 + 0.011)])
         (g,) = mem.query(day=dt.date(2017, 3, 28))
         assert (g.type, g.object, g.episode_id) == ("grasp", "vitaliscereal", "paper")
 
@@ -435,7 +445,7 @@ def test_days_of_episodes_in_different_timezones(tmp_path: Path) -> None:
     with Memory.open(tmp_path / "m.sqlite") as mem:
         for eid, tz in (("ny", "America/New_York"), ("tokyo", "Asia/Tokyo")):
             meta = EpisodeMeta(eid, "pr2", "armar3", "", "", T0, tz, "log")
-            mem.ingest_records(meta, [GraspRecord("grasp", "cup", T0, "left")])
+            ingest_records(mem, meta, [GraspRecord("grasp", "cup", T0, "left")])
         # the same instant is the evening of March 28 in New York, midday of March 29 in Tokyo
         assert [r.episode_id for r in mem.query(day=dt.date(2017, 3, 28))] == ["ny"]
         assert [r.episode_id for r in mem.query(day=dt.date(2017, 3, 29))] == ["tokyo"]

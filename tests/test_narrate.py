@@ -17,9 +17,9 @@ from narration_examples import EXAMPLE1_TEXT, EXAMPLE2_TEXT, T0, example1, examp
 from benchmarks.narrate_speed import synthetic_story
 from review_app.episode.model import EpisodeMeta, ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
+from review_app.memory import Memory, ingest_episode, ingest_records, object_links
 from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
-from review_app.memory.store import Memory, object_links
-from review_app.narrate.narrator import (
+from review_app.narrate import (
     Levels,
     NarrationQuery,
     Segment,
@@ -460,7 +460,7 @@ def memory(tmp_path: Path):  # type: ignore[no-untyped-def]
         meta = EpisodeMeta(
             "story", "pr2", "armar3", "", "pick and place", records[0].t_start, "UTC", "synthetic"
         )
-        mem.ingest_records(meta, [type(r)(**_init_fields(r)) for r in records], objects=states)
+        ingest_records(mem, meta, [type(r)(**_init_fields(r)) for r in records], objects=states)
         yield mem
 
 
@@ -550,7 +550,7 @@ def simulated(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-unty
     episode = simulate("pick_and_place")
     path = tmp_path_factory.mktemp("sim") / "mem.sqlite"
     with Memory.open(path) as mem:
-        mem.ingest(episode)
+        ingest_episode(mem, episode)
         yield episode, mem
 
 

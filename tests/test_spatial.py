@@ -435,8 +435,7 @@ def test_benchmark_smoke():
 
 def _memory_file(tmp_path):
     from review_app.episode.model import EpisodeMeta
-    from review_app.memory.records import PlatformRecord
-    from review_app.memory.store import Memory
+    from review_app.memory import Memory, PlatformRecord, ingest_records
 
     k = load_kitchen("armar3")
     t0 = 1_490_757_888.0
@@ -448,7 +447,7 @@ def _memory_file(tmp_path):
     move = PlatformRecord((2.6, 8.0, -1.57), (2.9, 3.95, 1.5708), t0 + 1, t0 + 10)
     path = tmp_path / "mem.sqlite"
     with Memory.open(path) as memory:
-        memory.ingest_records(meta, [move], objects=states, t_start=t0, t_stop=t0 + 60)
+        ingest_records(memory, meta, [move], objects=states, t_start=t0, t_stop=t0 + 60)
     return path, t0
 
 
@@ -535,13 +534,14 @@ def test_where_falls_back_to_the_dynamic_objects_map_for_objects_never_seen():
 
 def test_where_describes_an_object_in_its_own_kitchen_in_a_memory_of_two(tmp_path):
     from review_app.episode.model import EpisodeMeta
-    from review_app.memory.store import Memory
+    from review_app.memory import Memory, ingest_records
 
     path, t0 = _memory_file(tmp_path)
     loft = load_kitchen("loft")
     later = t0 + 86_400
     with Memory.open(path) as memory:
-        memory.ingest_records(
+        ingest_records(
+            memory,
             EpisodeMeta("ep2", "pr2", "loft", "", "breakfast", later),
             [],
             objects=[replace(s, t=later) for s in initial_states(loft).values()],

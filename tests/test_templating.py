@@ -16,9 +16,9 @@ from narration_examples import EXAMPLE2_TEXT, T0, example1, example2
 
 from review_app.episode.model import EpisodeMeta, ObjectState
 from review_app.errors import ReviewAppError, TemplateError, TemplateSandboxError
+from review_app.memory import Memory, ingest_records
 from review_app.memory.records import ActionRecord, Record
-from review_app.memory.store import Memory
-from review_app.narrate.narrator import Levels, narrate_records
+from review_app.narrate import Levels, narrate_records
 from review_app.paths import data_dir
 from review_app.spatial import describer as spatial
 from review_app.templating import SandboxLimits, TemplateSandbox
@@ -340,8 +340,8 @@ def _fresh(records: list[Record]) -> list[Record]:
 def test_the_cli_prints_the_message_without_a_traceback(root: Path, tmp_path: Path) -> None:
     memory = tmp_path / "mem.sqlite"
     with Memory.open(memory) as mem:
-        mem.ingest_records(
-            EpisodeMeta("ex2", "pr2", "armar3", "", "", T0 - 1, "UTC", "test"), _fresh(example2())
+        ingest_records(
+            mem, EpisodeMeta("ex2", "pr2", "armar3", "", "", T0 - 1, "UTC", "test"), _fresh(example2())
         )
     path = _with_move(root, 'I moved.\n{% include "/etc/passwd" %}')
     script = Path(sys.executable).with_name("review-app")

@@ -19,9 +19,9 @@ from narration_examples import T0, example1, example2
 from review_app.cli.program import main
 from review_app.episode.model import EpisodeMeta
 from review_app.errors import QueryError
+from review_app.memory import Memory, ingest_records
 from review_app.memory.records import Record
-from review_app.memory.store import Memory
-from review_app.narrate.narrator import Highlight, Levels, NarrationQuery, Segment, narrate_records
+from review_app.narrate import Highlight, Levels, NarrationQuery, Segment, narrate_records
 from review_app.narrate.transcripts import (
     FORMATS,
     MIN_CUE_S,
@@ -129,11 +129,14 @@ def memory_path(tmp_path: Path) -> Path:
     path = tmp_path / "mem.sqlite"
     records, states = example1()
     with Memory.open(path) as mem:
-        mem.ingest_records(
-            EpisodeMeta("ex1", "pr2", "armar3", "", "", START, "UTC", "test"), fresh(records), objects=states
+        ingest_records(
+            mem,
+            EpisodeMeta("ex1", "pr2", "armar3", "", "", START, "UTC", "test"),
+            fresh(records),
+            objects=states,
         )
-        mem.ingest_records(
-            EpisodeMeta("ex2", "pr2", "armar3", "", "", T0 - 1, "UTC", "test"), fresh(example2())
+        ingest_records(
+            mem, EpisodeMeta("ex2", "pr2", "armar3", "", "", T0 - 1, "UTC", "test"), fresh(example2())
         )
     return path
 

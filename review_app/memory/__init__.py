@@ -1,7 +1,11 @@
-"""The episodic memory: the paper's records, segmentation of episodes into them, the store."""
+"""The episodic memory: the paper's records, segmentation of episodes into them, the store, ingest."""
 
 from __future__ import annotations
 
+from .ingest import IngestReport as IngestReport
+from .ingest import ingest_episode as ingest_episode
+from .ingest import ingest_records as ingest_records
+from .links import object_links as object_links
 from .logline import format_record as format_record
 from .logline import format_time as format_time
 from .logline import parse_record as parse_record
@@ -14,21 +18,19 @@ from .records import EndEffectorRecord as EndEffectorRecord
 from .records import GraspRecord as GraspRecord
 from .records import PlatformRecord as PlatformRecord
 from .records import Record as Record
+from .records import record_from_dict as record_from_dict
+from .records import record_to_dict as record_to_dict
+from .schema import APPLICATION_ID as APPLICATION_ID
+from .schema import SCHEMA_VERSION as SCHEMA_VERSION
 from .segment import UNKNOWN_OBJECT as UNKNOWN_OBJECT
 from .segment import ActionTable as ActionTable
 from .segment import SegmentParams as SegmentParams
 from .segment import load_action_table as load_action_table
 from .segment import segment_episode as segment_episode
 from .segment import sort_records as sort_records
-from .store import APPLICATION_ID as APPLICATION_ID
-from .store import SCHEMA_VERSION as SCHEMA_VERSION
 from .store import EpisodeInfo as EpisodeInfo
-from .store import IngestReport as IngestReport
 from .store import Memory as Memory
 from .store import StoredCausalEvent as StoredCausalEvent
-from .store import object_links as object_links
-from .store import record_from_dict as record_from_dict
-from .store import record_to_dict as record_to_dict
 from .validation import FACILITY_ROLES as FACILITY_ROLES
 from .validation import EpisodeCheck as EpisodeCheck
 from .validation import check_episode as check_episode
@@ -57,6 +59,8 @@ __all__ = [
     "check_episode",
     "format_record",
     "format_time",
+    "ingest_episode",
+    "ingest_records",
     "kitchen_for",
     "load_action_table",
     "object_links",

@@ -12,6 +12,9 @@ unique within one memory file.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
+
+from review_app.errors import QueryError, UnknownNameError
 
 __all__ = [
     "RECORD_TYPES",
@@ -20,6 +23,8 @@ __all__ = [
     "GraspRecord",
     "PlatformRecord",
     "Record",
+    "record_from_dict",
+    "record_to_dict",
 ]
 
 RECORD_TYPES = ("action", "platform", "endEffector", "grasp", "release")
@@ -109,3 +114,58 @@ class GraspRecord:
 
 
 Record = ActionRecord | PlatformRecord | EndEffectorRecord | GraspRecord
+
+
+def record_to_dict(r: Record) -> dict[str, Any]:
+    """A record as a JSON-ready dict (``type`` first, tuples as lists)."""
+    out: dict[str, Any] = {"type": r.type, "id": r.id, "episode_id": r.episode_id}
+    if isinstance(r, GraspRecord):
+        out.update(object=r.object, hand=r.hand, t_happen=r.t_happen)
+        return out
+    for key, value in vars(r).items():
+        if key in out:
+            continue
+        out[key] = list(value) if isinstance(value, tuple) else value
+    return out
+
+
+def record_from_dict(d: dict[str, Any]) -> Record:
+    """Inverse of :func:`record_to_dict`."""
+    try:
+        rtype = d["type"]
+        common = {"episode_id": d.get("episode_id", ""), "id": int(d.get("id", 0))}
+        if rtype == "action":
+            return ActionRecord(
+                name=d["name"],
+                parameters=tuple(d["parameters"]),
+                parameter_roles=tuple(d["parameter_roles"]),
+                t_start=float(d["t_start"]),
+                t_stop=float(d["t_stop"]),
+                outcome=d.get("outcome", "success"),
+                **common,
+            )
+        if rtype == "platform":
+            return PlatformRecord(
+                tuple(d["pose_start"]),
+                tuple(d["pose_stop"]),
+                float(d["t_start"]),
+                float(d["t_stop"]),
+                **common,
+            )
+        if rtype == "endEffector":
+            return EndEffectorRecord(
+                range=d["range"],
+                hand=d["hand"],
+                position_start_world=tuple(d["position_start_world"]),
+                position_start_base=tuple(d["position_start_base"]),
+                position_stop_world=tuple(d["position_stop_world"]),
+                position_stop_base=tuple(d["position_stop_base"]),
+                t_start=float(d["t_start"]),
+                t_stop=float(d["t_stop"]),
+                **common,
+            )
+        if rtype in ("grasp", "release"):
+            return GraspRecord(rtype, d["object"], float(d["t_happen"]), d.get("hand", ""), **common)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise QueryError(f"not a record: {d!r} ({exc})") from None
+    raise UnknownNameError("record type", str(d.get("type")), RECORD_TYPES)

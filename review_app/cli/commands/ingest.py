@@ -61,20 +61,20 @@ def _read(path: Path):  # noqa: ANN202 - the reader's Episode
 def _ingest_log(memory, path: Path, args: argparse.Namespace):  # noqa: ANN001, ANN202
     """Store a paper-format record log as one episode named after the file."""
     from review_app.episode import EpisodeMeta
-    from review_app.memory import read_log
+    from review_app.memory import ingest_records, read_log
 
     records = read_log(path, tz=args.timezone, episode_id=path.stem)
     if not records:
         raise ReviewAppError(f"{path} holds no records")
     start = min(r.t_start for r in records)
     meta = EpisodeMeta(path.stem, args.robot or "pr2", args.map or "", "", "", start, args.timezone, "log")
-    return memory.ingest_records(meta, records, replace=args.replace, source_path=path.resolve())
+    return ingest_records(memory, meta, records, replace=args.replace, source_path=path.resolve())
 
 
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from review_app.memory import Memory
+    from review_app.memory import Memory, ingest_episode
     from review_app.robot import load_robot
     from review_app.world import load_kitchen
 
@@ -114,7 +114,8 @@ def run(args: argparse.Namespace) -> int:
                     )
                     continue
                 episode = _read(path)
-                report = memory.ingest(
+                report = ingest_episode(
+                    memory,
                     episode,
                     robot=robot,
                     kitchen=kitchen,

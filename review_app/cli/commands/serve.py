@@ -108,7 +108,7 @@ def load_review(
 ) -> ReviewInputs:
     """Load episode, robot, kitchen and memory; raise ReviewAppError on bad input."""
     from review_app.episode import read_episode
-    from review_app.memory import Memory
+    from review_app.memory import Memory, ingest_episode
     from review_app.robot import load_robot
     from review_app.world import load_kitchen
 
@@ -143,7 +143,7 @@ def load_review(
         scratch_dir = tempfile.mkdtemp(prefix="review-app-")
         atexit.register(shutil.rmtree, scratch_dir, ignore_errors=True)  # a scratch memory, not the user's
         memory = Memory.open(Path(scratch_dir) / "memory.sqlite")
-        memory.ingest(episode, robot=robot, kitchen=kitchen, source_path=str(episode_file))
+        ingest_episode(memory, episode, robot=robot, kitchen=kitchen, source_path=str(episode_file))
     meta = episode.meta
     title = f"{meta.scene or meta.task or episode_file.name} · {meta.episode_id}"
     return ReviewInputs(episode, robot, kitchen, memory, meta.episode_id, title, meta.timezone)

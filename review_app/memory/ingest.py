@@ -1,0 +1,264 @@
+"""Ingesting an episode: check it, segment it, store its rows in one transaction.
+
+Above the store and the segmenter: :func:`ingest_episode` validates the
+episode (:mod:`review_app.memory.validation`), segments it
+(:mod:`review_app.memory.segment`) and hands the records to
+:func:`ingest_records`, which writes them with the episode's causal events,
+object states and object links in one transaction: a bad file, a crash or
+Ctrl-C leaves the memory exactly as it was. The store itself knows nothing of
+segmentation.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import sqlite3
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from dataclasses import replace as replace_fields
+from pathlib import Path
+
+from review_app.episode import CausalEvent, Episode, EpisodeMeta, ObjectState
+from review_app.errors import MemoryStoreError
+from review_app.robot import Robot
+from review_app.world import Kitchen
+
+from .damage import damage_detail, damaged, guard, is_damage
+from .links import object_links
+from .records import RECORD_TYPES, Record
+from .schema import record_row
+from .segment import segment_episode
+from .store import Memory
+from .validation import kitchen_for, robot_for, validate_for_ingest
+
+__all__ = ["IngestReport", "ingest_episode", "ingest_records"]
+
+#: Progress callback: (stage, done, total).
+Progress = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True)
+class IngestReport:
+    """What one ingest did."""
+
+    episode_id: str
+    record_counts: dict[str, int]
+    n_causal: int
+    n_object_states: int
+    replaced: bool
+    segment_s: float
+    write_s: float
+    warnings: tuple[str, ...] = field(default=())
+
+    @property
+    def n_records(self) -> int:
+        return sum(self.record_counts.values())
+
+
+@guard
+def ingest_episode(
+    memory: Memory,
+    episode: Episode,
+    *,
+    robot: Robot | None = None,
+    kitchen: Kitchen | None = None,
+    replace: bool = False,
+    source_path: str | Path | None = None,
+    progress: Progress | None = None,
+    force: bool = False,
+) -> IngestReport:
+    """Segment ``episode`` and store it with its causal events and object states.
+
+    The robot and kitchen default to those the episode's metadata names;
+    the memory records the map it was segmented with. The episode is
+    checked first (:func:`~review_app.memory.validate_for_ingest`);
+    ``force`` stores it even when its hands cannot be placed.
+    One transaction: on any error or interrupt the memory stays as it was.
+
+    Raises:
+        MemoryStoreError: the episode is already stored and ``replace`` is False.
+        EpisodeFileError: the episode is refused (plan outside its samples,
+            outcome outside the enum, facility the map lacks, no hand placeable).
+    """
+    eid = episode.meta.episode_id
+    if not replace and memory._has_episode(eid):
+        raise _already(memory, eid)
+    if robot is None:
+        robot = robot_for(episode.meta, source_path)
+    if kitchen is None:
+        kitchen = kitchen_for(episode.meta, source_path)
+    checked = validate_for_ingest(episode, robot, kitchen, force=force)
+    # One value: the map segmentation uses is the map the memory records.
+    meta = replace_fields(episode.meta, map=kitchen.reference if kitchen is not None else "")
+    if progress:
+        progress("segment", 0, 1)
+    t0 = time.perf_counter()
+    records = segment_episode(episode, robot, kitchen, progress=progress)
+    segment_s = time.perf_counter() - t0
+    if progress:
+        progress("segment", 1, 1)
+    report = ingest_records(
+        memory,
+        meta,
+        records,
+        causal=episode.causal,
+        objects=episode.objects,
+        t_start=episode.t_start,
+        t_stop=episode.t_stop,
+        n_samples=episode.n_samples,
+        replace=replace,
+        source_path=source_path,
+        progress=progress,
+    )
+    return IngestReport(
+        episode_id=eid,
+        record_counts=report.record_counts,
+        n_causal=report.n_causal,
+        n_object_states=report.n_object_states,
+        replaced=report.replaced,
+        segment_s=segment_s,
+        write_s=report.write_s,
+        warnings=(*episode.warnings, *(w for w in checked if w not in episode.warnings)),
+    )
+
+
+@guard
+def ingest_records(
+    memory: Memory,
+    meta: EpisodeMeta,
+    records: Sequence[Record],
+    *,
+    causal: Iterable[CausalEvent] = (),
+    objects: Iterable[ObjectState] = (),
+    t_start: float | None = None,
+    t_stop: float | None = None,
+    n_samples: int = 0,
+    replace: bool = False,
+    source_path: str | Path | None = None,
+    progress: Progress | None = None,
+) -> IngestReport:
+    """Store already segmented records of one episode (one transaction).
+
+    Use for records read back from a paper-format log file, or made elsewhere.
+    """
+    eid = meta.episode_id
+    if not eid:
+        raise MemoryStoreError("the episode has no episode_id; cannot store it")
+    ordered = sorted(records, key=lambda r: (r.t_start, r.t_stop, RECORD_TYPES.index(r.type)))
+    ordered = [_with_episode(r, eid) for r in ordered]
+    causal = list(causal)
+    objects = list(objects)
+    times = [r.t_start for r in ordered] + [r.t_stop for r in ordered]
+    lo = t_start if t_start is not None else min(times, default=meta.start_time)
+    hi = t_stop if t_stop is not None else max(times, default=meta.start_time)
+    max_record_s = max((r.t_stop - r.t_start for r in ordered), default=0.0)
+    links = object_links(ordered, t_end=hi)
+    conn = memory._conn
+    t0 = time.perf_counter()
+    replaced = False
+    total = len(ordered)
+    try:
+        conn.execute("BEGIN IMMEDIATE")
+        if memory._has_episode(eid):
+            if not replace:
+                raise _already(memory, eid)
+            conn.execute("DELETE FROM episodes WHERE episode_id = ?", (eid,))
+            replaced = True
+        conn.execute(
+            "INSERT INTO episodes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            (
+                eid,
+                meta.robot,
+                meta.map,
+                meta.scene,
+                meta.task,
+                meta.start_time,
+                lo,
+                hi,
+                meta.timezone,
+                meta.source,
+                str(source_path or ""),
+                int(n_samples),
+                max_record_s,
+                time.time(),
+            ),
+        )
+        chunk = 5000
+        insert = (
+            "INSERT INTO records(episode_id, type, t_start, t_stop, name, hand, object, range, outcome, "
+            "parameters, roles, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+        )
+        for k in range(0, total, chunk):
+            rows = [record_row(r) for r in ordered[k : k + chunk]]
+            conn.executemany(insert, rows)
+            if progress:
+                progress("write", min(k + chunk, total), total)
+        # ids are consecutive: one connection, AUTOINCREMENT, no concurrent writer inside the transaction
+        first, last, count = conn.execute(
+            "SELECT MIN(id), MAX(id), COUNT(*) FROM records WHERE episode_id = ?", (eid,)
+        ).fetchone()
+        if total and (count != total or last - first + 1 != total):
+            raise sqlite3.IntegrityError(f"record ids of {eid!r} are not consecutive")
+        ids = list(range(int(first or 0), int(first or 0) + total))
+        conn.executemany(
+            "INSERT INTO record_objects(record_id, object, role) VALUES (?, ?, ?)",
+            [(ids[k], obj, role) for k, obj, role in links],
+        )
+        conn.executemany(
+            "INSERT INTO causal_events(episode_id, t, event, causes) VALUES (?, ?, ?, ?)",
+            [(eid, c.t, c.event, json.dumps(list(c.causes))) for c in causal],
+        )
+        conn.executemany(
+            "INSERT INTO object_states(episode_id, t, name, x, y, z, facility, characteristic, held_by, kind) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            [
+                (eid, s.t, s.name, *s.position, s.facility, s.characteristic, s.held_by, s.kind)
+                for s in objects
+            ],
+        )
+        conn.execute("COMMIT")
+    except sqlite3.Error as exc:
+        if conn.in_transaction:
+            conn.execute("ROLLBACK")
+        if is_damage(exc):
+            raise damaged(memory.path, damage_detail(memory.path, exc), conn) from None
+        raise MemoryStoreError(
+            f"storing episode {eid!r} in {memory.path} failed, memory unchanged: {exc}"
+        ) from None
+    except BaseException:
+        if conn.in_transaction:
+            conn.execute("ROLLBACK")
+        raise
+    counts: dict[str, int] = {}
+    for r in ordered:
+        counts[r.type] = counts.get(r.type, 0) + 1
+    return IngestReport(
+        episode_id=eid,
+        record_counts=counts,
+        n_causal=len(causal),
+        n_object_states=len(objects),
+        replaced=replaced,
+        segment_s=0.0,
+        write_s=time.perf_counter() - t0,
+    )
+
+
+def _already(memory: Memory, episode_id: str) -> MemoryStoreError:
+    row = memory._conn.execute(
+        "SELECT source_path, ingested_at FROM episodes WHERE episode_id = ?", (episode_id,)
+    ).fetchone()
+    when = dt.datetime.fromtimestamp(row[1], dt.UTC).strftime("%Y-%m-%d %H:%M:%S UTC") if row else "?"
+    source = f" from {row[0]}" if row and row[0] else ""
+    return MemoryStoreError(
+        f"episode {episode_id!r} is already in the memory {memory.path} (ingested {when}{source}); "
+        "use --replace (replace=True) to replace it"
+    )
+
+
+def _with_episode(r: Record, episode_id: str) -> Record:
+    if r.episode_id == episode_id:
+        return r
+    return replace_fields(r, episode_id=episode_id)
