@@ -41,8 +41,18 @@ from review_app.errors import ReviewAppError, UnknownNameError
 from review_app.robot import Robot, UnreachableError, default_robot_path
 from review_app.world import Kitchen, load_kitchen, read_toml
 
-from .body import GRIPPER_MAX_OPENING_M, _arm_angles, _default_robot, _planner_for, _Shared, _shared
-from .planner import BasePlanner, NoPathError, StandPose
+from .body import GRIPPER_MAX_OPENING_M, _arm_angles, _default_robot, _planner_for, _shared
+from .places import (
+    _REACH_M,
+    _STANDOFF_DOOR,
+    _STANDOFF_REACH,
+    _door_angles,
+    _door_point,
+    _free_place,
+    _place_slots,
+    _width,
+)
+from .planner import NoPathError, StandPose
 from .profiles import (
     _DT,
     SAMPLE_RATE_HZ,
@@ -82,11 +92,6 @@ _TURN_SPEED = 1.0
 _TURN_ACCEL = 1.5
 _JOINT_SPEED = 1.0  # rad/s peak of a minimum-jerk joint move
 _GRIPPER_S = 0.25
-# Base distance to a facility's front face when working there.
-_STANDOFF_REACH = 0.39
-_STANDOFF_DOOR = 0.80
-#: Wanted horizontal distance from the base centre to a target the hand works on.
-_REACH_M = 0.70
 
 
 # ============================================================== the executor
@@ -109,57 +114,6 @@ class _Contact:
     t1: int | None
     offset: np.ndarray
     facility: str = ""
-
-
-def _can_line_up(
-    planner: BasePlanner,
-    shared: _Shared,
-    kitchen: Kitchen,
-    facility: str,
-    xy: np.ndarray,
-    depth: float,
-    hand: str,
-) -> bool:
-    """See :meth:`_Run._can_line_up`."""
-    f = kitchen.facility(facility)
-    theta = f.front + math.pi
-    normal = np.array([math.cos(f.front), math.sin(f.front)])
-    left = np.array([-math.sin(theta), math.cos(theta)])
-    standoff = max(_STANDOFF_REACH, _REACH_M - depth)
-    ideal = np.asarray(xy) + normal * (depth + standoff) - left * shared.shoulder_y[hand]
-    for off in (0.0, 0.05, -0.05, 0.1, -0.1, 0.15, -0.15):  # the arm copes with this much sideways
-        base = ideal + left * off
-        pose = (float(base[0]), float(base[1]), theta)
-        if (
-            not planner.base_overlaps(pose)
-            and planner.base_in_floor(pose)
-            and not planner.arms_inside(pose, skip=facility)
-        ):
-            return True
-    return False
-
-
-def _place_slots(kitchen: Kitchen, robot: Robot) -> dict[str, int]:
-    """How many objects each facility takes where every hand can reach them (a grid count)."""
-    shared = _shared(robot)
-    planner = _planner_for(kitchen, shared)
-    slots = {}
-    for f in kitchen.facilities.values():
-        normal = np.array([math.cos(f.front), math.sin(f.front)])
-        tangent = np.array([-normal[1], normal[0]])
-        center = np.array(f.center)
-        corners = np.array(f.footprint())
-        face = float(((corners - center) @ normal).max())
-        half = float(np.abs((corners - center) @ tangent).max())
-        depths = [d for d in (0.15, 0.32) if d + 0.08 <= 2 * face] or [face]
-        count = 0
-        for lateral in np.arange(-half + 0.1, half - 0.1 + 1e-9, 0.17):
-            for depth in depths:
-                xy = center + normal * (face - depth) + tangent * lateral
-                if all(_can_line_up(planner, shared, kitchen, f.name, xy, depth, h) for h in robot.hands):
-                    count += 1
-        slots[f.name] = count
-    return slots
 
 
 class _Run:
@@ -264,14 +218,6 @@ class _Run:
         except NoPathError as exc:
             raise self._fail(str(exc)) from None
 
-    def _can_line_up(self, facility: str, xy: np.ndarray, depth: float, hand: str) -> bool:
-        """Whether the base could stand with ``hand``'s shoulder in line with floor point ``xy``.
-
-        Keeps put-down places where either hand can pick the object up again
-        (not, say, tucked against a wall beside a tall cupboard).
-        """
-        return _can_line_up(self.planner, self.shared, self.kitchen, facility, xy, depth, hand)
-
     def _config(self, q: np.ndarray | None = None) -> np.ndarray:
         values = self.q if q is None else q
         return self.robot.configuration(dict(zip(self.names, values, strict=True)), tuple(self.pose))  # type: ignore[arg-type]
@@ -336,7 +282,7 @@ class _Run:
             if step.action == "put-down":
                 return self._place_point(index, f["location"], f["object"]).copy()
             if step.action in ("open", "close"):
-                return self._door_point(f["location"], 0.0)[0]
+                return _door_point(self.kitchen, f["location"], 0.0)[0]
             if step.action == "wipe":
                 fac = self.kitchen.facility(f["location"])
                 return np.array([fac.center[0], fac.center[1], fac.height])
@@ -525,15 +471,6 @@ class _Run:
         if f.container and location not in self.doors_open:
             raise self._fail(f"{location!r} is closed; add an open step first")
 
-    @staticmethod
-    def _width(size: tuple[float, float, float]) -> float:
-        return min(size[0], size[1])
-
-    def _surface_z(self, facility: str, obj: str) -> float:
-        f = self.kitchen.facility(facility)
-        h = self.kitchen.objects[obj].size[2]
-        return f.height * 0.5 + h / 2 if f.container else f.height + h / 2
-
     def _place_point(
         self, index: int, facility: str, obj: str, *, near: np.ndarray | None = None, redo: bool = False
     ) -> np.ndarray:
@@ -544,90 +481,27 @@ class _Run:
         """
         if index in self._places and not redo:
             return self._places[index]
-        f = self.kitchen.facility(facility)
-        spec = self.kitchen.objects[obj]
-        normal = np.array([math.cos(f.front), math.sin(f.front)])
-        tangent = np.array([-normal[1], normal[0]])
-        center = np.array(f.center)
-        corners = np.array(f.footprint())
-        face = float(((corners - center) @ normal).max())
-        depth_box = 2 * face
-        half_face = float(np.abs((corners - center) @ tangent).max())
-        radius = 0.5 * math.hypot(spec.size[0], spec.size[1])
         others = [
-            o for o in self.objects.values() if o.facility == facility and o.name != obj and not o.held_by
+            (o.name, o.position)
+            for o in self.objects.values()
+            if o.facility == facility and o.name != obj and not o.held_by
         ]
-        lat_room = max(0.0, half_face - radius - 0.03)
-        d_lo = radius + 0.06
-        d_hi = max(d_lo, min(0.42, depth_box - radius - 0.03))
-        free = []
-        for _ in range(200 if near is None else 400):
-            depth = self.rng.uniform(d_lo, d_hi)
-            lateral = self.rng.uniform(-lat_room, lat_room)
-            xy = center + normal * (face - depth) + tangent * lateral
-            clear = all(
-                math.dist(xy, o.position[:2])
-                >= radius + 0.5 * math.hypot(*self.kitchen.objects[o.name].size[:2]) + 0.02
-                for o in others
-            )
-            if clear and all(self._can_line_up(facility, xy, depth, hand) for hand in self.robot.hands):
-                free.append(xy)
-                if near is None:
-                    break
-        if near is not None and free:
-            # the free point nearest to where the hand works comfortably, not one tried already
-            tried = self._tried_places.setdefault(index, [])
-            fresh = [xy for xy in free if all(math.dist(xy, t) > 0.03 for t in tried)] or free
-            xy = min(fresh, key=lambda xy: math.dist(xy, near[:2]))
-            tried.append(xy)
-            free = [xy]
-        if free:
-            point = np.array([free[0][0], free[0][1], self._surface_z(facility, obj)])
-            self._places[index] = point
-            return point
-        raise self._fail(f"no free room on {facility!r} to put {obj!r} down")
-
-    def _handle(self, facility: str) -> tuple[np.ndarray, np.ndarray, float]:
-        """Door handle point, hinge point (floor xy) and opening direction sign of a container."""
-        f = self.kitchen.facility(facility)
-        normal = np.array([math.cos(f.front), math.sin(f.front)])
-        tangent = np.array([-normal[1], normal[0]])
-        center = np.array(f.center)
-        corners = np.array(f.footprint())
-        face = float(((corners - center) @ normal).max())
-        half_face = float(np.abs((corners - center) @ tangent).max())
-        marks = [m for m in self.kitchen.marks.values() if m.facility == facility]
-        if marks:
-            mark = min(marks, key=lambda m: abs(float((np.array(m.position[:2]) - center) @ normal) - face))
-            handle = np.array(mark.position, dtype=float)
-        else:
-            foot = center + normal * face + tangent * 0.6 * half_face
-            handle = np.array([foot[0], foot[1], min(1.1, 0.6 * f.height)])
-        handle_lat = float((handle[:2] - center) @ tangent)
-        hinge_lat = -half_face if handle_lat >= 0 else half_face
-        hinge = center + normal * face + tangent * hinge_lat
-        # Rotating the handle about the hinge by +angle*sign moves it outwards (along +normal).
-        rel = handle[:2] - hinge
-        sign = 1.0 if (-rel[1] * normal[0] + rel[0] * normal[1]) > 0 else -1.0
-        return handle, hinge, sign
-
-    def _door_angles(self, facility: str) -> list[float]:
-        """Door angles of the keyframes of an opening: until the handle is 0.25 m out (36 deg at most)."""
-        handle, hinge, _ = self._handle(facility)
-        radius = float(np.linalg.norm(handle[:2] - hinge))
-        widest = min(math.radians(36), math.asin(min(1.0, 0.25 / max(radius, 1e-6))))
-        return [widest * k / 3 for k in range(4)]
-
-    def _door_point(self, facility: str, angle: float) -> tuple[np.ndarray, np.ndarray]:
-        """Handle position and gripper approach direction with the door open by ``angle`` rad."""
-        handle, hinge, sign = self._handle(facility)
-        f = self.kitchen.facility(facility)
-        a = sign * angle
-        c, s = math.cos(a), math.sin(a)
-        rel = handle[:2] - hinge
-        xy = hinge + np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1]])
-        inward = -np.array([math.cos(f.front + a), math.sin(f.front + a)])
-        return np.array([xy[0], xy[1], handle[2]]), inward
+        point = _free_place(
+            self.kitchen,
+            self.planner,
+            self.shared,
+            self.robot.hands,
+            self.rng,
+            facility,
+            obj,
+            others,
+            near=near,
+            tried=self._tried_places.setdefault(index, []),
+        )
+        if point is None:
+            raise self._fail(f"no free room on {facility!r} to put {obj!r} down")
+        self._places[index] = point
+        return point
 
     # ---------------------------------------------------------- stand lookup
     def _stand_for(self, index: int) -> StandPose | None:
@@ -650,7 +524,7 @@ class _Run:
         elif step.action in ("pour", "stir"):
             target = self._object(fields["target"]).position
         elif step.action in ("open", "close"):
-            target, _ = self._door_point(location, self._door_angles(location)[2] / 2)
+            target, _ = _door_point(self.kitchen, location, _door_angles(self.kitchen, location)[2] / 2)
             standoff = _STANDOFF_DOOR
         else:  # wipe: the middle of the front
             f = self.kitchen.facility(location)
@@ -810,7 +684,7 @@ class _Run:
             p = obj.position.copy()
             if miss:  # the object was perceived a little off to one side
                 side = self._left(float(self.pose[2])) * float(self.rng.choice([-1.0, 1.0]))
-                p[:2] += side * (self._width(spec.size) / 2 + 0.03)
+                p[:2] += side * (_width(spec.size) / 2 + 0.03)
             q_grasp = self._ik(hand, p, approach, f"{name} on {location}")
             pitch = (self._last_pitch,)
             q_pre = self._ik(
@@ -832,7 +706,7 @@ class _Run:
                 self._log(step, t0, "failure")
                 self._wait(float(self.rng.uniform(0.5, 1.5)))
                 continue
-            self._gripper(hand, self._gripper_for_width(hand, self._width(spec.size)))
+            self._gripper(hand, self._gripper_for_width(hand, _width(spec.size)))
             self.contacts.append(_Contact(name, hand, "held", self.tick, None, np.zeros(3)))
             obj.held_by, obj.facility = hand, ""
             q_lift = self._ik(
@@ -906,10 +780,10 @@ class _Run:
         self._check_at(location)
         t0 = self.tick
         self._ensure_stand(index)
-        angles = self._door_angles(location)
+        angles = _door_angles(self.kitchen, location)
         if closing:
             angles.reverse()
-        points = [self._door_point(location, a) for a in angles]
+        points = [_door_point(self.kitchen, location, a) for a in angles]
         qs: list[np.ndarray] = []
         for k, (p, inward) in enumerate(points):
             qs.append(
@@ -1092,7 +966,7 @@ class _Run:
             - 0.03
         )
         shift = float(np.clip(self.rng.uniform(0.10, 0.18), 0.0, max(0.0, room)))
-        contact = obj.position - np.r_[along * (self._width(spec.size) / 2 + 0.015), 0.0]
+        contact = obj.position - np.r_[along * (_width(spec.size) / 2 + 0.015), 0.0]
         end = contact + np.r_[along * shift, 0.0]
         q_side = self._ik(hand, contact, approach, f"beside {name}")
         pitch = (self._last_pitch,)
