@@ -30,6 +30,10 @@ from .landmarks import nearest_mark as nearest_mark
 from .landmarks import region as region
 from .landmarks import tcp_tendency as tcp_tendency
 from .landmarks import wrap_angle as wrap_angle
+from .names import KitchenNames as KitchenNames
+from .names import ThingName as ThingName
+from .names import default_phrases as default_phrases
+from .names import words_of as words_of
 from .objects import ObjectInstance as ObjectInstance
 from .objects import ObjectMap as ObjectMap
 from .objects import ObjectStateLike as ObjectStateLike
@@ -43,16 +47,19 @@ __all__ = [
     "FacilityMeasure",
     "Facing",
     "Kitchen",
+    "KitchenNames",
     "Landmark",
     "Mark",
     "ObjectInstance",
     "ObjectMap",
     "ObjectSpec",
     "ObjectStateLike",
+    "ThingName",
     "angular_distance",
     "available_kitchens",
     "base_tendency",
     "compass",
+    "default_phrases",
     "facing",
     "heading_target",
     "latest_states",
@@ -63,4 +70,5 @@ __all__ = [
     "region",
     "tcp_tendency",
     "wrap_angle",
+    "words_of",
 ]

@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from review_app.errors import DataFileError, UnknownNameError
 from review_app.paths import data_dir
+
+from .names import KitchenNames, load_kitchen_names
 
 __all__ = [
     "Facility",
@@ -104,6 +106,8 @@ class Kitchen:
     floor: tuple[float, float, float, float]
     map_dir: Path
     scene_path: Path
+    #: What the map folder's ``names.toml`` calls its things, per language (see :mod:`.names`).
+    names: KitchenNames = field(default_factory=KitchenNames)
 
     @property
     def reference(self) -> str:
@@ -278,4 +282,5 @@ def load_kitchen(
         floor=floor,  # type: ignore[arg-type]
         map_dir=map_dir,
         scene_path=scene_path,
+        names=load_kitchen_names(map_dir, {*facilities, *marks, *objects}),
     )
