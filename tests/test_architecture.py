@@ -18,7 +18,6 @@ PACKAGE = Path(__file__).resolve().parent.parent / "review_app"
 KNOWN_LARGE: set[str] = {
     "review_app/ask/guard.py",
     "review_app/ask/questions.py",
-    "review_app/episode/mcap.py",
     "review_app/importers/alfred.py",
     "review_app/importers/ros.py",
     "review_app/memory/segment.py",
