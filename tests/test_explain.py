@@ -554,7 +554,7 @@ def test_guard_accepts_names_as_people_say_them() -> None:
 
 
 def test_guard_words_file_errors_name_the_file_and_the_choices(tmp_path: Path) -> None:
-    from review_app.ask.guard import load_guard_words
+    from review_app.ask import load_guard_words
     from review_app.paths import data_dir
 
     text = (data_dir("data") / "fact_guard.toml").read_text()
@@ -579,7 +579,7 @@ def test_guard_words_file_errors_name_the_file_and_the_choices(tmp_path: Path) -
 
 
 def test_stems_join_word_forms() -> None:
-    from review_app.ask.guard import stem
+    from review_app.ask import stem
 
     assert {stem(w) for w in ("detected", "detects", "detecting", "detect")} == {"detect"}
     assert stem("stopped") == stem("stop") and stem("running") == stem("ran") == "run"

@@ -13,10 +13,10 @@ from .facts import FactAnswer as FactAnswer
 from .facts import answer_fact as answer_fact
 from .facts import where_from_memory as where_from_memory
 from .guard import GuardResult as GuardResult
-from .guard import GuardWords as GuardWords
 from .guard import check_rephrasing as check_rephrasing
-from .guard import load_guard_words as load_guard_words
-from .guard import stem as stem
+from .guard_words import GuardWords as GuardWords
+from .guard_words import load_guard_words as load_guard_words
+from .guard_words import stem as stem
 from .llm import Generation as Generation
 from .llm import LlamaRefiner as LlamaRefiner
 from .llm import LLMUnavailableError as LLMUnavailableError
