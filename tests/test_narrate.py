@@ -373,9 +373,9 @@ def test_unknown_language_lists_the_known_ones() -> None:
 @pytest.fixture(autouse=True)
 def _reload_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """Tests edit template files: let the narrator notice at once."""
-    import review_app.narrate.narrator as narrate_module
+    import review_app.narrate.language as language_module
 
-    monkeypatch.setattr(narrate_module, "RELOAD_CHECK_S", 0.0)
+    monkeypatch.setattr(language_module, "RELOAD_CHECK_S", 0.0)
 
 
 def _copy_templates(tmp_path: Path) -> Path:
@@ -420,7 +420,7 @@ def test_missing_template_and_missing_word_are_errors(tmp_path: Path) -> None:
 
 
 def test_unfilled_slot_is_an_error_naming_template_and_slot() -> None:
-    from review_app.narrate.narrator import _PLATFORM_SLOTS, _language
+    from review_app.narrate.language import _PLATFORM_SLOTS, _language
 
     lang = _language("en", None)
     with pytest.raises(TemplateError, match=r"platform/a1\.j2: slot 'count' is not filled"):
@@ -616,7 +616,7 @@ def test_sentences_are_separated_at_every_level_and_language():
     import re
 
     from review_app.memory.segment import segment_episode
-    from review_app.narrate.narrator import Levels, narrate_records
+    from review_app.narrate import Levels, narrate_records
     from review_app.robot.model import load_robot
     from review_app.simulate.run import simulate
     from review_app.world.kitchen import load_kitchen

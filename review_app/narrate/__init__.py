@@ -1,4 +1,5 @@
-"""Verbalization: levels, information fusion of records, templates, narration segments, transcripts."""
+"""Verbalization: levels and queries, fusion of records with the maps, content selection,
+aggregation, templates, narration segments, transcripts."""
 
 from __future__ import annotations
 
@@ -9,18 +10,18 @@ from .fusion import TcpFacts as TcpFacts
 from .fusion import fuse_grasps as fuse_grasps
 from .fusion import fuse_platforms as fuse_platforms
 from .fusion import fuse_tcp as fuse_tcp
-from .narrator import LEVEL_RANGE as LEVEL_RANGE
-from .narrator import PRIMITIVE_TYPES as PRIMITIVE_TYPES
-from .narrator import Highlight as Highlight
-from .narrator import Levels as Levels
-from .narrator import NarrationQuery as NarrationQuery
-from .narrator import Segment as Segment
-from .narrator import TaskRule as TaskRule
-from .narrator import available_languages as available_languages
-from .narrator import format_number as format_number
-from .narrator import load_task_rules as load_task_rules
+from .language import available_languages as available_languages
+from .language import format_number as format_number
+from .levels import LEVEL_RANGE as LEVEL_RANGE
+from .levels import PRIMITIVE_TYPES as PRIMITIVE_TYPES
+from .levels import Highlight as Highlight
+from .levels import Levels as Levels
+from .levels import NarrationQuery as NarrationQuery
+from .levels import Segment as Segment
 from .narrator import narrate_query as narrate_query
 from .narrator import narrate_records as narrate_records
+from .tasks import TaskRule as TaskRule
+from .tasks import load_task_rules as load_task_rules
 from .transcripts import FORMATS as FORMATS
 from .transcripts import LOG_SCHEMA as LOG_SCHEMA
 from .transcripts import MIN_CUE_S as MIN_CUE_S

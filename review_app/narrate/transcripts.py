@@ -21,7 +21,8 @@ import srt
 from mcap.writer import CompressionType, Writer
 
 from review_app.errors import QueryError
-from review_app.narrate.narrator import NarrationQuery, Segment
+
+from .levels import NarrationQuery, Segment
 
 __all__ = [
     "FORMATS",
@@ -234,7 +235,7 @@ def query_transcript(
     if fmt not in FORMATS:
         raise QueryError(f"unknown transcript format {fmt!r}; valid formats: {', '.join(FORMATS)}")
     if segments is None:
-        from review_app.narrate.narrator import narrate_query
+        from .narrator import narrate_query
 
         segments = narrate_query(memory, query, lang=lang, templates_dir=templates_dir, maps_dir=maps_dir)
     return render_transcript(

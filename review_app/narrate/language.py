@@ -1,0 +1,387 @@
+"""One language's templates and words: loading, validating and rendering narration templates.
+
+Sentences come from Jinja2 templates in ``templates/<lang>/`` (one file per
+record type and level), rendered in the shared sandbox of
+:mod:`review_app.templating` (``StrictUndefined``, files only from the
+language's folder, bounded output, loops and time); a template using a slot
+that does not exist, or leaving one unfilled, raises :class:`TemplateError`
+naming the template, the slot and the line. Includes are inlined at load time
+with a line map, so errors name the included file. Each language has a
+``lang.toml`` with its number format, unit plurals, counts, direction words
+and display names, so a new language needs no code. Languages are loaded
+once and reloaded when one of their files changes.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+import tomllib
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import jinja2
+from jinja2 import nodes as jinja_nodes
+
+from review_app.errors import DataFileError, TemplateError, TemplateSandboxError, UnknownNameError
+from review_app.paths import data_dir
+from review_app.templating import TemplateSandbox
+
+__all__ = [
+    "available_languages",
+    "format_number",
+]
+
+_COMMON_SLOTS = frozenset({"semantic", "abstraction", "specificity", "count", "duration_s"})
+_PLATFORM_SLOTS = _COMMON_SLOTS | {
+    "distance_m",
+    "speed_m_s",
+    "rotation_deg",
+    "rotation_speed_deg_s",
+    "turn",
+    "start_x_m",
+    "start_y_m",
+    "start_theta_deg",
+    "stop_x_m",
+    "stop_y_m",
+    "stop_theta_deg",
+    "start_place",
+    "stop_place",
+    "start_near",
+    "stop_near",
+    "start_region",
+    "stop_region",
+    "tendency",
+    "toward",
+    "facing_start",
+    "facing_stop",
+    "facing_start_compass",
+    "facing_stop_compass",
+}
+_TCP_SLOTS = _COMMON_SLOTS | {
+    "hand",
+    "range",
+    "distance_mm",
+    "speed_mm_s",
+    "start_x_mm",
+    "start_y_mm",
+    "start_z_mm",
+    "stop_x_mm",
+    "stop_y_mm",
+    "stop_z_mm",
+    "start_place",
+    "stop_place",
+    "start_near",
+    "stop_near",
+    "tendency",
+    "toward",
+    "holding",
+    "holding_characteristic",
+}
+_GRASP_SLOTS = _COMMON_SLOTS | {
+    "kind",
+    "object",
+    "hand",
+    "characteristic",
+    "object_kind",
+    "has_position",
+    "x_mm",
+    "y_mm",
+    "z_mm",
+    "place",
+    "region",
+}
+_ACTION_SLOTS = _COMMON_SLOTS | {
+    "action",
+    "location_container",
+    "params",
+    "agent",
+    "hand",
+    "object",
+    "location",
+    "target",
+    "from_place",
+    "to_place",
+    "outcome",
+    "characteristic",
+}
+_TASK_SLOTS = _COMMON_SLOTS | {"task", "outcome", "steps"}
+
+_SLOTS_BY_FOLDER = {
+    "platform": _PLATFORM_SLOTS,
+    "endEffector": _TCP_SLOTS,
+    "grasp": _GRASP_SLOTS,
+    "release": _GRASP_SLOTS,
+    "action": _ACTION_SLOTS,
+}
+
+
+def available_languages(templates_dir: Path | None = None) -> list[str]:
+    """Languages that have a ``lang.toml`` under ``templates_dir``."""
+    root = templates_dir or data_dir("templates")
+    return sorted(p.name for p in root.iterdir() if (p / "lang.toml").is_file()) if root.is_dir() else []
+
+
+def format_number(value: float, *, decimal_point: str = ".", thousands_separator: str = ",") -> str:
+    """A number as people write it: about three significant digits, no trailing zeros."""
+    a = abs(value)
+    if a >= 100:
+        if a == math.inf or a != a:
+            return "?"
+        grouped = a >= 1000 and bool(thousands_separator)
+        text = format(value, ",.0f" if grouped else ".0f")
+    else:
+        if a != a:
+            return "?"
+        grouped = False
+        text = format(value, ".1f" if a >= 10 else ".2f").rstrip("0").rstrip(".")
+    if text == "-0":
+        return "0"
+    if decimal_point == "." and (not grouped or thousands_separator == ","):
+        return text
+    return text.replace(",", "\0").replace(".", decimal_point).replace("\0", thousands_separator)
+
+
+class _Language:
+    """One language's templates and words (``templates/<lang>/``)."""
+
+    def __init__(self, root: Path, lang: str) -> None:
+        self.root = root
+        self.lang = lang
+        self.folder = root / lang
+        lang_path = self.folder / "lang.toml"
+        if not lang_path.is_file():
+            raise UnknownNameError("language", lang, available_languages(root))
+        try:
+            doc = tomllib.loads(lang_path.read_text(encoding="utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise DataFileError(f"{lang_path}: not valid TOML ({exc})") from None
+        self.lang_path = lang_path
+        self.decimal_point = str(doc.get("decimal_point", "."))
+        self.thousands_separator = str(doc.get("thousands_separator", ","))
+        self.and_word = str(doc.get("and", "and"))
+        self.units: dict[str, list[str]] = {k: list(v) for k, v in doc.get("units", {}).items()}
+        self.times: dict[str, str] = {str(k): str(v) for k, v in doc.get("times", {}).items()}
+        self.number_words: dict[str, str] = {str(k): str(v) for k, v in doc.get("number_words", {}).items()}
+        self.words: dict[str, str] = {str(k): str(v) for k, v in doc.get("words", {}).items()}
+        self.names: dict[str, Any] = dict(doc.get("names", {}))
+        self._name_cache: dict[tuple[str, str], str] = {}
+        unlisted = doc.get("unlisted_names", {})
+        self.unlisted_prefix = str(unlisted.get("prefix", ""))
+        try:
+            self.unlisted_pattern = re.compile(str(unlisted.get("pattern", "$^")))
+        except re.error as exc:
+            raise DataFileError(
+                f"{lang_path}: [unlisted_names] pattern is not a regular expression ({exc})"
+            ) from None
+        helpers: dict[str, Callable[..., Any]] = dict(
+            num=self.num,
+            qty=self.qty,
+            times=self.count_times,
+            word=self.word,
+            name=self.name,
+            join=self.join,
+            coord=self.coord,
+            words=self.words_of,
+            number_word=self.number_word,
+        )
+        # The shared sandbox (review_app.templating), confined to this language's folder; the
+        # helpers are called without its per-call checks.
+        self.env = TemplateSandbox(
+            self.folder, helpers=helpers, trim_blocks=True, lstrip_blocks=True, auto_reload=False
+        )
+        self._templates: dict[str, jinja2.Template] = {}
+        self._exists: dict[str, bool] = {}
+
+    # -- words and numbers
+    def num(self, value: float) -> str:
+        return format_number(
+            float(value), decimal_point=self.decimal_point, thousands_separator=self.thousands_separator
+        )
+
+    def coord(self, value: float) -> str:
+        return format_number(float(value), decimal_point=self.decimal_point, thousands_separator="")
+
+    def qty(self, value: float, unit: str) -> str:
+        if unit not in self.units:
+            raise TemplateError(
+                f"{self.lang_path}: no unit {unit!r} in [units]; known: {', '.join(sorted(self.units))}"
+            )
+        text = self.num(value)
+        one, other = (self.units[unit] + self.units[unit])[:2]
+        return f"{text} {one if text == '1' else other}"
+
+    def number_word(self, n: int) -> str:
+        return self.number_words.get(str(int(n)), str(int(n)))
+
+    def count_times(self, n: int) -> str:
+        key = str(int(n))
+        if key in self.times:
+            return self.times[key]
+        return self.times.get("other", "{n} times").replace("{n}", self.number_word(int(n)))
+
+    def word(self, key: str) -> str:
+        if key not in self.words:
+            raise TemplateError(f"{self.lang_path}: no word for {key!r} in [words]")
+        return self.words[key]
+
+    def words_of(self, keys: Iterable[str]) -> list[str]:
+        return [self.word(k) for k in keys]
+
+    def name(self, key: str, case: str = "") -> str:
+        hit = self._name_cache.get((key, case))
+        if hit is None:
+            hit = self._name_cache[(key, case)] = self._name(key, case)
+        return hit
+
+    def _name(self, key: str, case: str) -> str:
+        value = self.names.get(key)
+        if value is None:
+            if self.unlisted_prefix and self.unlisted_pattern.fullmatch(key):
+                return self.unlisted_prefix + key
+            return key
+        if isinstance(value, dict):
+            return str(value.get(case) or value.get("nom") or key)
+        return str(value)
+
+    def join(self, items: Iterable[str]) -> str:
+        items = [str(i) for i in items]
+        if len(items) <= 1:
+            return "".join(items)
+        return f"{', '.join(items[:-1])} {self.and_word} {items[-1]}"
+
+    # -- templates
+    def _source(
+        self, rel: str, slots: frozenset[str], depth: int = 0, included_from: tuple[Path, int] | None = None
+    ) -> tuple[str, list[tuple[str, int]]]:
+        """Template ``rel``'s text with its includes inlined, each file checked for unknown slots.
+
+        Returns the text and, for each of its lines, the file and line it comes from.
+        """
+        where = f" (included from {included_from[0]}, line {included_from[1]})" if included_from else ""
+        try:
+            path = self.env.resolve(rel)
+            if not path.is_file():
+                raise TemplateError(f"template {path} is missing (language {self.lang!r}){where}")
+            if depth > 8:
+                raise TemplateError(f"template {path}: includes nest deeper than 8 (an include loop?){where}")
+            path, source = self.env.read(rel)
+        except TemplateSandboxError as exc:
+            if included_from is None:
+                raise TemplateSandboxError(f"template {exc}") from None
+            raise TemplateSandboxError(
+                f"template {included_from[0]}: {exc} (line {included_from[1]})"
+            ) from None
+        file = str(path)
+        ast = self.env.parse_source(source, origin=lambda n: (file, n))
+        unknown = sorted(
+            self.env.undeclared_names(ast, origin=lambda n: (file, n)) - slots - set(self.env.globals)
+        )
+        if unknown:
+            line = min(
+                (n.lineno for n in ast.find_all(jinja_nodes.Name) if n.name == unknown[0]), default=None
+            )
+            raise TemplateError(
+                f"template {path}: unknown slot {unknown[0]!r}; slots of this template: {', '.join(sorted(slots))}"
+                + (f" (line {line})" if line else "")
+            )
+        parts: list[str] = []
+        lines = [(file, 1)]
+        pos = 0
+        line = 1
+        for m in _INCLUDE.finditer(source):
+            literal = source[pos : m.start()]
+            parts.append(literal)
+            for _ in range(literal.count("\n")):
+                line += 1
+                lines.append((file, line))
+            text, origins = self._source(m.group(1), slots, depth + 1, included_from=(path, line))
+            parts.append(text)
+            if not literal.rpartition("\n")[2].strip():  # the include starts its line
+                lines[-1] = origins[0]
+            lines.extend(origins[1:])
+            line += m.group(0).count("\n")
+            pos = m.end()
+        literal = source[pos:]
+        parts.append(literal)
+        for _ in range(literal.count("\n")):
+            line += 1
+            lines.append((file, line))
+        return "".join(parts), lines
+
+    def template(self, rel: str, slots: frozenset[str]) -> jinja2.Template:
+        """Load (once) and validate template ``rel``: every name it uses must be a slot or a helper.
+
+        Includes (``{% include "x.j2" %}`` with a literal name) are inlined at load time; errors
+        name the file and line they come from.
+        """
+        tpl = self._templates.get(rel)
+        if tpl is None:
+            source, lines = self._source(rel, slots)
+            tpl = self.env.compile_source(source, origin=lambda n: lines[min(max(n, 1), len(lines)) - 1])
+            tpl.globals = dict(tpl.globals)  # a plain dict: each render copies it
+            self._templates[rel] = tpl
+        return tpl
+
+    def render(self, rel: str, slots: frozenset[str], values: Mapping[str, Any]) -> str:
+        text = self.env.render_template(self.template(rel, slots), values)
+        text = " ".join(text.split())
+        if _PUNCT_HINT.search(text) is None:
+            return text
+        return _PUNCT.sub(_fix_punct, text)
+
+    def has(self, rel: str) -> bool:
+        """Whether template ``rel`` exists in this language (cached)."""
+        hit = self._exists.get(rel)
+        if hit is None:
+            hit = self._exists[rel] = self.env.is_template(rel)
+        return hit
+
+
+#: A cheap test for the spots _PUNCT tidies (a space or comma before punctuation).
+_PUNCT_HINT = re.compile(r"[ ,][.,;:!?]")
+#: Tidy punctuation left by optional template parts: " ." -> ".", ", ," -> ",", ",." -> ".".
+_PUNCT = re.compile(r"\s*(?:,\s*)+(?=[.;:!?])|\s*,(?:\s*,)+|\s+(?=[.,;:!?])")
+
+
+def _fix_punct(m: re.Match[str]) -> str:
+    text = m.group(0)
+    if "," not in text:
+        return ""
+    nxt = m.string[m.end() : m.end() + 1]
+    return "" if nxt and nxt in ".;:!?" else ","
+
+
+_INCLUDE = re.compile(r"\{%-?\s*include\s+[\"']([^\"']+)[\"']\s*-?%\}")
+
+
+#: Data files edited while the app runs are picked up after at most this long.
+RELOAD_CHECK_S = 1.0
+
+
+def _tree_stamp(*folders: Path) -> float:
+    """Latest modification time of the files under ``folders`` (-1 when none exists)."""
+    stamps = [p.stat().st_mtime for f in folders if f.is_dir() for p in f.rglob("*") if p.is_file()]
+    return max(stamps) if stamps else -1.0
+
+
+_LANG_CACHE: dict[tuple[str, str], tuple[float, float, _Language]] = {}
+
+
+def _language(lang: str, templates_dir: Path | None) -> _Language:
+    """The language's templates, loaded once and reloaded when a file changes."""
+    root = Path(templates_dir) if templates_dir is not None else data_dir("templates")
+    key = (str(root), lang)
+    now = time.monotonic()
+    hit = _LANG_CACHE.get(key)
+    if hit is not None and now - hit[1] < RELOAD_CHECK_S:
+        return hit[2]
+    stamp = _tree_stamp(root / lang) if (root / lang / "lang.toml").is_file() else -1.0
+    if hit is not None and hit[0] == stamp:
+        _LANG_CACHE[key] = (stamp, now, hit[2])
+        return hit[2]
+    language = _Language(root, lang)
+    _LANG_CACHE[key] = (stamp, now, language)
+    return language
