@@ -8,11 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from review_app.domain import load_domain
 from review_app.episode.model import Episode
 from review_app.errors import DataFileError, UnknownNameError
+from review_app.paths import data_dir
 from review_app.robot.model import Robot, load_robot
 from review_app.simulate import (
-    ACTION_PARAMETERS,
+    SIMULATED_ACTIONS,
     ScenarioError,
     available_scenarios,
     generate_day,
@@ -98,7 +100,7 @@ def test_every_plan_step_has_start_before_stop_in_order(name: str) -> None:
         assert step.t_start < step.t_stop, step
         assert ep.t_start <= step.t_start and step.t_stop <= ep.t_stop
         assert step.outcome in ("success", "failure", "aborted")
-        assert len(step.parameters) == len(ACTION_PARAMETERS[step.name])
+        assert len(step.parameters) == len(load_domain().schema(step.name).parameters)
     for a, b in zip(ep.plan, ep.plan[1:], strict=False):
         assert a.t_stop <= b.t_start + 1e-9, (a, b)
 
@@ -423,7 +425,7 @@ def test_generated_day_in_the_second_kitchen() -> None:
     ep = simulate("day", seed=2, hours=0.05, kitchen="loft")
     assert ep.meta.map == "loft" and ep.duration_s >= 0.05 * 3600
     scenario = generate_day(0.05, 2, "loft")
-    assert all(s.action in ACTION_PARAMETERS or s.action == "wait" for s in scenario.steps)
+    assert all(s.action in SIMULATED_ACTIONS or s.action == "wait" for s in scenario.steps)
 
 
 def test_generate_day_rejects_bad_hours() -> None:
@@ -581,15 +583,40 @@ def test_cli_simulate_bad_input_is_one_line(tmp_path: Path, capsys: pytest.Captu
     assert not (tmp_path / "x.mcap").exists()
 
 
-def test_action_table_matches_the_memory_look_up_table() -> None:
-    from review_app.paths import data_dir
-    from review_app.world.kitchen import read_toml
+def test_the_simulator_performs_actions_of_the_one_domain() -> None:
+    from review_app.simulate.run import _Run
 
-    path = data_dir("data") / "action_parameters.toml"
-    if not path.is_file():
-        pytest.skip("no action look-up table yet")
-    table = {name: tuple(v["parameters"]) for name, v in read_toml(path)["actions"].items()}
-    assert table == ACTION_PARAMETERS
+    performed = {n[len("_do_") :].replace("_", "-") for n in dir(_Run) if n.startswith("_do_")} - {"wait"}
+    assert performed == set(SIMULATED_ACTIONS)
+    assert set(SIMULATED_ACTIONS) <= set(load_domain().names)
+
+
+def test_scenario_steps_take_the_fields_of_their_domain_action(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from review_app.simulate import scenario
+
+    doc = {"kitchen": "armar3", "start": "sink", "steps": [{"action": "juggle"}]}
+    with pytest.raises(
+        UnknownNameError, match="unknown action 'juggle'; known actions: close, grasp, move, open"
+    ):
+        scenario.parse_scenario(doc, name="x")
+    doc["steps"] = [{"action": "grasp", "hand": "left", "location": "sink"}]
+    with pytest.raises(ScenarioError, match="^scenario 'x': step 1: missing field 'object'$"):
+        scenario.parse_scenario(doc, name="x")
+    doc["steps"] = [{"action": "move", "to": "sink", "hand": "left"}]
+    with pytest.raises(ScenarioError, match=r"step 1 \(move\): unknown field\(s\) hand; move takes from, to"):
+        scenario.parse_scenario(doc, name="x")
+    # an action the domain file has but the simulator has no motions for
+    domain = tmp_path / "domain.toml"
+    text = (data_dir("data") / "domain.toml").read_text(encoding="utf-8")
+    domain.write_text(text + '\n[actions.juggle]\nparameters = ["agent", "hand"]\n', encoding="utf-8")
+    monkeypatch.setattr(scenario, "load_domain", lambda: load_domain(domain))
+    doc["steps"] = [{"action": "juggle", "hand": "left"}]
+    with pytest.raises(
+        ScenarioError, match=f"step 1: the simulator cannot perform 'juggle' \\({domain} has it\\)"
+    ):
+        scenario.parse_scenario(doc, name="x")
 
 
 def test_simulate_speed_benchmark_smoke() -> None:

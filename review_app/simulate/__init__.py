@@ -12,7 +12,7 @@ from .profiles import SAMPLE_RATE_HZ as SAMPLE_RATE_HZ
 from .run import generate_day as generate_day
 from .run import simulate as simulate
 from .run import simulate_scenario as simulate_scenario
-from .scenario import ACTION_PARAMETERS as ACTION_PARAMETERS
+from .scenario import SIMULATED_ACTIONS as SIMULATED_ACTIONS
 from .scenario import CausalSpec as CausalSpec
 from .scenario import FailureSpec as FailureSpec
 from .scenario import Scenario as Scenario
@@ -23,7 +23,6 @@ from .scenario import load_scenario as load_scenario
 from .scenario import scenario_dir as scenario_dir
 
 __all__ = [
-    "ACTION_PARAMETERS",
     "BASE_HALF_EXTENT_M",
     "BASE_RADIUS_M",
     "BasePlanner",
@@ -31,6 +30,7 @@ __all__ = [
     "FailureSpec",
     "NoPathError",
     "SAMPLE_RATE_HZ",
+    "SIMULATED_ACTIONS",
     "Scenario",
     "ScenarioError",
     "StandPose",

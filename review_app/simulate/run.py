@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from review_app.domain import load_domain
 from review_app.episode import BaseTarget, CausalEvent, Episode, EpisodeMeta, ObjectState, PlanStep
 from review_app.errors import ReviewAppError, UnknownNameError
 from review_app.robot import Robot, UnreachableError, default_robot_path
@@ -65,7 +66,6 @@ from .profiles import (
     _wrap,
 )
 from .scenario import (
-    ACTION_PARAMETERS,
     Scenario,
     ScenarioError,
     StepSpec,
@@ -586,7 +586,7 @@ class _Run:
 
     def _params(self, step: StepSpec, **extra: str) -> tuple[str, ...]:
         values = {"agent": self.agent, **step.fields, **extra}
-        return tuple(values[r] for r in ACTION_PARAMETERS[step.action])
+        return tuple(values[r] for r in load_domain().schema(step.action).parameters)
 
     def _log(self, step: StepSpec, t0: int, outcome: str = "success", **extra: str) -> None:
         self._hold()

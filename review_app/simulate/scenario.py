@@ -48,12 +48,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from review_app.domain import load_domain
 from review_app.errors import DataFileError, UnknownNameError
 from review_app.paths import data_dir
 from review_app.world import read_toml
 
 __all__ = [
-    "ACTION_PARAMETERS",
+    "SIMULATED_ACTIONS",
     "CausalSpec",
     "FailureSpec",
     "Scenario",
@@ -64,20 +65,21 @@ __all__ = [
     "scenario_dir",
 ]
 
-#: Each action's parameter list, in order (the look-up table of the paper's
-#: action records). ``agent`` is the robot; the others come from the step.
-ACTION_PARAMETERS: dict[str, tuple[str, ...]] = {
-    "move": ("agent", "from", "to"),
-    "grasp": ("agent", "hand", "location", "object"),
-    "put-down": ("agent", "hand", "location", "object"),
-    "open": ("agent", "hand", "location"),
-    "close": ("agent", "hand", "location"),
-    "pour": ("agent", "hand", "location", "object", "target"),
-    "stir": ("agent", "hand", "location", "object", "target"),
-    "wipe": ("agent", "hand", "location", "object"),
-    "shift-left": ("agent", "hand", "location", "object"),
-    "shift-right": ("agent", "hand", "location", "object"),
-}
+#: The actions of the domain (``data/domain.toml``) whose motions the simulator can perform.
+#: A step's fields are its action's parameter roles there; the agent is the robot, and a
+#: move starts where the robot stands.
+SIMULATED_ACTIONS = (
+    "move",
+    "grasp",
+    "put-down",
+    "open",
+    "close",
+    "pour",
+    "stir",
+    "wipe",
+    "shift-left",
+    "shift-right",
+)
 _PSEUDO_ACTIONS = ("wait",)
 _FAILURE_KINDS = ("miss", "abort")
 
@@ -203,32 +205,40 @@ def parse_scenario(doc: dict[str, Any], *, name: str, path: Path | None = None) 
     raw_steps = doc.get("steps")
     if not isinstance(raw_steps, list) or not raw_steps:
         raise ScenarioError(f"{where}: needs at least one [[steps]] table")
+    domain = load_domain()
+    robot_roles = set(domain.roles_of_kind("agent"))
     steps = []
     for k, table in enumerate(raw_steps, start=1):
         swhere = f"{where}: step {k}"
         if not isinstance(table, dict):
             raise ScenarioError(f"{swhere}: must be a table")
         action = _str_field(table, "action", swhere)
-        if action not in ACTION_PARAMETERS and action not in _PSEUDO_ACTIONS:
-            raise UnknownNameError("action", action, list(ACTION_PARAMETERS) + list(_PSEUDO_ACTIONS))
+        if action not in domain.actions and action not in _PSEUDO_ACTIONS:
+            raise UnknownNameError("action", action, [*domain.names, *_PSEUDO_ACTIONS])
+        if action not in SIMULATED_ACTIONS and action not in _PSEUDO_ACTIONS:
+            raise ScenarioError(
+                f"{swhere}: the simulator cannot perform {action!r} ({domain.path} has it); "
+                f"it performs {', '.join((*SIMULATED_ACTIONS, *_PSEUDO_ACTIONS))}"
+            )
         if action == "wait":
             duration = _number(table, "duration_s", swhere)
             if duration < 0:
                 raise ScenarioError(f"{swhere}: 'duration_s' must not be negative")
             steps.append(StepSpec(action, {}, duration, int(table.get("group", k))))
             continue
+        roles = domain.schema(action).parameters
         fields = {}
-        for role in ACTION_PARAMETERS[action]:
-            if role == "agent" or (action == "move" and role == "from"):
+        for role in roles:
+            if role in robot_roles or (action == "move" and role == "from"):
                 if role in table:
                     fields[role] = _str_field(table, role, swhere)
                 continue
             fields[role] = _str_field(table, role, swhere)
-        unknown = sorted(set(table) - set(ACTION_PARAMETERS[action]) - {"action", "group"})
+        unknown = sorted(set(table) - set(roles) - {"action", "group"})
         if unknown:
             raise ScenarioError(
                 f"{swhere} ({action}): unknown field(s) {', '.join(unknown)}; "
-                f"{action} takes {', '.join(r for r in ACTION_PARAMETERS[action] if r != 'agent')}"
+                f"{action} takes {', '.join(r for r in roles if r not in robot_roles)}"
             )
         steps.append(StepSpec(action, fields, 0.0, int(table.get("group", k))))
     failures = []
