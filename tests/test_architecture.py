@@ -19,7 +19,6 @@ KNOWN_LARGE: set[str] = {
     "review_app/ask/questions.py",
     "review_app/importers/alfred.py",
     "review_app/importers/ros.py",
-    "review_app/memory/segment.py",
     "review_app/simulate/run.py",
     "review_app/spatial/describer.py",
     "review_app/viewer/app.py",

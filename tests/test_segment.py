@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 from benchmarks.synthetic import EpisodeBuilder, synthetic_day
 from review_app.episode.model import Episode, PlanStep
 from review_app.errors import DataFileError
+from review_app.memory import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
 from review_app.memory.records import EndEffectorRecord, GraspRecord, PlatformRecord
-from review_app.memory.segment import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
 from review_app.robot.model import Robot, load_robot
 from review_app.world.kitchen import Kitchen, load_kitchen
 

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from .actions import ActionTable as ActionTable
+from .actions import load_action_table as load_action_table
+from .grasps import UNKNOWN_OBJECT as UNKNOWN_OBJECT
 from .ingest import IngestReport as IngestReport
 from .ingest import ingest_episode as ingest_episode
 from .ingest import ingest_records as ingest_records
@@ -12,6 +15,7 @@ from .logline import parse_record as parse_record
 from .logline import parse_time as parse_time
 from .logline import read_log as read_log
 from .logline import write_log as write_log
+from .motion import SegmentParams as SegmentParams
 from .records import RECORD_TYPES as RECORD_TYPES
 from .records import ActionRecord as ActionRecord
 from .records import EndEffectorRecord as EndEffectorRecord
@@ -22,10 +26,6 @@ from .records import record_from_dict as record_from_dict
 from .records import record_to_dict as record_to_dict
 from .schema import APPLICATION_ID as APPLICATION_ID
 from .schema import SCHEMA_VERSION as SCHEMA_VERSION
-from .segment import UNKNOWN_OBJECT as UNKNOWN_OBJECT
-from .segment import ActionTable as ActionTable
-from .segment import SegmentParams as SegmentParams
-from .segment import load_action_table as load_action_table
 from .segment import segment_episode as segment_episode
 from .segment import sort_records as sort_records
 from .store import EpisodeInfo as EpisodeInfo

@@ -29,6 +29,7 @@ from typing import TextIO
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 from review_app.errors import DataFileError, UnknownNameError
+from review_app.memory.actions import ActionTable, load_action_table
 from review_app.memory.records import (
     RECORD_TYPES,
     ActionRecord,
@@ -37,7 +38,6 @@ from review_app.memory.records import (
     PlatformRecord,
     Record,
 )
-from review_app.memory.segment import ActionTable, load_action_table
 
 __all__ = ["format_record", "format_time", "parse_record", "parse_time", "read_log", "write_log"]
 

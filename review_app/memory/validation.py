@@ -24,8 +24,9 @@ from review_app.episode.model import OUTCOMES, Episode, EpisodeMeta, PlanStep
 from review_app.errors import EpisodeFileError
 from review_app.robot import joint_report
 
+from .actions import ActionTable, load_action_table
+
 if TYPE_CHECKING:
-    from review_app.memory.segment import ActionTable
     from review_app.robot import Robot
     from review_app.world import Kitchen
 
@@ -188,8 +189,6 @@ def check_episode(
         kitchen: the map it is segmented with (None: no map).
         action_table: the parameter look-up table (default: bundled).
     """
-    from review_app.memory.segment import load_action_table
-
     joints = joint_report(robot, episode.joint_names)
     warnings = joints.warnings()
     forceable = [joints.refusal()] if joints.refusal() else []
