@@ -26,10 +26,6 @@ KNOWN_LARGE: set[str] = {
 }
 KNOWN_REACHES: set[str] = {
     "review_app/cli/commands/ask.py imports review_app.ask.answer (use review_app.ask)",
-    "review_app/cli/commands/episodes.py imports private review_app.memory.store ['_zone']",
-    "review_app/cli/commands/records.py imports private review_app.memory.store ['_zone']",
-    "review_app/cli/commands/where.py imports private review_app.memory.store ['_zone']",
-    "review_app/memory/validation.py imports review_app.episode.model (use review_app.episode)",
 }
 KNOWN_CYCLES: set[str] = set()
 KNOWN_UPWARD: set[str] = set()

@@ -14,6 +14,7 @@ from .mcap import read_episode as read_episode
 from .mcap import read_episode_summary as read_episode_summary
 from .mcap import seconds_to_ns as seconds_to_ns
 from .mcap import write_episode as write_episode
+from .model import OUTCOMES as OUTCOMES
 from .model import BaseTarget as BaseTarget
 from .model import CausalEvent as CausalEvent
 from .model import Episode as Episode
@@ -33,6 +34,7 @@ __all__ = [
     "FORMAT_VERSION",
     "JSON_SCHEMAS",
     "METADATA_NAME",
+    "OUTCOMES",
     "ObjectState",
     "PlanStep",
     "REQUIRED_TOPICS",

@@ -17,6 +17,7 @@ from typing import NamedTuple
 import numpy as np
 
 __all__ = [
+    "OUTCOMES",
     "BaseTarget",
     "CausalEvent",
     "Episode",

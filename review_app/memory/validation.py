@@ -20,7 +20,7 @@ from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 import numpy as np
 
-from review_app.episode.model import OUTCOMES, Episode, EpisodeMeta, PlanStep
+from review_app.episode import OUTCOMES, Episode, EpisodeMeta, PlanStep
 from review_app.errors import EpisodeFileError
 from review_app.robot import joint_report
 
