@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import datetime as dt
+import json
 from dataclasses import dataclass
+from pathlib import Path
+from zoneinfo import ZoneInfo
 
 import pytest
 
+from review_app.cli.program import main
 from review_app.clock import (
     TIME_RANGE_S,
     clock_text,
@@ -16,7 +20,9 @@ from review_app.clock import (
     parse_time_option,
     zone,
 )
+from review_app.episode import EpisodeMeta
 from review_app.errors import DataFileError, QueryError, TimezoneError
+from review_app.memory import GraspRecord, Memory, ingest_records
 
 # 2017-03-29 10:15:00 in Berlin (summer time, +02:00)
 T = dt.datetime(2017, 3, 29, 8, 15, tzinfo=dt.UTC).timestamp()
@@ -89,3 +95,53 @@ def test_clock_text_and_day_bounds() -> None:
     start, stop = day_bounds(dt.date(2017, 3, 26), "Europe/Berlin")  # clocks go forward: 23 hours
     assert stop - start == 23 * 3600
     assert clock_text(start, "Europe/Berlin") == "2017-03-26 00:00:00"
+
+
+# ------------------------------------------------- the one policy, through the command line
+def _two_zone_memory(path: Path) -> None:
+    """A Berlin episode, then a Tokyo one a day later: each holds one grasp at 10:00 local time."""
+    berlin_10 = dt.datetime(2017, 3, 29, 10, tzinfo=ZoneInfo("Europe/Berlin")).timestamp()
+    tokyo_10 = dt.datetime(2017, 3, 30, 10, tzinfo=ZoneInfo("Asia/Tokyo")).timestamp()
+    with Memory.open(path) as memory:
+        for eid, tz, t in (("berlin", "Europe/Berlin", berlin_10), ("tokyo", "Asia/Tokyo", tokyo_10)):
+            meta = EpisodeMeta(eid, "pr2", "armar3", "", "", t, tz, "log")
+            ingest_records(memory, meta, [GraspRecord("grasp", "greencup", t + 1.0, "right")])
+
+
+def _cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    assert main(argv) == 0, capsys.readouterr().err
+    return capsys.readouterr().out
+
+
+def test_every_command_reads_naive_times_on_the_latest_episodes_clock(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = str(tmp_path / "m.sqlite")
+    _two_zone_memory(tmp_path / "m.sqlite")
+    window = ["--from", "2017-03-30T10:00:00", "--to", "2017-03-30T10:00:05"]  # Tokyo's 10:00, not UTC's
+    rows = json.loads(_cli(["records", "--memory", path, *window, "--format", "json"], capsys))
+    assert [r["episode_id"] for r in rows] == ["tokyo"]
+    table = _cli(["records", "--memory", path, "--format", "table"], capsys)
+    assert "2017-03-29 10:00:01.000" in table and "2017-03-30 10:00:01.000" in table  # each in its own zone
+    answer = json.loads(
+        _cli(
+            [
+                "ask",
+                "--memory",
+                path,
+                "--at",
+                "2017-03-30T12:00:00",
+                "--format",
+                "json",
+                "What did you do today?",
+            ],
+            capsys,
+        )
+    )
+    assert "asked at 2017-03-30 12:00:00 Asia/Tokyo" in answer["notes"]
+    # 12:00 in Tokyo is 05:00 in Berlin, before the first episode (12:00 UTC would be after it)
+    before = _cli(["where", "--memory", path, "--at", "2017-03-29T12:00:00", "greencup"], capsys)
+    assert (
+        before.strip()
+        == "I have no memory before 2017-03-29 10:00:01 Europe/Berlin, when my first episode (berlin) begins."
+    )

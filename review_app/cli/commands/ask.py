@@ -49,8 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from review_app.ask import ask, resolve_model
-    from review_app.ask.answer import memory_timezone
-    from review_app.cli.commands.records import parse_time
+    from review_app.clock import memory_zone, parse_time_option
     from review_app.memory import Memory
     from review_app.voice import question_from_args, speak_from_args
 
@@ -62,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         )
     resolve_model(args.llm)  # a bad --llm fails before any work, whatever the question
     memory = Memory.open(args.memory, create=False)
-    at = parse_time(args.at, memory_timezone(memory), "--at")
+    at = parse_time_option(args.at, memory_zone(memory.episodes()), "--at")
     heard = question_from_args(args)
     question = heard.text if heard is not None else args.question
     answer = ask(memory, question, role=args.role, at=at, llm=args.llm)

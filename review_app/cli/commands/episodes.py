@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import datetime as dt
 import json
 import sys
 from pathlib import Path
 
-from review_app.memory.store import _zone
+from review_app.clock import local_time
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -63,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         f"{'episode':{width}s}  {'start':25s} {'duration':>9s} {'records':>8s}  timezone, robot, map, scene: task"
     )
     for i in infos:
-        start = dt.datetime.fromtimestamp(i.t_start, _zone(i.timezone)).isoformat(timespec="seconds")
+        start = local_time(i.t_start, i.timezone).isoformat(timespec="seconds")
         counts = ", ".join(f"{n} {t}" for t, n in sorted(i.record_counts.items()))
         print(
             f"{i.episode_id:{width}s}  {start:25s} {i.duration_s:8.1f}s {i.n_records:8d}  "

@@ -46,7 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from review_app.cli.commands.records import parse_time
+    from review_app.clock import memory_zone, parse_time_option
     from review_app.memory import Memory
     from review_app.narrate import Levels, NarrationQuery, query_transcript
 
@@ -60,14 +60,13 @@ def run(args: argparse.Namespace) -> int:
     if args.memory is not None and not Path(args.memory).is_file():
         raise QueryError(f"memory file not found: {args.memory}")
     with Memory.open(args.memory, create=False) as memory:
-        zones = memory.timezones()
-        tz = zones[0] if len(zones) == 1 else "UTC"
+        tz = memory_zone(memory.episodes())
         query = NarrationQuery(
             levels=levels,
             episode_id=args.episode,
             day=day,
-            t_from=parse_time(args.t_from, tz, "--from"),
-            t_to=parse_time(args.t_to, tz, "--to"),
+            t_from=parse_time_option(args.t_from, tz, "--from"),
+            t_to=parse_time_option(args.t_to, tz, "--to"),
             objects=tuple(args.objects),
         )
         data = query_transcript(

@@ -5,13 +5,12 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import json
-import math
 import sys
 from pathlib import Path
 
+from review_app.clock import clock_text, memory_zone, parse_time_option
 from review_app.errors import QueryError
 from review_app.memory import RECORD_TYPES, Record
-from review_app.memory.store import _zone
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -20,8 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="print the memory records of a day, a time window, an episode, objects or types",
         description="Query the episodic memory. Every filter narrows the result; records that intersect the "
         "window count. --object keeps the records that involve the object and the moves that lead to and "
-        "away from it. Times T are epoch seconds or ISO date-times (naive ones are in the memory's timezone, "
-        "UTC when its episodes use several).",
+        "away from it. Times T are epoch seconds or ISO date-times (naive ones are in the memory's timezone: "
+        "that of its latest episode).",
     )
     p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
     p.add_argument("--day", default=None, help="a date YYYY-MM-DD, in each episode's own timezone")
@@ -48,51 +47,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-#: The epoch seconds a time option accepts: the days every timezone can show (0001-01-02 to 9999-12-31 UTC).
-TIME_RANGE_S = (
-    dt.datetime(1, 1, 2, tzinfo=dt.UTC).timestamp(),
-    dt.datetime(9999, 12, 31, tzinfo=dt.UTC).timestamp(),
-)
-
-
-def parse_time(text: str | None, tz: str, what: str) -> float | None:
-    """Epoch seconds or an ISO date-time (naive: in ``tz``); the one parser of every time option.
-
-    Raises:
-        QueryError: ``text`` is neither, or is not a finite time in :data:`TIME_RANGE_S`
-            (``nan``, ``inf``, ``1e20``); the message names the option ``what`` and what is valid.
-    """
-    if text is None:
-        return None
-    lo, hi = TIME_RANGE_S
-    valid = (
-        f"give epoch seconds from {lo:.0f} (0001-01-02T00:00Z) to {hi:.0f} (9999-12-31T00:00Z) "
-        "or an ISO date-time (2017-03-28T23:24:48)"
-    )
-    try:
-        value = float(text)
-    except ValueError:
-        try:
-            when = dt.datetime.fromisoformat(text)
-        except ValueError:
-            raise QueryError(
-                f"{what} {text!r} is neither epoch seconds nor an ISO date-time: {valid}"
-            ) from None
-        if when.tzinfo is None:
-            when = when.replace(tzinfo=_zone(tz))
-        try:
-            value = when.timestamp()
-        except (OverflowError, ValueError):  # a date at the very edge of the calendar
-            value = float("inf")
-    if math.isnan(value):
-        raise QueryError(f"{what} {text!r} is not a number: {valid}")
-    if math.isinf(value):
-        raise QueryError(f"{what} {text!r} is infinite: {valid}")
-    if not lo <= value <= hi:
-        raise QueryError(f"{what} {text!r} is out of range: {valid}")
-    return value
-
-
 def _summary(r: Record) -> str:
     d = vars(r) if r.type != "grasp" and r.type != "release" else {}
     if r.type == "action":
@@ -110,8 +64,7 @@ def run(args: argparse.Namespace) -> int:
     from review_app.memory import Memory, format_record, record_to_dict
 
     with Memory.open(args.memory, create=False) as memory:
-        zones = memory.timezones()
-        tz = zones[0] if len(zones) == 1 else "UTC"
+        tz = memory_zone(memory.episodes())
         day = None
         if args.day is not None:
             try:
@@ -120,8 +73,8 @@ def run(args: argparse.Namespace) -> int:
                 raise QueryError(f"--day {args.day!r} is not a date YYYY-MM-DD") from None
         records = memory.query(
             day=day,
-            t_from=parse_time(args.t_from, tz, "--from"),
-            t_to=parse_time(args.t_to, tz, "--to"),
+            t_from=parse_time_option(args.t_from, tz, "--from"),
+            t_to=parse_time_option(args.t_to, tz, "--to"),
             episode_id=args.episode,
             objects=args.objects,
             types=args.types,
@@ -135,8 +88,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"{'id':>7s} {'type':11s} {'start':23s} {'duration':>9s}  what")
         for r in records:
-            start = dt.datetime.fromtimestamp(r.t_start, _zone(zone_of.get(r.episode_id, "UTC")))
-            shown = start.strftime("%Y-%m-%d %H:%M:%S.") + f"{start.microsecond // 1000:03d}"
+            shown = clock_text(r.t_start, zone_of.get(r.episode_id, "UTC"), milliseconds=True)
             print(f"{r.id:7d} {r.type:11s} {shown:23s} {r.t_stop - r.t_start:8.2f}s  {_summary(r)}")
     if not records:
         print("no records match these filters", file=sys.stderr)

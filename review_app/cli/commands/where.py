@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import datetime as dt
 import json
 from pathlib import Path
 from typing import Any
@@ -46,13 +45,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from review_app.cli.commands.records import parse_time
+    from review_app.clock import memory_zone, parse_time_option
     from review_app.memory import Memory
     from review_app.spatial import where
 
     with Memory.open(args.memory, create=False) as memory:
-        zones = memory.timezones()
-        at = parse_time(args.at, zones[0] if len(zones) == 1 else "UTC", "--at")
+        at = parse_time_option(args.at, memory_zone(memory.episodes()), "--at")
         before = _before_memory(memory, at, args.episode)
         if before is not None:
             if args.json:
@@ -90,7 +88,7 @@ def _before_memory(memory: Any, at: float | None, episode_id: str | None) -> str
     Raises:
         QueryError: the memory holds no episodes at all.
     """
-    from review_app.memory.store import _zone
+    from review_app.clock import clock_text
 
     episodes = memory.episodes()
     if not episodes:
@@ -107,8 +105,7 @@ def _before_memory(memory: Any, at: float | None, episode_id: str | None) -> str
     first = min(episodes, key=lambda e: e.t_start)
     if at >= first.t_start:
         return None
-    when = dt.datetime.fromtimestamp(first.t_start, _zone(first.timezone))
-    shown = f"{when:%Y-%m-%d %H:%M:%S} {first.timezone}"
+    shown = f"{clock_text(first.t_start, first.timezone)} {first.timezone}"
     if episode_id is not None:
         return f"I have no memory of episode {episode_id} before {shown}, when it begins."
     return f"I have no memory before {shown}, when my first episode ({first.episode_id}) begins."
