@@ -1,9 +1,9 @@
-"""An independent listener for spatial descriptions, used to test review_app.spatial.describer.
+"""An independent listener for spatial descriptions, used to test review_app.spatial.
 
 It knows the world as a listener does (the kitchen's boxes, where each object
 stands, what things are called) and reads only what a description says: each
 RDT node's reference noun, direction and frame, and which node describes what.
-It never uses review_app.spatial.describer's geometry or the entity names in the chain:
+It never uses review_app.spatial's geometry or the entity names in the chain:
 its relations are its own, simpler, crisper ones. It scores every entity and
 picks the best; a description works when that pick is the described object.
 """
@@ -16,7 +16,7 @@ import tomllib
 from dataclasses import dataclass
 
 from review_app.paths import data_dir
-from review_app.spatial.describer import default_listener_pose
+from review_app.spatial import default_listener_pose
 from review_app.world.kitchen import Kitchen
 
 __all__ = ["Listener", "ListenerEntity", "Resolution"]

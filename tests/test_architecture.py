@@ -20,7 +20,6 @@ KNOWN_LARGE: set[str] = {
     "review_app/importers/alfred.py",
     "review_app/importers/ros.py",
     "review_app/simulate/run.py",
-    "review_app/spatial/describer.py",
     "review_app/viewer/app.py",
     "review_app/voice/speech.py",
 }

@@ -11,10 +11,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from spatial_resolver import Listener
 
+from review_app import spatial
 from review_app.episode.model import ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
-from review_app.spatial import describer as spatial
-from review_app.spatial.describer import describe_location, environment_model, relations, where
+from review_app.paths import data_dir
+from review_app.spatial import describe_location, environment_model, relations, where
 from review_app.world.kitchen import Kitchen, available_kitchens, load_kitchen
 
 KITCHENS = available_kitchens()
@@ -355,7 +356,7 @@ def test_robot_viewpoint_without_a_pose_is_refused():
 
 
 def test_templates_are_data_and_a_missing_direction_is_named(tmp_path):
-    good = (spatial.data_dir("templates") / "en" / "spatial.toml").read_text()
+    good = (data_dir("templates") / "en" / "spatial.toml").read_text()
     custom = tmp_path / "spatial.toml"
     custom.write_text(good.replace('on = "on {{ ref }}"', 'on = "on top of {{ ref }}"'))
     k = load_kitchen("armar3")

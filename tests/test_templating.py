@@ -14,13 +14,13 @@ from pathlib import Path
 import pytest
 from narration_examples import EXAMPLE2_TEXT, T0, example1, example2
 
+from review_app import spatial
 from review_app.episode.model import EpisodeMeta, ObjectState
 from review_app.errors import ReviewAppError, TemplateError, TemplateSandboxError
 from review_app.memory import Memory, ingest_records
 from review_app.memory.records import ActionRecord, Record
 from review_app.narrate import Levels, narrate_records
 from review_app.paths import data_dir
-from review_app.spatial import describer as spatial
 from review_app.templating import SandboxLimits, TemplateSandbox
 from review_app.world.kitchen import Kitchen, load_kitchen
 

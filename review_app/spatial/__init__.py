@@ -1,23 +1,30 @@
-"""Where things are: reference-direction-target descriptions of an object's place."""
+"""Where things are: reference-direction-target descriptions of an object's place.
+
+The steps, one module each: the environment model (:mod:`.environment`), the
+spatial relations (:mod:`.relations`), the choice of references and directions
+(:mod:`.selection`), surface realization through one language's templates
+(:mod:`.templates`, :mod:`.realization`), and the public describe API
+(:mod:`.describer`: a location from object states, or from the memory).
+"""
 
 from __future__ import annotations
 
-from .describer import DIRECTIONS as DIRECTIONS
-from .describer import Description as Description
-from .describer import Entity as Entity
-from .describer import Environment as Environment
-from .describer import RDTNode as RDTNode
-from .describer import Relation as Relation
-from .describer import SpatialTemplates as SpatialTemplates
-from .describer import Viewpoint as Viewpoint
-from .describer import default_listener_pose as default_listener_pose
 from .describer import describe_location as describe_location
-from .describer import environment_model as environment_model
-from .describer import load_spatial_templates as load_spatial_templates
 from .describer import objects_at as objects_at
-from .describer import realize as realize
-from .describer import relations as relations
 from .describer import where as where
+from .environment import Entity as Entity
+from .environment import Environment as Environment
+from .environment import default_listener_pose as default_listener_pose
+from .environment import environment_model as environment_model
+from .realization import realize as realize
+from .relations import Relation as Relation
+from .relations import relations as relations
+from .selection import Description as Description
+from .selection import RDTNode as RDTNode
+from .templates import DIRECTIONS as DIRECTIONS
+from .templates import SpatialTemplates as SpatialTemplates
+from .templates import Viewpoint as Viewpoint
+from .templates import load_spatial_templates as load_spatial_templates
 
 __all__ = [
     "DIRECTIONS",
