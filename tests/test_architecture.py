@@ -18,7 +18,6 @@ PACKAGE = Path(__file__).resolve().parent.parent / "review_app"
 KNOWN_LARGE: set[str] = {
     "review_app/ask/questions.py",
     "review_app/importers/alfred.py",
-    "review_app/importers/ros.py",
     "review_app/simulate/run.py",
     "review_app/viewer/app.py",
     "review_app/voice/speech.py",

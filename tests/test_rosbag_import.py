@@ -13,8 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from review_app.errors import DataFileError, EpisodeFileError
+from review_app.importers import ImportResult
 from review_app.importers.ros import (
-    ImportResult,
     detect_format,
     import_rosbag,
     load_topic_config,
@@ -659,7 +659,9 @@ def test_no_base_pose_is_held_at_origin_with_a_warning(robot, tmp_path):
 @given(st.lists(st.floats(0.0, 5.0, allow_nan=False), min_size=2, max_size=40))
 def test_clock_is_strictly_increasing_whatever_the_stamps(stamps):
     """Any stamps (repeated, unordered) give a strictly increasing sample clock."""
-    from review_app.importers.ros import TopicConfig, _Collected, _joint_clock
+    from review_app.importers.ros import TopicConfig
+    from review_app.importers.ros.decode import _Collected
+    from review_app.importers.ros.series import _joint_clock
 
     col = _Collected()
     ns = [int(T0 * 1e9) + int(s * 1e9) for s in stamps]

@@ -8,10 +8,10 @@ from .alfred import AlfredConfig as AlfredConfig
 from .alfred import import_alfred as import_alfred
 from .alfred import load_alfred_config as load_alfred_config
 from .alfred import read_traj_data as read_traj_data
+from .report import ImportReport as ImportReport
+from .report import ImportResult as ImportResult
 from .ros import BASE_SOURCES as BASE_SOURCES
 from .ros import GripperSignal as GripperSignal
-from .ros import ImportReport as ImportReport
-from .ros import ImportResult as ImportResult
 from .ros import TopicConfig as TopicConfig
 from .ros import default_topic_config_path as default_topic_config_path
 from .ros import detect_format as detect_format

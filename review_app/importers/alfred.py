@@ -34,7 +34,7 @@ import numpy as np
 
 from review_app.episode import Episode, EpisodeMeta, ObjectState, PlanStep
 from review_app.errors import DataFileError, EpisodeFileError
-from review_app.importers.ros import ImportReport, ImportResult
+from review_app.importers.report import ImportReport, ImportResult
 from review_app.paths import data_dir
 from review_app.robot import Robot, load_robot
 from review_app.world import read_toml

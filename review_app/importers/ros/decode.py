@@ -1,0 +1,212 @@
+"""Decoding a log's messages into the series an import needs (:class:`_Collected`).
+
+Message types are registered from the definitions stored in the log, so
+custom types (``pr2_msgs/PressureState``) and old ones (``tf/tfMessage``,
+``roslib/Header``) decode; a type the log does not define falls back to the
+standard ROS type of that name (:class:`_Types`).
+"""
+
+from __future__ import annotations
+
+from collections import Counter, defaultdict
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .bags import _Conn, _Source
+from .topics import TopicConfig, _frame
+
+__all__: list[str] = []
+
+
+class _Types:
+    """Type stores built from the definitions the log carries, lazily per type."""
+
+    def __init__(self) -> None:
+        from rosbags.typesys import Stores, get_typestore
+
+        self._stores = {
+            "ros1": get_typestore(Stores.EMPTY),
+            "cdr": get_typestore(Stores.EMPTY),
+        }
+        self._stock = {"ros1": Stores.ROS1_NOETIC, "cdr": Stores.LATEST}
+        self._stock_stores: dict[str, Any] = {}
+        self._ready: dict[tuple[str, str], str] = {}  # (encoding, type) -> "" ok / error text
+        self.from_log: set[str] = set()
+        self.from_stock: set[str] = set()
+
+    def ensure(self, conn: _Conn) -> str:
+        """Make ``conn``'s type decodable; return "" or why it cannot be."""
+        key = (conn.encoding, conn.msgtype)
+        if key in self._ready:
+            return self._ready[key]
+        from rosbags.typesys import get_types_from_idl, get_types_from_msg, get_typestore
+
+        if conn.encoding not in self._stores:
+            err = f"message encoding {conn.encoding!r} is not ROS (ros1 or cdr)"
+            self._ready[key] = err
+            return err
+        store = self._stores[conn.encoding]
+        if conn.encoding not in self._stock_stores:
+            self._stock_stores[conn.encoding] = get_typestore(self._stock[conn.encoding])
+        stock = self._stock_stores[conn.encoding]
+        typs: dict[str, Any] = {}
+        err = ""
+        try:
+            if conn.defformat == "msg" and conn.msgdef.strip():
+                typs.update(get_types_from_msg(conn.msgdef, conn.msgtype))
+                self.from_log.add(conn.msgtype)
+            elif conn.defformat == "idl" and conn.msgdef.strip():
+                sep = "=" * 80 + "\n"
+                parts = conn.msgdef.split(sep)[1:] if conn.msgdef.startswith(sep + "IDL: ") else [conn.msgdef]
+                for part in parts:
+                    typs.update(
+                        get_types_from_idl(part.split("\n", 1)[1] if part.startswith("IDL: ") else part)
+                    )
+                self.from_log.add(conn.msgtype)
+        except Exception as exc:  # the typesys parser raises its own error types
+            err = f"its stored definition of {conn.msgtype} does not parse ({exc})"
+        if not typs:
+            if conn.msgtype in stock.fielddefs:
+                self.from_stock.add(conn.msgtype)
+            elif not err:
+                err = f"the log stores no definition of {conn.msgtype} and it is not a standard ROS type"
+        if err and conn.msgtype not in stock.fielddefs:
+            self._ready[key] = err
+            return err
+        # Types the definition refers to but does not define (std_msgs/Header when an
+        # old bag defines only roslib/Header) come from the standard store.
+        if not typs and conn.msgtype in stock.fielddefs:
+            typs[conn.msgtype] = stock.fielddefs[conn.msgtype]
+        todo = [ref for fields in list(typs.values()) for ref in _type_refs(fields)]
+        while todo:
+            ref = todo.pop()
+            if ref in typs or ref in store.fielddefs or ref not in stock.fielddefs:
+                continue
+            typs[ref] = stock.fielddefs[ref]
+            todo.extend(_type_refs(typs[ref]))
+        new = {k: v for k, v in typs.items() if k not in store.fielddefs}
+        try:
+            store.register(new)
+            store.get_msgdef(conn.msgtype)
+        except Exception as exc:  # conflicting or incomplete definitions
+            err = f"cannot register {conn.msgtype} ({exc})"
+        self._ready[key] = err
+        return err
+
+    def decoder(self, conn: _Conn) -> Callable[[bytes], Any]:
+        store = self._stores[conn.encoding]
+        if conn.encoding == "ros1":
+            return lambda raw: store.deserialize_ros1(raw, conn.msgtype)
+        return lambda raw: store.deserialize_cdr(raw, conn.msgtype)
+
+
+def _type_refs(node: Any) -> list[str]:
+    """Message type names (``pkg/msg/Name``) a type's field definitions refer to."""
+    if isinstance(node, str):
+        return [node] if "/msg/" in node else []
+    if isinstance(node, tuple | list):
+        return [ref for item in node for ref in _type_refs(item)]
+    return []
+
+
+def _stamp_ns(msg: Any) -> int:
+    header = getattr(msg, "header", None)
+    stamp = getattr(header, "stamp", None)
+    if stamp is None:
+        return 0
+    sec = getattr(stamp, "sec", getattr(stamp, "secs", 0))
+    nsec = getattr(stamp, "nanosec", getattr(stamp, "nsecs", 0))
+    return int(sec) * 1_000_000_000 + int(nsec)
+
+
+@dataclass
+class _Collected:
+    js_groups: dict[tuple[str, ...], tuple[list[int], list[np.ndarray]]] = field(default_factory=dict)
+    js_receive_order: list[int] = field(default_factory=list)
+    js_zero_stamps: int = 0
+    js_bad_length: int = 0
+    tf_edges: dict[tuple[str, str], list[tuple[float, ...]]] = field(
+        default_factory=lambda: defaultdict(list)
+    )
+    tf_static: set[tuple[str, str]] = field(default_factory=set)
+    odom: list[tuple[float, ...]] = field(default_factory=list)
+    odom_frames: Counter[str] = field(default_factory=Counter)
+    pressure: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    decode_errors: Counter[str] = field(default_factory=Counter)
+    undecodable: dict[str, str] = field(default_factory=dict)
+    #: Types the log does not define, decoded with the standard ROS definitions.
+    stock_types: set[str] = field(default_factory=set)
+    messages: int = 0
+
+
+def _collect(source: _Source, config: TopicConfig, *, progress: bool) -> _Collected:
+    out = _Collected()
+    types = _Types()
+    decoders: dict[int, Callable[[bytes], Any] | None] = {}
+    pressure_topics = {g.pressure_topic: g.hand for g in config.grippers if g.pressure_topic}
+    wanted = config.wanted_topics
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=source.expected_count(wanted), unit="msg", desc="import", leave=False)
+    for conn, t_ns, raw in source.messages(wanted):
+        out.messages += 1
+        if bar is not None:
+            bar.update()
+        dec = decoders.get(conn.key, False)
+        if dec is False:
+            err = types.ensure(conn)
+            if err:
+                out.undecodable[conn.topic] = err
+                dec = None
+            else:
+                dec = types.decoder(conn)
+            decoders[conn.key] = dec
+        if dec is None:
+            continue
+        try:
+            msg = dec(raw)  # type: ignore[operator]
+        except Exception:  # a message cut short or of another layout than declared
+            out.decode_errors[conn.topic] += 1
+            continue
+        topic = conn.topic
+        if topic == config.joint_state_topic:
+            names = tuple(msg.name)
+            pos = np.asarray(msg.position, dtype=float)
+            if len(pos) != len(names):
+                out.js_bad_length += 1
+                continue
+            stamp = _stamp_ns(msg)
+            if stamp == 0:
+                out.js_zero_stamps += 1
+                stamp = t_ns
+            group = out.js_groups.setdefault(names, ([], []))
+            group[0].append(stamp)
+            group[1].append(pos)
+            out.js_receive_order.append(stamp)
+        elif topic in config.tf_topics:
+            for tr in getattr(msg, "transforms", ()):
+                edge = (_frame(tr.header.frame_id), _frame(tr.child_frame_id))
+                stamp = _stamp_ns(tr) or t_ns
+                tl, rot = tr.transform.translation, tr.transform.rotation
+                out.tf_edges[edge].append((stamp * 1e-9, tl.x, tl.y, tl.z, rot.x, rot.y, rot.z, rot.w))
+                if topic.endswith("tf_static"):
+                    out.tf_static.add(edge)
+        elif topic == config.odometry_topic:
+            pose = msg.pose.pose
+            stamp = _stamp_ns(msg) or t_ns
+            p, o = pose.position, pose.orientation
+            out.odom.append((stamp * 1e-9, p.x, p.y, p.z, o.x, o.y, o.z, o.w))
+            out.odom_frames[_frame(msg.header.frame_id)] += 1
+        elif topic in pressure_topics:
+            values = [float(v) for name in ("l_finger_tip", "r_finger_tip") for v in getattr(msg, name, ())]
+            if values:
+                out.pressure[pressure_topics[topic]].append(max(values))
+    if bar is not None:
+        bar.close()
+    out.stock_types = set(types.from_stock)
+    return out
