@@ -12,15 +12,14 @@ next, a hand's reach and grasp is a grasp at the facility).
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from review_app.domain import load_domain
 from review_app.memory import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
-from review_app.paths import data_dir
 from review_app.world import Kitchen, ObjectMap, nearest_facility
 
 from .fusion import (
@@ -252,30 +251,11 @@ def _primitive_items(
     return items
 
 
-_DOMAIN_CACHE: dict[str, dict[str, tuple[str, ...]]] = {}
-
-
-def _domain_roles() -> dict[str, tuple[str, ...]]:
-    """Parameter meanings by action from ``data/action_parameters.toml`` (for records that lack them)."""
-    path = data_dir("data") / "action_parameters.toml"
-    if str(path) not in _DOMAIN_CACHE:
-        roles: dict[str, tuple[str, ...]] = {}
-        if path.is_file():
-            try:
-                doc = tomllib.loads(path.read_text(encoding="utf-8"))
-                for name, table in doc.get("actions", {}).items():
-                    roles[name] = tuple(str(p) for p in table.get("parameters", ()))
-            except (tomllib.TOMLDecodeError, UnicodeDecodeError, AttributeError):
-                roles = {}
-        _DOMAIN_CACHE[str(path)] = roles
-    return _DOMAIN_CACHE[str(path)]
-
-
 def _action_steps(actions: Sequence[ActionRecord]) -> list[_Step]:
-    domain = _domain_roles()
+    domain = load_domain()  # parameter meanings for records that lack them
     steps = []
     for a in actions:
-        roles = a.parameter_roles or domain.get(a.name, ())
+        roles = a.parameter_roles or (domain.actions[a.name].parameters if a.name in domain.actions else ())
         params = {r: v for r, v in zip(roles, a.parameters, strict=False)}
         steps.append(_Step(a.name, params, a.t_start, a.t_stop, [a.id], a.outcome, has_base=a.name == "move"))
     return steps

@@ -26,6 +26,7 @@ import jinja2
 from jinja2 import nodes as jinja_nodes
 
 from review_app.errors import DataFileError, TemplateError, TemplateSandboxError, UnknownNameError
+from review_app.number_words import load_number_words
 from review_app.paths import data_dir
 from review_app.templating import TemplateSandbox
 
@@ -164,7 +165,7 @@ class _Language:
         self.and_word = str(doc.get("and", "and"))
         self.units: dict[str, list[str]] = {k: list(v) for k, v in doc.get("units", {}).items()}
         self.times: dict[str, str] = {str(k): str(v) for k, v in doc.get("times", {}).items()}
-        self.number_words: dict[str, str] = {str(k): str(v) for k, v in doc.get("number_words", {}).items()}
+        self.numbers = load_number_words(lang, root)
         self.words: dict[str, str] = {str(k): str(v) for k, v in doc.get("words", {}).items()}
         self.names: dict[str, Any] = dict(doc.get("names", {}))
         self._name_cache: dict[tuple[str, str], str] = {}
@@ -214,7 +215,7 @@ class _Language:
         return f"{text} {one if text == '1' else other}"
 
     def number_word(self, n: int) -> str:
-        return self.number_words.get(str(int(n)), str(int(n)))
+        return self.numbers.count_word(int(n))
 
     def count_times(self, n: int) -> str:
         key = str(int(n))
