@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .day import generate_day as generate_day
 from .planner import BASE_HALF_EXTENT_M as BASE_HALF_EXTENT_M
 from .planner import BASE_RADIUS_M as BASE_RADIUS_M
 from .planner import BasePlanner as BasePlanner
@@ -9,7 +10,6 @@ from .planner import NoPathError as NoPathError
 from .planner import StandPose as StandPose
 from .planner import base_corners as base_corners
 from .profiles import SAMPLE_RATE_HZ as SAMPLE_RATE_HZ
-from .run import generate_day as generate_day
 from .run import simulate as simulate
 from .run import simulate_scenario as simulate_scenario
 from .scenario import SIMULATED_ACTIONS as SIMULATED_ACTIONS
