@@ -584,9 +584,9 @@ def test_cli_simulate_bad_input_is_one_line(tmp_path: Path, capsys: pytest.Captu
 
 
 def test_the_simulator_performs_actions_of_the_one_domain() -> None:
-    from review_app.simulate.run import _Run
+    from review_app.simulate.actions import _ACTIONS
 
-    performed = {n[len("_do_") :].replace("_", "-") for n in dir(_Run) if n.startswith("_do_")} - {"wait"}
+    performed = set(_ACTIONS) - {"wait"}
     assert performed == set(SIMULATED_ACTIONS)
     assert set(SIMULATED_ACTIONS) <= set(load_domain().names)
 
