@@ -526,7 +526,7 @@ def test_guard_catches_changed_numbers_and_comparisons() -> None:
 
 def test_guard_accepts_names_as_people_say_them() -> None:
     """'red cup' for redcup, 'the cup' for it (the lexicon's kind), a synonym for a verb."""
-    from review_app.ask.questions import Lexicon
+    from review_app.ask import Lexicon
 
     plan = [
         PlanStep("grasp", ("pr2", "right", "stove", "redcup"), 0.0, 2.0),

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from review_app.ask.questions import (
+from review_app.ask import (
     ROLES,
     Lexicon,
     evaluate,
@@ -230,7 +230,7 @@ def test_parse_finds_order_outcome_anchor_and_hand() -> None:
 
 
 def test_trained_classifier_is_cached_and_a_broken_cache_retrains(tmp_path: Path, monkeypatch) -> None:
-    from review_app.ask.questions import _trained
+    from review_app.ask.classifiers import _trained
 
     small = tmp_path / "roles.toml"
     lines = [

@@ -276,7 +276,7 @@ def test_spoken_test_questions_use_the_ask_features_labels() -> None:
 def test_paper_questions_and_paraphrases_are_heard_as_the_typed_question(tmp_path: Path) -> None:
     """espeak-ng speaks each test question; the words heard must mean the same as the typed ones."""
     try:
-        from review_app.ask.questions import event_classifier
+        from review_app.ask import event_classifier
     except ImportError:  # pragma: no cover - before the ask feature exists
         event_classifier = None  # type: ignore[assignment]
     classifier = event_classifier() if event_classifier is not None else None

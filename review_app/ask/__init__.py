@@ -5,6 +5,13 @@ from __future__ import annotations
 from .answer import Answer as Answer
 from .answer import ask as ask
 from .answer import memory_lexicon as memory_lexicon
+from .classifiers import Evaluation as Evaluation
+from .classifiers import TextClassifier as TextClassifier
+from .classifiers import evaluate as evaluate
+from .classifiers import event_classifier as event_classifier
+from .classifiers import kind_of_label as kind_of_label
+from .classifiers import load_examples as load_examples
+from .classifiers import role_classifier as role_classifier
 from .explanation import Cause as Cause
 from .explanation import Provenance as Provenance
 from .explanation import RawExplanation as RawExplanation
@@ -41,23 +48,16 @@ from .prompt import template_answer as template_answer
 from .prompt import tidy as tidy
 from .questions import ROLES as ROLES
 from .questions import Anchor as Anchor
-from .questions import Evaluation as Evaluation
 from .questions import LevelChoice as LevelChoice
 from .questions import Lexicon as Lexicon
 from .questions import ParsedQuestion as ParsedQuestion
-from .questions import TextClassifier as TextClassifier
-from .questions import TimeWindow as TimeWindow
-from .questions import evaluate as evaluate
-from .questions import event_classifier as event_classifier
-from .questions import kind_of_label as kind_of_label
-from .questions import load_examples as load_examples
 from .questions import narration_levels as narration_levels
 from .questions import parse_question as parse_question
-from .questions import resolve_time as resolve_time
-from .questions import role_classifier as role_classifier
 from .semantic_memory import EventDescription as EventDescription
 from .semantic_memory import SemanticMemory as SemanticMemory
 from .semantic_memory import load_semantic_memory as load_semantic_memory
+from .time_expressions import TimeWindow as TimeWindow
+from .time_expressions import resolve_time as resolve_time
 
 __all__ = [
     "ActionSchema",

@@ -17,11 +17,12 @@ from zoneinfo import ZoneInfo
 
 from review_app.errors import QueryError, ReviewAppError
 
+from .classifiers import load_examples
 from .explanation import Provenance, RawExplanation, explain_event
 from .facts import answer_fact, where_from_memory
 from .plan import Domain, explain_step, load_domain, steps_from_records
 from .prompt import Refiner, refine, template_answer
-from .questions import Lexicon, ParsedQuestion, load_examples, narration_levels, parse_question
+from .questions import Lexicon, ParsedQuestion, narration_levels, parse_question
 from .semantic_memory import SemanticMemory, load_semantic_memory
 
 __all__ = ["Answer", "ask", "memory_lexicon"]

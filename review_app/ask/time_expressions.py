@@ -1,0 +1,198 @@
+"""Time expressions in questions ("yesterday before noon", "two days ago at 11:24", "this morning").
+
+They are resolved against the time of asking, in the memory's time zone; the
+window never reaches past the time of asking.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from datetime import datetime, timedelta
+from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
+
+from review_app.errors import UnknownNameError
+
+__all__ = ["TimeWindow", "resolve_time"]
+
+
+_NUMBER_WORDS = {
+    "one": 1,
+    "a": 1,
+    "an": 1,
+    "two": 2,
+    "three": 3,
+    "four": 4,
+    "five": 5,
+    "six": 6,
+    "seven": 7,
+    "eight": 8,
+    "nine": 9,
+    "ten": 10,
+    "eleven": 11,
+    "twelve": 12,
+}
+_WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
+_MONTH_NAMES = (
+    "january", "february", "march", "april", "may", "june",
+    "july", "august", "september", "october", "november", "december",
+)  # fmt: skip
+_MONTHS = "|".join(n for name in _MONTH_NAMES for n in (name, name[:3])) + "|sept"
+
+
+def _month(word: str) -> int:
+    return next(i + 1 for i, name in enumerate(_MONTH_NAMES) if name.startswith(word[:3]))
+
+
+_NUM = r"(\d+|" + "|".join(_NUMBER_WORDS) + r")"
+#: Parts of the day, local hours [from, to).
+_PARTS = {"morning": (6, 12), "afternoon": (12, 18), "evening": (18, 24), "night": (0, 6)}
+
+
+@dataclass(frozen=True)
+class TimeWindow:
+    """A resolved time expression: [t_from, t_to) epoch seconds, and its words."""
+
+    t_from: float
+    t_to: float
+    #: What the expression said, as resolved ("yesterday before noon (2026-12-12 00:00-12:00)").
+    label: str
+    #: A clock time the question named ("at 11:24"), else None.
+    point: float | None = None
+
+
+def _number(word: str) -> int:
+    return int(word) if word.isdigit() else _NUMBER_WORDS[word]
+
+
+def _zone(tz: str) -> ZoneInfo:
+    try:
+        return ZoneInfo(tz)
+    except (ZoneInfoNotFoundError, ValueError) as exc:
+        raise UnknownNameError("timezone", tz, ("UTC", "Europe/Berlin", "America/New_York")) from exc
+
+
+def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
+    """Resolve the time expression in ``text`` relative to ``at`` (epoch s), or None.
+
+    Understands days (today, yesterday, the day before yesterday, N days ago,
+    on <weekday>, on YYYY-MM-DD), parts of days (this morning, in the afternoon,
+    last night, before/after noon), clock times (at 11:24, at 9 am), spans back
+    from now (in the last N hours/minutes, this week) and "since <expr>". The
+    window never reaches past ``at``: the robot only knows its past.
+    """
+    s = " " + re.sub(r"[^\w:\-/ ]+", " ", text.lower()) + " "
+    zone = _zone(tz)
+    now = datetime.fromtimestamp(at, zone)
+    today = now.replace(hour=0, minute=0, second=0, microsecond=0)
+    words: list[str] = []
+
+    # Spans back from now.
+    m = re.search(rf" (?:in|during|over) the (?:last|past) (?:{_NUM} )?(minute|hour|day|week)s? ", s)
+    if m:
+        n = _number(m.group(1)) if m.group(1) else 1
+        unit = {"minute": 60.0, "hour": 3600.0, "day": 86400.0, "week": 7 * 86400.0}[m.group(2)]
+        return TimeWindow(at - n * unit, at, m.group(0).strip())
+    if re.search(r" this week ", s):
+        start = today - timedelta(days=today.weekday())
+        return TimeWindow(start.timestamp(), at, "this week")
+
+    since = " since " in s
+    # The day.
+    day: datetime | None = None
+    if m := re.search(r" (\d{4})-(\d{2})-(\d{2}) ", s):
+        day = today.replace(year=int(m.group(1)), month=int(m.group(2)), day=int(m.group(3)))
+        words.append(m.group(0).strip())
+    elif m := re.search(
+        rf" ({_MONTHS}) (\d{{1,2}})(?:st|nd|rd|th)? | (\d{{1,2}})(?:st|nd|rd|th)? (?:of )?({_MONTHS}) ", s
+    ):
+        month = _month(m.group(1) or m.group(4))
+        dom = int(m.group(2) or m.group(3))
+        year = today.year if (month, dom) <= (today.month, today.day) else today.year - 1
+        try:
+            day = today.replace(year=year, month=month, day=dom)
+        except ValueError:
+            day = None
+        else:
+            words.append(m.group(0).strip())
+    elif " day before yesterday " in s:
+        day = today - timedelta(days=2)
+        words.append("the day before yesterday")
+    elif m := re.search(rf" {_NUM} days? ago ", s):
+        day = today - timedelta(days=_number(m.group(1)))
+        words.append(m.group(0).strip())
+    elif " yesterday " in s or " last night " in s:
+        day = today - timedelta(days=1)
+        words.append("yesterday" if " yesterday " in s else "last night")
+    elif m := re.search(r" (?:on |last )?(" + "|".join(_WEEKDAYS) + ") ", s):
+        back = (today.weekday() - _WEEKDAYS.index(m.group(1))) % 7
+        day = today - timedelta(days=back or (7 if " last " in m.group(0) else 0))
+        words.append(m.group(1))
+    elif re.search(r" (today|this (morning|afternoon|evening)|tonight|now) ", s):
+        day = today
+        words.append("today")
+
+    # A clock time.
+    point: datetime | None = None
+    m = re.search(r" at (\d{1,2}):(\d{2})(?: ?(am|pm))? ", s) or re.search(r" at (\d{1,2}) ?(am|pm) ", s)
+    if m:
+        hour = int(m.group(1))
+        minute = int(m.group(2)) if m.lastindex and m.lastindex >= 2 and m.group(2).isdigit() else 0
+        ampm = m.group(m.lastindex) if m.lastindex and m.group(m.lastindex) in ("am", "pm") else None
+        if ampm == "pm" and hour < 12:
+            hour += 12
+        if ampm == "am" and hour == 12:
+            hour = 0
+        if hour < 24 and minute < 60:
+            base = day or today
+            point = base.replace(hour=hour, minute=minute)
+            if day is None and point > now:  # "at 11:24" later than now: yesterday's
+                point -= timedelta(days=1)
+            words.append(m.group(0).strip())
+    if m := re.search(r" at noon ", s):
+        point = (day or today).replace(hour=12)
+        words.append("at noon")
+
+    # A part of the day.
+    part: tuple[int, int] | None = None
+    if " before noon " in s or " before lunch " in s:
+        part = (0, 12)
+        words.append("before noon")
+    elif " after noon " in s or " after lunch " in s:
+        part = (12, 24)
+        words.append("after noon")
+    elif " last night " in s:
+        part = (18, 30)  # into the next morning
+        words.append("night")
+    elif " tonight " in s:
+        part = (18, 24)
+        words.append("tonight")
+    else:
+        for name, hours in _PARTS.items():
+            if f" {name} " in s:
+                part = hours
+                words.append(name)
+                break
+
+    if point is not None:
+        width = timedelta(minutes=1) if ":" in " ".join(words) else timedelta(hours=1)
+        t0 = point.timestamp()
+        label = " ".join(words) + f" ({point:%Y-%m-%d %H:%M} {tz})"
+        return TimeWindow(t0, min((point + width).timestamp(), at), label, point=t0)
+    if day is None and part is None:
+        return None
+    base = day or today
+    if part is not None:
+        start, stop = base + timedelta(hours=part[0]), base + timedelta(hours=part[1])
+        if day is None and start > now:  # "in the evening" asked in the morning: yesterday's
+            start, stop = start - timedelta(days=1), stop - timedelta(days=1)
+    else:
+        start, stop = base, base + timedelta(days=1)
+    if since:
+        stop = now
+    t_from, t_to = start.timestamp(), min(stop.timestamp(), at)
+    label = ("since " if since else "") + " ".join(words)
+    end = datetime.fromtimestamp(t_to, zone)
+    shown_end = "24:00" if end.date() > start.date() and end.hour == 0 and end.minute == 0 else f"{end:%H:%M}"
+    label += f" ({start:%Y-%m-%d %H:%M}-{shown_end} {tz})"
+    return TimeWindow(t_from, t_to, label)
