@@ -42,6 +42,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from review_app.errors import ReviewAppError
+from review_app.number_words import load_number_words
 from review_app.paths import data_dir
 
 __all__ = [
@@ -456,27 +457,14 @@ def speak(
 
 # --------------------------------------------------------------------------- questions
 
-_NUMBER_WORDS = (
-    "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen "
-    "fifteen sixteen seventeen eighteen nineteen"
-).split()
-_TENS = "twenty thirty forty fifty sixty seventy eighty ninety".split()
-
-
-def _number_words(n: int) -> list[str]:
-    if n < 20:
-        return [_NUMBER_WORDS[n]]
-    if n < 100:
-        tens, ones = divmod(n, 10)
-        return [_TENS[tens - 2]] + ([_NUMBER_WORDS[ones]] if ones else [])
-    if n < 1000:
-        hundreds, rest = divmod(n, 100)
-        return [_NUMBER_WORDS[hundreds], "hundred"] + (_number_words(rest) if rest else [])
-    return [w for d in str(n) for w in _number_words(int(d))]
-
 
 def normalize_words(text: str) -> list[str]:
-    """Lower-case words of ``text`` as a recogniser would write them (numbers spelled out)."""
+    """Lower-case words of ``text`` as a recogniser would write them (numbers spelled out).
+
+    Numbers are said with the English number words of ``templates/en/lang.toml`` (the
+    recogniser's language): up to 999 as words, longer ones digit by digit.
+    """
+    numbers = load_number_words("en")
     text = text.lower().replace("’", "'")
     text = re.sub(r"(\d+):(\d+)", r"\1 \2", text)
     words: list[str] = []
@@ -485,7 +473,7 @@ def normalize_words(text: str) -> list[str]:
         if not token:
             continue
         for piece in re.findall(r"[a-z']+|\d+", token):
-            words.extend(_number_words(int(piece)) if piece.isdigit() else [piece])
+            words.extend(numbers.spoken_words(int(piece)) if piece.isdigit() else [piece])
     return words
 
 
@@ -681,8 +669,7 @@ def _slot_values() -> dict[str, tuple[tuple[str, ...], ...]]:
                 if words:
                     objects.add(tuple(words))
         for place in kitchen.facilities:
-            spaced = re.sub(r"(table|setting|board|washer)(\d*)$", r" \1 \2", place.lower())
-            for phrase in (place, re.sub(r"\d+", "", place), spaced, re.sub(r"\d+", "", spaced)):
+            for phrase in kitchen.names.spoken(place, "en"):  # its id, the kitchen's names, its words
                 words = _in_vocabulary(normalize_words(phrase), cmudict.__contains__)
                 if words:
                     places.add(tuple(words))
