@@ -16,7 +16,6 @@ PACKAGE = Path(__file__).resolve().parent.parent / "review_app"
 
 #: Today's violations, left from the flat layout (issue 13). Fix one, remove its entry; never add one.
 KNOWN_LARGE: set[str] = {
-    "review_app/simulate/run.py",
     "review_app/viewer/app.py",
     "review_app/voice/speech.py",
 }
