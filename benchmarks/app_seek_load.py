@@ -53,7 +53,7 @@ def cache_root() -> Path:
 def day_file(hours: float, *, seed: int = 1) -> Path:
     """A generated day of ``hours`` as an episode file, simulated once and cached.
 
-    The cache key hashes the simulator and the day scenario, so a changed
+    The cache key hashes the simulator's modules and the day scenario, so a changed
     generator makes a new file instead of reusing a stale one.
     """
     from review_app import simulate as simulate_module
@@ -61,7 +61,8 @@ def day_file(hours: float, *, seed: int = 1) -> Path:
     from review_app.simulate import scenario_dir, simulate
 
     digest = hashlib.sha256()
-    digest.update(Path(simulate_module.__file__).read_bytes())
+    for source in sorted(Path(simulate_module.__file__).parent.glob("*.py")):  # the whole package
+        digest.update(source.read_bytes())
     digest.update((scenario_dir() / "day.toml").read_bytes())
     path = cache_root() / f"day-{hours:g}h-seed{seed}-{digest.hexdigest()[:16]}.mcap"
     if not path.is_file():
