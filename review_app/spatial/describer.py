@@ -38,14 +38,14 @@ stand").
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Protocol
 
 from review_app.episode import ObjectState
 from review_app.errors import QueryError, UnknownNameError
-from review_app.world import Kitchen, load_kitchen
+from review_app.world import Kitchen, ObjectMap, latest_states, load_kitchen
 
-from .environment import Environment, _latest_states, environment_model
+from .environment import Environment, ObjectsAtT, _by_name, environment_model
 from .realization import _capitalize, realize
 from .relations import _view
 from .selection import (
@@ -69,7 +69,7 @@ __all__ = [
 
 def describe_location(
     kitchen: Kitchen,
-    object_states_at_t: Mapping[str, ObjectState] | Iterable[ObjectState],
+    object_states_at_t: ObjectsAtT,
     target: str,
     *,
     viewpoint: Viewpoint = "listener",
@@ -82,7 +82,8 @@ def describe_location(
 
     Args:
         kitchen: the scene (facilities and object shapes).
-        object_states_at_t: every object at the time asked (by name, or a list).
+        object_states_at_t: every object at the time asked: by name (states, or the
+            instances of :meth:`review_app.world.ObjectMap.at`), or a list of states.
         target: the object's name.
         viewpoint: whose left and right: the listener's or the robot's.
         robot_pose: (x, y, theta) of the robot's base; needed for ``viewpoint="robot"``.
@@ -97,7 +98,7 @@ def describe_location(
         QueryError: a robot viewpoint without a robot pose, or a bad viewpoint.
     """
     tpl = templates or load_spatial_templates()
-    states = _latest_states(object_states_at_t)
+    states = _by_name(object_states_at_t)
     if target not in states:
         raise UnknownNameError("object", target, sorted(states))
     env = environment_model(kitchen, states, templates=tpl)
@@ -179,8 +180,7 @@ def objects_at(
     memory: _ObjectMemory, t: float | None, episode_id: str | None = None
 ) -> dict[str, ObjectState]:
     """The latest state of every object at time ``t`` (epoch s; None: the latest known)."""
-    states = memory.object_states(t_to=t, episode_id=episode_id)
-    return _latest_states(states)
+    return latest_states(memory.object_states(t_to=t, episode_id=episode_id))
 
 
 def _episode_field(episode: Any, key: str) -> Any:
@@ -246,17 +246,8 @@ def where(
     kitchen = kitchen or _kitchen_of(memory, episode_id, at)
     if object_name not in known and object_name not in kitchen.objects:
         raise UnknownNameError("object", object_name, sorted(known | set(kitchen.objects)))
-    states = objects_at(memory, at, episode_id)
-    for name, spec in kitchen.objects.items():
-        if name not in states:
-            states[name] = ObjectState(
-                t=float("-inf"),
-                name=name,
-                position=spec.position,
-                facility=spec.facility,
-                characteristic=spec.characteristic,
-                kind=spec.kind,
-            )
+    seen = memory.object_states(t_to=at, episode_id=episode_id)
+    states = ObjectMap(kitchen, seen).at(math.inf if at is None else at)
     if object_name not in states:
         first = memory.object_states(name=object_name, episode_id=episode_id)
         when = f"; it is first seen at t={first[0].t:.3f}" if first else ""

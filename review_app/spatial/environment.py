@@ -18,7 +18,7 @@ import numpy as np
 
 from review_app.episode import ObjectState
 from review_app.errors import DataFileError, UnknownNameError
-from review_app.world import Kitchen
+from review_app.world import Kitchen, ObjectInstance, latest_states
 
 from .templates import SpatialTemplates, load_spatial_templates
 
@@ -126,19 +126,20 @@ def _rectangle(cx: float, cy: float, dx: float, dy: float) -> np.ndarray:
     return np.array([[cx - hx, cy - hy], [cx + hx, cy - hy], [cx + hx, cy + hy], [cx - hx, cy + hy]])
 
 
-def _latest_states(states: Mapping[str, ObjectState] | Iterable[ObjectState]) -> dict[str, ObjectState]:
-    if isinstance(states, Mapping):
-        return dict(states)
-    latest: dict[str, ObjectState] = {}
-    for s in states:
-        if s.name not in latest or s.t >= latest[s.name].t:
-            latest[s.name] = s
-    return latest
+#: The objects at one time: by name (states or the dynamic objects map's instances), or a list of
+#: states of which each name's latest counts.
+ObjectsAtT = Mapping[str, ObjectState | ObjectInstance] | Iterable[ObjectState]
+
+
+def _by_name(objects: ObjectsAtT) -> dict[str, ObjectState | ObjectInstance]:
+    if isinstance(objects, Mapping):
+        return dict(objects)
+    return dict(latest_states(objects))
 
 
 def environment_model(
     kitchen: Kitchen,
-    object_states: Mapping[str, ObjectState] | Iterable[ObjectState],
+    object_states: ObjectsAtT,
     *,
     templates: SpatialTemplates | None = None,
 ) -> Environment:
@@ -173,7 +174,7 @@ def environment_model(
         )
     facility_names = set(kitchen.facilities)
     size_by_kind = {o.kind: o.size for o in kitchen.objects.values()}
-    for s in _latest_states(object_states).values():
+    for s in _by_name(object_states).values():
         if s.name in facility_names:
             raise DataFileError(
                 f"object state {s.name!r} has the name of a facility of kitchen {kitchen.name!r}"
