@@ -219,7 +219,7 @@ def test_choosing_a_segment_seeks_and_highlights(browser, app):
         lambda: abs(float(_field(page, "time (s)").input_value() or "nan") - expected) < 0.02,
         "the page's timeline at the segment's start",
     )
-    assert session.hl_base.visible, "a base move is drawn bold"
+    assert session.scene.hl_base.visible, "a base move is drawn bold"
     _robot_shot(page, "04_segment_2_highlighted")
     page.get_by_role("button", name="next segment ▶").click()
     _wait_for(lambda: session.chosen == 2, "the next segment chosen")
@@ -231,7 +231,7 @@ def test_export_downloads_the_same_bytes_as_the_cli(browser, app, memory_path):
     page, session = _open(browser, app)
     for fmt in ("txt", "srt"):
         _choose(page, "format", fmt)
-        _wait_for(lambda fmt=fmt: session.format_dropdown.value == fmt, f"format {fmt}")
+        _wait_for(lambda fmt=fmt: session.panels.format_dropdown.value == fmt, f"format {fmt}")
         with page.expect_download() as info:
             page.get_by_role("button", name="Download transcript").click()
         downloaded = Path(info.value.path()).read_bytes()
@@ -340,7 +340,7 @@ def test_the_speak_toggle_sends_the_segment_as_audio_to_the_page(browser, app):
     _set_number(page, "semantic E", 2)
     _wait_for(lambda: session.narrated_query is not None and session.narrated_query[3][0] == 2, "E=2")
     page.get_by_text("speak", exact=True).first.click()
-    _wait_for(lambda: session.speak_checkbox.value, "speak on")
+    _wait_for(lambda: session.panels.speak_checkbox.value, "speak on")
     _choose(page, "segment", session._segment_options[1])
     _wait_for(lambda: session.segments[1].text in session.spoken, "the segment spoken")
     audio = page.locator("audio").first

@@ -20,7 +20,7 @@ from benchmarks.app_browser import free_port
 from benchmarks.app_clients import HeadlessClient
 from review_app.cli.commands.demo import demo_episode_path
 from review_app.cli.commands.serve import load_review, serve
-from review_app.viewer.app import Session
+from review_app.viewer import Session
 
 
 @pytest.fixture(scope="module")
@@ -131,7 +131,7 @@ def test_a_burst_of_seeks_draws_only_the_newest_and_steps_add_up(app):
         _wait_for(lambda: len(session.seek_latencies_s) == answered + 43, "every request answered")
         assert session.frames_drawn - drawn == 1, "one frame for the whole burst"
         assert session.t == pytest.approx(targets[-1] + 0.3)
-        assert session.time_slider.value == pytest.approx(round(targets[-1] + 0.3 - r.t_start, 2))
+        assert session.panels.time_slider.value == pytest.approx(round(targets[-1] + 0.3 - r.t_start, 2))
     finally:
         _close_all(app, [client])
 
@@ -148,6 +148,26 @@ def test_segment_under_playhead_is_the_last_segment_spanning_it(app):
                 if seg.t_start <= session.t <= max(seg.t_stop, seg.t_start + 0.05):
                     expected = k
             assert session.segment_under_playhead() == expected
+    finally:
+        _close_all(app, [client])
+
+
+def test_a_question_that_picks_levels_moves_the_three_sliders_and_narrates_once(app):
+    client, session = _open(app)
+    try:
+        assert session.query()[3] == (3, 2, 2), "the default levels"
+        before = session.narrations
+        session.ask("describe in coordinates exactly what you did")
+        lv = session.last_answer.levels
+        assert session.last_answer.kind == "narrate"
+        assert (lv.semantic, lv.abstraction, lv.specificity) == (2, 1, 3), "all three sliders move"
+        assert session.query()[3] == (2, 1, 3)
+        assert session.narrated_query[3] == (2, 1, 3), "the narration shown is of the new levels"
+        assert session.panels.narration_status.content.startswith("E=2 A=1 S=3")
+        assert session.narrations - before == 1, "one narration for the question, not one per slider"
+        session.panels.e_slider.value = 1  # the reviewer's own slider move still re-narrates
+        assert session.narrations - before == 2
+        assert session.narrated_query[3] == (1, 1, 3)
     finally:
         _close_all(app, [client])
 

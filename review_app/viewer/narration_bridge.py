@@ -11,6 +11,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from review_app.memory import ActionRecord, EndEffectorRecord, GraspRecord, MemoryReader, PlatformRecord
+
 __all__ = ["NarrationSource", "narration_query", "narration_source", "provenance_highlight"]
 
 LevelsTuple = tuple[int, int, int]
@@ -24,10 +26,10 @@ class NarrationSource:
     narrate: Callable[[float, float, tuple[str, ...], LevelsTuple], list]
     #: (segments, fmt, t_from, t_to, objects, levels) -> transcript bytes
     transcript: Callable[[list, str, float, float, tuple[str, ...], LevelsTuple], bytes]
-    #: (question, llm) -> explain.Answer, or None when the ask feature is unavailable
-    ask: Callable[[str, str], Any] | None = None
-    #: answer -> narrate.Highlight of what its provenance rests on
-    answer_highlight: Callable[[Any], Any] | None = None
+    #: (question, llm) -> ask.Answer
+    ask: Callable[[str, str], Any]
+    #: answer -> narrate.Highlight of what its provenance rests on, or None
+    answer_highlight: Callable[[Any], Any]
 
 
 def narration_query(
@@ -41,11 +43,9 @@ def narration_query(
     )
 
 
-def narration_source(memory: Any, episode_id: str, kitchen: Any = None) -> NarrationSource:
-    """Bind the narrator (and, when available, the ask feature) to ``memory``."""
+def narration_source(memory: MemoryReader, episode_id: str) -> NarrationSource:
+    """Bind the narrator and the ask feature to ``memory`` (the narrator loads the episode's own maps from it)."""
     from review_app.narrate import narrate_query, query_transcript
-
-    del kitchen  # the narrator loads the episode's own maps from the memory
 
     def narrate(t_from: float, t_to: float, objects: tuple[str, ...], levels: LevelsTuple) -> list:
         return narrate_query(memory, narration_query(episode_id, t_from, t_to, objects, levels))
@@ -67,7 +67,7 @@ def narration_source(memory: Any, episode_id: str, kitchen: Any = None) -> Narra
     )
 
 
-def provenance_highlight(memory: Any, answer: Any):
+def provenance_highlight(memory: MemoryReader, answer: Any):
     """What to light up for an answer: the records and events its provenance names.
 
     Platform records give the base span, end-effector records the hand and TCP
@@ -87,15 +87,15 @@ def provenance_highlight(memory: Any, answer: Any):
                 record = memory.record(item.id)
             except Exception:  # a record from another memory: nothing to draw
                 continue
-            if record.type == "platform":
+            if isinstance(record, PlatformRecord):
                 base += [record.t_start, record.t_stop]
-            elif record.type == "endEffector":
+            elif isinstance(record, EndEffectorRecord):
                 tcp += [record.t_start, record.t_stop]
                 hand = hand or record.hand
-            elif record.type in ("grasp", "release"):
+            elif isinstance(record, GraspRecord):
                 objects.append(record.object)
                 hand = hand or record.hand or None
-            elif record.type == "action":
+            elif isinstance(record, ActionRecord):
                 base += [record.t_start, record.t_stop]
                 obj = record.parameter("object")
                 if obj:

@@ -117,7 +117,6 @@ class RobotDrawing:
     ) -> None:
         self.root = root
         self._base = scene.add_frame(root, show_axes=False)
-        self._joint_ids = joint_ids
         self._frames = [scene.add_frame(f"{root}/j{j}", show_axes=False) for j in joint_ids]
         parent_of = {j: f"{root}/j{j}" for j in joint_ids}
         for mesh in robot_meshes(robot).meshes:

@@ -170,7 +170,7 @@ def serve(inputs: ReviewInputs, *, host: str, port: int):
     return start_app(
         Replay(inputs.episode, inputs.robot),
         inputs.kitchen,
-        narration=narration_source(inputs.memory, inputs.episode_id, inputs.kitchen),
+        narration=narration_source(inputs.memory, inputs.episode_id),
         title=inputs.title,
         timezone=inputs.timezone,
         host=host,

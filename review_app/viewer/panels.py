@@ -1,0 +1,202 @@
+"""A tab's GUI panels (timeline, query, narration, plots, export, ask) and what they show.
+
+:func:`build_panels` adds the controls and returns their handles; the session wires
+them to what they do. The texts and the plot data are plain functions of the replay.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from datetime import datetime
+from typing import Any
+from zoneinfo import ZoneInfo
+
+import numpy as np
+import viser
+import viser.uplot
+
+from review_app.viewer.markup import md
+from review_app.viewer.replay import Replay
+
+__all__ = [
+    "ASK_STYLES",
+    "EPISODE_STATE_FORMATS",
+    "PLAY_SPEEDS",
+    "AskPanel",
+    "Panels",
+    "build_panels",
+]
+
+PLAY_SPEEDS = ("0.25x", "0.5x", "1x", "2x", "4x", "8x")
+EPISODE_STATE_FORMATS = ("txt", "md", "json", "srt", "vtt")
+#: Answer styles of the ask box: template facts, or rephrased by the bundled local LLM.
+ASK_STYLES = ("as the facts say", "rephrased by the local LLM")
+ALL_OBJECTS = "(all objects)"
+NO_SEGMENTS = "(no segments)"
+
+
+@dataclass(frozen=True)
+class AskPanel:
+    """The ask box: a question, the answer style, the button, speak-the-answer, the answer."""
+
+    question: viser.GuiTextHandle
+    style: viser.GuiDropdownHandle[Any]
+    button: viser.GuiButtonHandle
+    speak: viser.GuiCheckboxHandle
+    answer: viser.GuiMarkdownHandle
+
+
+@dataclass(frozen=True)
+class Panels:
+    """The handles of one tab's controls."""
+
+    # Timeline
+    time_slider: viser.GuiSliderHandle[float]
+    clock: viser.GuiMarkdownHandle
+    play_button: viser.GuiButtonHandle
+    step_buttons: viser.GuiButtonGroupHandle
+    speed_dropdown: viser.GuiDropdownHandle[Any]
+    loop_checkbox: viser.GuiCheckboxHandle
+    events_md: viser.GuiMarkdownHandle
+    # Query
+    range_slider: viser.GuiMultiSliderHandle[float]
+    object_dropdown: viser.GuiDropdownHandle[Any]
+    e_slider: viser.GuiSliderHandle[int]
+    a_slider: viser.GuiSliderHandle[int]
+    s_slider: viser.GuiSliderHandle[int]
+    # Narration
+    narration_status: viser.GuiMarkdownHandle
+    segment_dropdown: viser.GuiDropdownHandle[Any]
+    segment_steps: viser.GuiButtonGroupHandle
+    speak_checkbox: viser.GuiCheckboxHandle
+    narration_md: viser.GuiMarkdownHandle
+    audio: viser.GuiHtmlHandle
+    # Plots, export
+    plot: viser.GuiUplotHandle
+    format_dropdown: viser.GuiDropdownHandle[Any]
+    export_button: viser.GuiButtonHandle
+    ask: AskPanel
+
+
+def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
+    """Add a tab's controls to ``gui``, in the order the page shows them."""
+    r = replay
+    duration = r.t_stop - r.t_start
+    gui.add_markdown(f"**{md(title)}**")
+    with gui.add_folder("Timeline"):
+        marks = tuple((round(m.t - r.t_start, 2), m.label) for m in r.timeline_marks()[:40])
+        time_slider = gui.add_slider(
+            "time (s)", min=0.0, max=round(duration, 2), step=0.01, initial_value=0.0, marks=marks or None
+        )
+        clock = gui.add_markdown("")
+        play_button = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
+        step_buttons = gui.add_button_group("step", ("◀ step back", "step forward ▶"))
+        speed_dropdown = gui.add_dropdown("speed", PLAY_SPEEDS, initial_value="1x")
+        loop_checkbox = gui.add_checkbox("loop", False)
+        events_md = gui.add_markdown(events_markdown(r))
+    with gui.add_folder("Query"):
+        range_slider = gui.add_multi_slider(
+            "from / to (s)",
+            min=0.0,
+            max=round(duration, 2),
+            step=0.1,
+            initial_value=(0.0, round(duration, 2)),
+        )
+        object_dropdown = gui.add_dropdown(
+            "object", (ALL_OBJECTS, *r.object_names), initial_value=ALL_OBJECTS
+        )
+        e_slider = gui.add_slider("semantic E", min=1, max=3, step=1, initial_value=3)
+        a_slider = gui.add_slider("abstraction A", min=1, max=3, step=1, initial_value=2)
+        s_slider = gui.add_slider("specificity S", min=1, max=3, step=1, initial_value=2)
+    with gui.add_folder("Narration"):
+        narration_status = gui.add_markdown("")
+        segment_dropdown = gui.add_dropdown("segment", (NO_SEGMENTS,), initial_value=NO_SEGMENTS)
+        segment_steps = gui.add_button_group("go to", ("◀ previous segment", "next segment ▶"))
+        speak_checkbox = gui.add_checkbox(
+            "speak",
+            False,
+            hint="read each segment aloud as the playhead reaches it (audio plays in this page)",
+        )
+        narration_md = gui.add_markdown("")
+        audio = gui.add_html("")
+    with gui.add_folder("Plots", expand_by_default=False):
+        plot = gui.add_uplot(
+            speed_plot_data(r, r.t_start),
+            series=(
+                viser.uplot.Series(label="t (s)"),
+                viser.uplot.Series(label="base m/s", stroke="#3050e0", width=1.5, spanGaps=True),
+                *(
+                    viser.uplot.Series(label=f"TCP {h} m/s", stroke=c, width=1.5, spanGaps=True)
+                    for h, c in zip(r.tcp_paths, ("#e03030", "#20a040"), strict=False)
+                ),
+                viser.uplot.Series(label="playhead", stroke="#000000", width=2),
+            ),
+            aspect=2.0,
+        )
+    with gui.add_folder("Export"):
+        format_dropdown = gui.add_dropdown("format", EPISODE_STATE_FORMATS, initial_value="txt")
+        export_button = gui.add_button("Download transcript", icon=viser.Icon.DOWNLOAD)
+    with gui.add_folder("Ask"):
+        ask = AskPanel(
+            question=gui.add_text("question", "", hint='e.g. "Why did you stop following me?"'),
+            style=gui.add_dropdown("answer", ASK_STYLES, initial_value=ASK_STYLES[0]),
+            button=gui.add_button("Ask", icon=viser.Icon.MESSAGE_QUESTION),
+            speak=gui.add_checkbox("speak the answer", False),
+            answer=gui.add_markdown(""),
+        )
+    return Panels(
+        time_slider=time_slider,
+        clock=clock,
+        play_button=play_button,
+        step_buttons=step_buttons,
+        speed_dropdown=speed_dropdown,
+        loop_checkbox=loop_checkbox,
+        events_md=events_md,
+        range_slider=range_slider,
+        object_dropdown=object_dropdown,
+        e_slider=e_slider,
+        a_slider=a_slider,
+        s_slider=s_slider,
+        narration_status=narration_status,
+        segment_dropdown=segment_dropdown,
+        segment_steps=segment_steps,
+        speak_checkbox=speak_checkbox,
+        narration_md=narration_md,
+        audio=audio,
+        plot=plot,
+        format_dropdown=format_dropdown,
+        export_button=export_button,
+        ask=ask,
+    )
+
+
+def events_markdown(replay: Replay) -> str:
+    """The table of the episode's actions, grasps, releases and causal events below the timeline."""
+    r = replay
+    rows = [f"| {m.t - r.t_start:.2f} s | {md(m.kind)} | {md(m.label)} |" for m in r.timeline_marks()]
+    if not rows:
+        return "**Events**: none"
+    return "**Events**\n\n| time | kind | event |\n|---:|---|---|\n" + "\n".join(rows)
+
+
+def clock_text(replay: Replay, t: float, timezone: str) -> str:
+    """The playhead as seconds into the episode and as wall-clock time in ``timezone``."""
+    wall = datetime.fromtimestamp(t, ZoneInfo(timezone)).strftime("%Y-%m-%d %H:%M:%S.%f")[:-3]
+    return f"`{t - replay.t_start:8.2f} s` · {wall} {md(timezone)}"
+
+
+def speed_plot_data(replay: Replay, t: float) -> tuple[np.ndarray, ...]:
+    """Base and TCP speed over time (at most about 600 points) with a vertical playhead at ``t``."""
+    series = replay.speed_series()
+    times = series["t"]
+    stride = max(1, len(times) // 600)
+    times = times[::stride]
+    ys = [series["base"][::stride]] + [series[f"tcp_{h}"][::stride] for h in replay.tcp_paths]
+    top = max(float(np.nanmax(y)) if y.size else 0.0 for y in ys) or 1.0
+    playhead_t = t - replay.t_start
+    k = int(np.searchsorted(times, playhead_t))
+    t_out = np.insert(times, [k, k], [playhead_t, playhead_t])
+    ys_out = [np.insert(y.astype(float), [k, k], [np.nan, np.nan]) for y in ys]
+    head = np.full(t_out.shape, np.nan)
+    head[k], head[k + 1] = 0.0, top
+    return (t_out, *ys_out, head)

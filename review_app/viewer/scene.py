@@ -1,0 +1,146 @@
+"""The 3D scene: the kitchen drawn once for every tab, and each tab's robot, objects and highlights.
+
+The scene is a named tree: ``/kitchen/...`` (shared, in ``server.scene``), and per tab
+``/robot/...``, ``/objects/...`` and ``/highlight/...`` (in ``client.scene``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import viser
+
+from review_app.viewer.replay import Replay
+from review_app.viewer.robot_drawing import RobotDrawing
+from review_app.world import Kitchen
+
+__all__ = ["TabScene", "draw_kitchen"]
+
+
+def rgb(color: str) -> tuple[int, int, int]:
+    """``#rrggbb`` as a (red, green, blue) tuple of 0-255 values."""
+    color = color.lstrip("#")
+    return int(color[0:2], 16), int(color[2:4], 16), int(color[4:6], 16)
+
+
+def draw_kitchen(scene: viser.SceneApi, kitchen: Kitchen) -> None:
+    """Facilities as labelled boxes, static marks as small labelled spheres."""
+    for f in kitchen.facilities.values():
+        dx, dy, h = f.size
+        scene.add_box(
+            f"/kitchen/facilities/{f.name}",
+            color=rgb(f.color),
+            dimensions=(dx, dy, h),
+            position=(f.center[0], f.center[1], h / 2),
+            wxyz=(np.cos(f.yaw / 2), 0.0, 0.0, np.sin(f.yaw / 2)),
+            opacity=0.85,
+        )
+        scene.add_label(
+            f"/kitchen/labels/{f.name}",
+            f.name,
+            position=(f.center[0], f.center[1], h + 0.15),
+            anchor="bottom-center",
+        )
+    for m in kitchen.marks.values():
+        scene.add_icosphere(f"/kitchen/marks/{m.name}", radius=0.02, color=(240, 160, 0), position=m.position)
+        scene.add_label(
+            f"/kitchen/marks/{m.name}/label",
+            m.name,
+            position=(0.0, 0.0, 0.04),
+            font_screen_scale=0.7,
+            anchor="bottom-center",
+        )
+    x0, y0, x1, y1 = kitchen.floor
+    scene.add_box(
+        "/kitchen/floor",
+        color=(235, 235, 228),
+        dimensions=(x1 - x0, y1 - y0, 0.01),
+        position=((x0 + x1) / 2, (y0 + y1) / 2, -0.006),
+        receive_shadow=True,
+    )
+
+
+@dataclass
+class TabScene:
+    """One tab's robot, objects and highlights; poses sent only when they change."""
+
+    replay: Replay
+    robot: RobotDrawing
+    objects: dict[str, viser.BoxHandle]
+    object_marks: dict[str, viser.IcosphereHandle]
+    #: The highlighted base path span (bold) and TCP span.
+    hl_base: viser.LineSegmentsHandle
+    hl_tcp: viser.LineSegmentsHandle
+    _object_positions_sent: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @classmethod
+    def build(cls, scene: viser.SceneApi, replay: Replay, kitchen: Kitchen) -> TabScene:
+        robot = RobotDrawing(scene, replay.robot, replay.joint_ids)
+        objects = {}
+        for name in replay.object_names:
+            spec = kitchen.objects.get(name)
+            size = spec.size if spec else (0.08, 0.08, 0.1)
+            color = rgb(spec.color) if spec else (200, 200, 200)
+            objects[name] = scene.add_box(f"/objects/{name}", color=color, dimensions=size)
+        object_marks = {
+            name: scene.add_icosphere(
+                f"/highlight/objects/{name}", radius=0.12, color=(255, 200, 0), opacity=0.35, visible=False
+            )
+            for name in replay.object_names
+        }
+        empty = np.zeros((1, 2, 3))
+        hl_base = scene.add_line_segments(
+            "/highlight/base",
+            empty,
+            colors=(30, 60, 230),
+            thickness=7.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        hl_tcp = scene.add_line_segments(
+            "/highlight/tcp",
+            empty,
+            colors=(230, 40, 40),
+            thickness=5.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        return cls(replay, robot, objects, object_marks, hl_base, hl_tcp)
+
+    def show(self, t: float) -> None:
+        """The robot and the objects at ``t``: only the poses that changed are sent."""
+        self.robot.show(self.replay.link_poses(t))
+        for name, position in self.replay.object_positions(t).items():
+            sent = self._object_positions_sent.get(name)
+            if sent is None or not np.array_equal(sent, position):
+                self.objects[name].position = position
+                self._object_positions_sent[name] = position
+
+    def highlight(self, hl, t: float) -> None:
+        """Draw a narrate.Highlight (base span bold, TCP span, objects marked where they are at ``t``), or clear."""
+        for mark in self.object_marks.values():
+            mark.visible = False
+        self.hl_base.visible = False
+        self.hl_tcp.visible = False
+        if hl is None:
+            return
+        if hl.base_span is not None:
+            pts = self.replay.base_span(*hl.base_span)
+            if len(pts) >= 2:
+                self.hl_base.points = np.stack([pts[:-1], pts[1:]], axis=1)
+                self.hl_base.visible = True
+        if hl.tcp_span is not None and hl.hand in self.replay.tcp_paths:
+            pts = self.replay.tcp_span(hl.hand, *hl.tcp_span)
+            if len(pts) >= 2:
+                self.hl_tcp.points = np.stack([pts[:-1], pts[1:]], axis=1)
+                self.hl_tcp.visible = True
+        positions = self.replay.object_positions(t)
+        for name in hl.objects:
+            if name in self.object_marks:
+                self.object_marks[name].position = positions[name]
+                self.object_marks[name].visible = True
+
+    def forget(self) -> None:
+        """Let go of what only this tab holds (the tab has gone)."""
+        self._object_positions_sent = {}

@@ -1,0 +1,414 @@
+"""One browser tab: its timeline, query, levels, robot and highlights, and what its controls do.
+
+Callbacks are glue: each control calls a method here, which calls the replay, the
+narration source or the voice and sets handles. viser renders markdown with raw HTML,
+so every string from a log, a map, a memory or a question goes through
+:mod:`review_app.viewer.markup` on its way into the page.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from typing import Protocol
+
+import viser
+
+from review_app.errors import ReviewAppError
+from review_app.viewer.markup import html_text, md
+from review_app.viewer.narrated import NOTHING_NARRATED, Narrated
+from review_app.viewer.narration_bridge import NarrationSource
+from review_app.viewer.panels import (
+    ALL_OBJECTS,
+    ASK_STYLES,
+    NO_SEGMENTS,
+    build_panels,
+    clock_text,
+    speed_plot_data,
+)
+from review_app.viewer.playback import REFRESH_S, PendingSeeks
+from review_app.viewer.replay import Replay
+from review_app.viewer.scene import TabScene
+from review_app.world import Kitchen
+
+__all__ = ["Session", "SessionHost"]
+
+
+class SessionHost(Protocol):
+    """What a tab needs of the app (:class:`~review_app.viewer.app.ReviewApp`): what every tab shares."""
+
+    replay: Replay
+    kitchen: Kitchen
+    narration: NarrationSource
+    title: str
+    timezone: str
+
+    def departed(self, client_id: int) -> bool:
+        """Whether this client has left."""
+        ...
+
+    def narrated(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> Narrated:
+        """The shared narration of ``query``."""
+        ...
+
+
+class Session:
+    """One browser tab: its own timeline, query, levels, robot and highlights."""
+
+    def __init__(self, app: SessionHost, client: viser.ClientHandle) -> None:
+        self.app = app
+        self.client = client
+        self.replay = app.replay
+        self.t = self.replay.t_start
+        self.playing = False
+        self.speed = 1.0
+        #: The segments on show (shared read-only with other tabs showing the same query).
+        self.segments: tuple = ()
+        self.chosen: int | None = None
+        self.current: int | None = None
+        #: Set when the tab has disconnected: nothing more is drawn or sent.
+        self.closed = False
+        #: Frames drawn (seeks), for the playback-rate benchmark.
+        self.frames_drawn = 0
+        #: Narrations shown (each re-narration of the query and levels).
+        self.narrations = 0
+        #: The query the shown narration answers (None before the first).
+        self.narrated_query: tuple | None = None
+        #: Server-side seconds the last re-narration took (narrate + GUI updates).
+        self.last_narrate_s = 0.0
+        #: The last answer of the ask box (an ask.Answer).
+        self.last_answer = None
+        #: Texts sent to this page as speech, oldest first.
+        self.spoken: list[str] = []
+        self._speech_request = ""
+        self._slider_sent = 0.0
+        self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
+        self._updating_dropdown = False
+        #: Set while the ask box moves the level sliders, which then narrate once, not per slider.
+        self._setting_levels = False
+        self._lock = threading.RLock()
+        #: The shared narration on show (segments, labels, escaped texts, spans).
+        self._narrated = NOTHING_NARRATED
+        #: Plot playhead and segment under the playhead: when last drawn, and whether a later
+        #: seek still has to draw them.
+        self._last_refresh = 0.0
+        self._refresh_due = False
+        self._seeks = PendingSeeks()
+        #: Server-side seconds from each seek request's arrival to its poses queued (recent ones).
+        self.seek_latencies_s: deque[float] = deque(maxlen=10_000)
+        # Building takes a while on a long day; stop early if the tab has already left.
+        for stage in (self._build_scene, self._build_gui, self.renarrate):
+            if self.app.departed(client.client_id):
+                return
+            stage()
+        self.seek(self.replay.t_start)
+
+    def close(self) -> None:
+        """The tab has gone: stop its work and let go of what only it holds.
+
+        Pending seeks are dropped and nothing more is drawn; a frame or
+        narration in flight finishes first. The GUI and scene handles go with
+        viser's client; the app collects the cycles they form soon after.
+        """
+        self.closed = True
+        self._seeks.close()
+        self.playing = False
+        self._speech_request = ""
+        with self._lock:
+            self._narrated = NOTHING_NARRATED
+            self.segments = ()
+            self._segment_options = (NO_SEGMENTS,)
+            self.last_answer = None
+            self.spoken = []
+            if hasattr(self, "scene"):
+                self.scene.forget()
+            self.seek_latencies_s.clear()
+
+    # ------------------------------------------------------------- building
+    def _build_scene(self) -> None:
+        self.scene = TabScene.build(self.client.scene, self.replay, self.app.kitchen)
+
+    def _build_gui(self) -> None:
+        self.panels = p = build_panels(self.client.gui, self.replay, title=self.app.title)
+        p.ask.button.on_click(lambda _: self.ask(p.ask.question.value))
+        p.time_slider.on_update(self._slider_moved)
+        p.play_button.on_click(lambda _: self.toggle_play())
+        p.step_buttons.on_click(self._step_pressed)
+        p.speed_dropdown.on_update(lambda _: self._set_speed(p.speed_dropdown.value))
+        for handle in (p.range_slider, p.object_dropdown, p.e_slider, p.a_slider, p.s_slider):
+            handle.on_update(lambda _: self._query_changed())
+        p.export_button.on_click(lambda _: self.export(p.format_dropdown.value))
+        p.segment_dropdown.on_update(lambda _: self._on_segment_dropdown())
+        p.segment_steps.on_click(
+            lambda event: self._step_segment(-1 if "previous" in event.target.value else 1)
+        )
+
+    # -------------------------------------------------------------- timeline
+    async def _slider_moved(self, _event) -> None:
+        # On viser's event loop, as the update arrives: note it; a worker thread draws it.
+        value = float(self.panels.time_slider.value)
+        if value == self._slider_sent:
+            return  # our own update coming back, not the reviewer's
+        self.request_seek(self.replay.t_start + value, from_slider=True)
+
+    async def _step_pressed(self, event) -> None:
+        self.request_seek(delta=(-1 if "back" in event.target.value else 1) * 0.1 * self.speed)
+
+    def request_seek(self, t: float | None = None, *, delta: float = 0.0, from_slider: bool = False) -> None:
+        """Ask for a seek to ``t`` (epoch s), or by ``delta`` seconds; returns at once.
+
+        Seeks are coalesced per tab (:class:`~review_app.viewer.playback.PendingSeeks`):
+        one worker draws the newest pending request, and steps add up.
+        """
+        if self._seeks.add(t, delta=delta, from_slider=from_slider):
+            threading.Thread(target=self._draw_pending_seeks, name="review-app-seek", daemon=True).start()
+
+    def _draw_pending_seeks(self) -> None:
+        while True:
+            # Take the pending request only once this tab's lock is ours, so that requests
+            # arriving while another frame or a narration holds it still coalesce into one.
+            with self._lock:
+                request = self._seeks.take()
+                if request is None:
+                    return
+                target = (self.t if request.t is None else request.t) + request.delta
+                if abs(target - self.t) > 1e-6:
+                    self._draw_frame(target, from_slider=request.from_slider)
+                queued = time.time()
+                self.seek_latencies_s.extend(queued - arrived for arrived in request.arrivals)
+                self._refresh()
+
+    def seek(self, t: float, *, from_slider: bool = False) -> None:
+        """Move this tab's playhead to ``t`` (epoch s) and redraw."""
+        with self._lock:
+            self._draw_frame(t, from_slider=from_slider)
+            self._refresh()
+
+    def _draw_frame(self, t: float, *, from_slider: bool) -> None:
+        """Robot, objects, slider and clock at ``t``: one frame, only the poses that changed."""
+        r = self.replay
+        if self.closed:
+            return
+        self.t = min(max(t, r.t_start), r.t_stop)
+        with self.client.atomic():
+            self.scene.show(self.t)
+            self.frames_drawn += 1
+            if not from_slider:
+                self._slider_sent = round(self.t - r.t_start, 2)
+                self.panels.time_slider.value = self._slider_sent  # type: ignore[misc]  # viser's handles do set values at run time
+            self.panels.clock.content = clock_text(r, self.t, self.app.timezone)
+
+    def _refresh(self) -> None:
+        """Plot playhead and segment under the playhead, at most every REFRESH_S while seeks stream in."""
+        if self.closed:
+            return
+        now = time.perf_counter()
+        if now - self._last_refresh < REFRESH_S:
+            self._refresh_due = True  # the playback loop draws it once REFRESH_S has passed
+            return
+        self._refresh_due = False
+        self._last_refresh = now
+        self.panels.plot.data = speed_plot_data(self.replay, self.t)
+        self._mark_current()
+
+    def refresh_pending(self) -> None:
+        """Draw a plot playhead and segment mark that a recent seek left for later (playback loop)."""
+        if self._refresh_due and time.perf_counter() - self._last_refresh >= REFRESH_S:
+            with self._lock:
+                self._refresh()
+
+    def advance(self, dt: float) -> None:
+        r = self.replay
+        t = self.t + dt * self.speed
+        if t >= r.t_stop:
+            if self.panels.loop_checkbox.value:
+                t = r.t_start
+            else:
+                t = r.t_stop
+                self.toggle_play(False)
+        self.seek(t)
+
+    def toggle_play(self, playing: bool | None = None) -> None:
+        self.playing = (not self.playing) if playing is None else playing
+        if self.playing and self.t >= self.replay.t_stop:
+            self.t = self.replay.t_start
+        button = self.panels.play_button
+        button.label = "Pause" if self.playing else "Play"
+        button.icon = viser.Icon.PLAYER_PAUSE if self.playing else viser.Icon.PLAYER_PLAY
+
+    def step(self, direction: int) -> None:
+        """Step one tenth of a second (at 1x) back or forward."""
+        self.seek(self.t + direction * 0.1 * self.speed)
+
+    def _set_speed(self, label: str) -> None:
+        self.speed = float(label.rstrip("x"))
+
+    # ------------------------------------------------------------- narration
+    def query(self) -> tuple[float, float, tuple[str, ...], tuple[int, int, int]]:
+        r, p = self.replay, self.panels
+        lo, hi = p.range_slider.value
+        obj = p.object_dropdown.value
+        objects = () if obj == ALL_OBJECTS else (obj,)
+        levels = (int(p.e_slider.value), int(p.a_slider.value), int(p.s_slider.value))
+        return r.t_start + float(lo), r.t_start + float(hi), objects, levels
+
+    def _query_changed(self) -> None:
+        if not self._setting_levels:
+            self.renarrate()
+
+    def renarrate(self) -> None:
+        """Narrate the current query and levels and show the segments."""
+        p = self.panels
+        started = time.perf_counter()
+        self.narrations += 1
+        t_from, t_to, objects, levels = query = self.query()
+        try:
+            narrated = self.app.narrated(query)  # shared with every tab showing this query
+            status = narrated.status
+        except ReviewAppError as exc:
+            narrated, status = NOTHING_NARRATED, f"**{md(exc)}**"
+        with self._lock, self.client.atomic():
+            if self.closed:
+                return
+            self._narrated = narrated
+            self.segments = narrated.segments
+            self.chosen = None
+            self.current = None
+            p.narration_status.content = status
+            self._segment_options = narrated.labels or (NO_SEGMENTS,)
+            self._updating_dropdown = True
+            p.segment_dropdown.options = self._segment_options
+            p.segment_dropdown.value = self._segment_options[0]  # type: ignore[misc]  # viser's handles do set values at run time
+            self._updating_dropdown = False
+            self._show_highlight(None)
+            self._mark_current(force=True)
+        self.narrated_query = (t_from, t_to, objects, levels)
+        self.last_narrate_s = time.perf_counter() - started
+
+    def _on_segment_dropdown(self) -> None:
+        if self._updating_dropdown or not self.segments:
+            return
+        value = self.panels.segment_dropdown.value
+        if value in self._segment_options:
+            self.choose(self._segment_options.index(value))
+
+    def _step_segment(self, direction: int) -> None:
+        if not self.segments:
+            return
+        base = self.chosen if self.chosen is not None else (self.current if self.current is not None else -1)
+        self.choose(min(max(base + direction, 0), len(self.segments) - 1))
+
+    def choose(self, index: int) -> None:
+        """Choose narration segment ``index``: seek to its start and highlight it."""
+        self.chosen = index
+        self.seek(self.segments[index].t_start)
+        self._show_highlight(index)
+        self._mark_current(force=True)
+        dropdown = self.panels.segment_dropdown
+        if dropdown.value != self._segment_options[index]:
+            self._updating_dropdown = True
+            dropdown.value = self._segment_options[index]  # type: ignore[misc]  # viser's handles do set values at run time
+            self._updating_dropdown = False
+
+    def segment_under_playhead(self) -> int | None:
+        """Index of the last segment whose span holds the playhead, or None."""
+        return self._narrated.segment_at(self.t)
+
+    def _mark_current(self, *, force: bool = False) -> None:
+        current = self.segment_under_playhead()
+        if current == self.current and not force:
+            return
+        self.current = current
+        self.panels.narration_md.content = self._narrated.markdown(chosen=self.chosen, current=current)
+        if current is not None and self.panels.speak_checkbox.value:
+            self.say(self.segments[current].text)
+        if self.chosen is None:
+            self._show_highlight(current)
+
+    def _show_highlight(self, index: int | None) -> None:
+        self.scene.highlight(None if index is None else self.segments[index].highlight, self.t)
+
+    # ----------------------------------------------------------------- voice
+    def say(self, text: str) -> None:
+        """Speak ``text`` in this page: synthesized on the server, played by the browser."""
+        self._speech_request = text
+        threading.Thread(target=self._synthesize, args=(text,), name="review-app-speech", daemon=True).start()
+
+    def _synthesize(self, text: str) -> None:
+        from review_app.voice import speech_data_url
+
+        audio = self.panels.audio
+        try:
+            url = speech_data_url(text)
+        except ReviewAppError as exc:
+            audio.content = f"<p>no speech: {html_text(exc)}</p>"
+            return
+        if self._speech_request != text or self.closed:
+            return  # a newer sentence is already on its way, or the tab has gone
+        self.spoken.append(text)
+        audio.content = f'<audio autoplay src="{html_text(url)}" data-text="{html_text(text)}"></audio>'
+
+    # ---------------------------------------------------------------- export
+    def transcript(self, fmt: str) -> bytes:
+        t_from, t_to, objects, levels = self.query()
+        return self.app.narration.transcript(list(self.segments), fmt, t_from, t_to, objects, levels)
+
+    def export(self, fmt: str) -> None:
+        try:
+            content = self.transcript(fmt)
+        except ReviewAppError as exc:
+            self.client.add_notification("Export failed", str(exc), color="red")
+            return
+        self.client.send_file_download(f"narration.{fmt}", content, save_immediately=True)
+
+    # ------------------------------------------------------------------- ask
+    def ask(self, question: str) -> None:
+        """Answer ``question``; show it, light up its provenance, move the sliders it chose."""
+        narration = self.app.narration
+        panel = self.panels.ask
+        if not question.strip():
+            return
+        llm = "default" if panel.style.value == ASK_STYLES[1] else "none"
+        panel.answer.content = "_thinking…_"
+        try:
+            answer = narration.ask(question, llm)
+        except ReviewAppError as exc:
+            panel.answer.content = f"**{md(exc)}**"
+            return
+        self.last_answer = answer
+        r = self.replay
+        spans = [p for p in answer.provenance if r.t_start - 1e-6 <= p.t_start <= r.t_stop + 1e-6]
+        lines = [
+            md(answer.text),
+            "",
+            f"_{md(answer.kind)} · event: {md(answer.event)} · role: {md(answer.role)} · {md(answer.refined_by)}_",
+        ]
+        if spans:
+            rests = ", ".join(f"{md(p.label or p.kind)} at {p.t_start - r.t_start:.1f} s" for p in spans[:8])
+            lines += ["", f"Rests on: {rests}"]
+        panel.answer.content = "\n".join(lines)
+        if panel.speak.value:
+            self.say(answer.text)
+        if answer.levels is not None:
+            self.set_levels(answer.levels.semantic, answer.levels.abstraction, answer.levels.specificity)
+        highlight = narration.answer_highlight(answer)
+        if spans:
+            self.chosen = None
+            self.seek(min(p.t_start for p in spans))
+        self.scene.highlight(highlight, self.t)
+
+    def set_levels(self, semantic: int, abstraction: int, specificity: int) -> None:
+        """Move the three level sliders together, then narrate once."""
+        p = self.panels
+        self._setting_levels = True
+        try:
+            for slider, value in (
+                (p.e_slider, semantic),
+                (p.a_slider, abstraction),
+                (p.s_slider, specificity),
+            ):
+                slider.value = int(value)  # type: ignore[misc]  # viser's handles do set values at run time
+        finally:
+            self._setting_levels = False
+        self.renarrate()
