@@ -11,8 +11,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from review_app.memory import ActionRecord, EndEffectorRecord, GraspRecord, MemoryReader, PlatformRecord
-
 __all__ = ["NarrationSource", "narration_query", "narration_source", "provenance_highlight"]
 
 LevelsTuple = tuple[int, int, int]
@@ -43,7 +41,7 @@ def narration_query(
     )
 
 
-def narration_source(memory: MemoryReader, episode_id: str) -> NarrationSource:
+def narration_source(memory: Any, episode_id: str) -> NarrationSource:
     """Bind the narrator and the ask feature to ``memory`` (the narrator loads the episode's own maps from it)."""
     from review_app.narrate import narrate_query, query_transcript
 
@@ -67,7 +65,7 @@ def narration_source(memory: MemoryReader, episode_id: str) -> NarrationSource:
     )
 
 
-def provenance_highlight(memory: MemoryReader, answer: Any):
+def provenance_highlight(memory: Any, answer: Any):
     """What to light up for an answer: the records and events its provenance names.
 
     Platform records give the base span, end-effector records the hand and TCP
@@ -87,15 +85,15 @@ def provenance_highlight(memory: MemoryReader, answer: Any):
                 record = memory.record(item.id)
             except Exception:  # a record from another memory: nothing to draw
                 continue
-            if isinstance(record, PlatformRecord):
+            if record.type == "platform":
                 base += [record.t_start, record.t_stop]
-            elif isinstance(record, EndEffectorRecord):
+            elif record.type == "endEffector":
                 tcp += [record.t_start, record.t_stop]
                 hand = hand or record.hand
-            elif isinstance(record, GraspRecord):
+            elif record.type in ("grasp", "release"):
                 objects.append(record.object)
                 hand = hand or record.hand or None
-            elif isinstance(record, ActionRecord):
+            elif record.type == "action":
                 base += [record.t_start, record.t_stop]
                 obj = record.parameter("object")
                 if obj:
