@@ -654,16 +654,6 @@ def test_template_answers_always_pass_the_guard(cortex) -> None:
         assert check_rephrasing(template_answer(raw, role="resident"), raw).ok, raw.text
 
 
-def test_domain_parameters_match_the_memory_look_up_table() -> None:
-    import tomllib
-
-    from review_app.paths import data_dir
-
-    table = tomllib.loads((data_dir("data") / "action_parameters.toml").read_text())["actions"]
-    for name, schema in load_domain().actions.items():
-        assert tuple(table[name]["parameters"]) == schema.parameters, name
-
-
 def test_why_move_to_a_place_picks_the_move_that_ended_there(days) -> None:
     a = ask(days, "Why did you move to the fridge?", at=ask_days.AT)
     assert a.text.startswith("I moved to the fridge because I had to be at the fridge to open the fridge")

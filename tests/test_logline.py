@@ -9,13 +9,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from review_app.domain import load_domain
 from review_app.errors import DataFileError, UnknownNameError
-from review_app.memory.actions import load_action_table
 from review_app.memory.logline import format_record, format_time, parse_record, read_log, write_log
 from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
 
 NY = "America/New_York"
-TABLE = load_action_table()
+TABLE = load_domain()
 
 
 def test_the_papers_grasp_line() -> None:

@@ -46,7 +46,8 @@ def test_wheel_packs_every_data_folder(wheel):
         "review_app/_data/scenes/armar3.toml",
         "review_app/_data/scenes/demo/pick_and_place.mcap",
         "review_app/_data/templates/en/lang.toml",
-        "review_app/_data/data/action_parameters.toml",
+        "review_app/_data/data/domain.toml",
+        "review_app/_data/maps/armar3/names.toml",
     ):
         assert needed in names, needed
     meshes = [n for n in names if n.startswith("review_app/_data/robots/pr2_description/meshes/")]

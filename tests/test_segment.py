@@ -12,9 +12,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from benchmarks.synthetic import EpisodeBuilder, synthetic_day
+from review_app.domain import load_domain
 from review_app.episode.model import Episode, PlanStep
-from review_app.errors import DataFileError
-from review_app.memory import UNKNOWN_OBJECT, SegmentParams, load_action_table, segment_episode
+from review_app.memory import UNKNOWN_OBJECT, SegmentParams, segment_episode
 from review_app.memory.records import EndEffectorRecord, GraspRecord, PlatformRecord
 from review_app.robot.model import Robot, load_robot
 from review_app.world.kitchen import Kitchen, load_kitchen
@@ -243,29 +243,23 @@ def test_action_records_name_their_parameters() -> None:
     assert juggle.parameter_roles == ("parameter1", "parameter2") and juggle.outcome == "failure"
 
 
-def test_action_table_covers_the_paper_domain() -> None:
-    table = load_action_table()
-    paper = {
-        "grasp",
-        "put-down",
-        "move",
-        "open",
-        "close",
-        "pour",
-        "shift-right",
-        "shift-left",
-        "stir",
-        "wipe",
-    }
-    assert paper <= set(table.actions)
-    assert table.roles("move", 3) == ("agent", "from", "to")
-
-
-def test_bad_action_table_is_refused_with_its_path(tmp_path: Path) -> None:
-    bad = tmp_path / "table.toml"
-    bad.write_text("[actions.grasp]\nparameters = 3\n")
-    with pytest.raises(DataFileError, match=r"table\.toml.*\[actions\.grasp\] needs 'parameters'"):
-        load_action_table(bad)
+def test_action_records_take_their_parameter_meanings_from_the_domain(tmp_path: Path) -> None:
+    """The look-up table is the action domain: another domain file names the parameters otherwise."""
+    domain = tmp_path / "domain.toml"
+    domain.write_text(
+        '[roles]\nwho = { kind = "agent" }\nwith = { kind = "hand" }\nwhere = { kind = "facility" }\n'
+        'what = { kind = "object" }\n[actions.grasp]\nparameters = ["who", "with", "where", "what"]\n',
+        encoding="utf-8",
+    )
+    _, ep = scenario()
+    records = segment_episode(ep, robot(), kitchen(), domain=load_domain(domain))
+    grasp = next(r for r in records if r.type == "action" and r.name == "grasp")
+    assert (
+        grasp.parameter_roles == ("who", "with", "where", "what")
+        and grasp.parameter("what") == "vitaliscereal"
+    )
+    move = next(r for r in records if r.type == "action" and r.name == "move")
+    assert move.parameter_roles == ("parameter1", "parameter2", "parameter3")  # not in that domain
 
 
 def test_real_pr2_bag_invents_no_grasps(pr2_bag: Path) -> None:

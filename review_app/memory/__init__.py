@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from .actions import ActionTable as ActionTable
-from .actions import load_action_table as load_action_table
 from .grasps import UNKNOWN_OBJECT as UNKNOWN_OBJECT
 from .ingest import IngestReport as IngestReport
 from .ingest import ingest_episode as ingest_episode
@@ -31,7 +29,6 @@ from .segment import sort_records as sort_records
 from .store import EpisodeInfo as EpisodeInfo
 from .store import Memory as Memory
 from .store import StoredCausalEvent as StoredCausalEvent
-from .validation import FACILITY_ROLES as FACILITY_ROLES
 from .validation import EpisodeCheck as EpisodeCheck
 from .validation import check_episode as check_episode
 from .validation import kitchen_for as kitchen_for
@@ -41,11 +38,9 @@ from .validation import validate_for_ingest as validate_for_ingest
 __all__ = [
     "APPLICATION_ID",
     "ActionRecord",
-    "ActionTable",
     "EndEffectorRecord",
     "EpisodeCheck",
     "EpisodeInfo",
-    "FACILITY_ROLES",
     "GraspRecord",
     "IngestReport",
     "Memory",
@@ -62,7 +57,6 @@ __all__ = [
     "ingest_episode",
     "ingest_records",
     "kitchen_for",
-    "load_action_table",
     "object_links",
     "parse_record",
     "parse_time",

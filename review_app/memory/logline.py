@@ -28,8 +28,8 @@ from pathlib import Path
 from typing import TextIO
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
+from review_app.domain import Domain, load_domain
 from review_app.errors import DataFileError, UnknownNameError
-from review_app.memory.actions import ActionTable, load_action_table
 from review_app.memory.records import (
     RECORD_TYPES,
     ActionRecord,
@@ -142,11 +142,14 @@ def parse_record(
     line: str,
     *,
     tz: str | dt.tzinfo = "UTC",
-    action_table: ActionTable | None = None,
+    domain: Domain | None = None,
     episode_id: str = "",
     where: str = "log line",
 ) -> Record:
-    """Read one log line back into a record (ids are 0: not stored yet)."""
+    """Read one log line back into a record (ids are 0: not stored yet).
+
+    An action's parameters are named by ``domain`` (default: ``data/domain.toml``).
+    """
     try:
         tokens = shlex.split(line)
     except ValueError as exc:
@@ -181,7 +184,7 @@ def parse_record(
         name, params, rest = body[0], tuple(body[1:cut]), body[cut + 1 :]
         if len(rest) != 1:
             raise DataFileError(f"{where}: an action line has one outcome after '--': {line!r}")
-        table = action_table if action_table is not None else load_action_table()
+        table = domain if domain is not None else load_domain()
         return ActionRecord(
             name, params, table.roles(name, len(params)), t0, t1, outcome=rest[0], episode_id=episode_id
         )
@@ -222,7 +225,7 @@ def read_log(
     source: TextIO | str | Path,
     *,
     tz: str | dt.tzinfo = "UTC",
-    action_table: ActionTable | None = None,
+    domain: Domain | None = None,
     episode_id: str = "",
 ) -> list[Record]:
     """Read a log file (blank lines and ``#`` comments skipped)."""
@@ -231,13 +234,13 @@ def read_log(
         if not path.is_file():
             raise DataFileError(f"log file not found: {path}")
         with open(path, encoding="utf-8") as fh:
-            return read_log(fh, tz=tz, action_table=action_table, episode_id=episode_id)
-    table = action_table if action_table is not None else load_action_table()
+            return read_log(fh, tz=tz, domain=domain, episode_id=episode_id)
+    table = domain if domain is not None else load_domain()
     name = getattr(source, "name", "log")
     out = []
     for n, line in enumerate(source, 1):
         text = line.strip()
         if not text or text.startswith("#"):
             continue
-        out.append(parse_record(text, tz=tz, action_table=table, episode_id=episode_id, where=f"{name}:{n}"))
+        out.append(parse_record(text, tz=tz, domain=table, episode_id=episode_id, where=f"{name}:{n}"))
     return out

@@ -14,7 +14,7 @@ stream and emit the four record types:
   than ``gripper_change_threshold``; the object is the one nearest the TCP in
   the dynamic objects state at that time.
 * ``action``: one per executed plan step, its parameters named by the look-up
-  table ``data/action_parameters.toml``.
+  table, the action domain ``data/domain.toml``.
 
 One module per record type (:mod:`.actions`, :mod:`.platform_moves`,
 :mod:`.hand_moves`, :mod:`.grasps`), on one motion finder (:mod:`.motion`,
@@ -27,11 +27,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
+from review_app.domain import Domain, load_domain
 from review_app.episode import Episode
 from review_app.robot import Robot
 from review_app.world import Kitchen
 
-from .actions import ActionTable, action_records, load_action_table
+from .actions import action_records
 from .grasps import ObjectMap, grasp_records
 from .hand_moves import Kinematics, end_effector_records
 from .motion import SegmentParams
@@ -55,7 +56,7 @@ def segment_episode(
     kitchen: Kitchen | None = None,
     *,
     params: SegmentParams = SegmentParams(),  # noqa: B008 (frozen, immutable)
-    action_table: ActionTable | None = None,
+    domain: Domain | None = None,
     progress: Callable[[str, int, int], None] | None = None,
 ) -> list[Record]:
     """All episodic-memory records of one episode, in time order.
@@ -66,11 +67,10 @@ def segment_episode(
         kitchen: the kitchen map: facilities for ``range``, the first instance
             of the dynamic objects map where the episode has no object states.
         params: thresholds of the state machines.
-        action_table: the look-up table of action parameters (default: bundled).
+        domain: the action domain naming each action's parameters (default: ``data/domain.toml``).
         progress: called as ``progress("segment", done, total)`` after each stage.
     """
-    table = action_table if action_table is not None else load_action_table()
-    records: list[Record] = list(action_records(episode, table))
+    records: list[Record] = list(action_records(episode, domain if domain is not None else load_domain()))
     if episode.n_samples == 0:
         return sort_records(records)
     total = 1 + 2 * len(robot.hands)

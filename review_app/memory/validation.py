@@ -20,18 +20,16 @@ from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 import numpy as np
 
+from review_app.domain import Domain, load_domain
 from review_app.episode import OUTCOMES, Episode, EpisodeMeta, PlanStep
 from review_app.errors import EpisodeFileError
 from review_app.robot import joint_report
-
-from .actions import ActionTable, load_action_table
 
 if TYPE_CHECKING:
     from review_app.robot import Robot
     from review_app.world import Kitchen
 
 __all__ = [
-    "FACILITY_ROLES",
     "EpisodeCheck",
     "check_episode",
     "kitchen_for",
@@ -39,8 +37,6 @@ __all__ = [
     "validate_for_ingest",
 ]
 
-#: Parameter meanings (the look-up table's) that name a facility of the map.
-FACILITY_ROLES = ("location", "from", "to")
 #: At most this many items are listed in one message.
 _MAX_LISTED = 8
 
@@ -138,11 +134,12 @@ def _bad_outcomes(episode: Episode) -> str:
     return f"plan outcome not in the schema's enum ({', '.join(OUTCOMES)}): {_listed(bad)}"
 
 
-def _missing_facilities(episode: Episode, kitchen: Kitchen, table: ActionTable) -> str:
+def _missing_facilities(episode: Episode, kitchen: Kitchen, table: Domain) -> str:
     uses: dict[str, list[str]] = {}
+    facility_roles = table.roles_of_kind("facility")
     for i, s in enumerate(episode.plan):
         for role, value in zip(table.roles(s.name, len(s.parameters)), s.parameters, strict=True):
-            if role in FACILITY_ROLES and value and value not in kitchen.facilities:
+            if role in facility_roles and value and value not in kitchen.facilities:
                 uses.setdefault(value, []).append(f"{_step_text(i, s)} as {role}")
     if not uses:
         return ""
@@ -179,7 +176,7 @@ def check_episode(
     robot: Robot,
     kitchen: Kitchen | None,
     *,
-    action_table: ActionTable | None = None,
+    domain: Domain | None = None,
 ) -> EpisodeCheck:
     """Check ``episode`` against its robot, its map and the plan schema.
 
@@ -187,15 +184,14 @@ def check_episode(
         episode: the episode to store.
         robot: the robot it is segmented with.
         kitchen: the map it is segmented with (None: no map).
-        action_table: the parameter look-up table (default: bundled).
+        domain: the action domain naming plan parameters (default: ``data/domain.toml``).
     """
     joints = joint_report(robot, episode.joint_names)
     warnings = joints.warnings()
     forceable = [joints.refusal()] if joints.refusal() else []
     refusals = [r for r in (_plan_outside(episode), _bad_outcomes(episode)) if r]
     if kitchen is not None:
-        table = action_table if action_table is not None else load_action_table()
-        missing = _missing_facilities(episode, kitchen, table)
+        missing = _missing_facilities(episode, kitchen, domain if domain is not None else load_domain())
         if missing:
             refusals.append(missing)
         lying = sorted(
@@ -217,7 +213,7 @@ def validate_for_ingest(
     kitchen: Kitchen | None,
     *,
     force: bool = False,
-    action_table: ActionTable | None = None,
+    domain: Domain | None = None,
 ) -> tuple[str, ...]:
     """Refuse what must not be stored; return the warnings to show with what is.
 
@@ -226,7 +222,7 @@ def validate_for_ingest(
             the enum, a facility the map lacks, or (unless ``force``) hands
             whose TCP cannot be computed. The message lists every problem.
     """
-    check = check_episode(episode, robot, kitchen, action_table=action_table)
+    check = check_episode(episode, robot, kitchen, domain=domain)
     problems = list(check.refusals)
     warnings = list(check.warnings)
     if force:
