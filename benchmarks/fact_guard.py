@@ -15,7 +15,6 @@ import time
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from benchmarks.guard_cases import BLIND, GROUPS, HELD_OUT, Group
 from review_app.ask import (
@@ -95,7 +94,7 @@ class Outcome:
         return "\n".join(lines)
 
 
-def _accepts(memory: Any, group: Group, text: str, question: str, at: float) -> tuple[bool, str]:
+def _accepts(memory: Memory, group: Group, text: str, question: str, at: float) -> tuple[bool, str]:
     """Whether the pipeline shows ``text``; also the raw explanation it was checked against."""
     model = CompliantModel(text)
     if group.event or group.step is not None:
@@ -127,7 +126,7 @@ def evaluate(groups: tuple[Group, ...] = GROUPS) -> Outcome:
     out = Outcome()
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
-        memories: dict[str, tuple[Any, float]] = {}
+        memories: dict[str, tuple[Memory, float]] = {}
         for group in groups:
             if group.scenario not in memories:
                 episode = simulate(group.scenario, seed=0)

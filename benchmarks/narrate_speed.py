@@ -13,7 +13,6 @@ import math
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -22,6 +21,7 @@ from review_app.memory import (
     ActionRecord,
     EndEffectorRecord,
     GraspRecord,
+    Memory,
     PlatformRecord,
     Record,
     ingest_records,
@@ -193,7 +193,7 @@ def _put(out: dict[str, float | str], key: str, timed: tuple[float, float]) -> N
 
 
 def synthetic_memory(
-    memory: Any, kitchen: Kitchen, *, days: int, episodes_per_day: int, cycles_per_episode: int, t0: float
+    memory: Memory, kitchen: Kitchen, *, days: int, episodes_per_day: int, cycles_per_episode: int, t0: float
 ) -> list[tuple[str, float, float]]:
     """Fill ``memory`` with ``days`` working days (from 08:00 UTC), each of several back-to-back
     episodes of pick-and-place; returns (episode id, start, stop) of each."""

@@ -14,6 +14,7 @@ from spatial_resolver import Listener
 from review_app import spatial
 from review_app.episode.model import ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
+from review_app.memory import EpisodeInfo
 from review_app.paths import data_dir
 from review_app.spatial import describe_location, environment_model, relations, where
 from review_app.world.kitchen import Kitchen, available_kitchens, load_kitchen
@@ -379,12 +380,12 @@ def test_templates_are_data_and_a_missing_direction_is_named(tmp_path):
 
 
 class FakeMemory:
-    """The memory contract: object_states(name, t_from, t_to, episode_id), object_names(), episodes()."""
+    """What where() reads of a MemoryReader: object_states, object_names, episodes (one, in armar3)."""
 
     def __init__(self, states: list[ObjectState]):
         self.states = sorted(states, key=lambda s: s.t)
 
-    def object_states(self, name=None, t_from=None, t_to=None, episode_id=None):
+    def object_states(self, *, name=None, t_from=None, t_to=None, episode_id=None):
         return [
             s
             for s in self.states
@@ -397,7 +398,8 @@ class FakeMemory:
         return sorted({s.name for s in self.states})
 
     def episodes(self):
-        return [{"episode_id": "ep1", "map": "armar3"}]
+        t0, t1 = self.states[0].t, self.states[-1].t
+        return [EpisodeInfo("ep1", "pr2", "armar3", "", "", t0, t0, t1, "UTC", "test", "", 0, {}, 0.0)]
 
 
 def test_where_answers_for_any_time_of_the_episode():

@@ -9,13 +9,13 @@ never the language model), a location, or a narration.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
 from zoneinfo import ZoneInfo
 
 from review_app.errors import QueryError, ReviewAppError
+from review_app.memory import ActionRecord, MemoryReader
 
 from .classifiers import load_examples
 from .explanation import Provenance, RawExplanation, explain_event
@@ -98,7 +98,7 @@ def _dont_know(reason: str, parsed: ParsedQuestion, notes: tuple[str, ...] = ())
 
 @dataclass(frozen=True)
 class _Context:
-    memory: Any
+    memory: MemoryReader
     at: float
     tz: str
     lexicon: Lexicon
@@ -106,39 +106,22 @@ class _Context:
     semantic: SemanticMemory
 
 
-def memory_timezone(memory: Any) -> str:
+def memory_timezone(memory: MemoryReader) -> str:
     """The timezone of the memory's latest episode ("UTC" when it says none)."""
-    for e in reversed(list(_call(memory, "episodes") or [])):
-        tz = _field(e, "timezone")
-        if tz:
-            return str(tz)
+    for e in reversed(memory.episodes()):
+        if e.timezone:
+            return e.timezone
     return "UTC"
 
 
-def _field(obj: Any, key: str) -> Any:
-    if isinstance(obj, Mapping):
-        return obj.get(key)
-    meta = getattr(obj, "meta", None)
-    if meta is not None and hasattr(meta, key):
-        return getattr(meta, key)
-    return getattr(obj, key, None)
-
-
-def _call(obj: Any, method: str, **kwargs: Any) -> Any:
-    fn = getattr(obj, method, None)
-    return fn(**kwargs) if callable(fn) else None
-
-
-def memory_lexicon(memory: Any, domain: Domain | None = None) -> Lexicon:
+def memory_lexicon(memory: MemoryReader, domain: Domain | None = None) -> Lexicon:
     """Names the memory and its kitchens know: objects (with kind and characteristic), places, verbs."""
-    maps = tuple(
-        sorted({str(_field(e, "map")) for e in (_call(memory, "episodes") or []) if _field(e, "map")})
-    )
-    names = tuple(_call(memory, "object_names") or ())
+    maps = tuple(sorted({e.map for e in memory.episodes() if e.map}))
+    names = tuple(memory.object_names())
     return _lexicon(maps or ("armar3",), names, domain or load_domain(), memory)
 
 
-def _lexicon(maps: tuple[str, ...], names: tuple[str, ...], domain: Domain, memory: Any) -> Lexicon:
+def _lexicon(maps: tuple[str, ...], names: tuple[str, ...], domain: Domain, memory: MemoryReader) -> Lexicon:
     key = (maps, names, id(domain))
     if key in _LEXICONS:
         return _LEXICONS[key]
@@ -155,7 +138,7 @@ def _lexicon(maps: tuple[str, ...], names: tuple[str, ...], domain: Domain, memo
         objects.update({n: (o.kind, o.characteristic) for n, o in k.objects.items()})
     for n in names:
         if n not in objects:
-            states = _call(memory, "object_states", name=n) or []
+            states = memory.object_states(name=n)
             objects[n] = (states[-1].kind, states[-1].characteristic) if states else ("", "")
     lex = Lexicon.build(objects, places, domain.verbs)
     if len(_LEXICONS) > 16:
@@ -167,8 +150,8 @@ def _lexicon(maps: tuple[str, ...], names: tuple[str, ...], domain: Domain, memo
 _LEXICONS: dict[tuple[Any, ...], Lexicon] = {}
 
 
-def _causal_log(memory: Any, at: float) -> list[Any]:
-    events = _call(memory, "causal_events") or []
+def _causal_log(memory: MemoryReader, at: float) -> list[Any]:
+    events = memory.causal_events()
     return [e for e in events if float(e.t) <= at]
 
 
@@ -181,7 +164,9 @@ def _why_action(parsed: ParsedQuestion, ctx: _Context) -> RawExplanation | None:
     kwargs: dict[str, Any] = {"types": ["action"], "t_to": ctx.at}
     if parsed.window:
         kwargs.update(t_from=parsed.window.t_from, t_to=parsed.window.t_to)
-    records = [r for r in ctx.memory.query(**kwargs) if float(r.t_start) <= ctx.at]
+    records = [
+        r for r in ctx.memory.query(**kwargs) if isinstance(r, ActionRecord) and float(r.t_start) <= ctx.at
+    ]
     wanted_objects = {n for names in parsed.objects for n in names}
     best = None
     for r in sorted(records, key=lambda r: float(r.t_start)):
@@ -195,7 +180,7 @@ def _why_action(parsed: ParsedQuestion, ctx: _Context) -> RawExplanation | None:
         if (
             r.name == "move"
             and parsed.places
-            and r.parameter("to") not in parsed.places
+            and (r.parameter("to") or "") not in parsed.places
             and " from " not in f" {parsed.text.lower()} "
         ):
             continue  # "why did you move to the fridge": the move that ended there
@@ -204,21 +189,17 @@ def _why_action(parsed: ParsedQuestion, ctx: _Context) -> RawExplanation | None:
         best = r
     if best is None:
         return None
-    episode = str(getattr(best, "episode_id", ""))
+    episode = best.episode_id
     plan = [r for r in ctx.memory.query(types=["action"], episode_id=episode)] if episode else records
     steps = steps_from_records(plan, ctx.domain)
     index = next(
-        (
-            s.index
-            for s in steps
-            if s.record_id == getattr(best, "id", -1) and s.t_start == float(best.t_start)
-        ),
+        (s.index for s in steps if s.record_id == best.id and s.t_start == float(best.t_start)),
         next(s.index for s in steps if s.t_start == float(best.t_start) and s.name == best.name),
     )
     task = ""
-    meta = _call(ctx.memory, "episode_meta", episode_id=episode) if episode else None
+    meta = ctx.memory.episode_meta(episode) if episode else None
     if meta is not None:
-        task = str(_field(meta, "task") or "")
+        task = meta.task or ""
     return explain_step(
         steps, index, domain=ctx.domain, semantic=ctx.semantic, lexicon=ctx.lexicon, task=task
     )
@@ -238,7 +219,7 @@ def _format_time(t: float, tz: str) -> str:
 
 
 def ask(
-    memory: Any,
+    memory: MemoryReader,
     question: str,
     *,
     role: str = "auto",
@@ -250,7 +231,7 @@ def ask(
     """Answer ``question`` from ``memory`` as the robot, at time ``at`` (epoch s, default now).
 
     Args:
-        memory: a :class:`review_app.memory.Memory` (query, causal_events, object_states, episodes).
+        memory: a :class:`review_app.memory.MemoryReader` (query, causal_events, object_states, episodes).
         question: the question in words.
         role: "auto" (recognized from the words) or one of therapist, technician, resident, familiar.
         at: the time of asking; only what happened before it is known.
@@ -353,7 +334,7 @@ def _answer_where(parsed: ParsedQuestion, ctx: _Context, notes: tuple[str, ...])
     )
 
 
-def spatial_hook(memory: Any, name: str, *, at: float) -> str | None:
+def spatial_hook(memory: MemoryReader, name: str, *, at: float) -> str | None:
     """The spatial describer's sentence for object ``name`` at ``at``, or None where it cannot place it."""
     from review_app.spatial import where
 
@@ -370,7 +351,7 @@ def _answer_narrate(parsed: ParsedQuestion, ctx: _Context, notes: tuple[str, ...
 
     levels = Levels(choice.semantic, choice.abstraction, choice.specificity)
     objects = tuple(dict.fromkeys(n for names in parsed.objects for n in names))
-    known = set(_call(ctx.memory, "object_names") or objects)
+    known = set(ctx.memory.object_names() or objects)
     objects = tuple(o for o in objects if o in known)
     t_from = parsed.window.t_from if parsed.window else None
     t_to = parsed.window.t_to if parsed.window else ctx.at

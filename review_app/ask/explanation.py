@@ -19,9 +19,16 @@ __all__ = ["Cause", "Provenance", "RawExplanation", "explain_event"]
 
 
 class CausalEventLike(Protocol):
-    t: float
-    event: str
-    causes: tuple[str, ...]
+    """A causal-log entry, read only (an episode's ``CausalEvent``, the memory's ``StoredCausalEvent``)."""
+
+    @property
+    def t(self) -> float: ...
+
+    @property
+    def event(self) -> str: ...
+
+    @property
+    def causes(self) -> tuple[str, ...]: ...
 
 
 @dataclass(frozen=True)

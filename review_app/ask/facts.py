@@ -6,7 +6,7 @@ How long did it take (on average)? How far did you move? Where did you put an
 object? Did anything go wrong? Each answer is a sentence filled from query
 results, with the records it rests on as provenance.
 
-The memory is a :class:`review_app.memory.Memory`: ``query(day=, t_from=,
+The memory is a :class:`review_app.memory.MemoryReader`: ``query(day=, t_from=,
 t_to=, episode_id=, objects=, types=)`` returning records in time order,
 ``object_states(name=, t_to=, episode_id=)``, ``causal_events()``, ``episodes()``.
 """
@@ -19,6 +19,8 @@ from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
 from zoneinfo import ZoneInfo
+
+from review_app.memory import MemoryReader
 
 from .explanation import Provenance
 from .plan import Step, steps_from_records
@@ -102,12 +104,12 @@ def _names(parsed: ParsedQuestion) -> list[str]:
     return list(dict.fromkeys(n for names in parsed.objects for n in names))
 
 
-def _states(memory: Any, name: str) -> list[Any]:
+def _states(memory: MemoryReader, name: str) -> list[Any]:
     """Object states of ``name`` (none when the memory never saw it)."""
     return list(memory.object_states(name=name)) if name in set(memory.object_names()) else []
 
 
-def _query(memory: Any, *, t_from: float | None, t_to: float, **kw: Any) -> list[Any]:
+def _query(memory: MemoryReader, *, t_from: float | None, t_to: float, **kw: Any) -> list[Any]:
     return [r for r in memory.query(t_from=t_from, t_to=t_to, **kw) if float(r.t_start) <= t_to]
 
 
@@ -124,7 +126,7 @@ def _involves(r: Any, names: Sequence[str]) -> bool:
     return not names or bool({str(p) for p in r.parameters} & set(names))
 
 
-def _anchor_time(memory: Any, anchor: Anchor, at: float) -> tuple[float, float, Any] | None:
+def _anchor_time(memory: MemoryReader, anchor: Anchor, at: float) -> tuple[float, float, Any] | None:
     records = _query(memory, t_from=None, t_to=at, types=["action"])
     names = list(anchor.objects)
     hits = [r for r in records if (not anchor.action or r.name == anchor.action) and _involves(r, names)]
@@ -134,7 +136,7 @@ def _anchor_time(memory: Any, anchor: Anchor, at: float) -> tuple[float, float, 
     return float(r.t_start), float(r.t_stop), r
 
 
-def _what(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _what(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     t_from, t_to = _window(parsed, at)
     names = _names(parsed)
     prov: list[Provenance] = []
@@ -182,7 +184,7 @@ def _what(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer
     )
 
 
-def _when(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _when(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     t_from, t_to = _window(parsed, at)
     names = _names(parsed)
     order = parsed.order or "last"
@@ -243,7 +245,7 @@ def _when(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer
     )
 
 
-def _how_often(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _how_often(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     t_from, t_to = _window(parsed, at)
     names = _names(parsed)
     action = parsed.actions[0] if parsed.actions else ""
@@ -270,7 +272,7 @@ def _how_often(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactA
     )
 
 
-def _how_long(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _how_long(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     t_from, t_to = _window(parsed, at)
     names = _names(parsed)
     action = parsed.actions[0] if parsed.actions else ""
@@ -327,7 +329,7 @@ def _get(obj: Any, *keys: str) -> Any:
     return None
 
 
-def _how_far(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _how_far(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     t_from, t_to = _window(parsed, at)
     recs = _query(memory, t_from=t_from, t_to=t_to, types=["platform"])
     if not recs:
@@ -337,7 +339,7 @@ def _how_far(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAns
     return FactAnswer(text, f"{dist:.3f} m n={len(recs)}", tuple(_record_prov(r, "platform") for r in recs))
 
 
-def _went_wrong(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _went_wrong(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     t_from, t_to = _window(parsed, at)
     recs = _query(memory, t_from=t_from, t_to=t_to, types=["action"])
     bad = [r for r in recs if r.outcome != "success"]
@@ -387,7 +389,7 @@ def _is_problem(event: str) -> bool:
     )
 
 
-def where_from_memory(memory: Any, names: Sequence[str], *, at: float, tz: str) -> FactAnswer:
+def where_from_memory(memory: MemoryReader, names: Sequence[str], *, at: float, tz: str) -> FactAnswer:
     """Where an object is at ``at`` by the memory: its last facility, and where I put it."""
     best = None
     for n in names:
@@ -423,7 +425,7 @@ def where_from_memory(memory: Any, names: Sequence[str], *, at: float, tz: str) 
     )
 
 
-def _where(memory: Any, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
+def _where(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> FactAnswer:
     names = _names(parsed)
     if not names:
         return FactAnswer("I don't know which object you mean.", "", ())
@@ -441,7 +443,7 @@ _HANDLERS = {
 }
 
 
-def answer_fact(memory: Any, parsed: ParsedQuestion, *, at: float, tz: str = "UTC") -> FactAnswer:
+def answer_fact(memory: MemoryReader, parsed: ParsedQuestion, *, at: float, tz: str = "UTC") -> FactAnswer:
     """Answer a factual question (``parsed.event`` is one of the fact.* labels) by memory queries."""
     handler = _HANDLERS.get(parsed.event)
     if handler is None:

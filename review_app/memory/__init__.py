@@ -14,6 +14,7 @@ from .logline import parse_time as parse_time
 from .logline import read_log as read_log
 from .logline import write_log as write_log
 from .motion import SegmentParams as SegmentParams
+from .reader import MemoryReader as MemoryReader
 from .records import RECORD_TYPES as RECORD_TYPES
 from .records import ActionRecord as ActionRecord
 from .records import EndEffectorRecord as EndEffectorRecord
@@ -44,6 +45,7 @@ __all__ = [
     "GraspRecord",
     "IngestReport",
     "Memory",
+    "MemoryReader",
     "PlatformRecord",
     "RECORD_TYPES",
     "Record",

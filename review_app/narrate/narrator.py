@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from review_app.errors import QueryError, UnknownNameError
-from review_app.memory import ActionRecord, GraspRecord, Record
+from review_app.memory import ActionRecord, GraspRecord, MemoryReader, Record
 from review_app.world import Kitchen, ObjectMap, load_kitchen
 
 from . import language as _languages
@@ -155,7 +155,7 @@ def narrate_records(
 
 
 def narrate_query(
-    memory: Any,
+    memory: MemoryReader,
     query: NarrationQuery,
     *,
     lang: str = "en",
@@ -164,7 +164,7 @@ def narrate_query(
 ) -> list[Segment]:
     """Algorithm 1: select the records of interest from ``memory``, fuse them with the maps, narrate.
 
-    ``memory`` is a :class:`review_app.memory.store.Memory` (``query``, ``episode_meta``,
+    ``memory`` is a :class:`~review_app.memory.MemoryReader` (``query``, ``episode_meta``,
     ``object_states``, ``object_names``). An empty window raises :class:`QueryError`;
     an unknown object raises :class:`UnknownNameError` listing the known ones.
     """
@@ -203,7 +203,7 @@ def narrate_query(
     segments: list[Segment] = []
     for episode_id, recs in by_episode.items():
         meta = memory.episode_meta(episode_id)
-        map_name = getattr(meta, "map", "") or "armar3"
+        map_name = meta.map or "armar3"
         if map_name not in kitchens:
             kitchens[map_name] = _kitchen(map_name, maps_dir)
         states = memory.object_states(

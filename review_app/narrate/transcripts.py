@@ -15,12 +15,12 @@ import json
 from collections.abc import Sequence
 from datetime import timedelta
 from pathlib import Path
-from typing import Any
 
 import srt
 from mcap.writer import CompressionType, Writer
 
 from review_app.errors import QueryError
+from review_app.memory import MemoryReader
 
 from .levels import NarrationQuery, Segment
 
@@ -202,7 +202,7 @@ def transcript_title(query: NarrationQuery) -> str:
     return f"Narration of {'; '.join(what) or 'the memory'} ({levels})"
 
 
-def episode_start_for(memory: Any, query: NarrationQuery, segments: Sequence[Segment]) -> float:
+def episode_start_for(memory: MemoryReader, query: NarrationQuery, segments: Sequence[Segment]) -> float:
     """Where relative transcript times count from: the episode's start.
 
     With no episode in the query, the start of the earliest stored episode the
@@ -219,7 +219,7 @@ def episode_start_for(memory: Any, query: NarrationQuery, segments: Sequence[Seg
 
 
 def query_transcript(
-    memory: Any,
+    memory: MemoryReader,
     query: NarrationQuery,
     fmt: str,
     *,

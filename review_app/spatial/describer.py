@@ -38,11 +38,11 @@ stand").
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
-from typing import Any, Protocol
+from typing import Any
 
 from review_app.episode import ObjectState
 from review_app.errors import QueryError, UnknownNameError
+from review_app.memory import MemoryReader, PlatformRecord
 from review_app.world import Kitchen, ObjectMap, latest_states, load_kitchen
 
 from .environment import Environment, ObjectsAtT, _by_name, environment_model
@@ -164,61 +164,39 @@ def _describe(
     )
 
 
-class _ObjectMemory(Protocol):
-    def object_states(
-        self,
-        name: str | None = None,
-        t_from: float | None = None,
-        t_to: float | None = None,
-        episode_id: str | None = None,
-    ) -> Sequence[ObjectState]: ...
-
-    def object_names(self) -> Sequence[str]: ...
-
-
 def objects_at(
-    memory: _ObjectMemory, t: float | None, episode_id: str | None = None
+    memory: MemoryReader, t: float | None, episode_id: str | None = None
 ) -> dict[str, ObjectState]:
     """The latest state of every object at time ``t`` (epoch s; None: the latest known)."""
     return latest_states(memory.object_states(t_to=t, episode_id=episode_id))
 
 
-def _episode_field(episode: Any, key: str) -> Any:
-    if isinstance(episode, Mapping):
-        return episode.get(key)
-    meta = getattr(episode, "meta", None)
-    if meta is not None and hasattr(meta, key):
-        return getattr(meta, key)
-    return getattr(episode, key, None)
-
-
-def _episode_of(memory: Any, object_name: str, at: float | None) -> str | None:
-    """The episode holding the object's latest state up to ``at`` (else its first), when episodes say their times."""
+def _episode_of(memory: MemoryReader, object_name: str, at: float | None) -> str | None:
+    """The episode holding the object's latest state up to ``at`` (else its first)."""
     seen = memory.object_states(name=object_name, t_to=at) or memory.object_states(name=object_name)
-    if not seen or not hasattr(memory, "episodes"):
+    if not seen:
         return None
     t = seen[-1].t if seen[-1].t <= (math.inf if at is None else at) else seen[0].t
     for e in memory.episodes():
-        t0, t1 = _episode_field(e, "t_start"), _episode_field(e, "t_stop")
-        if t0 is not None and t1 is not None and t0 - 1e-6 <= t <= t1 + 1e-6:
-            return str(_episode_field(e, "episode_id"))
+        if e.t_start - 1e-6 <= t <= e.t_stop + 1e-6:
+            return e.episode_id
     return None
 
 
-def _kitchen_of(memory: Any, episode_id: str | None, at: float | None) -> Kitchen:
+def _kitchen_of(memory: MemoryReader, episode_id: str | None, at: float | None) -> Kitchen:
     """The kitchen of the episode asked about (or running at ``at``, or the latest one)."""
-    episodes = list(memory.episodes()) if hasattr(memory, "episodes") else []
+    episodes = memory.episodes()
     if episode_id is not None:
-        episodes = [e for e in episodes if _episode_field(e, "episode_id") == episode_id] or episodes
+        episodes = [e for e in episodes if e.episode_id == episode_id] or episodes
     if at is not None:
-        started = [e for e in episodes if (_episode_field(e, "t_start") or -math.inf) <= at]
+        started = [e for e in episodes if e.t_start <= at]
         episodes = started or episodes
-    maps = [m for m in (_episode_field(e, "map") for e in reversed(episodes)) if m]
-    return load_kitchen(str(maps[0]) if maps else "armar3")
+    maps = [e.map for e in reversed(episodes) if e.map]
+    return load_kitchen(maps[0] if maps else "armar3")
 
 
 def where(
-    memory: Any,
+    memory: MemoryReader,
     object_name: str,
     *,
     at: float | None = None,
@@ -269,13 +247,14 @@ def where(
     )
 
 
-def _robot_pose(memory: Any, at: float | None, episode_id: str | None) -> tuple[float, float, float] | None:
+def _robot_pose(
+    memory: MemoryReader, at: float | None, episode_id: str | None
+) -> tuple[float, float, float] | None:
     """The robot's base pose at ``at`` from the memory's platform records (None when it has none)."""
-    query = getattr(memory, "query", None)
-    if query is None:
-        return None
     moves = [
-        r for r in query(t_to=at, episode_id=episode_id, types=("platform",)) if at is None or r.t_start <= at
+        r
+        for r in memory.query(t_to=at, episode_id=episode_id, types=("platform",))
+        if isinstance(r, PlatformRecord) and (at is None or r.t_start <= at)
     ]
     if not moves:
         return None

@@ -6,15 +6,17 @@ import argparse
 import dataclasses
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from review_app.errors import QueryError
+
+if TYPE_CHECKING:
+    from review_app.memory import Memory
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "where",
-        help="say where an object is (or was at a time), as reference-direction-target phrases",
         description="Describe where OBJECT is, from the object states of the episodic memory: its support "
         "(on the sink, in the fridge) and, when another object of its kind could be meant, as few more "
         "relations as tell them apart (to the left of the stove). Left and right are the listener's "
@@ -82,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _before_memory(memory: Any, at: float | None, episode_id: str | None) -> str | None:
+def _before_memory(memory: Memory, at: float | None, episode_id: str | None) -> str | None:
     """The honest answer when ``at`` is before everything the memory (or the episode) holds, else None.
 
     Raises:
