@@ -18,8 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+import review_app.voice as voice
 from review_app.paths import data_dir
-from review_app.voice import speech as voice
+from review_app.voice import grammar, stt
 
 __all__ = ["run"]
 
@@ -50,8 +51,8 @@ def _event_of() -> object:
 
 
 def _slots_named(text: str) -> list[object]:
-    slots = voice._slot_values()
-    return [t for t in voice._templatize(voice.normalize_words(text), slots) if not isinstance(t, str)]
+    slots = stt._slot_values()
+    return [t for t in grammar._templatize(voice.normalize_words(text), slots) if not isinstance(t, str)]
 
 
 def _score(
@@ -104,7 +105,7 @@ def run(*, quick: bool) -> dict[str, float | str]:
     # --- speech to text
     qs = voice.load_question_set()
     t0 = time.perf_counter()
-    voice._recognizer(qs)
+    stt._recognizer(qs)
     out["stt_grammar_load_s"] = time.perf_counter() - t0
     out["stt_grammar_questions"] = float(len(qs.questions))
     test = voice.load_question_set(data_dir("data") / "voice_questions.txt")

@@ -16,13 +16,9 @@ PACKAGE = Path(__file__).resolve().parent.parent / "review_app"
 
 #: Today's violations, left from the flat layout (issue 13). Fix one, remove its entry; never add one.
 KNOWN_LARGE: set[str] = {
-    "review_app/ask/questions.py",
     "review_app/simulate/run.py",
-    "review_app/voice/speech.py",
 }
-KNOWN_REACHES: set[str] = {
-    "review_app/cli/commands/ask.py imports review_app.ask.answer (use review_app.ask)",
-}
+KNOWN_REACHES: set[str] = set()
 KNOWN_CYCLES: set[str] = set()
 KNOWN_UPWARD: set[str] = set()
 

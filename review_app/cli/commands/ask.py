@@ -7,14 +7,13 @@ import json
 from pathlib import Path
 
 from review_app.ask import ROLES
+from review_app.cli.voice_options import add_audio_arguments, add_speak_argument
 from review_app.errors import QueryError
-from review_app.voice import add_audio_arguments, add_speak_argument
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "ask",
-        help="ask the robot a question about its memory and print the answer with its provenance",
         description="Answer a question from the episodic memory: why-questions from the causal log and the "
         "plan's causal links (optionally rephrased by a local LLM under a fact guard), factual questions "
         "(what, when, how often, how long, how far, did anything go wrong) from memory queries, where-questions "
@@ -49,9 +48,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from review_app.ask import ask, resolve_model
+    from review_app.cli.voice_options import question_from_args, speak_from_args
     from review_app.clock import memory_zone, parse_time_option
     from review_app.memory import Memory
-    from review_app.voice import question_from_args, speak_from_args
 
     if args.question is not None and (args.audio is not None or args.listen):
         raise QueryError("give the question either in words or with --audio/--listen, not both")

@@ -7,8 +7,8 @@ import datetime as dt
 import sys
 from pathlib import Path
 
+from review_app.cli.voice_options import add_speak_argument
 from review_app.errors import QueryError
-from review_app.voice import add_speak_argument
 
 _FORMATS = ("txt", "md", "json", "srt", "vtt", "mcap")
 
@@ -16,7 +16,6 @@ _FORMATS = ("txt", "md", "json", "srt", "vtt", "mcap")
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "narrate",
-        help="narrate the robot's experience from the episodic memory at levels E, A, S",
         description="Narrate what the robot did (the narration paper's Algorithm 1): choose the time of "
         "interest (--episode, --day, --from/--to), the objects of interest (--object) and the verbalization "
         "levels. --semantic: 1 the task, 2 the executed plan, 3 the primitive actions. At semantic 3, "
@@ -88,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
         args.out.write_bytes(data)
         print(f"wrote {args.out} ({len(data)} bytes)", file=sys.stderr)
     if speech:
-        from review_app.voice import speak_from_args
+        from review_app.cli.voice_options import speak_from_args
 
         speak_from_args(args, speech)
     return 0
