@@ -11,6 +11,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from review_app.memory import ActionRecord, EndEffectorRecord, GraspRecord, MemoryReader, PlatformRecord
+
 __all__ = ["NarrationSource", "narration_query", "narration_source", "provenance_highlight"]
 
 LevelsTuple = tuple[int, int, int]
@@ -41,7 +43,7 @@ def narration_query(
     )
 
 
-def narration_source(memory: Any, episode_id: str) -> NarrationSource:
+def narration_source(memory: MemoryReader, episode_id: str) -> NarrationSource:
     """Bind the narrator and the ask feature to ``memory`` (the narrator loads the episode's own maps from it)."""
     from review_app.narrate import narrate_query, query_transcript
 
@@ -65,7 +67,7 @@ def narration_source(memory: Any, episode_id: str) -> NarrationSource:
     )
 
 
-def provenance_highlight(memory: Any, answer: Any):
+def provenance_highlight(memory: MemoryReader, answer: Any):
     """What to light up for an answer: the records and events its provenance names.
 
     Platform records give the base span, end-effector records the hand and TCP
@@ -85,15 +87,15 @@ def provenance_highlight(memory: Any, answer: Any):
                 record = memory.record(item.id)
             except Exception:  # a record from another memory: nothing to draw
                 continue
-            if record.type == "platform":
+            if isinstance(record, PlatformRecord):
                 base += [record.t_start, record.t_stop]
-            elif record.type == "endEffector":
+            elif isinstance(record, EndEffectorRecord):
                 tcp += [record.t_start, record.t_stop]
                 hand = hand or record.hand
-            elif record.type in ("grasp", "release"):
+            elif isinstance(record, GraspRecord):
                 objects.append(record.object)
                 hand = hand or record.hand or None
-            elif record.type == "action":
+            elif isinstance(record, ActionRecord):
                 base += [record.t_start, record.t_stop]
                 obj = record.parameter("object")
                 if obj:
