@@ -17,23 +17,14 @@ def kitchen() -> Kitchen:
     return load_kitchen("armar3")
 
 
-def _brute_force_nearest(k: Kitchen, attr: str, p: np.ndarray) -> str:
-    return min(k.facilities.values(), key=lambda f: math.dist(getattr(f, attr), p)).name
-
-
-def test_nearest_facility_measures_to_the_map_point_or_the_box_centre() -> None:
+def test_nearest_facility_is_the_brute_force_nearest_map_point() -> None:
     k = kitchen()
     for f in k.facilities.values():
-        assert nearest_facility(k, f.position, threshold_m=0.0)[0].name == f.name
-        at_centre = nearest_facility(k, f.center, measure="box_centre")[0]
-        assert (at_centre.name, at_centre.distance_m) == (f.name, 0.0)
-    # a point between a facility's map point and its box centre: the two measures can disagree,
-    # each agreeing with the brute-force nearest of its own kind of point
+        at_point = nearest_facility(k, f.position, threshold_m=0.0)[0]
+        assert (at_point.name, at_point.distance_m, at_point.near) == (f.name, 0.0, True)
     xy = np.random.default_rng(3).uniform(k.floor[:2], k.floor[2:], size=(200, 2))
-    for measure, attr in (("map_point", "position"), ("box_centre", "center")):
-        got = [m.name for m in nearest_facility(k, xy, threshold_m=math.inf, measure=measure)]  # type: ignore[arg-type]
-        want = [_brute_force_nearest(k, attr, p) for p in xy]
-        assert got == want
+    got = [m.name for m in nearest_facility(k, xy, threshold_m=math.inf)]
+    assert got == [min(k.facilities.values(), key=lambda f: math.dist(f.position, p)).name for p in xy]
 
 
 def test_nearest_facility_of_facilities_given_by_their_points() -> None:
@@ -42,13 +33,6 @@ def test_nearest_facility_of_facilities_given_by_their_points() -> None:
     assert (near.name, near.near) == ("counter", True)
     assert (far.name, far.near, far.distance_m) == ("fridge", False, pytest.approx(1.1))
     assert nearest_facility({}, (1.0, 2.0))[0].name == ""
-
-
-def test_nearest_facility_refuses_an_unknown_measure_naming_the_valid_ones() -> None:
-    with pytest.raises(ValueError, match=r"measure must be one of map_point, box_centre, got 'edge'"):
-        nearest_facility(kitchen(), (1.0, 1.0), measure="edge")  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r"'box_centre' needs a Kitchen"):
-        nearest_facility({"counter": (0.0, 0.0)}, (1.0, 1.0), measure="box_centre")
 
 
 def test_object_map_is_the_first_instance_until_a_state_moves_it() -> None:

@@ -17,7 +17,7 @@ import numpy as np
 
 from review_app.errors import UnknownNameError
 from review_app.robot import Robot, UnreachableError
-from review_app.world import Kitchen
+from review_app.world import Kitchen, nearest_facility
 
 from .body import _planner_for, _shared
 from .motion import _BASE_SPEED, _DOCK_SPEED, _left, _Motion
@@ -114,8 +114,8 @@ class _Run:
         return ScenarioError(f"{self.where()}: {message}")
 
     def nearest_facility(self, x: float, y: float) -> str:
-        """The facility whose centre is nearest to floor point ``(x, y)``."""
-        return min(self.kitchen.facilities.values(), key=lambda f: math.dist(f.center, (x, y))).name
+        """The facility whose static-kitchen-map point is nearest to floor point ``(x, y)``."""
+        return nearest_facility(self.kitchen, (x, y), threshold_m=math.inf)[0].name
 
     def ik(
         self,

@@ -15,9 +15,7 @@ from .kitchen import available_kitchens as available_kitchens
 from .kitchen import load_kitchen as load_kitchen
 from .kitchen import read_toml as read_toml
 from .landmarks import COMPASS as COMPASS
-from .landmarks import FACILITY_MEASURES as FACILITY_MEASURES
 from .landmarks import REGIONS as REGIONS
-from .landmarks import FacilityMeasure as FacilityMeasure
 from .landmarks import Facing as Facing
 from .landmarks import Landmark as Landmark
 from .landmarks import angular_distance as angular_distance
@@ -41,10 +39,8 @@ from .objects import latest_states as latest_states
 
 __all__ = [
     "COMPASS",
-    "FACILITY_MEASURES",
     "REGIONS",
     "Facility",
-    "FacilityMeasure",
     "Facing",
     "Kitchen",
     "KitchenNames",

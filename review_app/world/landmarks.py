@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -25,10 +25,8 @@ from .objects import ObjectInstance
 
 __all__ = [
     "COMPASS",
-    "FACILITY_MEASURES",
     "REGIONS",
     "Facing",
-    "FacilityMeasure",
     "Landmark",
     "angular_distance",
     "base_tendency",
@@ -50,11 +48,6 @@ REGIONS = (
     ("west", "centre", "east"),
     ("north-west", "north", "north-east"),
 )
-
-#: What a distance to a facility is measured to: its static-kitchen-map point
-#: (where the robot stands to use it), or the centre of its box on the floor.
-FacilityMeasure = Literal["map_point", "box_centre"]
-FACILITY_MEASURES: tuple[FacilityMeasure, ...] = ("map_point", "box_centre")
 
 
 @dataclass(frozen=True)
@@ -106,39 +99,28 @@ def _nearest(
 
 
 def nearest_facility(
-    kitchen: Kitchen | Mapping[str, Sequence[float]],
-    xy: Any,
-    *,
-    threshold_m: float = 1.0,
-    measure: FacilityMeasure = "map_point",
+    kitchen: Kitchen | Mapping[str, Sequence[float]], xy: Any, *, threshold_m: float = 1.0
 ) -> list[Landmark]:
-    """The facility nearest each floor point (N, 2) by Euclidean distance; "near" within ``threshold_m``.
+    """The facility nearest each floor point (N, 2), "near" within ``threshold_m``.
+
+    The distance is Euclidean, to the facility's point in the static kitchen
+    map (where the robot stands to use it), for every stage: the segmenter's
+    ``range``, the narration's places, the importers' and the simulator's
+    "where the robot is".
 
     Args:
         kitchen: the kitchen, or facility name -> its (x, y) point (an
             importer's facilities before their kitchen exists).
         xy: one point (x, y) or N of them, metres.
         threshold_m: a point is near its facility within this distance.
-        measure: ``"map_point"`` (the default, what the memory and the
-            narration use) measures to the static kitchen map's point;
-            ``"box_centre"`` to the centre of the facility's box (the
-            simulator's notion of where a free-standing robot is, kept so
-            that simulated episodes stay the same).
 
     Ties go to the facility listed first. Without facilities every point gets
     ``Landmark("", inf, False)``.
     """
-    if measure not in FACILITY_MEASURES:
-        raise ValueError(f"measure must be one of {', '.join(FACILITY_MEASURES)}, got {measure!r}")
     if isinstance(kitchen, Kitchen):
         names = list(kitchen.facilities)
-        facilities = kitchen.facilities
-        points: list[Sequence[float]] = [
-            facilities[n].center if measure == "box_centre" else facilities[n].position for n in names
-        ]
+        points: list[Sequence[float]] = [kitchen.facilities[n].position for n in names]
     else:
-        if measure != "map_point":
-            raise ValueError("measure 'box_centre' needs a Kitchen (a mapping gives one point per facility)")
         names = list(kitchen)
         points = [tuple(kitchen[n])[:2] for n in names]
     array = np.array(points, dtype=float).reshape(-1, 2)

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from review_app.errors import EpisodeFileError
+from review_app.world import nearest_facility
 
 from .config import AlfredConfig
 
@@ -93,6 +94,9 @@ class _World:
         return self.objects[object_id]
 
     def nearest_facility(self, position: tuple[float, float, float]) -> _Facility | None:
+        """The facility met so far nearest to ``position`` on the floor (None before any)."""
         if not self.facilities:
             return None
-        return min(self.facilities, key=lambda f: math.dist(f.position[:2], position[:2]))
+        points = {f.name: f.position[:2] for f in self.facilities}
+        name = nearest_facility(points, position[:2], threshold_m=math.inf)[0].name
+        return next(f for f in self.facilities if f.name == name)
