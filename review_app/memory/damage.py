@@ -14,7 +14,7 @@ import shlex
 import sqlite3
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TypeVar, cast
+from typing import Any, Protocol, TypeVar, cast
 
 from review_app.errors import MemoryDamagedError, MemoryStoreError
 
@@ -22,6 +22,14 @@ __all__: list[str] = []
 
 _Function = TypeVar("_Function", bound=Callable[..., Any])
 _Class = TypeVar("_Class", bound=type)
+
+
+class _MemoryFile(Protocol):
+    """What :func:`guard` reads of the memory it guards: the file and its connection."""
+
+    path: Path
+    _conn: sqlite3.Connection
+
 
 #: The first bytes of every SQLite database file.
 _SQLITE_MAGIC = b"SQLite format 3\0"
@@ -131,7 +139,7 @@ def guard(method: _Function) -> _Function:
     """
 
     @functools.wraps(method)
-    def guarded(memory: Any, *args: Any, **kwargs: Any) -> Any:
+    def guarded(memory: _MemoryFile, *args: Any, **kwargs: Any) -> Any:
         try:
             return method(memory, *args, **kwargs)
         except (sqlite3.DatabaseError, json.JSONDecodeError) as exc:
