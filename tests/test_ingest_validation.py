@@ -181,6 +181,24 @@ def test_a_facility_the_map_lacks_is_refused_naming_the_map_and_its_facilities(t
     assert stored(memory) == []
 
 
+def test_an_unknown_timezone_is_refused_with_the_plan_times_in_utc(tmp_path, capsys):
+    ep = episode()
+    bad = dataclasses.replace(
+        ep,
+        meta=dataclasses.replace(ep.meta, timezone="Mars/Olympus"),
+        plan=(dataclasses.replace(ep.plan[0], t_stop=ep.t_stop + 60.0),),
+    )
+    memory = tmp_path / "m.db"
+    code, _, err = ingest(capsys, str(write(tmp_path, bad)), "--memory", str(memory))
+    assert code == 2
+    assert (
+        "  - the episode's unknown timezone 'Mars/Olympus' (use an IANA name such as Europe/Berlin or UTC)"
+        in err
+    )
+    assert "the joint states cover only 03:24:48.000 .. " in err and "2017-03-29, UTC)" in err
+    assert stored(memory) == []
+
+
 def test_every_problem_is_listed_in_one_refusal(tmp_path, capsys):
     ep = episode()
     steps = (dataclasses.replace(ep.plan[0], outcome="ok", t_stop=ep.t_stop + 60.0),)

@@ -26,8 +26,8 @@ import shlex
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import TextIO
-from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
+from review_app.clock import local_time, zone
 from review_app.domain import Domain, load_domain
 from review_app.errors import DataFileError, UnknownNameError
 from review_app.memory.records import (
@@ -44,20 +44,11 @@ __all__ = ["format_record", "format_time", "parse_record", "parse_time", "read_l
 _HUMAN = "%m/%d/%y %H:%M:%S"
 
 
-def _zone(tz: str | dt.tzinfo) -> dt.tzinfo:
-    if isinstance(tz, dt.tzinfo):
-        return tz
-    try:
-        return ZoneInfo(tz)
-    except (ZoneInfoNotFoundError, ValueError):
-        raise DataFileError(f"unknown timezone {tz!r} (use an IANA name such as Europe/Berlin)") from None
-
-
 def format_time(t: float, tz: str | dt.tzinfo = "UTC") -> str:
     """``EPOCH mm/dd/yy HH:MM:SS.mmm``: integer epoch seconds, then local human time."""
     ms = int(round(t * 1000.0))
     seconds, milli = divmod(ms, 1000)
-    local = dt.datetime.fromtimestamp(seconds, _zone(tz))
+    local = local_time(seconds, tz)
     return f"{seconds} {local.strftime(_HUMAN)}.{milli:03d}"
 
 
@@ -66,7 +57,7 @@ def parse_time(epoch: str, date: str, clock: str, tz: str | dt.tzinfo = "UTC") -
     try:
         seconds = int(epoch)
         whole, _, frac = clock.partition(".")
-        local = dt.datetime.strptime(f"{date} {whole}", _HUMAN).replace(tzinfo=_zone(tz))
+        local = dt.datetime.strptime(f"{date} {whole}", _HUMAN).replace(tzinfo=zone(tz))
         milli = int(frac.ljust(3, "0")[:3]) if frac else 0
     except ValueError as exc:
         raise DataFileError(f"bad time {epoch} {date} {clock!r}: {exc}") from None

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
 from typing import Any
-from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
+from review_app.clock import day_bounds
 from review_app.episode import CausalEvent, EpisodeMeta, ObjectState
 from review_app.errors import MemoryStoreError, QueryError, UnknownNameError
 
@@ -81,13 +81,6 @@ class StoredCausalEvent:
 
     def as_event(self) -> CausalEvent:
         return CausalEvent(self.t, self.event, self.causes)
-
-
-def _zone(name: str) -> dt.tzinfo:
-    try:
-        return ZoneInfo(name)
-    except (ZoneInfoNotFoundError, ValueError):
-        return dt.UTC
 
 
 def _quoted(name: str) -> str:
@@ -332,9 +325,7 @@ class Memory:
         """(timezone, start, stop) of ``day`` in each timezone the memory uses."""
         out = []
         for tz in self.timezones():
-            zone = _zone(tz)
-            start = dt.datetime.combine(day, dt.time(), zone).timestamp()
-            stop = dt.datetime.combine(day + dt.timedelta(days=1), dt.time(), zone).timestamp()
+            start, stop = day_bounds(day, tz)
             out.append((tz, start, stop))
         return out
 

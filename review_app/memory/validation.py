@@ -16,13 +16,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
-from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 import numpy as np
 
+from review_app.clock import clock_text, local_time, zone
 from review_app.domain import Domain, load_domain
 from review_app.episode import OUTCOMES, Episode, EpisodeMeta, PlanStep
-from review_app.errors import EpisodeFileError
+from review_app.errors import EpisodeFileError, TimezoneError
 from review_app.robot import joint_report
 
 if TYPE_CHECKING:
@@ -71,18 +71,19 @@ def kitchen_for(meta: EpisodeMeta, source_path: str | Path | None = None) -> Kit
 
 
 # -------------------------------------------------------------------- plan
-def _zone(tz: str) -> dt.tzinfo:
-    try:
-        return ZoneInfo(tz)
-    except (ZoneInfoNotFoundError, ValueError):
-        return dt.UTC
-
-
-def _clock(t: float, zone: dt.tzinfo, day: dt.date | None) -> str:
+def _clock(t: float, clock_zone: dt.tzinfo, day: dt.date | None) -> str:
     """``HH:MM:SS.mmm``, with the date in front when it is not ``day``."""
-    when = dt.datetime.fromtimestamp(t, zone)
-    text = when.strftime("%H:%M:%S.") + f"{when.microsecond // 1000:03d}"
-    return text if when.date() == day else f"{when.date().isoformat()} {text}"
+    text = clock_text(t, clock_zone, date=False, milliseconds=True)
+    when = local_time(t, clock_zone).date()
+    return text if when == day else f"{when.isoformat()} {text}"
+
+
+def _bad_timezone(episode: Episode) -> str:
+    try:
+        zone(episode.meta.timezone)
+    except TimezoneError as exc:
+        return f"the episode's {exc}"
+    return ""
 
 
 def _step_text(i: int, step: PlanStep) -> str:
@@ -95,7 +96,7 @@ def _listed(items: Sequence[str]) -> str:
     return shown + (f" and {more} more" if more > 0 else "")
 
 
-def _plan_outside(episode: Episode) -> str:
+def _plan_outside(episode: Episode, tz: str) -> str:
     t = episode.t
     if not episode.plan or episode.n_samples == 0:
         return ""
@@ -107,18 +108,18 @@ def _plan_outside(episode: Episode) -> str:
     ]
     if not outside:
         return ""
-    zone = _zone(episode.meta.timezone)
-    day = dt.datetime.fromtimestamp(t0, zone).date()
+    clock = zone(tz)
+    day = local_time(t0, clock).date()
     steps = [
-        f"{_step_text(i, s)} runs {_clock(s.t_start, zone, day)} .. {_clock(s.t_stop, zone, day)} "
+        f"{_step_text(i, s)} runs {_clock(s.t_start, clock, day)} .. {_clock(s.t_stop, clock, day)} "
         f"({s.t_stop - s.t_start:.3f} s)"
         for i, s in outside
     ]
     n = episode.n_samples
     return (
         f"{len(outside)} plan step{'s' * (len(outside) != 1)} outside the episode's samples: {_listed(steps)}; "
-        f"the joint states cover only {_clock(t0, zone, day)} .. {_clock(t1, zone, day)} "
-        f"({n:,} sample{'s' * (n != 1)}, {t1 - t0:.3f} s; {day.isoformat()}, {episode.meta.timezone}): "
+        f"the joint states cover only {_clock(t0, clock, day)} .. {_clock(t1, clock, day)} "
+        f"({n:,} sample{'s' * (n != 1)}, {t1 - t0:.3f} s; {day.isoformat()}, {tz}): "
         "a plan cannot be longer than its episode"
     )
 
@@ -189,7 +190,9 @@ def check_episode(
     joints = joint_report(robot, episode.joint_names)
     warnings = joints.warnings()
     forceable = [joints.refusal()] if joints.refusal() else []
-    refusals = [r for r in (_plan_outside(episode), _bad_outcomes(episode)) if r]
+    bad_zone = _bad_timezone(episode)  # refused; its plan's times are then shown in UTC
+    plan_outside = _plan_outside(episode, "UTC" if bad_zone else episode.meta.timezone)
+    refusals = [r for r in (bad_zone, plan_outside, _bad_outcomes(episode)) if r]
     if kitchen is not None:
         missing = _missing_facilities(episode, kitchen, domain if domain is not None else load_domain())
         if missing:
