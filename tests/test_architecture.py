@@ -15,9 +15,7 @@ MAX_LINES = 650
 PACKAGE = Path(__file__).resolve().parent.parent / "review_app"
 
 #: Today's violations, left from the flat layout (issue 13). Fix one, remove its entry; never add one.
-KNOWN_LARGE: set[str] = {
-    "review_app/simulate/run.py",
-}
+KNOWN_LARGE: set[str] = set()
 KNOWN_REACHES: set[str] = set()
 KNOWN_CYCLES: set[str] = set()
 KNOWN_UPWARD: set[str] = set()
