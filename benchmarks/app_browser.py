@@ -45,9 +45,9 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     except ImportError:
         return {"skipped": "playwright is not installed"}
 
-    from review_app.cli.commands.demo import demo_episode_path
-    from review_app.cli.commands.serve import load_review, serve
     from review_app.memory import Memory, ingest_episode
+    from review_app.paths import demo_episode_path
+    from review_app.viewer import load_review, serve
 
     workdir = Path(tempfile.mkdtemp(prefix="review-app-bench-"))
     memory_path = workdir / "memory.sqlite"

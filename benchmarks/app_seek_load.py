@@ -212,7 +212,7 @@ def _settles(predicate, timeout_s: float) -> bool:
 def run(*, quick: bool = False) -> dict[str, float | str]:
     from benchmarks.app_browser import free_port
     from benchmarks.app_clients import HeadlessClient, rss_mb
-    from review_app.cli.commands.serve import load_review, serve
+    from review_app.viewer import load_review, serve
 
     hours, scrub_s, reconnects = (0.25, 4.0, 6) if quick else (HOURS, SCRUB_S, RECONNECTS)
     path = day_file(hours)

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["DATA_FOLDERS", "checkout_dir", "data_dir", "realdata_dir"]
+__all__ = ["DATA_FOLDERS", "DEMO_EPISODE", "checkout_dir", "data_dir", "demo_episode_path", "realdata_dir"]
 
 DATA_FOLDERS = ("robots", "scenes", "maps", "templates", "data")
+#: The bundled demo episode under ``scenes/``, made by ``review-app simulate pick_and_place --seed 0``.
+DEMO_EPISODE = "demo/pick_and_place.mcap"
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -30,6 +32,11 @@ def data_dir(name: str) -> Path:
     if packed.is_dir():
         return packed
     return _PACKAGE_DIR.parent / name
+
+
+def demo_episode_path() -> Path:
+    """The bundled demo episode (the paper's pick-and-place), which ``review-app demo`` opens."""
+    return data_dir("scenes") / DEMO_EPISODE
 
 
 def realdata_dir() -> Path:

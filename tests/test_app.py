@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from benchmarks.app_browser import CHROMIUM_ARGS, free_port
-from review_app.cli.commands.demo import demo_episode_path
-from review_app.cli.commands.serve import load_review, serve
+from review_app.paths import demo_episode_path
+from review_app.viewer import load_review, serve
 
 pytestmark = pytest.mark.browser
 

@@ -19,10 +19,10 @@ import pytest
 from test_app import TIMEOUT_MS, _choose, _field, _narration_lines, _wait_for, browser  # noqa: F401
 
 from benchmarks.app_browser import free_port
-from review_app.cli.commands.demo import demo_episode_path
-from review_app.cli.commands.serve import load_review, serve
 from review_app.episode.mcap import read_episode, write_episode
 from review_app.episode.model import CausalEvent
+from review_app.paths import demo_episode_path
+from review_app.viewer import load_review, serve
 
 pytestmark = pytest.mark.browser
 

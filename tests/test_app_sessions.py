@@ -18,9 +18,8 @@ import pytest
 
 from benchmarks.app_browser import free_port
 from benchmarks.app_clients import HeadlessClient
-from review_app.cli.commands.demo import demo_episode_path
-from review_app.cli.commands.serve import load_review, serve
-from review_app.viewer import Session
+from review_app.paths import demo_episode_path
+from review_app.viewer import Session, load_review, serve
 
 
 @pytest.fixture(scope="module")

@@ -19,12 +19,12 @@ from zoneinfo import ZoneInfo
 
 import pytest
 
-from review_app.cli.commands.serve import load_review
 from review_app.cli.program import main
 from review_app.episode.model import EpisodeMeta
 from review_app.errors import MemoryDamagedError
 from review_app.memory import SCHEMA_VERSION, Memory, ingest_records
 from review_app.memory.records import ActionRecord
+from review_app.viewer import load_review
 
 
 @pytest.fixture(scope="module")

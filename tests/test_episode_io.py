@@ -824,7 +824,7 @@ def test_warnings_given_to_the_writer_survive_in_the_file(tmp_path):
     """An import's notes (joints ignored, derived, held neutral) are still there when the file is opened."""
     import dataclasses
 
-    from review_app.cli.commands.demo import demo_episode_path
+    from review_app.paths import demo_episode_path
 
     episode = read_episode(demo_episode_path())
     noted = dataclasses.replace(episode, warnings=("3 joints the URDF lacks were ignored: a, b, c",))

@@ -9,11 +9,11 @@ import sys
 
 import pytest
 
-from review_app.cli.commands.demo import demo_episode_path
-from review_app.cli.commands.serve import load_review
 from review_app.episode.mcap import read_episode, write_episode
 from review_app.errors import ReviewAppError, UnknownNameError
+from review_app.paths import demo_episode_path
 from review_app.simulate.run import simulate
+from review_app.viewer import load_review
 from review_app.viewer.app import check_port
 
 

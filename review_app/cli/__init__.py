@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from .program import COMMAND_MODULES, build_parser, main
+from .program import COMMANDS as COMMANDS
+from .program import build_parser as build_parser
+from .program import main as main
 
 __all__ = [
-    "COMMAND_MODULES",
+    "COMMANDS",
     "build_parser",
     "main",
 ]

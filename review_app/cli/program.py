@@ -2,6 +2,8 @@
 
 Each module in :mod:`review_app.cli.commands` has ``register(subparsers)`` that adds
 its subcommand and sets ``func`` (taking the parsed args, returning an exit code).
+Only the module of the subcommand being run is imported: ``review-app --help`` lists
+:data:`COMMANDS` without importing any, so it answers at once.
 Errors the user can fix (:class:`ReviewAppError`) print one clear line, no traceback.
 """
 
@@ -10,31 +12,50 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from collections.abc import Sequence
 
 from review_app.errors import ReviewAppError
 
-__all__ = ["COMMAND_MODULES", "build_parser", "main"]
+__all__ = ["COMMANDS", "build_parser", "main"]
 
-#: Subcommand modules, in the order ``--help`` lists them.
-COMMAND_MODULES = (
-    "demo",
-    "serve",
-    "scenarios",
-    "simulate",
-    "import_cmd",
-    "info",
-    "ingest",
-    "episodes",
-    "records",
-    "narrate",
-    "ask",
-    "where",
-    "say",
-    "bench",
-)
+#: Subcommands in the order ``--help`` lists them: name -> (module in ``commands/``, the line ``--help`` shows).
+COMMANDS: dict[str, tuple[str, str]] = {
+    "demo": (
+        "demo",
+        "open the review app on the bundled demo episode (pick-and-place in the paper's kitchen)",
+    ),
+    "serve": ("serve", "replay an episode in the browser with narration, highlights and export"),
+    "scenarios": ("scenarios", "list the bundled task scenarios for `review-app simulate`"),
+    "simulate": ("simulate", "run a task scenario with the kinematic simulator and write the episode (MCAP)"),
+    "import": (
+        "import_cmd",
+        "import a ROS 1 bag, ROS 2 bag, MCAP file or ALFRED traj_data.json as an episode file",
+    ),
+    "info": ("info", "show an episode file: robot, map, times, joints, channels, plan steps, warnings"),
+    "ingest": ("ingest", "segment episode files into memory records and store them in an episodic memory"),
+    "episodes": ("episodes", "list the episodes stored in an episodic memory, or remove one"),
+    "records": ("records", "print the memory records of a day, a time window, an episode, objects or types"),
+    "narrate": ("narrate", "narrate the robot's experience from the episodic memory at levels E, A, S"),
+    "ask": ("ask", "ask the robot a question about its memory and print the answer with its provenance"),
+    "where": ("where", "say where an object is (or was at a time), as reference-direction-target phrases"),
+    "say": ("say", "speak text aloud with the robot's voice (Piper), or write it to a WAV file"),
+    "bench": ("bench", "run the speed benchmarks and write their figures as JSON"),
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _chosen(argv: Sequence[str]) -> str | None:
+    """The subcommand ``argv`` runs (its first word, the top level having no options but --help)."""
+    for arg in argv:
+        if arg in ("-h", "--help"):
+            return None
+        if not arg.startswith("-"):
+            return arg if arg in COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser for ``argv`` (default: ``sys.argv[1:]``): the subcommand it names in full, the rest as names."""
+    chosen = _chosen(sys.argv[1:] if argv is None else argv)
     parser = argparse.ArgumentParser(
         prog="review-app",
         description="Review what a robot did: simulate or import episodes, build its episodic "
@@ -42,15 +63,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for name in COMMAND_MODULES:
-        module = importlib.import_module(f"review_app.cli.commands.{name}")
-        module.register(sub)
+    for name, (module_name, summary) in COMMANDS.items():
+        if name == chosen:
+            module = importlib.import_module(f"review_app.cli.commands.{module_name}")
+            module.register(sub)
+        else:
+            sub.add_parser(name, help=summary)
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser(argv)
+    args = parser.parse_args(None if argv is None else list(argv))
     try:
         return int(args.func(args) or 0)
     except ReviewAppError as exc:

@@ -1,8 +1,9 @@
 """The 3D review app in the browser (viser): the only package that imports viser.
 
-``app`` is the server (one episode, shared by every tab), ``session`` one tab's state
-and controls, built from ``scene`` (3D drawing), ``panels`` (GUI) and ``playback``
-(frame clock, coalesced seeks); ``replay`` and ``narration_bridge`` are what it shows.
+``launch`` loads what the app opens and starts it; ``app`` is the server (one episode,
+shared by every tab); ``session`` is one tab's state and controls, built from ``scene``
+(3D drawing), ``panels`` (GUI) and ``playback`` (frame clock, coalesced seeks);
+``replay`` and ``narration_bridge`` are what it shows.
 """
 
 from __future__ import annotations
@@ -11,6 +12,9 @@ from .app import ReviewApp as ReviewApp
 from .app import check_port as check_port
 from .app import start_app as start_app
 from .app import start_error_page as start_error_page
+from .launch import ReviewInputs as ReviewInputs
+from .launch import load_review as load_review
+from .launch import serve as serve
 from .markup import html_text as html_text
 from .markup import md as md
 from .narrated import Narrated as Narrated
@@ -53,6 +57,7 @@ __all__ = [
     "PendingSeeks",
     "Replay",
     "ReviewApp",
+    "ReviewInputs",
     "RobotDrawing",
     "RobotMeshes",
     "SeekRequest",
@@ -63,6 +68,7 @@ __all__ = [
     "build_panels",
     "check_port",
     "draw_kitchen",
+    "load_review",
     "html_text",
     "md",
     "narration_query",
@@ -70,6 +76,7 @@ __all__ = [
     "provenance_highlight",
     "robot_meshes",
     "run_frames",
+    "serve",
     "start_app",
     "start_error_page",
     "wxyz_from_rotation",

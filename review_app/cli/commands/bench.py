@@ -28,7 +28,7 @@ def _bench_modules() -> tuple[str, ...]:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bench", help="run the speed benchmarks and write their figures as JSON")
+    p = sub.add_parser("bench")
     p.add_argument(
         "names", nargs="*", help="benchmarks to run (default: all, as listed in benchmarks/__init__.py)"
     )

@@ -3,25 +3,16 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from review_app.cli.commands.serve import add_server_arguments, load_review, serve_until_interrupted
-from review_app.paths import data_dir
+from review_app.cli.serving import add_server_arguments, serve_until_interrupted
+from review_app.paths import demo_episode_path
 
-__all__ = ["DEMO_EPISODE", "demo_episode_path", "register"]
-
-#: The bundled demo episode, made by ``review-app simulate pick_and_place --seed 0``.
-DEMO_EPISODE = "demo/pick_and_place.mcap"
-
-
-def demo_episode_path() -> Path:
-    return data_dir("scenes") / DEMO_EPISODE
+__all__ = ["register", "run"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
-        help="open the review app on the bundled demo episode (pick-and-place in the paper's kitchen)",
         description="Print the demo episode's summary and serve it in the review app until Ctrl-C.",
     )
     add_server_arguments(p)
@@ -29,8 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from review_app.cli.commands.info import format_summary
+    from review_app.cli.summary import format_summary
     from review_app.episode import episode_summary
+    from review_app.viewer import load_review
 
     path = demo_episode_path()
     print(format_summary(episode_summary(path)), flush=True)

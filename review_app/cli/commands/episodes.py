@@ -13,7 +13,6 @@ from review_app.clock import local_time
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "episodes",
-        help="list the episodes stored in an episodic memory, or remove one",
         description="List the episodes of a memory: start, duration, record counts, robot, map and the "
         "file each came from. --remove ID forgets one episode with all its records, causal events and "
         "object states, in one transaction (e.g. one whose stored data breaks narration).",

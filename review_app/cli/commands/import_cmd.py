@@ -15,7 +15,6 @@ __all__ = ["register", "run"]
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "import",
-        help="import a ROS 1 bag, ROS 2 bag, MCAP file or ALFRED traj_data.json as an episode file",
         description=(
             "Read SOURCE (a ROS 1 .bag, a ROS 2 bag folder with sqlite3 or mcap storage, a plain .mcap "
             "file, or an ALFRED traj_data.json) and write it as a review_app episode (.mcap). ROS logs: "

@@ -12,7 +12,6 @@ from review_app.errors import ReviewAppError
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "ingest",
-        help="segment episode files into memory records and store them in an episodic memory",
         description="Read each episode file, run the log-file generator (platform, endEffector, grasp/release "
         "and action records) and store the records, causal events and object states in the memory, one "
         "transaction per episode: a bad file or Ctrl-C leaves the memory as it was. The robot and map come "

@@ -16,7 +16,6 @@ from review_app.memory import RECORD_TYPES, Record
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "records",
-        help="print the memory records of a day, a time window, an episode, objects or types",
         description="Query the episodic memory. Every filter narrows the result; records that intersect the "
         "window count. --object keeps the records that involve the object and the moves that lead to and "
         "away from it. Times T are epoch seconds or ISO date-times (naive ones are in the memory's timezone: "

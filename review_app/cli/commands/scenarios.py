@@ -13,7 +13,6 @@ __all__ = ["register", "run"]
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "scenarios",
-        help="list the bundled task scenarios for `review-app simulate`",
         description="List the scenarios bundled in scenes/scenarios/ with their kitchen and a "
         "one-line description. Copy one and edit it to make your own.",
     )

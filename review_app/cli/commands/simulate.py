@@ -17,7 +17,6 @@ __all__ = ["register", "run"]
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "simulate",
-        help="run a task scenario with the kinematic simulator and write the episode (MCAP)",
         description="Execute a scenario (a bundled name from `review-app scenarios`, or a scenario "
         ".toml file) with the PR2 model in its kitchen and write the episode it logs at 100 Hz: "
         "joint states, base pose, plan steps, object states, causal events. The same seed gives "
