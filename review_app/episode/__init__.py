@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 from .mcap import FORMAT_VERSION as FORMAT_VERSION
+from .mcap import EpisodeStream as EpisodeStream
+from .mcap import EpisodeWindow as EpisodeWindow
+from .mcap import Frame as Frame
+from .mcap import open_episode_stream as open_episode_stream
 from .mcap import JSON_SCHEMAS as JSON_SCHEMAS
 from .mcap import METADATA_NAME as METADATA_NAME
 from .mcap import REQUIRED_TOPICS as REQUIRED_TOPICS
@@ -25,13 +29,22 @@ from .model import Repair as Repair
 from .model import fill_nonfinite as fill_nonfinite
 from .model import nonfinite_warning as nonfinite_warning
 from .model import readonly as readonly
+from .overview import EpisodeOverview as EpisodeOverview
+from .overview import episode_overview as episode_overview
+from .overview import overview_path as overview_path
+from .overview import read_overview as read_overview
+from .overview import write_overview as write_overview
 
 __all__ = [
     "BaseTarget",
     "CausalEvent",
     "Episode",
     "EpisodeMeta",
+    "EpisodeOverview",
+    "EpisodeStream",
+    "EpisodeWindow",
     "FORMAT_VERSION",
+    "Frame",
     "JSON_SCHEMAS",
     "METADATA_NAME",
     "OUTCOMES",
@@ -41,13 +54,18 @@ __all__ = [
     "Repair",
     "TOPICS",
     "YAW_STEP_RAD",
+    "episode_overview",
     "episode_summary",
     "fill_nonfinite",
     "nonfinite_warning",
     "ns_to_seconds",
+    "open_episode_stream",
+    "overview_path",
     "read_episode",
     "read_episode_summary",
+    "read_overview",
     "readonly",
     "seconds_to_ns",
     "write_episode",
+    "write_overview",
 ]

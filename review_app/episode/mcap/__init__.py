@@ -45,7 +45,8 @@ and listed in the warnings. Files that cannot be an episode raise
 :mod:`.units` (nanoseconds and the yaw grid), :mod:`.records` (MCAP record
 framing), :mod:`.codec` (ROS 2 CDR), :mod:`.writer`, :mod:`.walker` (one pass
 over the records), :mod:`.assembly` (the scan into an :class:`Episode`),
-:mod:`.recovery` (truncated files) and :mod:`.reader` (the entry points).
+:mod:`.recovery` (truncated files), :mod:`.reader` (the entry points) and
+:mod:`.stream` (random access by time through the chunk index).
 """
 
 from __future__ import annotations
@@ -59,12 +60,19 @@ from .format import YAW_STEP_RAD as YAW_STEP_RAD
 from .reader import episode_summary as episode_summary
 from .reader import read_episode as read_episode
 from .reader import read_episode_summary as read_episode_summary
+from .stream import EpisodeStream as EpisodeStream
+from .stream import EpisodeWindow as EpisodeWindow
+from .stream import Frame as Frame
+from .stream import open_episode_stream as open_episode_stream
 from .units import ns_to_seconds as ns_to_seconds
 from .units import seconds_to_ns as seconds_to_ns
 from .writer import write_episode as write_episode
 
 __all__ = [
+    "EpisodeStream",
+    "EpisodeWindow",
     "FORMAT_VERSION",
+    "Frame",
     "JSON_SCHEMAS",
     "METADATA_NAME",
     "REQUIRED_TOPICS",
@@ -72,6 +80,7 @@ __all__ = [
     "YAW_STEP_RAD",
     "episode_summary",
     "ns_to_seconds",
+    "open_episode_stream",
     "read_episode",
     "read_episode_summary",
     "seconds_to_ns",

@@ -284,6 +284,25 @@ def _where(stamps: np.ndarray, i: int) -> str:
     return f"message {i} (t = {_iso(t)}, {rel:+.3f} s from the first)"
 
 
+def _episode_meta(name: str, meta_items: dict[str, str], robot: Robot | None, t_first: float) -> EpisodeMeta:
+    """The :class:`EpisodeMeta` of the file's metadata record (``t_first``: the first sample's time)."""
+    start_ns = meta_items.get("start_time_ns")
+    try:
+        start = _sec(int(start_ns)) if start_ns is not None else t_first
+    except ValueError:
+        raise EpisodeFileError(f"{name}: metadata start_time_ns {start_ns!r} is not an integer") from None
+    return EpisodeMeta(
+        episode_id=meta_items.get("episode_id", Path(name).stem),
+        robot=meta_items.get("robot", robot.name if robot is not None else ""),
+        map=meta_items.get("map", ""),
+        scene=meta_items.get("scene", ""),
+        task=meta_items.get("task", ""),
+        start_time=start,
+        timezone=meta_items.get("timezone", "UTC"),
+        source=meta_items.get("source", "mcap"),
+    )
+
+
 def _assemble(s: _Scan, robot: Robot | None) -> Episode:
     name = s.name
     topics = {c.topic for c in s.channels.values()}
@@ -394,21 +413,7 @@ def _assemble(s: _Scan, robot: Robot | None) -> Episode:
         raise EpisodeFileError(
             f"{name}: written in episode format version {version}; this review_app reads version {FORMAT_VERSION}"
         )
-    start_ns = meta_items.get("start_time_ns")
-    try:
-        start = _sec(int(start_ns)) if start_ns is not None else float(t[0])
-    except ValueError:
-        raise EpisodeFileError(f"{name}: metadata start_time_ns {start_ns!r} is not an integer") from None
-    meta = EpisodeMeta(
-        episode_id=meta_items.get("episode_id", Path(name).stem),
-        robot=meta_items.get("robot", robot.name if robot is not None else ""),
-        map=meta_items.get("map", ""),
-        scene=meta_items.get("scene", ""),
-        task=meta_items.get("task", ""),
-        start_time=start,
-        timezone=meta_items.get("timezone", "UTC"),
-        source=meta_items.get("source", "mcap"),
-    )
+    meta = _episode_meta(name, meta_items, robot, float(t[0]))
     plan, objects, causal, targets = _assemble_events(s)
     # Warnings the writer was given (an import's list of ignored or derived joints, say).
     try:

@@ -1,0 +1,181 @@
+"""An episode's overview: what the viewer shows of the whole episode, computed once (at ingest) and stored.
+
+The base path and the joints downsampled to at most a few thousand points
+(for the drawn paths and the speed plots), the timeline's items (plan steps,
+object states, causal events, base targets) and the whole turns of the base
+yaw (so an :class:`~review_app.episode.mcap.stream.EpisodeStream` gives the
+full reader's yaw in any window). Stored as one ``.npz`` next to the memory
+(:func:`overview_path`); opening a long episode then reads this file and the
+chunks around the playhead only.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from urllib.parse import quote
+
+import numpy as np
+
+from review_app.episode.mcap.format import _YAW_TURN
+from review_app.episode.mcap.units import _wrap_steps, _yaw_steps, seconds_to_ns
+from review_app.episode.model import BaseTarget, CausalEvent, Episode, ObjectState, PlanStep, readonly
+from review_app.errors import EpisodeFileError
+
+__all__ = [
+    "OVERVIEW_VERSION",
+    "EpisodeOverview",
+    "episode_overview",
+    "overview_path",
+    "path_indices",
+    "read_overview",
+    "write_overview",
+]
+
+OVERVIEW_VERSION = 1
+#: The most points kept of the base path and the joints.
+PATH_POINTS = 4000
+
+
+def path_indices(n_samples: int, points: int = PATH_POINTS) -> np.ndarray:
+    """Sample indices kept for the drawn paths: every ``n // points``-th, and the last."""
+    stride = max(1, n_samples // points)
+    index = np.arange(0, n_samples, stride)
+    if index[-1] != n_samples - 1:
+        index = np.append(index, n_samples - 1)
+    return index
+
+
+@dataclass(frozen=True)
+class EpisodeOverview:
+    """The whole episode at a glance (see the module docs); arrays read-only."""
+
+    episode_id: str
+    n_samples: int
+    t_start: float
+    t_stop: float
+    joint_names: tuple[str, ...]
+    #: (M,) times of the kept samples, epoch s; (M, J) their joints; (M, 3) their base pose.
+    path_t: np.ndarray
+    path_joints: np.ndarray
+    path_base: np.ndarray
+    #: From ``yaw_turn_ns[k]`` on, the yaw is its wrapped value plus ``yaw_turns[k]`` whole turns.
+    yaw_turn_ns: np.ndarray
+    yaw_turns: np.ndarray
+    plan: tuple[PlanStep, ...] = ()
+    objects: tuple[ObjectState, ...] = ()
+    causal: tuple[CausalEvent, ...] = ()
+    base_targets: tuple[BaseTarget, ...] = ()
+
+
+def episode_overview(episode: Episode, *, points: int = PATH_POINTS) -> EpisodeOverview:
+    """The overview of ``episode`` (one pass over its arrays)."""
+    if episode.n_samples == 0:
+        raise ValueError("an episode with no samples has no overview")
+    index = path_indices(episode.n_samples, points)
+    steps = _yaw_steps(episode.base_poses[:, 2])
+    turns = (steps - _wrap_steps(steps)) // _YAW_TURN
+    change = np.flatnonzero(np.diff(turns, prepend=turns[0] - 1))
+    return EpisodeOverview(
+        episode_id=episode.meta.episode_id,
+        n_samples=episode.n_samples,
+        t_start=episode.t_start,
+        t_stop=episode.t_stop,
+        joint_names=episode.joint_names,
+        path_t=readonly(episode.t[index]),
+        path_joints=readonly(episode.joint_positions[index]),
+        path_base=readonly(episode.base_poses[index]),
+        yaw_turn_ns=readonly(seconds_to_ns(episode.t[change])),
+        yaw_turns=readonly(turns[change]),
+        plan=episode.plan,
+        objects=episode.objects,
+        causal=episode.causal,
+        base_targets=episode.base_targets,
+    )
+
+
+def overview_path(memory_path: str | Path, episode_id: str) -> Path:
+    """Where the overview of ``episode_id`` lives: ``<memory>.overview/<episode id>.npz``."""
+    memory_path = Path(memory_path)
+    return memory_path.with_name(memory_path.name + ".overview") / f"{quote(episode_id, safe='')}.npz"
+
+
+def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
+    """Store ``overview`` as one ``.npz`` (written beside ``path``, renamed into place)."""
+    path = Path(path)
+    events = {
+        "plan": [[s.name, list(s.parameters), s.t_start, s.t_stop, s.outcome] for s in overview.plan],
+        "objects": [
+            [o.t, o.name, list(o.position), o.facility, o.characteristic, o.held_by, o.kind]
+            for o in overview.objects
+        ],
+        "causal": [[c.t, c.event, list(c.causes)] for c in overview.causal],
+        "base_targets": [[b.t, b.x, b.y, b.theta] for b in overview.base_targets],
+    }
+    head = {
+        "version": OVERVIEW_VERSION,
+        "episode_id": overview.episode_id,
+        "n_samples": overview.n_samples,
+        "t_start": overview.t_start,
+        "t_stop": overview.t_stop,
+        "joint_names": list(overview.joint_names),
+    }
+    part = path.with_name(path.name + ".part")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with part.open("wb") as f:
+            np.savez(
+                f,
+                head=np.array(json.dumps(head)),
+                events=np.array(json.dumps(events)),
+                path_t=overview.path_t,
+                path_joints=overview.path_joints,
+                path_base=overview.path_base,
+                yaw_turn_ns=overview.yaw_turn_ns,
+                yaw_turns=overview.yaw_turns,
+            )
+        os.replace(part, path)
+    except OSError as exc:
+        part.unlink(missing_ok=True)
+        raise EpisodeFileError(f"cannot write the episode overview {path}: {exc.strerror or exc}") from None
+
+
+def read_overview(path: str | Path) -> EpisodeOverview:
+    """Read an overview :func:`write_overview` stored.
+
+    Raises:
+        EpisodeFileError: the file is missing, not an overview, or of another version.
+    """
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            head = json.loads(str(z["head"]))
+            events = json.loads(str(z["events"]))
+            arrays = {k: z[k] for k in ("path_t", "path_joints", "path_base", "yaw_turn_ns", "yaw_turns")}
+    except FileNotFoundError:
+        raise EpisodeFileError(f"episode overview not found: {path}") from None
+    except (OSError, ValueError, KeyError) as exc:
+        raise EpisodeFileError(f"{path} is not an episode overview: {exc}") from None
+    if head.get("version") != OVERVIEW_VERSION:
+        raise EpisodeFileError(
+            f"{path}: overview version {head.get('version')!r}, this review_app reads version {OVERVIEW_VERSION}"
+        )
+    try:
+        return EpisodeOverview(
+            episode_id=str(head["episode_id"]),
+            n_samples=int(head["n_samples"]),
+            t_start=float(head["t_start"]),
+            t_stop=float(head["t_stop"]),
+            joint_names=tuple(head["joint_names"]),
+            **{k: readonly(v) for k, v in arrays.items()},
+            plan=tuple(PlanStep(n, tuple(p), a, b, o) for n, p, a, b, o in events["plan"]),
+            objects=tuple(
+                ObjectState(t, n, tuple(p), f, c, h, k) for t, n, p, f, c, h, k in events["objects"]
+            ),
+            causal=tuple(CausalEvent(t, e, tuple(c)) for t, e, c in events["causal"]),
+            base_targets=tuple(BaseTarget(*b) for b in events["base_targets"]),
+        )
+    except (KeyError, TypeError, ValueError) as exc:
+        raise EpisodeFileError(f"{path}: the overview's contents are malformed: {exc}") from None
