@@ -2,7 +2,8 @@
 
 A closing (or opening) of the fingers by more than ``gripper_change_threshold``
 is a grasp (release); the object is the one nearest the TCP in the dynamic
-objects state at that time, :data:`UNKNOWN_OBJECT` when none is near.
+objects map at that time (:class:`review_app.world.ObjectMap`; what the other
+hand holds is out of reach), :data:`UNKNOWN_OBJECT` when none is near.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 
 from review_app.episode import Episode
 from review_app.robot import Robot
-from review_app.world import Kitchen
+from review_app.world import ObjectMap
 
 from .hand_moves import Kinematics
 from .motion import SegmentParams, find_motion, median_dt, window_steps
@@ -23,39 +24,6 @@ __all__ = ["UNKNOWN_OBJECT"]
 
 #: Object name of a grasp or release with no known object near the TCP.
 UNKNOWN_OBJECT = "unknown object"
-
-
-class ObjectMap:
-    """The dynamic objects map over time: each object's latest instance at t."""
-
-    def __init__(self, episode: Episode, kitchen: Kitchen | None) -> None:
-        by_name: dict[str, list] = {}
-        for s in sorted(episode.objects, key=lambda s: s.t):
-            by_name.setdefault(s.name, []).append(s)
-        self.names = list(by_name)
-        self.times = [np.array([s.t for s in by_name[n]]) for n in self.names]
-        self.states = [by_name[n] for n in self.names]
-        self.fixed: dict[str, tuple[float, float, float]] = {}
-        if kitchen is not None:
-            for name, spec in kitchen.objects.items():
-                if name not in by_name:
-                    self.fixed[name] = spec.position
-
-    def nearest(self, point: np.ndarray, t: float, hand: str, max_distance: float) -> str:
-        best, best_d = UNKNOWN_OBJECT, max_distance
-        for name, times, states in zip(self.names, self.times, self.states, strict=True):
-            k = int(np.searchsorted(times, t, side="right")) - 1
-            state = states[max(k, 0)]
-            if state.held_by and state.held_by != hand:
-                continue  # in the other hand
-            d = float(np.linalg.norm(np.asarray(state.position) - point))
-            if d <= best_d:
-                best, best_d = name, d
-        for name, position in self.fixed.items():
-            d = float(np.linalg.norm(np.asarray(position) - point))
-            if d <= best_d:
-                best, best_d = name, d
-        return best
 
 
 def _gripper_changes(
@@ -145,7 +113,8 @@ def grasp_records(
             name = held
         else:
             point = kin.tcp_world(np.array([k]), hand)[0]
-            name = objects.nearest(point, tk, hand, params.object_max_distance_m)
+            name = objects.nearest(point, tk, hand=hand, max_distance_m=params.object_max_distance_m)
+            name = name or UNKNOWN_OBJECT
             if kind == "release" and name == UNKNOWN_OBJECT:
                 state = "free"  # started partly closed, nothing near: no evidence of a release
                 continue

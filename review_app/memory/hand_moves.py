@@ -14,7 +14,7 @@ import pinocchio as pin
 
 from review_app.episode import Episode
 from review_app.robot import Robot
-from review_app.world import Kitchen
+from review_app.world import Kitchen, nearest_facility
 
 from .motion import SegmentParams, find_motion, median_dt, sample_stride, true_runs, window_steps
 from .records import EndEffectorRecord
@@ -86,14 +86,11 @@ def _in_footprint(world: np.ndarray, base: np.ndarray) -> np.ndarray:
     return np.column_stack((c * dx + s * dy, -s * dx + c * dy, world[:, 2]))
 
 
-def _nearest_facility(kitchen: Kitchen | None, xy: np.ndarray, max_distance: float) -> list[str]:
-    if kitchen is None or not kitchen.facilities or xy.shape[0] == 0:
+def _ranges(kitchen: Kitchen | None, xy: np.ndarray, max_distance: float) -> list[str]:
+    """The facility nearest each base position (N, 2) within ``max_distance``, else ""."""
+    if kitchen is None:
         return [""] * xy.shape[0]
-    names = list(kitchen.facilities)
-    points = np.array([kitchen.facilities[n].position for n in names])
-    d = np.linalg.norm(xy[:, None, :2] - points[None, :, :], axis=2)
-    best = np.argmin(d, axis=1)
-    return [names[b] if d[k, b] <= max_distance else "" for k, b in enumerate(best)]
+    return [p.name if p.near else "" for p in nearest_facility(kitchen, xy, threshold_m=max_distance)]
 
 
 def _cut_motion(points: np.ndarray, params: SegmentParams, lookahead: int) -> list[int]:
@@ -179,7 +176,7 @@ def end_effector_records(
     ends = np.unique(np.concatenate((starts, stops)))
     world, in_base = kin.tcp(ends, hand)
     i0, i1 = np.searchsorted(ends, starts), np.searchsorted(ends, stops)
-    ranges = _nearest_facility(kitchen, episode.base_poses[starts, :2], params.range_max_distance_m)
+    ranges = _ranges(kitchen, episode.base_poses[starts, :2], params.range_max_distance_m)
     w0, w1, b0, b1 = world[i0].tolist(), world[i1].tolist(), in_base[i0].tolist(), in_base[i1].tolist()
     t0, t1 = t[starts].tolist(), t[stops].tolist()
     eid = episode.meta.episode_id

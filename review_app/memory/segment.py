@@ -30,10 +30,10 @@ from collections.abc import Callable, Sequence
 from review_app.domain import Domain, load_domain
 from review_app.episode import Episode
 from review_app.robot import Robot
-from review_app.world import Kitchen
+from review_app.world import Kitchen, ObjectMap
 
 from .actions import action_records
-from .grasps import ObjectMap, grasp_records
+from .grasps import grasp_records
 from .hand_moves import Kinematics, end_effector_records
 from .motion import SegmentParams
 from .platform_moves import platform_from_poses, platform_from_targets
@@ -85,7 +85,7 @@ def segment_episode(
         records.extend(platform_from_poses(episode, params))
     done(1)
     kin = Kinematics(robot, episode)
-    objects = ObjectMap(episode, kitchen)
+    objects = ObjectMap(kitchen, episode.objects)
     for k, hand in enumerate(robot.hands):
         records.extend(end_effector_records(episode, kin, hand, kitchen, params))
         done(2 + 2 * k)
