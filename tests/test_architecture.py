@@ -32,6 +32,7 @@ LAYERS = (
     "spatial",
     "ask",
     "voice",
+    "share",
     "viewer",
     "cli",
 )
