@@ -39,6 +39,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "ask": ("ask", "ask the robot a question about its memory and print the answer with its provenance"),
     "where": ("where", "say where an object is (or was at a time), as reference-direction-target phrases"),
     "say": ("say", "speak text aloud with the robot's voice (Piper), or write it to a WAV file"),
+    "export": ("export", "write an episode and its narration for Foxglove (.mcap) or Rerun (.rrd)"),
+    "clip": ("clip", "render an MP4 of the 3D replay of a time range with the narration as subtitles"),
     "bench": ("bench", "run the speed benchmarks and write their figures as JSON"),
 }
 

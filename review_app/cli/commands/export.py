@@ -1,0 +1,187 @@
+"""``review-app export``: an episode with its narration for the other viewers (Foxglove, Rerun)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from review_app.errors import ReviewAppError
+
+if TYPE_CHECKING:
+    from review_app.narrate import Levels
+    from review_app.share import ShareInputs
+
+__all__ = ["EXPORT_FORMATS", "add_input_arguments", "levels_of", "load_inputs", "register", "run", "summary"]
+
+#: Format -> the file suffix it writes.
+EXPORT_FORMATS = {"foxglove": ".mcap", "rerun": ".rrd"}
+
+
+def add_input_arguments(p: argparse.ArgumentParser) -> None:
+    """The episode, memory, levels and data-folder options that ``export`` and ``clip`` share."""
+    p.add_argument(
+        "episode",
+        help="episode file (.mcap), or with --memory the id of an episode in it (see `review-app episodes`)",
+    )
+    p.add_argument(
+        "--memory",
+        type=Path,
+        default=None,
+        help="episodic memory (.sqlite) to narrate from (default: the episode file ingested into a scratch memory)",
+    )
+    p.add_argument(
+        "--levels",
+        nargs=3,
+        type=int,
+        default=[2, 2, 2],
+        metavar=("E", "A", "S"),
+        help="narration levels: semantic, abstraction, specificity, each 1..3 (default 2 2 2)",
+    )
+    p.add_argument("--lang", default="en", help="template language (a folder of templates/, default en)")
+    p.add_argument("--templates", type=Path, default=None, help="templates folder (default: the bundled one)")
+    p.add_argument(
+        "--robot",
+        type=Path,
+        default=None,
+        help="robot description (.toml or .urdf); default: the episode's own",
+    )
+    p.add_argument(
+        "--maps", type=Path, default=None, help="folder of kitchen maps (default: the bundled maps/)"
+    )
+    p.add_argument(
+        "--scenes", type=Path, default=None, help="folder of scene geometry (default: the bundled scenes/)"
+    )
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "export",
+        description="Write an episode for the other robot log viewers, with the narration on the same clock. "
+        "foxglove: an MCAP file with /joint_states (sensor_msgs/JointState), /tf and /tf_static "
+        "(tf2_msgs/TFMessage, every link from forward kinematics), the robot's meshes, the kitchen and the "
+        "objects as foxglove.SceneUpdate, the narration as foxglove.Log (/narration) and each narration "
+        "segment as a foxglove.Event (/narration/segments). rerun: a recording with the URDF, each joint's "
+        "transform over time, the base pose and path, the kitchen, the objects and the narration as text "
+        "logs, on the timeline 'time'.",
+    )
+    add_input_arguments(p)
+    p.add_argument(
+        "--format",
+        choices=sorted(EXPORT_FORMATS),
+        default=None,
+        help="what to write (default: from the --out suffix, .mcap foxglove, .rrd rerun)",
+    )
+    p.add_argument("--out", type=Path, required=True, help="file to write (.mcap or .rrd)")
+    p.add_argument(
+        "--rate",
+        type=float,
+        default=30.0,
+        metavar="HZ",
+        help="joint states and transforms at most this often, 0 for every sample (default 30)",
+    )
+    p.set_defaults(func=run)
+
+
+def levels_of(values: list[int]) -> Levels:
+    """``--levels E A S`` as :class:`Levels` (a bad level is a QueryError naming the range)."""
+    from review_app.narrate import Levels
+
+    return Levels(*values)
+
+
+def load_inputs(args: argparse.Namespace) -> ShareInputs:
+    """Episode, robot, kitchen and memory for ``args.episode`` (a scratch memory without ``--memory``)."""
+    from review_app.share import load_share_inputs
+
+    return load_share_inputs(
+        args.episode,
+        memory_path=args.memory,
+        robot_path=args.robot,
+        maps_dir=args.maps,
+        scenes_dir=args.scenes,
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from review_app.share import episode_segments, write_foxglove_mcap, write_rerun_recording
+
+    fmt = args.format
+    suffix = args.out.suffix.lower()
+    if fmt is None:
+        by_suffix = {s: f for f, s in EXPORT_FORMATS.items()}
+        if suffix not in by_suffix:
+            raise ReviewAppError(
+                f"cannot tell the format from {args.out.name!r}: give --format foxglove or rerun, "
+                "or an --out ending in .mcap or .rrd"
+            )
+        fmt = by_suffix[suffix]
+    if suffix != EXPORT_FORMATS[fmt]:
+        raise ReviewAppError(
+            f"--format {fmt} writes a {EXPORT_FORMATS[fmt]} file; --out is {args.out.name!r}"
+        )
+    if not (args.rate == 0 or 0 < args.rate <= 1000):
+        raise ReviewAppError(f"--rate must be from 0 (every sample) to 1000 Hz, got {args.rate}")
+    levels = levels_of(args.levels)
+    inputs = load_inputs(args)
+    segments = episode_segments(
+        inputs.memory,
+        inputs.episode_id,
+        levels,
+        lang=args.lang,
+        templates_dir=args.templates,
+        maps_dir=args.maps,
+    )
+    if not segments:
+        print(f"warning: the memory has no narration of {inputs.episode_id}", file=sys.stderr)
+    bar = tqdm(total=0, unit="step", desc=f"export {fmt}", file=sys.stderr, leave=False)
+
+    def progress(done: int, total: int) -> None:
+        if bar.total != total:
+            bar.reset(total=total)
+        bar.update(done - bar.n)
+
+    write = write_foxglove_mcap if fmt == "foxglove" else write_rerun_recording
+    try:
+        report = write(
+            args.out,
+            episode=inputs.episode,
+            robot=inputs.robot,
+            kitchen=inputs.kitchen,
+            segments=segments,
+            levels=levels,
+            rate_hz=args.rate,
+            title=inputs.title,
+            progress=progress,
+        )
+    except OSError as exc:
+        raise ReviewAppError(f"cannot write {args.out}: {exc.strerror or exc}") from None
+    finally:
+        bar.close()
+    for reason in report.skipped:
+        print(f"warning: robot geometry left out: {reason}", file=sys.stderr)
+    print(f"wrote {args.out} ({report.n_bytes:,} bytes, {fmt}): {summary(report.counts)}")
+    return 0
+
+
+def summary(counts: dict[str, int]) -> str:
+    """``/tf 1,003, /transforms/* 30 x 1,003, ...``: what an export holds, per topic or entity group."""
+    groups: dict[str, list[int]] = {}
+    for name, count in counts.items():
+        parts = name.split("/")
+        key = "/".join(parts[:2]) + "/*" if len(parts) > 2 and parts[1] in ("transforms", "objects") else name
+        if name.startswith("/world/objects/"):
+            key = "/world/objects/*"
+        groups.setdefault(key, []).append(count)
+    shown = []
+    for key, values in groups.items():
+        if len(values) == 1:
+            shown.append(f"{key} {values[0]:,}")
+        elif len(set(values)) == 1:
+            shown.append(f"{key} {len(values)} x {values[0]:,}")
+        else:
+            shown.append(f"{key} {len(values)} entities, {sum(values):,} rows")
+    return ", ".join(shown)
