@@ -26,7 +26,7 @@ from review_app.ask import (
     refine,
     steps_from_records,
 )
-from review_app.ask.answer import memory_timezone
+from review_app.clock import memory_zone
 from review_app.memory import Memory, ingest_episode
 from review_app.simulate import simulate
 
@@ -107,7 +107,7 @@ def _accepts(memory: Memory, group: Group, text: str, question: str, at: float) 
             raw = explain_step(steps, int(group.step or 0), task=str(getattr(meta, "task", "") or ""))
         if raw is None:
             return False, ""
-        parsed = parse_question(question, at=at, tz=memory_timezone(memory), role=group.role)
+        parsed = parse_question(question, at=at, tz=memory_zone(memory.episodes()), role=group.role)
         result = refine(
             raw,
             question=question,

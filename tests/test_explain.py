@@ -13,12 +13,12 @@ from review_app.ask import (
     check_rephrasing,
     explain_event,
     explain_step,
-    load_domain,
     load_semantic_memory,
     plan_links,
     steps_from_records,
 )
 from review_app.cli.program import main
+from review_app.domain import load_domain
 from review_app.episode.model import CausalEvent, PlanStep
 from review_app.errors import DataFileError, QueryError
 from review_app.memory import Memory, ingest_episode
@@ -227,8 +227,11 @@ def test_why_action_from_memory(days) -> None:
 
 def test_bad_domain_file_is_named(tmp_path: Path) -> None:
     bad = tmp_path / "domain.toml"
-    bad.write_text('[actions.grasp]\nparameters = ["agent"]\npreconditions = ["at(?location)"]\n')
-    with pytest.raises(DataFileError, match=r"uses \?location; parameters are agent"):
+    bad.write_text(
+        '[roles]\nagent = { kind = "agent" }\n'
+        '[actions.grasp]\nparameters = ["agent"]\npreconditions = ["at(?location)"]\n'
+    )
+    with pytest.raises(DataFileError, match=r"uses \?location; the parameters are agent"):
         load_domain(bad)
     assert set(load_domain().actions) >= {
         "move",

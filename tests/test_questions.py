@@ -23,6 +23,7 @@ from review_app.ask import (
     role_classifier,
 )
 from review_app.errors import DataFileError, UnknownNameError
+from review_app.world import load_kitchen
 
 TZ = "Europe/Madrid"
 #: Asked on Monday 2024-09-30 at 09:15 local time.
@@ -185,7 +186,11 @@ def test_lexicon_names() -> None:
             "redcup": ("cup", "red"),
             "vitaliscereal": ("cereal", "chocolate flavour"),
         },
-        ["controltable", "placesetting1", "fridge"],
+        {
+            "controltable": ("control table",),
+            "placesetting1": ("place setting 1", "place setting"),
+            "fridge": (),
+        },
         {"grasp": ["grasp", "grasped", "pick"], "put-down": ["put"], "open": ["open", "opened"]},
     )
     assert lex.objects_in("Where is the green cup?") == (("greencup",),)
@@ -193,10 +198,28 @@ def test_lexicon_names() -> None:
     assert lex.objects_in("the cereal and the red cup") == (("vitaliscereal",), ("redcup",))
     assert lex.places_in("on the control table") == ("controltable",)
     assert lex.places_in("at place setting 1") == ("placesetting1",)
+    assert lex.places_in("at the place setting") == ("placesetting1",)
+    assert lex.places_in("on the controltable") == ("controltable",)
     assert lex.actions_in("Why did you pick up the milk?") == ("grasp",)
     assert lex.actions_in("how often did grasping fail") == ("grasp",)
     assert lex.actions_in("Why did you put the cup down?") == ("put-down",)
     assert lex.actions_in("what did my left hand do") == ()
+
+
+def test_place_names_come_from_the_kitchen_not_from_english_suffixes() -> None:
+    """Ids are said as their words; a kitchen's names.toml adds phrases; a shared phrase goes to its own id."""
+    verbs = {"move": ["move", "went", "go"]}
+    lex = Lexicon.build({"espressoCup": ("cup", "white")}, ["coffeeMachine", "milkFridge2", "island"], verbs)
+    assert lex.places_in("Why did you go to the coffee machine?") == ("coffeeMachine",)
+    assert lex.places_in("the milk fridge and the island") == ("milkFridge2", "island")
+    assert lex.objects_in("the espresso cup") == (("espressoCup",),)
+    assert Lexicon.build({}, ["controltable"], verbs).places_in("the control table") == ()  # no suffix rules
+    armar3 = load_kitchen("armar3")
+    places = {f: armar3.names.spoken(f) for f in armar3.facilities}
+    lex = Lexicon.build({}, places, verbs)
+    assert lex.places_in("the control table") == ("controltable",)
+    assert lex.places_in("the sideboard") == ("sideboard",)  # not sideboard2, whose words it also is
+    assert lex.places_in("side board 2") == ("sideboard2",)
 
 
 @pytest.mark.parametrize(

@@ -33,12 +33,9 @@ from .llm import default_threads as default_threads
 from .llm import llama_available as llama_available
 from .llm import load_refiner as load_refiner
 from .llm import resolve_model as resolve_model
-from .plan import ActionSchema as ActionSchema
 from .plan import CausalLink as CausalLink
-from .plan import Domain as Domain
 from .plan import Step as Step
 from .plan import explain_step as explain_step
-from .plan import load_domain as load_domain
 from .plan import plan_links as plan_links
 from .plan import steps_from_records as steps_from_records
 from .prompt import Refiner as Refiner
@@ -60,12 +57,10 @@ from .time_expressions import TimeWindow as TimeWindow
 from .time_expressions import resolve_time as resolve_time
 
 __all__ = [
-    "ActionSchema",
     "Anchor",
     "Answer",
     "CausalLink",
     "Cause",
-    "Domain",
     "Evaluation",
     "EventDescription",
     "FactAnswer",
@@ -98,7 +93,6 @@ __all__ = [
     "first_person",
     "kind_of_label",
     "llama_available",
-    "load_domain",
     "load_examples",
     "load_guard_words",
     "load_refiner",

@@ -10,17 +10,17 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from datetime import datetime
 from typing import Any
-from zoneinfo import ZoneInfo
 
+from review_app.clock import clock_text, memory_zone
+from review_app.domain import Domain, load_domain
 from review_app.errors import QueryError, ReviewAppError
 from review_app.memory import ActionRecord, MemoryReader
 
 from .classifiers import load_examples
 from .explanation import Provenance, RawExplanation, explain_event
 from .facts import answer_fact, where_from_memory
-from .plan import Domain, explain_step, load_domain, steps_from_records
+from .plan import explain_step, steps_from_records
 from .prompt import Refiner, refine, template_answer
 from .questions import Lexicon, ParsedQuestion, narration_levels, parse_question
 from .semantic_memory import SemanticMemory, load_semantic_memory
@@ -106,14 +106,6 @@ class _Context:
     semantic: SemanticMemory
 
 
-def memory_timezone(memory: MemoryReader) -> str:
-    """The timezone of the memory's latest episode ("UTC" when it says none)."""
-    for e in reversed(memory.episodes()):
-        if e.timezone:
-            return e.timezone
-    return "UTC"
-
-
 def memory_lexicon(memory: MemoryReader, domain: Domain | None = None) -> Lexicon:
     """Names the memory and its kitchens know: objects (with kind and characteristic), places, verbs."""
     maps = tuple(sorted({e.map for e in memory.episodes() if e.map}))
@@ -128,19 +120,21 @@ def _lexicon(maps: tuple[str, ...], names: tuple[str, ...], domain: Domain, memo
     from review_app.world import load_kitchen
 
     objects: dict[str, tuple[str, str]] = {}
-    places: list[str] = []
+    places: dict[str, tuple[str, ...]] = {}
+    object_phrases: dict[str, tuple[str, ...]] = {}
     for name in maps:
         try:
             k = load_kitchen(name)
         except ReviewAppError:
             continue
-        places += list(k.facilities)
+        places.update({f: k.names.spoken(f, "en") for f in k.facilities})  # questions are English
         objects.update({n: (o.kind, o.characteristic) for n, o in k.objects.items()})
+        object_phrases.update({n: k.names.spoken(n, "en") for n in k.objects})
     for n in names:
         if n not in objects:
             states = memory.object_states(name=n)
             objects[n] = (states[-1].kind, states[-1].characteristic) if states else ("", "")
-    lex = Lexicon.build(objects, places, domain.verbs)
+    lex = Lexicon.build(objects, places, domain.verbs, object_phrases=object_phrases)
     if len(_LEXICONS) > 16:
         _LEXICONS.clear()
     _LEXICONS[key] = lex
@@ -214,10 +208,6 @@ def _load_refiner(llm: str) -> tuple[Refiner, str] | None:
     return r, r.name
 
 
-def _format_time(t: float, tz: str) -> str:
-    return datetime.fromtimestamp(t, ZoneInfo(tz)).strftime("%Y-%m-%d %H:%M:%S")
-
-
 def ask(
     memory: MemoryReader,
     question: str,
@@ -242,14 +232,14 @@ def ask(
     if not question.strip():
         raise QueryError('the question is empty; ask e.g. "Why did you stop following me?"')
     at = time.time() if at is None else float(at)
-    tz = memory_timezone(memory)
+    tz = memory_zone(memory.episodes())
     dom = load_domain()
     ctx = _Context(memory, at, tz, memory_lexicon(memory, dom), dom, load_semantic_memory())
     parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
     notes = [
         f"event {parsed.event} (p={parsed.event_confidence:.2f})",
         f"role {parsed.role} ({'given' if parsed.role_given else f'p={parsed.role_confidence:.2f}'})",
-        f"asked at {_format_time(at, tz)} {tz}",
+        f"asked at {clock_text(at, tz)} {tz}",
     ]
     if parsed.window:
         notes.append(f"time: {parsed.window.label}")
@@ -280,13 +270,13 @@ def ask(
         raw = _why_action(parsed, ctx)
     if raw is None and parsed.event == "action":
         return _dont_know(
-            f"I find no step of my plans before {_format_time(at, tz)} that matches {question.strip()!r}",
+            f"I find no step of my plans before {clock_text(at, tz)} that matches {question.strip()!r}",
             parsed,
             tuple(notes),
         )
     if raw is None:
         return _dont_know(
-            f"my causal log has no event {parsed.event!r} before {_format_time(at, tz)}", parsed, tuple(notes)
+            f"my causal log has no event {parsed.event!r} before {clock_text(at, tz)}", parsed, tuple(notes)
         )
     text, refined_by = template_answer(raw, role=parsed.role), "template"
     loaded = (refiner, refiner_name) if refiner is not None else _load_refiner(llm)

@@ -135,7 +135,7 @@ def _phrase_stems(text: str) -> tuple[str, ...]:
 
 @lru_cache(maxsize=4)
 def _guard_words(path: Path) -> GuardWords:
-    from .plan import load_domain
+    from review_app.domain import load_domain
 
     try:
         doc = tomllib.loads(path.read_text(encoding="utf-8"))

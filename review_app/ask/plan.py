@@ -1,6 +1,6 @@
 """Causal links from the executed plan, and why-explanations of its steps.
 
-The domain file (``data/domain.toml``) gives each action's preconditions and
+The action domain (``data/domain.toml``, :mod:`review_app.domain`) gives each action's preconditions and
 effects; every precondition links to the latest earlier step whose effect made
 it true (an *enabler*), and a step's ``demands`` link to the later step that
 restores them (a *demander*, Lindner and Olz). "Why did you open the fridge?" is
@@ -12,92 +12,21 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
-from pathlib import Path
 from typing import Any
 
-from review_app.errors import DataFileError, UnknownNameError
-from review_app.paths import data_dir
+from review_app.domain import Condition, Domain, load_domain
 
 from .explanation import Cause, Provenance, RawExplanation
 from .questions import Lexicon
-from .semantic_memory import SemanticMemory, _read_toml, load_semantic_memory
+from .semantic_memory import SemanticMemory, load_semantic_memory
 
 __all__ = [
-    "ActionSchema",
     "CausalLink",
-    "Domain",
     "Step",
     "explain_step",
-    "load_domain",
     "plan_links",
     "steps_from_records",
 ]
-
-
-@dataclass(frozen=True)
-class ActionSchema:
-    """An action of the domain: parameter meanings, preconditions, effects, demands."""
-
-    name: str
-    parameters: tuple[str, ...]
-    preconditions: tuple[str, ...]
-    effects: tuple[str, ...]
-    demands: tuple[str, ...]
-    verbs: tuple[str, ...]
-
-
-@dataclass(frozen=True)
-class Domain:
-    actions: Mapping[str, ActionSchema]
-    path: Path | None = None
-
-    def schema(self, name: str) -> ActionSchema:
-        if name not in self.actions:
-            raise UnknownNameError("action", name, tuple(self.actions))
-        return self.actions[name]
-
-    @property
-    def verbs(self) -> dict[str, list[str]]:
-        return {a.name: [a.name, *a.verbs] for a in self.actions.values()}
-
-
-def load_domain(path: Path | None = None) -> Domain:
-    """Read ``data/domain.toml`` (or ``path``)."""
-    return _domain(path or data_dir("data") / "domain.toml")
-
-
-_CONDITION = re.compile(r"^(not\s+)?([\w\-]+)\(([^)]*)\)$")
-
-
-@lru_cache(maxsize=4)
-def _domain(path: Path) -> Domain:
-    doc = _read_toml(path, "domain")
-    actions = {}
-    for name, t in doc.get("actions", {}).items():
-        if not isinstance(t, dict) or "parameters" not in t:
-            raise DataFileError(f"{path}: [actions.{name}] needs 'parameters'")
-        params = tuple(str(p) for p in t["parameters"])
-        lists = {}
-        for key in ("preconditions", "effects", "demands"):
-            items = tuple(str(c).strip() for c in t.get(key, []))
-            for c in items:
-                m = _CONDITION.match(c)
-                if not m or (m.group(1) and key != "effects"):
-                    raise DataFileError(f"{path}: [actions.{name}] {key}: bad condition {c!r}")
-                for var in re.findall(r"\?(\w+)", c):
-                    if var not in params:
-                        raise DataFileError(
-                            f"{path}: [actions.{name}] {key} {c!r} uses ?{var}; parameters are {', '.join(params)}"
-                        )
-            lists[key] = items
-        verbs = tuple(str(v) for v in t.get("verbs", []))
-        actions[name] = ActionSchema(
-            name, params, lists["preconditions"], lists["effects"], lists["demands"], verbs
-        )
-    if not actions:
-        raise DataFileError(f"{path}: no [actions.<name>] tables")
-    return Domain(actions, path)
 
 
 @dataclass(frozen=True)
@@ -158,18 +87,10 @@ def steps_from_records(records: Iterable[Any], domain: Domain | None = None) -> 
     return out
 
 
-def _ground(condition: str, bindings: Mapping[str, str]) -> tuple[bool, str] | None:
+def _ground(condition: Condition, bindings: Mapping[str, str]) -> tuple[bool, str] | None:
     """(negated, "pred(a, b)") with variables bound; None if a variable is unbound."""
-    m = _CONDITION.match(condition)
-    assert m is not None
-    args = []
-    for a in (x.strip() for x in m.group(3).split(",") if x.strip()):
-        if a.startswith("?"):
-            if a[1:] not in bindings:
-                return None
-            a = bindings[a[1:]]
-        args.append(a)
-    return bool(m.group(1)), f"{m.group(2)}({', '.join(args)})"
+    grounded = condition.ground(bindings)
+    return None if grounded is None else (condition.negated, grounded)
 
 
 def plan_links(steps: Sequence[Step], domain: Domain | None = None) -> tuple[CausalLink, ...]:

@@ -10,9 +10,11 @@ with the cereal?") into verbalization levels. Nothing here reads the memory.
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from review_app.errors import UnknownNameError
+from review_app.world import default_phrases
 
 from .classifiers import event_classifier, kind_of_label, role_classifier
 from .time_expressions import TimeWindow, resolve_time
@@ -52,32 +54,49 @@ class Lexicon:
 
     @staticmethod
     def build(
-        objects: dict[str, tuple[str, str]],
-        places: list[str],
-        verbs: dict[str, list[str]],
+        objects: Mapping[str, tuple[str, str]],
+        places: Mapping[str, Sequence[str]] | Sequence[str],
+        verbs: Mapping[str, Sequence[str]],
+        *,
+        object_phrases: Mapping[str, Sequence[str]] | None = None,
     ) -> Lexicon:
-        """Build from {object name: (kind, characteristic)}, facility names and {action: verbs}."""
+        """Build from {object name: (kind, characteristic)}, the places and {action: verbs}.
+
+        Args:
+            objects: each object's kind and characteristic ("cup", "green").
+            places: facility name -> the phrases people say for it, strongest first (a
+                kitchen's :meth:`~review_app.world.KitchenNames.spoken`); or just facility
+                names, said as their words (:func:`~review_app.world.default_phrases`).
+                A phrase two places share goes to the one it is stronger for.
+            verbs: action -> its words.
+            object_phrases: more phrases for objects (a kitchen's names), beside their
+                ids' words, kinds and characteristics.
+        """
         obj: dict[str, list[str]] = {}
 
         def add(phrase: str, name: str) -> None:
-            phrase = phrase.strip().lower()
+            phrase = " ".join(phrase.lower().split())
             if phrase and name not in obj.setdefault(phrase, []):
                 obj[phrase].append(name)
 
         for name, (kind, characteristic) in objects.items():
             add(name, name)
+            for phrase in (*(object_phrases or {}).get(name, ()), *default_phrases(name)):
+                add(phrase, name)
             if kind:
                 add(kind, name)
                 for word in characteristic.split():
                     add(f"{word} {kind}", name)
                 if characteristic:
                     add(f"{characteristic} {kind}", name)
+        spoken = places if isinstance(places, Mapping) else {name: default_phrases(name) for name in places}
         place: dict[str, str] = {}
-        for name in places:
-            place[name.lower()] = name
-            spaced = re.sub(r"(table|setting|board|washer)(\d*)$", r" \1\2", name.lower()).strip()
-            place[spaced] = name
-            place[re.sub(r"\d+$", "", spaced).strip()] = name
+        strength: dict[str, int] = {}
+        for name, phrases in spoken.items():
+            for rank, phrase in enumerate(dict.fromkeys((name.lower(), *phrases))):
+                phrase = " ".join(phrase.lower().split())
+                if phrase and strength.get(phrase, rank) >= rank:  # equally strong: the later place, as ever
+                    place[phrase], strength[phrase] = name, rank
         verb = {}
         for action, vs in verbs.items():
             for v in vs:
