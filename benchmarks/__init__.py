@@ -13,6 +13,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "robot_fk",
     "simulate_speed",
     "mcap_read",
+    "stream_open",
     "app_step",
     "app_browser",
     "app_seek_load",
@@ -25,4 +26,5 @@ BENCH_MODULES: tuple[str, ...] = (
     "voice_speed",
     "ask_speed",
     "fact_guard",
+    "clip_speed",
 )
