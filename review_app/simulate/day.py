@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from review_app.robot import Robot
-from review_app.world import Kitchen, load_kitchen, read_toml
+from review_app.world import Kitchen, load_kitchen, nearest_facility, read_toml
 
 from .body import GRIPPER_MAX_OPENING_M, _default_robot
 from .places import _place_slots
@@ -156,12 +156,15 @@ class _DayGenerator:
         return self._room(facility, name)
 
     def _home(self, name: str, preferred: str) -> str:
-        """Where to put ``name`` back: ``preferred`` if there is room, else the nearest facility with room."""
+        """Where to put ``name`` back: ``preferred`` if there is room, else the nearest facility with room.
+
+        Nearest by box centre, to the box centre of the facility the robot is at.
+        """
         if self._fits(preferred, name):
             return preferred
         here = self.k.facilities[self.at].center
-        roomy = [f for f in self.k.facilities.values() if self._fits(f.name, name)]
-        return min(roomy, key=lambda f: math.dist(f.center, here)).name if roomy else preferred
+        roomy = {f.name: f.center for f in self.k.facilities.values() if self._fits(f.name, name)}
+        return nearest_facility(roomy, here, threshold_m=math.inf)[0].name if roomy else preferred
 
     def _fetch(self, name: str, hand: str) -> None:
         src = self.where[name]
