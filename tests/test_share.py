@@ -41,6 +41,7 @@ from review_app.share import (
     frame_times,
     load_share_inputs,
     render_clip,
+    rerun_entities,
     robot_geometry,
 )
 
@@ -250,13 +251,17 @@ def test_rrd_loads_with_rerun_and_holds_the_urdf_joints_base_path_and_narration(
     assert recording.application_id == "review_app" and recording.recording_id == demo.episode_id
     chunks = _chunks(rrd_file)
     robot = demo.robot
+    motion = EpisodeMotion(demo.episode, robot)
+    joints = [e.joint for e in motion.tree.moving]
+    assert set(rerun_entities(robot.name, joints, motion.object_names)) <= set(chunks)
+    fixed = {p.removeprefix("/tf_static/") for p in chunks if p.startswith("/tf_static/")}
+    assert fixed == {e.joint for e in motion.tree.fixed}  # every joint the model does not move, placed once
     # the URDF: the robot's geometry, rooted at its base link frame
     assert _column(chunks[f"/{robot.name}"], "CoordinateFrame:frame") == [["base_footprint"]]
     visuals = [p for p in chunks if p.startswith(f"/{robot.name}/visual_geometries/")]
     assert len(visuals) >= 60
     assert any(_column(chunks[p], "Asset3D:blob") for p in visuals)
     # every moving joint over time, on the episode's clock
-    motion = EpisodeMotion(demo.episode, robot)
     idx = motion.sample_indices(rate_hz=30.0)
     t_ns = [_ns(float(t)) for t in demo.episode.t[idx]]
     for edge in motion.tree.moving:
