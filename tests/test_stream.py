@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from synthetic_episodes import synthetic_episode
 
-from benchmarks.mcap_read import synthetic_episode
 from review_app.episode import read_episode, write_episode
 from review_app.episode.mcap.stream import open_episode_stream
 from review_app.episode.overview import episode_overview
@@ -138,3 +138,43 @@ def test_bad_files_give_clear_messages(tmp_path):
         open_episode_stream(text)
     with pytest.raises(EpisodeFileError, match="cannot open episode file"):
         open_episode_stream(tmp_path / "missing.mcap")
+
+
+def test_streamed_replay_draws_what_the_in_memory_replay_draws(long_file):
+    from review_app.robot.model import load_robot
+    from review_app.viewer.replay import Replay
+
+    robot = load_robot()
+    full = read_episode(long_file)
+    in_memory = Replay(full, robot)
+    stream = open_episode_stream(long_file, cache_chunks=2)
+    streamed = Replay.streamed(stream, episode_overview(full), robot)
+    assert (streamed.t_start, streamed.t_stop) == (in_memory.t_start, in_memory.t_stop)
+    np.testing.assert_array_equal(streamed.base_path, in_memory.base_path)
+    assert streamed.timeline_marks() == in_memory.timeline_marks()
+    for t in np.random.default_rng(4).uniform(full.t_start, full.t_stop, 12):
+        a, b = streamed.link_poses(float(t)), in_memory.link_poses(float(t))
+        np.testing.assert_array_equal(a.positions, b.positions)
+        np.testing.assert_array_equal(a.base_position, b.base_position)
+        np.testing.assert_allclose(a.base_wxyz, b.base_wxyz, atol=1e-12)
+    t = full.t_start + 30.0
+    np.testing.assert_array_equal(streamed.base_span(t, t + 5), in_memory.base_span(t, t + 5))
+    assert stream.chunks_cached <= 2
+
+
+def test_overview_round_trips_and_names_a_bad_file(long_file, tmp_path):
+    from review_app.episode.overview import overview_path, read_overview, write_overview
+
+    ov = episode_overview(read_episode(long_file))
+    path = overview_path(tmp_path / "mem.sqlite", "day/1")
+    assert path.parent.name == "mem.sqlite.overview"
+    write_overview(ov, path)
+    back = read_overview(path)
+    np.testing.assert_array_equal(back.path_base, ov.path_base)
+    assert back.objects == ov.objects and back.plan == ov.plan and back.joint_names == ov.joint_names
+    bad = tmp_path / "bad.npz"
+    bad.write_text("nope")
+    with pytest.raises(EpisodeFileError, match="bad.npz is not an episode overview"):
+        read_overview(bad)
+    with pytest.raises(EpisodeFileError, match="episode overview not found"):
+        read_overview(tmp_path / "none.npz")

@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
-from review_app.episode import Episode
+from review_app.episode import Episode, EpisodeOverview, EpisodeStream, episode_overview
 from review_app.robot import Robot
 
 __all__ = [
@@ -25,6 +25,11 @@ __all__ = [
     "TimelineMark",
     "wxyz_from_rotation",
 ]
+
+#: The most points kept for the drawn base and TCP paths.
+PATH_POINTS = 4000
+#: Spans longer than this (s) are drawn from the overview's points in a streamed replay.
+LONG_SPAN_S = 600.0
 
 
 def wxyz_from_rotation(rotation: np.ndarray) -> np.ndarray:
@@ -67,59 +72,100 @@ class Replay:
         path_points: the most points kept for the drawn base and TCP paths.
     """
 
-    def __init__(self, episode: Episode, robot: Robot, *, path_points: int = 4000) -> None:
+    def __init__(self, episode: Episode, robot: Robot, *, path_points: int = PATH_POINTS) -> None:
         if episode.n_samples == 0:
             raise ValueError("cannot replay an episode with no samples")
-        self.episode = episode
-        self.robot = robot
+        self.episode: Episode | None = episode
         self.t = episode.t
-        self._build = robot.configuration_builder(episode.joint_names)
+        self._stream: EpisodeStream | None = None
+        self._setup(episode_overview(episode, points=path_points), robot)
+
+    @classmethod
+    def streamed(cls, stream: EpisodeStream, overview: EpisodeOverview, robot: Robot) -> Replay:
+        """A replay that reads the samples through ``stream`` (the chunks around the playhead only).
+
+        The paths, speeds, objects and timeline come from ``overview`` (computed once at
+        ingest), so opening a day-long episode reads no more than a few chunks.
+        """
+        if overview.joint_names != stream.joint_names:
+            raise ValueError(
+                f"the overview of {overview.episode_id!r} is of other joints than {stream.name}: "
+                "it belongs to another episode file (ingest the file again)"
+            )
+        self = cls.__new__(cls)
+        self.episode = None
+        self._stream = stream
+        stream.set_yaw_turns(overview.yaw_turn_ns, overview.yaw_turns)
+        self._setup(overview, robot)
+        return self
+
+    def _setup(self, overview: EpisodeOverview, robot: Robot) -> None:
+        self.overview = overview
+        self.robot = robot
+        self._build = robot.configuration_builder(overview.joint_names)
         self._data = robot.model.createData()
         #: One Pinocchio data buffer is shared by every tab's seeks; FK on it is serialized.
         self._fk_lock = threading.Lock()
         #: Model joints drawn as moving frames: every joint after the planar base.
         self.joint_ids = tuple(range(2, robot.model.njoints))
         self.joint_names = tuple(robot.model.names[j] for j in self.joint_ids)
-        stride = max(1, episode.n_samples // path_points)
-        self.path_index = np.arange(0, episode.n_samples, stride)
-        if self.path_index[-1] != episode.n_samples - 1:
-            self.path_index = np.append(self.path_index, episode.n_samples - 1)
-        self.path_t = self.t[self.path_index]
-        self.base_path = np.column_stack(
-            [episode.base_poses[self.path_index, :2], np.full(self.path_index.size, 0.02)]
-        )
+        self.path_t = overview.path_t
+        self.base_path = np.column_stack([overview.path_base[:, :2], np.full(self.path_t.size, 0.02)])
         self.tcp_paths: dict[str, np.ndarray] = {}
         if robot.hands:
-            qs = robot.configurations(
-                episode.joint_names,
-                episode.joint_positions[self.path_index],
-                episode.base_poses[self.path_index],
-            )
+            qs = robot.configurations(overview.joint_names, overview.path_joints, overview.path_base)
             for hand in robot.hands:
                 self.tcp_paths[hand] = robot.tcp_positions(qs, hand)
-        for array in (self.path_index, self.path_t, self.base_path, *self.tcp_paths.values()):
+        for array in (self.base_path, *self.tcp_paths.values()):
             array.setflags(write=False)
         self._objects = self._index_objects()
 
     # ------------------------------------------------------------------ time
     @property
     def t_start(self) -> float:
-        return float(self.t[0])
+        return self.overview.t_start
 
     @property
     def t_stop(self) -> float:
-        return float(self.t[-1])
+        return self.overview.t_stop
 
     def index_at(self, t: float) -> int:
-        """Index of the last sample at or before ``t`` (clamped to the episode)."""
+        """Index of the last sample at or before ``t`` (clamped; an in-memory episode's)."""
+        if self.episode is None:
+            raise ValueError("a streamed replay has no sample index; use frame_at")
         i = int(np.searchsorted(self.t, t, side="right")) - 1
         return min(max(i, 0), self.episode.n_samples - 1)
+
+    def frame_at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Joint positions and base pose (x, y, theta) of the last sample at or before ``t``."""
+        if self._stream is not None:
+            frame = self._stream.frame_at(t)
+            return frame.joint_positions, frame.base_pose
+        assert self.episode is not None
+        i = self.index_at(t)
+        return self.episode.joint_positions[i], self.episode.base_poses[i]
+
+    def _span(self, t_from: float, t_to: float, points: int) -> tuple[np.ndarray, np.ndarray]:
+        """Joint positions and base poses from the sample at ``t_from`` to the one at ``t_to``, at most ``points``."""
+        if self._stream is None:
+            assert self.episode is not None
+            i0, i1 = self.index_at(t_from), self.index_at(t_to) + 1
+            idx = np.arange(i0, i1, max(1, (i1 - i0) // points))
+            return self.episode.joint_positions[idx], self.episode.base_poses[idx]
+        if t_to - t_from > LONG_SPAN_S:  # a long span: the overview's points, not hours of chunks
+            ov = self.overview
+            keep = (ov.path_t >= t_from) & (ov.path_t <= t_to)
+            return ov.path_joints[keep], ov.path_base[keep]
+        start = self._stream.frame_at(t_from).t
+        w = self._stream.window(start, t_to)
+        idx = np.arange(0, w.t.size, max(1, w.t.size // points))
+        return w.joint_positions[idx], w.base_poses[idx]
 
     # ----------------------------------------------------------------- robot
     def link_poses(self, t: float) -> LinkPoses:
         """Joint frame poses relative to the base, and the base pose, at ``t``."""
-        i = self.index_at(t)
-        q = self._build(self.episode.joint_positions[i])  # base at the origin
+        joints, base_pose = self.frame_at(t)
+        q = self._build(joints)  # base at the origin
         positions = np.empty((len(self.joint_ids), 3))
         rotations = np.empty((len(self.joint_ids), 3, 3))
         with self._fk_lock:
@@ -129,7 +175,7 @@ class Replay:
                 placement = omi[j]
                 positions[k] = placement.translation
                 rotations[k] = placement.rotation
-        x, y, theta = self.episode.base_poses[i]
+        x, y, theta = base_pose
         return LinkPoses(
             positions=positions,
             wxyzs=_wxyz_batch(rotations),
@@ -140,20 +186,15 @@ class Replay:
     # ----------------------------------------------------------------- paths
     def base_span(self, t_from: float, t_to: float) -> np.ndarray:
         """(M, 3) base path points between two times (full resolution, capped)."""
-        i0, i1 = self.index_at(t_from), self.index_at(t_to) + 1
-        idx = np.arange(i0, i1, max(1, (i1 - i0) // 2000))
-        xy = self.episode.base_poses[idx, :2]
-        return np.column_stack([xy, np.full(len(idx), 0.03)])
+        _, base = self._span(t_from, t_to, 2000)
+        return np.column_stack([base[:, :2], np.full(len(base), 0.03)])
 
     def tcp_span(self, hand: str, t_from: float, t_to: float) -> np.ndarray:
         """(M, 3) TCP path points of ``hand`` between two times."""
-        i0, i1 = self.index_at(t_from), self.index_at(t_to) + 1
-        idx = np.arange(i0, i1, max(1, (i1 - i0) // 400))
-        if idx.size == 0:
+        joints, base = self._span(t_from, t_to, 400)
+        if len(joints) == 0:
             return np.zeros((0, 3))
-        qs = self.robot.configurations(
-            self.episode.joint_names, self.episode.joint_positions[idx], self.episode.base_poses[idx]
-        )
+        qs = self.robot.configurations(self.overview.joint_names, joints, base)
         return self.robot.tcp_positions(qs, hand)
 
     # ---------------------------------------------------------------- speeds
@@ -174,7 +215,7 @@ class Replay:
     # --------------------------------------------------------------- objects
     def _index_objects(self) -> dict[str, tuple[np.ndarray, np.ndarray, list[str]]]:
         by_name: dict[str, list] = {}
-        for state in self.episode.objects:
+        for state in self.overview.objects:
             by_name.setdefault(state.name, []).append(state)
         out = {}
         for name, states in by_name.items():
@@ -211,14 +252,14 @@ class Replay:
 
     @cached_property
     def _timeline_marks(self) -> tuple[TimelineMark, ...]:
-        marks = [TimelineMark(s.t_start, "action", s.name) for s in self.episode.plan]
+        marks = [TimelineMark(s.t_start, "action", s.name) for s in self.overview.plan]
         for name, (times, _, held) in self._objects.items():
             for k in range(1, len(times)):
                 if held[k] and not held[k - 1]:
                     marks.append(TimelineMark(float(times[k]), "grasp", f"grasp {name}"))
                 elif held[k - 1] and not held[k]:
                     marks.append(TimelineMark(float(times[k]), "release", f"release {name}"))
-        marks += [TimelineMark(c.t, "causal", c.event) for c in self.episode.causal]
+        marks += [TimelineMark(c.t, "causal", c.event) for c in self.overview.causal]
         return tuple(sorted(marks, key=lambda m: m.t))
 
 
