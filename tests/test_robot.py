@@ -236,3 +236,64 @@ def test_bare_urdf_without_config_has_no_hands(tmp_path: Path) -> None:
     assert robot.frame_pose(q, "r_gripper_tool_frame")[:3, 3] == pytest.approx(
         [0.951, -0.188, 0.790675], abs=1e-6
     )
+
+
+# ------------------------------------------------- URDFs from elsewhere (issue 17)
+_DATA = Path(__file__).resolve().parent / "data"
+
+
+def test_real_pr2_urdf_with_double_dash_in_a_comment_loads():
+    from review_app.robot import load_robot, visual_geometry
+
+    robot = load_robot(_DATA / "pr1012_jsk.urdf")
+    assert "1 XML comments held '--'" in robot.notes[0]
+    assert len(robot.joint_names) == 45
+    visuals = visual_geometry(robot)
+    # package://pr2_description/... resolve through the bundled description; the kinect of another package does not
+    assert len(visuals.warnings) == 1
+    assert "kinect_link (package://turtlebot_description/meshes/kinect.dae)" in visuals.warnings[0]
+    assert "drawn from the link's collision shape" in visuals.warnings[0]
+
+
+def test_bundled_robots_by_name():
+    from review_app.errors import UnknownNameError
+    from review_app.robot import load_robot, visual_geometry
+
+    for name, joints in (("ur5", 6), ("panda", 9), ("tiago", 48)):
+        robot = load_robot(name)
+        assert len(robot.joint_names) == joints
+        assert visual_geometry(robot).warnings == ()
+    assert load_robot("panda").hands["right"].gripper_joint == "panda_finger_joint1"
+    with pytest.raises(UnknownNameError, match="unknown robot 'r2d2'; known robots: .*panda.*pr2.*ur5"):
+        load_robot("r2d2")
+
+
+def test_missing_meshes_fall_back_to_collision_or_a_box(tmp_path):
+    from review_app.robot import load_robot, visual_geometry
+
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(
+        """<robot name="arm">
+  <link name="base"><visual><geometry><mesh filename="package://nowhere_description/base.dae"/></geometry></visual>
+    <collision><geometry><cylinder radius="0.1" length="0.2"/></geometry></collision></link>
+  <link name="tip"><visual><geometry><mesh filename="meshes/tip.stl"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"""
+    )
+    robot = load_robot(urdf)
+    visuals = visual_geometry(robot)
+    assert len(visuals.model.geometryObjects) == 2
+    assert (
+        "1 meshes of arm not found" in visuals.warnings[0]
+        and "base (package://nowhere_description/base.dae)" in visuals.warnings[0]
+    )
+    assert "drawn as 5 cm boxes: tip (meshes/tip.stl)" in visuals.warnings[1]
+    (tmp_path / "pkgs" / "nowhere_description").mkdir(parents=True)
+    import trimesh
+
+    trimesh.creation.box(extents=(0.1, 0.1, 0.1)).export(
+        tmp_path / "pkgs" / "nowhere_description" / "base.stl"
+    )
+    robot = load_robot(urdf, package_path=(tmp_path / "pkgs",))
+    assert len(visual_geometry(robot).warnings) == 1  # base.dae found as base.stl through --package-path

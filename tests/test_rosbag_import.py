@@ -228,20 +228,17 @@ def assert_pick(result: ImportResult, robot) -> None:
 
 
 def segment_grasps(episode, robot):
-    segment = pytest.importorskip("review_app.memory.segment")
-    records = segment.segment_episode(episode, robot)
+    from review_app.memory import segment_episode
+
+    records = segment_episode(episode, robot)
     return records, [r for r in records if r.type == "grasp"]
 
 
 def narrate_grasp(records):
-    narrate = pytest.importorskip("review_app.narrate.narrator")
-    from review_app.world.kitchen import load_kitchen
+    from review_app.narrate import Levels, narrate_records
+    from review_app.world import load_kitchen
 
-    try:
-        segments = narrate.narrate_records(records, load_kitchen("armar3"), narrate.Levels(3, 2, 2))
-    except Exception as exc:  # narrate is being written in parallel; its templates may not be there yet
-        pytest.skip(f"narrate not usable yet: {exc}")
-    return segments
+    return narrate_records(records, load_kitchen("armar3"), Levels(3, 2, 2))
 
 
 # ----------------------------------------------------------------- real bag
@@ -280,11 +277,15 @@ def test_real_bag_odometry_source(robot, pr2_bag, tmp_path):
     cfg = tmp_path / "odom.toml"
     text = load_topic_config().path
     cfg.write_text(
-        Path(text).read_text().replace('sources = ["tf", "odometry", "tf_odom"]', 'sources = ["odometry"]')
+        Path(text)
+        .read_text()
+        .replace('sources = ["tf", "amcl", "odometry", "tf_odom"]', 'sources = ["odometry"]')
     )
     result = import_rosbag(pr2_bag, robot=robot, topics=cfg)
-    assert result.report.base_source == "odometry /base_odometry/odom (frame odom)"
-    assert any("odometry frame 'odom', taken as the map frame" in w for w in result.episode.warnings)
+    assert result.report.base_source == "odometry /base_odometry/odom (nav_msgs/msg/Odometry, frame odom)"
+    assert any(
+        "frame 'odom' of /base_odometry/odom, taken as the map frame" in w for w in result.episode.warnings
+    )
     assert np.abs(result.episode.base_poses[:, :2]).max() < 0.01
 
 
@@ -327,8 +328,7 @@ def test_synthetic_pick_imports_and_segments_with_the_grasp(kind, robot, tmp_pat
 
 
 def test_cli_import_writes_an_episode_file(tmp_path):
-    pytest.importorskip("review_app.episode.mcap")
-    from review_app.episode.mcap import read_episode
+    from review_app.episode import read_episode
 
     bag = write_ros1_bag(tmp_path / "pick.bag")
     out = tmp_path / "pick.mcap"
@@ -629,7 +629,7 @@ def test_undecodable_joint_states_are_refused(robot, tmp_path):
 def test_bad_topic_config_is_refused(tmp_path):
     cfg = tmp_path / "t.toml"
     cfg.write_text('[base]\nsources = ["gps"]\n')
-    with pytest.raises(DataFileError, match=r"sources has 'gps'; valid: tf, odometry, tf_odom"):
+    with pytest.raises(DataFileError, match=r"sources has 'gps'; valid: tf, amcl, odometry, tf_odom"):
         load_topic_config(cfg)
     cfg.write_text("[joint_state]\ntopic = '/js'\n")
     with pytest.raises(DataFileError, match="unknown sections joint_state"):
@@ -709,16 +709,17 @@ def test_benchmark_smoke():
 
 
 def test_real_bag_round_trips_and_replays(robot, real, tmp_path):
-    episode_io = pytest.importorskip("review_app.episode.mcap")
-    replay_mod = pytest.importorskip("review_app.viewer.replay")
+    from review_app.episode import read_episode, write_episode
+    from review_app.viewer import Replay
+
     ep = real.episode
     path = tmp_path / "pr2.mcap"
-    episode_io.write_episode(ep, path)
-    back = episode_io.read_episode(path, robot=robot)
+    write_episode(ep, path)
+    back = read_episode(path, robot=robot)
     assert back.joint_names == ep.joint_names and back.n_samples == ep.n_samples
     assert np.allclose(back.joint_positions, ep.joint_positions)
     assert np.allclose(back.base_poses, ep.base_poses, atol=1e-8)
-    replay_mod.Replay(back, robot)
+    Replay(back, robot)
 
 
 def test_joint_states_split_over_two_publishers(robot, tmp_path):
@@ -777,3 +778,106 @@ def test_rename_maps_log_names_onto_the_urdf(robot, tmp_path):
     assert (
         "acme_head_tilt" in plain.report.joints_unknown and "head_tilt_joint" in plain.report.joints_neutral
     )
+
+
+# ------------------------------------------------------------ real logs of other robots (issue 17)
+DATA = Path(__file__).resolve().parent / "data"
+
+
+def test_gazebo_pr2_bag_topic_without_slash_is_found_and_said(robot):
+    result = import_rosbag(DATA / "rsp_pr2_joint_states_6s.bag", robot=robot)
+    lines = result.report.lines()
+    assert "joints from joint_states (sensor_msgs/msg/JointState, joint states)" in lines
+    assert any(
+        "/joint_states (named by the bundled topic config data/topics/pr2.toml) is not in the log" in ln
+        for ln in lines
+    )
+    assert result.episode.n_samples == 598
+    assert len(result.report.joints_imported) == 26
+
+
+def test_no_joint_topic_lists_candidates_and_topics_option_without_install_path(robot, tmp_path):
+    store = ros1_store()
+    msgs = [m for m in _messages(store, ros1=True) if m[0] != "/joint_states"]
+    bag = write_ros1_bag(tmp_path / "nojs.bag", msgs)
+    with pytest.raises(EpisodeFileError) as err:
+        import_rosbag(bag, robot=robot)
+    text = str(err.value)
+    assert "--topics FILE" in text and "trajectory_msgs/JointTrajectory" in text
+    assert "the bundled topic config data/topics/pr2.toml" in text
+    assert str(Path(__file__).resolve().parent.parent) not in text  # no install path
+
+
+def test_namespaced_joint_states_chosen_by_type_among_candidates(robot, tmp_path):
+    store = ros1_store()
+    msgs = [
+        (("/robot1/joint_states",) + m[1:]) if m[0] == "/joint_states" else m
+        for m in _messages(store, ros1=True)
+    ]
+    bag = write_ros1_bag(tmp_path / "ns.bag", msgs)
+    result = import_rosbag(bag, robot=robot)
+    assert (
+        "joints from /robot1/joint_states (sensor_msgs/msg/JointState, joint states)" in result.report.lines()
+    )
+
+
+def test_follow_joint_trajectory_feedback_gripper_action_amcl_and_robot_description():
+    result = import_rosbag(DATA / "panda_sim_arm.bag")
+    lines = result.report.lines()
+    ep = result.episode
+    assert any(
+        ln.startswith("joints from /position_joint_trajectory_controller/follow_joint_trajectory/feedback")
+        for ln in lines
+    )
+    assert "robot: the URDF of the log's /robot_description topic (panda)" in lines
+    assert (
+        "right gripper: panda_finger_joint1 from the GripperCommand feedback on /franka_gripper/gripper_action/feedback"
+        in lines
+    )
+    assert "trajectory goal succeeded at 2.96 s" in lines
+    assert (
+        result.report.base_source
+        == "localisation /amcl_pose (geometry_msgs/msg/PoseWithCovarianceStamped, frame map)"
+    )
+    assert ep.n_samples == 60 and ep.meta.start_time == pytest.approx(13.0)
+    finger = ep.joint_positions[:, list(ep.joint_names).index("panda_finger_joint1")]
+    assert finger[0] == pytest.approx(0.04) and finger[-1] < 0.015  # the gripper closed
+    assert ep.base_poses[-1, 0] == pytest.approx(1.74, abs=0.01)  # 0.8 m along x from x = 1 (amcl, 10 poses)
+    assert result.robot_description.startswith("<?xml") or "<robot" in result.robot_description[:400]
+
+
+def test_joint_trajectory_commands_of_a_ur5(tmp_path):
+    robot = load_robot("ur5")
+    result = import_rosbag(DATA / "ur5_trajectory.bag", robot=robot, robot_ref="ur5")
+    ep = result.episode
+    assert (
+        "joints from joint_path_command (trajectory_msgs/msg/JointTrajectory, joint trajectory commands)"
+        in result.report.lines()
+    )
+    assert ep.n_samples == 41  # the first command until the second starts, then all of the second
+    assert ep.joint_positions[-1] == pytest.approx([-0.4, -1.0, 1.4, -2.0, -1.57, 0.3])
+    assert ep.duration_s == pytest.approx(4.0)
+
+
+def test_cli_import_of_a_bag_with_its_robot_description_writes_the_urdf(tmp_path):
+    out = tmp_path / "panda.mcap"
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "review_app.cli",
+            "import",
+            str(DATA / "panda_sim_arm.bag"),
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert f"robot: wrote the log's URDF to {out.with_suffix('.urdf')}" in done.stdout
+    from review_app.episode import read_episode
+
+    assert read_episode(out).meta.robot == "panda.urdf"
+    assert load_robot(out.with_suffix(".urdf")).name == "panda"

@@ -62,3 +62,6 @@ class ImportResult:
 
     episode: Episode
     report: ImportReport
+    #: The URDF text of the log's ``/robot_description`` when the robot came from it ("" otherwise):
+    #: ``review-app import`` writes it beside the episode, which names it as its robot.
+    robot_description: str = ""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .description import bundled_robots as bundled_robots
+from .description import resolve_mesh as resolve_mesh
 from .ik import ArmIK as ArmIK
 from .ik import IKResult as IKResult
 from .ik import UnreachableError as UnreachableError
@@ -14,6 +16,8 @@ from .model import Mimic as Mimic
 from .model import Robot as Robot
 from .model import default_robot_path as default_robot_path
 from .model import load_robot as load_robot
+from .model import robot_from_description as robot_from_description
+from .visuals import visual_geometry as visual_geometry
 
 __all__ = [
     "ArmIK",
@@ -28,4 +32,8 @@ __all__ = [
     "grasp_rotation",
     "joint_report",
     "load_robot",
+    "bundled_robots",
+    "resolve_mesh",
+    "robot_from_description",
+    "visual_geometry",
 ]

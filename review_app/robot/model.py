@@ -10,6 +10,7 @@ Nothing here knows about viser; the app wraps the geometry separately.
 
 from __future__ import annotations
 
+import re
 import tomllib
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -21,6 +22,8 @@ import pinocchio as pin
 from review_app.errors import RobotModelError, UnknownNameError
 from review_app.paths import data_dir
 
+from .description import bundled_robot, bundled_robots, package_search_dirs, repair_urdf_xml
+
 __all__ = [
     "HAND_NAMES",
     "HandSpec",
@@ -28,6 +31,7 @@ __all__ = [
     "Robot",
     "default_robot_path",
     "load_robot",
+    "robot_from_description",
 ]
 
 HAND_NAMES = ("left", "right")
@@ -74,6 +78,10 @@ class Robot:
     _data: pin.Data = field(repr=False)
     #: joint name -> (index in q, number of q entries: 1, or 2 for continuous)
     _columns: dict[str, tuple[int, int]] = field(repr=False)
+    #: The URDF as parsed (after :func:`repair_urdf_xml`).
+    urdf_text: str = field(default="", repr=False)
+    #: What loading repaired or could not use, for ``info`` and the page.
+    notes: tuple[str, ...] = ()
 
     # ----------------------------------------------------------------- joints
     @property
@@ -234,11 +242,13 @@ class Robot:
         return float(q[0]), float(q[1]), float(np.arctan2(q[3], q[2]))
 
 
-def _parse_mimics(urdf_path: Path) -> dict[str, Mimic]:
+def _parse_mimics(text: str, where: Path | str) -> dict[str, Mimic]:
     try:
-        root = ET.parse(urdf_path).getroot()
+        root = ET.fromstring(text.encode())
     except ET.ParseError as exc:
-        raise RobotModelError(f"{urdf_path}: not valid URDF XML ({exc})") from None
+        raise RobotModelError(f"{where}: not valid URDF XML ({exc})") from None
+    if root.tag != "robot":
+        raise RobotModelError(f"{where}: not a URDF (its root element is <{root.tag}>, not <robot>)")
     out = {}
     for joint in root.iter("joint"):
         mimic = joint.find("mimic")
@@ -254,16 +264,25 @@ def _parse_mimics(urdf_path: Path) -> dict[str, Mimic]:
     return out
 
 
-def load_robot(config_or_urdf: str | Path | None = None) -> Robot:
-    """Load a robot from a description config (``.toml``) or a bare URDF.
+def load_robot(config_or_urdf: str | Path | None = None, *, package_path: tuple[Path, ...] = ()) -> Robot:
+    """Load a robot from a description config (``.toml``), a bare URDF, or a bundled name.
 
     A bare URDF gets a ``.toml`` of the same stem beside it when present; with
-    none, the robot has no hands (FK and the base still work).
+    none, the robot has no hands (FK and the base still work). A name that is not
+    a file (``pr2``, ``ur5``, ``panda``, ``tiago``, ...) loads a bundled description.
+    ``package_path`` folders come first when ``package://`` mesh URIs are resolved.
     """
     path = Path(config_or_urdf) if config_or_urdf is not None else default_robot_path()
+    config: dict = {}
+    if not path.exists() and path.suffix == "":  # a bundled name (maybe joined to an episode's folder)
+        if path.name == "pr2":
+            path = default_robot_path()
+        else:
+            bundled = bundled_robot(path.name)
+            config = {"name": bundled.name, "base_frame": bundled.base_frame, "hands": bundled.hands}
+            return _build(bundled.urdf_path, bundled.urdf_path, config, package_path)
     if not path.exists():
         raise RobotModelError(f"robot description not found: {path}")
-    config: dict = {}
     if path.suffix == ".toml":
         config_path = path
         try:
@@ -280,13 +299,46 @@ def load_robot(config_or_urdf: str | Path | None = None) -> Robot:
             config = tomllib.loads(config_path.read_text())
     if not urdf_path.exists():
         raise RobotModelError(f"URDF not found: {urdf_path} (named by {config_path})")
-    package_dirs = tuple((config_path.parent / d).resolve() for d in config.get("package_dirs", ["."])) + (
-        urdf_path.parent,
-        urdf_path.parent.parent,
-    )
-    mimics = _parse_mimics(urdf_path)
+    return _build(urdf_path, config_path, config, package_path)
+
+
+def robot_from_description(text: str, *, name: str, package_path: tuple[Path, ...] = ()) -> Robot:
+    """A robot from URDF text (a log's ``/robot_description``).
+
+    When the URDF's ``<robot name>`` is a bundled robot's (``panda``), its hands and base
+    frame are taken from there; otherwise it has no hands.
+    """
+    where = Path(f"{name}.robot_description.urdf")
+    config: dict = {"name": name}
+    found = re.search(r"<robot\b[^>]*\bname\s*=\s*[\"']([^\"']+)", text)
+    if found:
+        config["name"] = found.group(1)
+        known = bundled_robots()
+        if found.group(1) in known:
+            entry = known[found.group(1)]
+            config.update(base_frame=entry.base_frame, hands=entry.hands)
+    return _build(where, where, config, package_path, text=text)
+
+
+def _build(
+    urdf_path: Path,
+    config_path: Path,
+    config: dict,
+    package_path: tuple[Path, ...],
+    *,
+    text: str | None = None,
+) -> Robot:
+    if text is None:
+        try:
+            text = urdf_path.read_text(errors="replace")
+        except OSError as exc:
+            raise RobotModelError(f"{urdf_path}: cannot read it ({exc})") from None
+    text, notes = repair_urdf_xml(text)
+    extra = tuple((config_path.parent / d).resolve() for d in config.get("package_dirs", ["."]))
+    package_dirs = package_search_dirs(urdf_path if urdf_path.exists() else None, (*package_path, *extra))
+    mimics = _parse_mimics(text, urdf_path)
     try:
-        model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelPlanar())
+        model = pin.buildModelFromXML(text, pin.JointModelPlanar())
     except (RuntimeError, ValueError) as exc:
         raise RobotModelError(f"{urdf_path}: Pinocchio cannot load it ({exc})") from None
     joint_names = tuple(model.names[j] for j in range(2, model.njoints))
@@ -316,6 +368,8 @@ def load_robot(config_or_urdf: str | Path | None = None) -> Robot:
         mimics={k: v for k, v in mimics.items() if k in joint_names},
         _data=model.createData(),
         _columns=columns,
+        urdf_text=text,
+        notes=tuple(notes),
     )
     for spec in hands.values():
         robot._frame_id(spec.tcp_frame)

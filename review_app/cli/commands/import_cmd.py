@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -33,8 +34,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--robot",
         type=Path,
         default=None,
-        metavar="URDF",
-        help="robot description (.urdf, or a .toml naming one); default: the bundled PR2",
+        metavar="URDF|NAME",
+        help="robot description: a .urdf, a .toml naming one, or a bundled name (pr2, ur5, panda, tiago, ...); "
+        "default: the log's /robot_description topic when it has one, else the bundled PR2",
+    )
+    p.add_argument(
+        "--package-path",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="folder holding ROS packages, searched first for package:// meshes (repeatable; "
+        "ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are searched too)",
     )
     p.add_argument(
         "--map",
@@ -66,6 +77,15 @@ def _check_map(ref: str) -> str:
     return ref
 
 
+def _robot_ref(robot: Path | None) -> str:
+    """What the episode names as its robot: a bundled name as it is, a file by its absolute path."""
+    if robot is None:
+        return "pr2"
+    if not robot.exists() and robot.suffix == "":
+        return robot.name
+    return str(robot.resolve())
+
+
 def run(args: argparse.Namespace) -> int:
     from review_app.episode import write_episode
     from review_app.robot import load_robot
@@ -74,15 +94,16 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     if out.suffix != ".mcap":
         raise ReviewAppError(f"--out {out}: the episode file must end in .mcap")
-    robot = load_robot(args.robot)
-    robot_ref = str(args.robot.resolve()) if args.robot is not None else "pr2"
+    package_path = tuple(args.package_path)
+    robot = load_robot(args.robot, package_path=package_path) if args.robot is not None else None
+    robot_ref = _robot_ref(args.robot)
     if source.suffix == ".json":
         if args.topics is not None:
             raise ReviewAppError("--topics is for ROS logs; an ALFRED trajectory has no topics")
         from review_app.importers import import_alfred
 
         map_root = Path(args.map) if args.map else out.resolve().parent
-        result = import_alfred(source, map_root=map_root, robot=robot, robot_ref=robot_ref)
+        result = import_alfred(source, map_root=map_root, robot=robot or load_robot(), robot_ref=robot_ref)
     else:
         from review_app.importers import import_rosbag
 
@@ -96,8 +117,13 @@ def run(args: argparse.Namespace) -> int:
             progress=sys.stderr.isatty(),
         )
     out.parent.mkdir(parents=True, exist_ok=True)
-    write_episode(result.episode, out)
     episode = result.episode
+    if result.robot_description:  # the robot came from the log: keep its URDF beside the episode
+        urdf = out.with_suffix(".urdf")
+        urdf.write_text(result.robot_description)
+        episode = dataclasses.replace(episode, meta=dataclasses.replace(episode.meta, robot=urdf.name))
+        print(f"robot: wrote the log's URDF to {urdf} (the episode names it as its robot)")
+    write_episode(episode, out)
     lines = result.report.lines()
     if args.quiet:
         lines = [line for line in lines if line.startswith("warning:")]

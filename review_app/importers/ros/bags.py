@@ -90,6 +90,12 @@ class _Source:
     def expected_count(self, topics: set[str]) -> int | None:
         return None
 
+    def close(self) -> None:
+        """Let go of the file when the import stops before reading it."""
+        reader = getattr(self, "_reader", None)
+        if reader is not None:
+            reader.close()
+
 
 class _Ros1Source(_Source):
     format = "rosbag1"

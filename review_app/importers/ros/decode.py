@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 from .bags import _Conn, _Source
-from .topics import TopicConfig, _frame
+from .discovery import TopicPlan
+from .topics import _frame
 
 __all__: list[str] = []
 
@@ -134,6 +135,18 @@ class _Collected:
     tf_static: set[tuple[str, str]] = field(default_factory=set)
     odom: list[tuple[float, ...]] = field(default_factory=list)
     odom_frames: Counter[str] = field(default_factory=Counter)
+    amcl: list[tuple[float, ...]] = field(default_factory=list)
+    amcl_frames: Counter[str] = field(default_factory=Counter)
+    #: hand -> (stamp s, opening m) from GripperCommand feedback
+    gripper: dict[str, list[tuple[float, float]]] = field(default_factory=lambda: defaultdict(list))
+    #: FollowJointTrajectory results: (stamp s, error code, error string)
+    results: list[tuple[float, int, str]] = field(default_factory=list)
+    #: The URDF text of a /robot_description topic ("" for none).
+    robot_description: str = ""
+    #: Joint trajectory commands: (start stamp ns, names, [(offset ns, positions)]).
+    trajectories: list[tuple[int, tuple[str, ...], list[tuple[int, np.ndarray]]]] = field(
+        default_factory=list
+    )
     pressure: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     decode_errors: Counter[str] = field(default_factory=Counter)
     undecodable: dict[str, str] = field(default_factory=dict)
@@ -142,12 +155,68 @@ class _Collected:
     messages: int = 0
 
 
-def _collect(source: _Source, config: TopicConfig, *, progress: bool) -> _Collected:
+def _duration_ns(d: Any) -> int:
+    sec = getattr(d, "sec", getattr(d, "secs", 0))
+    nsec = getattr(d, "nanosec", getattr(d, "nsecs", 0))
+    return int(sec) * 1_000_000_000 + int(nsec)
+
+
+def _add_joint_sample(out: _Collected, names: tuple[str, ...], positions: Any, stamp: int, t_ns: int) -> None:
+    pos = np.asarray(positions, dtype=float)
+    if len(pos) != len(names):
+        out.js_bad_length += 1
+        return
+    if stamp == 0:
+        out.js_zero_stamps += 1
+        stamp = t_ns
+    group = out.js_groups.setdefault(names, ([], []))
+    group[0].append(stamp)
+    group[1].append(pos)
+    out.js_receive_order.append(stamp)
+
+
+def _joints(out: _Collected, msg: Any, t_ns: int) -> None:
+    """One joint message, whichever type carries it, into the joint-state groups."""
+    if hasattr(msg, "position") and hasattr(msg, "name"):  # sensor_msgs/JointState
+        _add_joint_sample(out, tuple(msg.name), msg.position, _stamp_ns(msg), t_ns)
+    elif hasattr(msg, "feedback"):  # FollowJointTrajectory feedback (ROS 1 action or ROS 2 message)
+        fb = msg.feedback
+        stamp = _stamp_ns(fb) or _stamp_ns(msg)
+        _add_joint_sample(out, tuple(fb.joint_names), fb.actual.positions, stamp, t_ns)
+    elif hasattr(msg, "actual") and hasattr(msg, "joint_names"):  # JointTrajectoryControllerState
+        _add_joint_sample(out, tuple(msg.joint_names), msg.actual.positions, _stamp_ns(msg), t_ns)
+    elif hasattr(msg, "points"):  # trajectory_msgs/JointTrajectory: a command, points relative to its stamp
+        names = tuple(msg.joint_names)
+        points = [(_duration_ns(p.time_from_start), np.asarray(p.positions, dtype=float)) for p in msg.points]
+        if any(len(p) != len(names) for _, p in points):
+            out.js_bad_length += 1
+            return
+        if points:
+            out.trajectories.append((_stamp_ns(msg) or t_ns, names, points))
+
+
+def _trajectory_samples(out: _Collected) -> None:
+    """Joint trajectory commands as samples: each runs until the next one starts (it replaces it)."""
+    trajs = sorted(out.trajectories, key=lambda tr: tr[0])
+    for k, (start, names, points) in enumerate(trajs):
+        until = trajs[k + 1][0] if k + 1 < len(trajs) else None
+        for offset, pos in points:
+            stamp = start + offset
+            if until is not None and stamp >= until:
+                break
+            group = out.js_groups.setdefault(names, ([], []))
+            group[0].append(stamp)
+            group[1].append(pos)
+            out.js_receive_order.append(stamp)
+
+
+def _collect(source: _Source, plan: TopicPlan, *, progress: bool) -> _Collected:
     out = _Collected()
     types = _Types()
     decoders: dict[int, Callable[[bytes], Any] | None] = {}
-    pressure_topics = {g.pressure_topic: g.hand for g in config.grippers if g.pressure_topic}
-    wanted = config.wanted_topics
+    pressure_topics = plan.pressure_topics
+    gripper_topics = {tp: hand for hand, tp in plan.gripper_topics.items()}
+    wanted = plan.wanted_topics
     bar = None
     if progress:
         from tqdm import tqdm
@@ -174,21 +243,9 @@ def _collect(source: _Source, config: TopicConfig, *, progress: bool) -> _Collec
             out.decode_errors[conn.topic] += 1
             continue
         topic = conn.topic
-        if topic == config.joint_state_topic:
-            names = tuple(msg.name)
-            pos = np.asarray(msg.position, dtype=float)
-            if len(pos) != len(names):
-                out.js_bad_length += 1
-                continue
-            stamp = _stamp_ns(msg)
-            if stamp == 0:
-                out.js_zero_stamps += 1
-                stamp = t_ns
-            group = out.js_groups.setdefault(names, ([], []))
-            group[0].append(stamp)
-            group[1].append(pos)
-            out.js_receive_order.append(stamp)
-        elif topic in config.tf_topics:
+        if topic == plan.joint_topic:
+            _joints(out, msg, t_ns)
+        elif topic in plan.tf_topics:
             for tr in getattr(msg, "transforms", ()):
                 edge = (_frame(tr.header.frame_id), _frame(tr.child_frame_id))
                 stamp = _stamp_ns(tr) or t_ns
@@ -196,17 +253,31 @@ def _collect(source: _Source, config: TopicConfig, *, progress: bool) -> _Collec
                 out.tf_edges[edge].append((stamp * 1e-9, tl.x, tl.y, tl.z, rot.x, rot.y, rot.z, rot.w))
                 if topic.endswith("tf_static"):
                     out.tf_static.add(edge)
-        elif topic == config.odometry_topic:
-            pose = msg.pose.pose
+        elif topic == plan.odometry_topic or topic == plan.amcl_topic:
+            pose = msg.pose.pose if hasattr(msg.pose, "pose") else msg.pose
             stamp = _stamp_ns(msg) or t_ns
             p, o = pose.position, pose.orientation
-            out.odom.append((stamp * 1e-9, p.x, p.y, p.z, o.x, o.y, o.z, o.w))
-            out.odom_frames[_frame(msg.header.frame_id)] += 1
+            rows, frames = (
+                (out.odom, out.odom_frames) if topic == plan.odometry_topic else (out.amcl, out.amcl_frames)
+            )
+            rows.append((stamp * 1e-9, p.x, p.y, p.z, o.x, o.y, o.z, o.w))
+            frames[_frame(msg.header.frame_id)] += 1
+        elif topic in gripper_topics:
+            fb = msg.feedback
+            out.gripper[gripper_topics[topic]].append(((_stamp_ns(msg) or t_ns) * 1e-9, float(fb.position)))
+        elif topic in plan.result_topics:
+            result = msg.result
+            out.results.append(
+                ((_stamp_ns(msg) or t_ns) * 1e-9, int(result.error_code), str(result.error_string))
+            )
+        elif topic == plan.description_topic:
+            out.robot_description = str(msg.data)
         elif topic in pressure_topics:
             values = [float(v) for name in ("l_finger_tip", "r_finger_tip") for v in getattr(msg, name, ())]
             if values:
                 out.pressure[pressure_topics[topic]].append(max(values))
     if bar is not None:
         bar.close()
+    _trajectory_samples(out)
     out.stock_types = set(types.from_stock)
     return out

@@ -9,10 +9,11 @@ import numpy as np
 from review_app.episode import Episode, EpisodeMeta
 from review_app.errors import EpisodeFileError
 from review_app.importers.report import ImportReport, ImportResult
-from review_app.robot import Robot, load_robot
+from review_app.robot import Robot, load_robot, robot_from_description
 
 from .bags import _open_source
-from .decode import _collect
+from .decode import _collect, _Collected
+from .discovery import TopicPlan, config_name, discover
 from .series import _base_pose, _joint_clock, _joint_columns, _log_columns
 from .topics import TopicConfig, load_topic_config
 
@@ -42,34 +43,54 @@ def import_rosbag(
         EpisodeFileError: the log cannot be read or lacks the joint states.
     """
     path = Path(source)
-    robot = robot or load_robot()
     config = topics if isinstance(topics, TopicConfig) else load_topic_config(topics)
     src = _open_source(path)
-    col = _collect(src, config, progress=progress)
+    if not src.connections:  # MCAP, or a bag without index: its topics are known only once walked
+        before = len(src.warnings)
+        for _ in src.messages(set()):
+            pass
+        del src.warnings[before:]  # the reading pass says them again
+        for conn in src.connections.values():
+            conn.count = 0
+    try:
+        plan = discover(src.connections, config, source=path)
+    except EpisodeFileError:
+        src.close()
+        raise
+    col = _collect(src, plan, progress=progress)
     warnings: list[str] = list(src.warnings)
+    notes: list[str] = list(plan.notes)
+    if robot is None and col.robot_description:
+        robot = robot_from_description(col.robot_description, name=path.stem)
+        robot_ref = robot_ref if robot_ref != "pr2" else ""
+        notes.append(f"robot: the URDF of the log's {plan.description_topic} topic ({robot.name})")
+    robot = robot or load_robot()
 
     by_topic: dict[str, tuple[str, int]] = {}
     for c in src.connections.values():
         typ, n = by_topic.get(c.topic, (c.msgtype, 0))
         by_topic[c.topic] = (typ, n + c.count)
-    used = tuple((tp, ty, n) for tp, (ty, n) in sorted(by_topic.items()) if tp in config.wanted_topics)
-    ignored = tuple((tp, ty, n) for tp, (ty, n) in sorted(by_topic.items()) if tp not in config.wanted_topics)
+    wanted = plan.wanted_topics
+    used = tuple((tp, ty, n) for tp, (ty, n) in sorted(by_topic.items()) if tp in wanted)
+    ignored = tuple((tp, ty, n) for tp, (ty, n) in sorted(by_topic.items()) if tp not in wanted)
     for topic, err in sorted(col.undecodable.items()):
         warnings.append(f"topic {topic} cannot be decoded: {err}")
     for topic, n in sorted(col.decode_errors.items()):
         warnings.append(f"{n} messages on {topic} did not decode (cut short or another layout); skipped")
 
     if not col.js_groups:
-        if config.joint_state_topic in col.undecodable:
+        if plan.joint_topic in col.undecodable:
             raise EpisodeFileError(
-                f"{path}: the joint-state topic {config.joint_state_topic} cannot be decoded: "
-                f"{col.undecodable[config.joint_state_topic]}"
+                f"{path}: the joint-state topic {plan.joint_topic} cannot be decoded: "
+                f"{col.undecodable[plan.joint_topic]}"
             )
         known = ", ".join(f"{tp} ({ty})" for tp, (ty, _) in sorted(by_topic.items())) or "(none)"
         raise EpisodeFileError(
-            f"{path}: no joint states on {config.joint_state_topic} (named by {config.path}); "
-            f"topics in the log: {known}"
+            f"{path}: no joint positions in the messages on {plan.joint_topic} (read as {plan.joint_kind}; "
+            f"{config_name(config)} names {config.joint_state_topic}); topics in the log: {known}. "
+            "Name another joint topic with --topics FILE"
         )
+    notes.insert(0, f"joints from {plan.joint_topic} ({plan.joint_type}, {plan.joint_kind})")
 
     t = _joint_clock(col, config, warnings)
     columns, unknown = _joint_columns(col, t, robot, config, warnings)
@@ -79,7 +100,6 @@ def import_rosbag(
         )
     imported = tuple(n for n in robot.joint_names if n in columns)
     derived: list[str] = []
-    notes: list[str] = []
     # Grippers the log gives only as a gap width.
     log_columns = _log_columns(col, t)
     for g in config.grippers:
@@ -91,6 +111,7 @@ def import_rosbag(
             columns[g.joint] = lo + frac * (hi - lo)
             derived.append(g.joint)
             notes.append(f"{g.hand} gripper: {g.joint} derived from the gap width {g.gap_joint}")
+    _gripper_actions(col, t, robot, plan, columns, derived, notes)
     for name, mimic in robot.mimics.items():
         if name not in columns and mimic.source in columns:
             columns[name] = mimic.multiplier * columns[mimic.source] + mimic.offset
@@ -115,7 +136,21 @@ def import_rosbag(
             f"largest rise over the first reading {arr.max() - arr[0]:.0f} (raw units)"
         )
 
-    base_poses, base_what = _base_pose(col, t, config, warnings)
+    for stamp, code, text in col.results:
+        outcome = "succeeded" if code == 0 else f"failed with error code {code}"
+        notes.append(
+            f"trajectory goal {outcome} at {stamp - t[0]:.2f} s" + (f": {text}" if text and code else "")
+        )
+    base_poses, base_what = _base_pose(
+        col,
+        t,
+        config,
+        warnings,
+        odometry_topic=plan.odometry_topic,
+        amcl_topic=plan.amcl_topic,
+        tf_topics=plan.tf_topics,
+        type_of={tp: ty for tp, (ty, _) in by_topic.items()},
+    )
     joint_names = tuple(robot.joint_names)
     positions = np.column_stack([columns[n] for n in joint_names])
     meta = EpisodeMeta(
@@ -150,4 +185,35 @@ def import_rosbag(
         notes=tuple(notes),
         warnings=tuple(warnings),
     )
-    return ImportResult(episode, report)
+    description = robot.urdf_text if robot.urdf_path.name.endswith(".robot_description.urdf") else ""
+    return ImportResult(episode, report, robot_description=description)
+
+
+def _gripper_actions(
+    col: _Collected,
+    t: np.ndarray,
+    robot: Robot,
+    plan: TopicPlan,
+    columns: dict[str, np.ndarray],
+    derived: list[str],
+    notes: list[str],
+) -> None:
+    """Gripper joints the log lacks, from ``control_msgs/GripperCommand`` feedback (opening in metres)."""
+    for hand, rows in sorted(col.gripper.items()):
+        spec = robot.hands.get(hand) or (next(iter(robot.hands.values())) if len(robot.hands) == 1 else None)
+        topic = plan.gripper_topics[hand]
+        if spec is None:
+            notes.append(
+                f"gripper: {topic} ({len(rows)} feedback messages) is not tied to a hand: the robot "
+                f"{robot.name} names no hands (give its .toml with [hands.*])"
+            )
+            continue
+        if spec.gripper_joint in columns:
+            notes.append(f"{spec.name} gripper: from the joint {spec.gripper_joint}; {topic} not needed")
+            continue
+        arr = np.asarray(sorted(rows), dtype=float)
+        opening_m = np.interp(t, arr[:, 0], arr[:, 1])
+        lo, hi = robot.joint_limits(spec.gripper_joint)
+        columns[spec.gripper_joint] = np.clip(opening_m, lo, hi)
+        derived.append(spec.gripper_joint)
+        notes.append(f"{spec.name} gripper: {spec.gripper_joint} from the GripperCommand feedback on {topic}")

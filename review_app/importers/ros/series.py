@@ -199,8 +199,17 @@ def _log_columns(col: _Collected, t: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def _base_pose(
-    col: _Collected, t: np.ndarray, config: TopicConfig, warnings: list[str]
+    col: _Collected,
+    t: np.ndarray,
+    config: TopicConfig,
+    warnings: list[str],
+    *,
+    odometry_topic: str = "",
+    amcl_topic: str = "",
+    tf_topics: tuple[str, ...] = (),
+    type_of: dict[str, str] | None = None,
 ) -> tuple[np.ndarray, str]:
+    type_of = type_of or {}
     parents: dict[str, Counter[str]] = defaultdict(Counter)
     for (parent, child), rows in col.tf_edges.items():
         parents[child][parent] += len(rows)
@@ -249,7 +258,7 @@ def _base_pose(
                 )
             poses = np.column_stack([xyz[:, 0], xyz[:, 1], np.unwrap(_yaw(quat))])
             path = " -> ".join([edges[0][0]] + [e[1] for e in edges])
-            what = f"/tf chain {path}"
+            what = f"/tf chain {path} (from {', '.join(tf_topics) or '/tf'})"
             if source == "tf_odom":
                 warnings.append(
                     f"no /tf chain from {config.map_frame!r}: the base pose is in the odometry frame "
@@ -258,19 +267,25 @@ def _base_pose(
             for tr in tried:
                 warnings.append(f"base pose: tried {tr}")
             return poses, what
-        if source == "odometry":
-            if not config.odometry_topic or not col.odom:
-                tried.append(f"odometry topic {config.odometry_topic or '(none configured)'} (no messages)")
+        if source in ("odometry", "amcl"):
+            topic = odometry_topic if source == "odometry" else amcl_topic
+            rows, frames = (
+                (col.odom, col.odom_frames) if source == "odometry" else (col.amcl, col.amcl_frames)
+            )
+            what = "odometry topic" if source == "odometry" else "localisation topic (amcl_pose)"
+            if not topic or not rows:
+                tried.append(f"{what} {topic or '(none in the log)'} (no messages)")
                 continue
-            series = _PoseSeries.build(col.odom)
+            series = _PoseSeries.build(rows)
             xyz, quat = series.at(t)
             poses = np.column_stack([xyz[:, 0], xyz[:, 1], np.unwrap(_yaw(quat))])
-            frame = col.odom_frames.most_common(1)[0][0] if col.odom_frames else "?"
+            frame = frames.most_common(1)[0][0] if frames else "?"
             if frame != config.map_frame:
-                warnings.append(f"the base pose is in the odometry frame {frame!r}, taken as the map frame")
+                warnings.append(f"the base pose is in the frame {frame!r} of {topic}, taken as the map frame")
             for tr in tried:
                 warnings.append(f"base pose: tried {tr}")
-            return poses, f"odometry {config.odometry_topic} (frame {frame})"
+            kind = "odometry" if source == "odometry" else "localisation"
+            return poses, f"{kind} {topic} ({type_of.get(topic, '?')}, frame {frame})"
     warnings.append(
         f"no base pose in the log (tried {'; '.join(tried) or 'nothing'}): the base is held at the map origin"
     )

@@ -21,7 +21,7 @@ __all__ = [
 ]
 
 #: Ways of getting the base pose a topic config may list under ``[base] sources``.
-BASE_SOURCES = ("tf", "odometry", "tf_odom")
+BASE_SOURCES = ("tf", "amcl", "odometry", "tf_odom")
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,9 @@ class GripperSignal:
     gap_open_m: float = 0.088
     #: Fingertip pressure topic, summarised in the report; "" for none.
     pressure_topic: str = ""
+    #: ``control_msgs/GripperCommand`` action (its feedback gives the opening in metres); "" finds one
+    #: whose name holds the hand's name.
+    action_topic: str = ""
 
 
 @dataclass(frozen=True)
@@ -46,7 +49,7 @@ class TopicConfig:
     joint_state_topic: str = "/joint_states"
     gap_s: float = 0.25
     rename: dict[str, str] = field(default_factory=dict)
-    base_sources: tuple[str, ...] = ("tf", "odometry", "tf_odom")
+    base_sources: tuple[str, ...] = BASE_SOURCES
     tf_topics: tuple[str, ...] = ("/tf", "/tf_static")
     map_frame: str = "map"
     odom_frame: str = "odom"
@@ -105,6 +108,7 @@ def load_topic_config(path: str | Path | None = None) -> TopicConfig:
                 gap_joint=str(table.get("gap_joint", "")),
                 gap_open_m=float(table.get("gap_open_m", 0.088)),
                 pressure_topic=str(table.get("pressure_topic", "")),
+                action_topic=str(table.get("action_topic", "")),
             )
         )
     topic = js.get("topic", "/joint_states")
