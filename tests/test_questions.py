@@ -22,7 +22,7 @@ from review_app.ask import (
     resolve_time,
     role_classifier,
 )
-from review_app.errors import DataFileError, UnknownNameError
+from review_app.errors import DataFileError, TimezoneError, UnknownNameError
 from review_app.world import load_kitchen
 
 TZ = "Europe/Madrid"
@@ -142,8 +142,12 @@ def test_time_expressions_relative_to_the_time_of_asking() -> None:
     w = resolve_time("on 2024-09-27", at=AT, tz=TZ)
     assert w is not None and w.t_from == local(2024, 9, 27)
     assert resolve_time("Why did you stop following me?", at=AT, tz=TZ) is None
-    with pytest.raises(UnknownNameError, match="timezone"):
+    with pytest.raises(TimezoneError, match=r"^unknown timezone 'Mars/Olympus' \(use an IANA name"):
         resolve_time("today", at=AT, tz="Mars/Olympus")
+    w = resolve_time("in the last twenty minutes", at=AT, tz=TZ)  # number words from templates/en/lang.toml
+    assert w is not None and w.t_from == AT - 20 * 60
+    w = resolve_time("what did you do a day ago", at=AT, tz=TZ)
+    assert w is not None and w.t_from == local(2024, 9, 29)
 
 
 EXPRESSIONS = [

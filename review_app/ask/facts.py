@@ -16,10 +16,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from datetime import datetime
 from typing import Any
-from zoneinfo import ZoneInfo
 
+from review_app.clock import local_time
 from review_app.memory import MemoryReader
 
 from .explanation import Provenance
@@ -70,8 +69,7 @@ _NOUN = {"grasp": "grasps", "put-down": "put-downs", "move": "moves", "open": "o
 
 
 def _clock(t: float, tz: str, at: float) -> str:
-    when = datetime.fromtimestamp(t, ZoneInfo(tz))
-    now = datetime.fromtimestamp(at, ZoneInfo(tz))
+    when, now = local_time(t, tz), local_time(at, tz)
     if when.date() == now.date():
         return f"at {when:%H:%M:%S} today"
     if (now.date() - when.date()).days == 1:

@@ -156,11 +156,6 @@ def _span_text(tokens: Sequence[Token], span: tuple[int, int]) -> str:
     return " ".join(t.text for t in tokens[span[0] : span[1]] if t.text not in (",",))
 
 
-_NUMBER_WORDS = {
-    "zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
-    "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "twenty": 20, "hundred": 100, "first": 1, "second": 2,
-    "third": 3, "twice": 2, "once": 1, "dozen": 12, "half": 0.5, "several": -1, "couple": -2,
-}  # fmt: skip
 _TIME_WORDS = (
     r"yesterday|today|tomorrow|tonight|morning|afternoon|evening|night|noon|midnight|o'?clock|"
     r"a\.?m\.?|p\.?m\.?|monday|tuesday|wednesday|thursday|friday|saturday|sunday|january|february|"
@@ -185,10 +180,10 @@ _DIRECTION = {
 }  # fmt: skip
 
 
-def _numbers(text: str) -> set[float]:
+def _numbers(text: str, numbers: Mapping[str, float]) -> set[float]:
     s = re.sub(r"\b[a-z]+\d+\b", " ", text.lower())  # "resident3", "placesetting1" are names
     out = {float(x.replace(",", "")) for x in re.findall(r"\d+(?:[.,]\d+)?", s)}
-    out |= {float(v) for w, v in _NUMBER_WORDS.items() if re.search(rf"\b{w}\b", s)}
+    out |= {float(v) for w in set(re.findall(r"[a-z]+", s)) if (v := numbers.get(w)) is not None}
     return out
 
 
@@ -223,14 +218,14 @@ def _synonym_in(keyword: str, stems: set[str], words: GuardWords) -> bool:
     return False
 
 
-def _comparisons(text: str) -> set[tuple[int, float]]:
+def _comparisons(text: str, numbers: Mapping[str, float]) -> set[tuple[int, float]]:
     """(direction, number) pairs: "below 20 percent" -> (-1, 20)."""
     toks = re.findall(r"[a-z]+|\d+(?:\.\d+)?", text.lower())
     out = set()
     for i, t in enumerate(toks):
         if t in _DIRECTION:
             for u in toks[i + 1 : i + 4]:
-                value = float(u) if u[0].isdigit() else _NUMBER_WORDS.get(u)
+                value = float(u) if u[0].isdigit() else numbers.get(u)
                 if value is not None:
                     out.add((_DIRECTION[t], float(value)))
                     break
@@ -298,13 +293,15 @@ def check_rephrasing(
         if group and not keeps(group):
             problems.append(f"drops the effect {effect_head!r}")
             break
-    extra = sorted(n for n in _numbers(keyed) - _numbers(facts) if n >= 0)
+    extra = sorted(n for n in _numbers(keyed, words.numbers) - _numbers(facts, words.numbers) if n >= 0)
     if extra:
         problems.append("adds the number(s) " + ", ".join(f"{n:g}" for n in extra))
-    dropped = sorted(n for n in _numbers(raw.text) - _numbers(keyed) if n >= 0)
+    dropped = sorted(n for n in _numbers(raw.text, words.numbers) - _numbers(keyed, words.numbers) if n >= 0)
     if dropped:
         problems.append("drops the number(s) " + ", ".join(f"{n:g}" for n in dropped))
-    flipped = {(-d, n) for d, n in _comparisons(facts)} & _comparisons(candidate)
+    flipped = {(-d, n) for d, n in _comparisons(facts, words.numbers)} & _comparisons(
+        candidate, words.numbers
+    )
     if flipped:
         problems.append("turns a comparison around (" + ", ".join(f"{n:g}" for _, n in sorted(flipped)) + ")")
     names: dict[str, str] = {p: p for p in (*_PEOPLE, *_GENERIC_PLACES)}
@@ -413,7 +410,7 @@ def _structure(
             continue
         if not re.fullmatch(r"[a-z]+\d*", t.text):
             continue
-        if t.text in _NUMBER_WORDS or re.fullmatch(rf"(?:{_TIME_WORDS})", t.text) or t.text in reported:
+        if t.text in words.numbers or re.fullmatch(rf"(?:{_TIME_WORDS})", t.text) or t.text in reported:
             continue
         if t.stem in allowed or t.text in raw_words or t.stem in words.neutral or t.text in words.neutral:
             continue

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from review_app.errors import DataFileError
+from review_app.number_words import load_number_words
 from review_app.paths import data_dir
 
 __all__ = ["GuardWords", "load_guard_words", "stem"]
@@ -116,6 +117,8 @@ class GuardWords:
     success: frozenset[str]
     #: Domain verbs that are no synonym of their action (stems), never allowed unless the facts use them.
     not_synonyms: frozenset[str]
+    #: Words that state an amount: the English number words (templates/en/lang.toml) and [quantities].
+    numbers: Mapping[str, float]
     by_stem: Mapping[str, tuple[WordGroup, ...]] = field(compare=False, repr=False)
     path: Path | None = None
 
@@ -131,6 +134,19 @@ def _stems(words: Iterable[str]) -> frozenset[str]:
 
 def _phrase_stems(text: str) -> tuple[str, ...]:
     return tuple("*" if w == "*" else stem(w) for w in text.split())
+
+
+def _quantities(table: Any, path: Path) -> dict[str, float]:
+    """The English number words and the file's [quantities] (word -> amount)."""
+    numbers = load_number_words("en")
+    out: dict[str, float] = {w.lower(): float(n) for n, w in numbers.words.items()}
+    if not isinstance(table, dict):
+        raise DataFileError(f"{path}: [quantities] must be a table of word = amount")
+    for word, value in table.items():
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            raise DataFileError(f"{path}: [quantities] {word} = {value!r}: the amount must be a number")
+        out[str(word).lower()] = float(value)
+    return out
 
 
 @lru_cache(maxsize=4)
@@ -236,6 +252,7 @@ def _guard_words(path: Path) -> GuardWords:
         },
         success=_stems(strings(outcomes, "success", "outcomes")),
         not_synonyms=_stems(excluded),
+        numbers=_quantities(doc.get("quantities", {}), path),
         by_stem={k: tuple(v) for k, v in by_stem.items()},
         path=path,
     )

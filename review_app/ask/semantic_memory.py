@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from review_app.errors import DataFileError
+from review_app.number_words import load_number_words
 from review_app.paths import data_dir
 
 __all__ = ["EventDescription", "SemanticMemory", "load_semantic_memory"]
@@ -32,26 +33,15 @@ class EventDescription:
     regex: re.Pattern[str] = field(compare=False, repr=False)
 
 
-_SMALL = (
-    "zero",
-    "one",
-    "two",
-    "three",
-    "four",
-    "five",
-    "six",
-    "seven",
-    "eight",
-    "nine",
-    "ten",
-    "eleven",
-    "twelve",
-)
+#: The raw answers spell counts up to this as words, as the paper's do ("3" -> "three").
+_SPELLED_UP_TO = 12
 
 
 def _spell(value: str) -> str:
-    """Small counts as words ("3" -> "three"), as the paper's raw answers write them."""
-    return _SMALL[int(value)] if value.isdigit() and int(value) < len(_SMALL) else value
+    """Small counts as words, with the English number words of ``templates/en/lang.toml``."""
+    if not value.isdigit() or int(value) > _SPELLED_UP_TO:
+        return value
+    return load_number_words("en").words.get(int(value), value)
 
 
 def _compile(pattern: str) -> re.Pattern[str]:

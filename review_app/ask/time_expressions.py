@@ -9,29 +9,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from datetime import datetime, timedelta
-from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
-from review_app.errors import UnknownNameError
+from review_app.clock import zone as clock_zone
+from review_app.number_words import load_number_words
 
 __all__ = ["TimeWindow", "resolve_time"]
 
 
-_NUMBER_WORDS = {
-    "one": 1,
-    "a": 1,
-    "an": 1,
-    "two": 2,
-    "three": 3,
-    "four": 4,
-    "five": 5,
-    "six": 6,
-    "seven": 7,
-    "eight": 8,
-    "nine": 9,
-    "ten": 10,
-    "eleven": 11,
-    "twelve": 12,
-}
 _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
 _MONTH_NAMES = (
     "january", "february", "march", "april", "may", "june",
@@ -44,7 +28,6 @@ def _month(word: str) -> int:
     return next(i + 1 for i, name in enumerate(_MONTH_NAMES) if name.startswith(word[:3]))
 
 
-_NUM = r"(\d+|" + "|".join(_NUMBER_WORDS) + r")"
 #: Parts of the day, local hours [from, to).
 _PARTS = {"morning": (6, 12), "afternoon": (12, 18), "evening": (18, 24), "night": (0, 6)}
 
@@ -61,15 +44,16 @@ class TimeWindow:
     point: float | None = None
 
 
+def _number_pattern() -> str:
+    """Digits or a number word of the questions' language (``templates/en/lang.toml``: "two", "an")."""
+    words = sorted(load_number_words("en").values(), key=len, reverse=True)
+    return r"(\d+|" + "|".join(re.escape(w) for w in words) + r")"
+
+
 def _number(word: str) -> int:
-    return int(word) if word.isdigit() else _NUMBER_WORDS[word]
-
-
-def _zone(tz: str) -> ZoneInfo:
-    try:
-        return ZoneInfo(tz)
-    except (ZoneInfoNotFoundError, ValueError) as exc:
-        raise UnknownNameError("timezone", tz, ("UTC", "Europe/Berlin", "America/New_York")) from exc
+    value = load_number_words("en").value(word)
+    assert value is not None, word  # matched by _number_pattern
+    return value
 
 
 def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
@@ -82,13 +66,14 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     window never reaches past ``at``: the robot only knows its past.
     """
     s = " " + re.sub(r"[^\w:\-/ ]+", " ", text.lower()) + " "
-    zone = _zone(tz)
+    zone = clock_zone(tz)
+    num = _number_pattern()
     now = datetime.fromtimestamp(at, zone)
     today = now.replace(hour=0, minute=0, second=0, microsecond=0)
     words: list[str] = []
 
     # Spans back from now.
-    m = re.search(rf" (?:in|during|over) the (?:last|past) (?:{_NUM} )?(minute|hour|day|week)s? ", s)
+    m = re.search(rf" (?:in|during|over) the (?:last|past) (?:{num} )?(minute|hour|day|week)s? ", s)
     if m:
         n = _number(m.group(1)) if m.group(1) else 1
         unit = {"minute": 60.0, "hour": 3600.0, "day": 86400.0, "week": 7 * 86400.0}[m.group(2)]
@@ -118,7 +103,7 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     elif " day before yesterday " in s:
         day = today - timedelta(days=2)
         words.append("the day before yesterday")
-    elif m := re.search(rf" {_NUM} days? ago ", s):
+    elif m := re.search(rf" {num} days? ago ", s):
         day = today - timedelta(days=_number(m.group(1)))
         words.append(m.group(0).strip())
     elif " yesterday " in s or " last night " in s:
