@@ -97,11 +97,12 @@ def test_sample_map_is_generated_and_loads(robot, alfred_samples, tmp_path):
 
 
 def test_sample_segments_grasp_and_release_of_the_object(robot, alfred_samples, tmp_path):
-    segment = pytest.importorskip("review_app.memory.segment")
+    from review_app.memory import segment_episode
+
     result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
     ep = result.episode
     kitchen = load_kitchen(ep.meta.map)
-    records = segment.segment_episode(ep, robot, kitchen)
+    records = segment_episode(ep, robot, kitchen)
     grasps = [(r.type, r.object, r.hand) for r in records if r.type in ("grasp", "release")]
     assert grasps == [("grasp", "pot", "right"), ("release", "pot", "right")]
     assert [r.name for r in records if r.type == "action"] == ["move", "grasp", "move", "put-down"]
@@ -110,18 +111,14 @@ def test_sample_segments_grasp_and_release_of_the_object(robot, alfred_samples, 
 
 
 def test_sample_narrates_every_plan_step(robot, alfred_samples, tmp_path):
-    segment = pytest.importorskip("review_app.memory.segment")
-    narrate = pytest.importorskip("review_app.narrate.narrator")
+    from review_app.memory import segment_episode
+    from review_app.narrate import Levels, narrate_records
+
     result = import_alfred(alfred_samples[0], map_root=tmp_path, robot=robot)
     ep = result.episode
     kitchen = load_kitchen(ep.meta.map)
-    records = segment.segment_episode(ep, robot, kitchen)
-    try:
-        segments = narrate.narrate_records(
-            records, kitchen, narrate.Levels(2, 2, 2), object_states=ep.objects
-        )
-    except Exception as exc:  # narrate is being written in parallel
-        pytest.skip(f"narrate not usable yet: {exc}")
+    records = segment_episode(ep, robot, kitchen)
+    segments = narrate_records(records, kitchen, Levels(2, 2, 2), object_states=ep.objects)
     assert len(segments) >= len(ep.plan)
     text = " ".join(s.text for s in segments).lower()
     for word in ("kettle", "stove", "shelf"):
@@ -129,8 +126,7 @@ def test_sample_narrates_every_plan_step(robot, alfred_samples, tmp_path):
 
 
 def test_cli_imports_alfred(alfred_samples, tmp_path):
-    pytest.importorskip("review_app.episode.mcap")
-    from review_app.episode.mcap import read_episode
+    from review_app.episode import read_episode
 
     out = tmp_path / "ep" / "kettle.mcap"
     proc = subprocess.run(
@@ -343,23 +339,24 @@ def test_bad_object_id_is_refused(robot, tmp_path):
 
 def test_imported_episode_ingests_narrates_and_replays(robot, alfred_samples, tmp_path):
     """Through the file: write, read back, ingest into a memory, narrate its plan, build the replay."""
-    episode_io = pytest.importorskip("review_app.episode.mcap")
-    memory_mod = pytest.importorskip("review_app.memory")
-    narrate = pytest.importorskip("review_app.narrate.narrator")
-    replay_mod = pytest.importorskip("review_app.viewer.replay")
+    from review_app.episode import read_episode, write_episode
+    from review_app.memory import Memory, ingest_episode
+    from review_app.narrate import Levels, NarrationQuery, narrate_query
+    from review_app.viewer import Replay
+
     result = import_alfred(alfred_samples[1], map_root=tmp_path, robot=robot)
     path = tmp_path / "pot.mcap"
-    episode_io.write_episode(result.episode, path)
-    ep = episode_io.read_episode(path)
+    write_episode(result.episode, path)
+    ep = read_episode(path)
     assert [s.name for s in ep.plan] == ["move", "grasp", "move", "put-down"]
-    with memory_mod.Memory.open(tmp_path / "mem.db") as memory:
-        report = memory_mod.ingest_episode(memory, ep)
+    with Memory.open(tmp_path / "mem.db") as memory:
+        report = ingest_episode(memory, ep)
         assert report.record_counts.get("grasp") == 1 and report.record_counts.get("release") == 1
-        query = narrate.NarrationQuery(levels=narrate.Levels(2, 2, 2), episode_id=ep.meta.episode_id)
-        texts = [s.text for s in narrate.narrate_query(memory, query)]
+        query = NarrationQuery(levels=Levels(2, 2, 2), episode_id=ep.meta.episode_id)
+        texts = [s.text for s in narrate_query(memory, query)]
     assert len(texts) == 4
     assert "pot" in texts[1] and "counter" in texts[1] and "sink" in texts[3]
-    replay = replay_mod.Replay(ep, robot)
+    replay = Replay(ep, robot)
     assert replay.t_start == pytest.approx(ep.t[0])
 
 

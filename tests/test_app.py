@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from app_clients import CHROMIUM_ARGS, free_port
 
-from benchmarks.app_browser import CHROMIUM_ARGS, free_port
 from review_app.paths import demo_episode_path
 from review_app.viewer import load_review, serve
 

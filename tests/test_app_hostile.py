@@ -16,9 +16,9 @@ import time
 from pathlib import Path
 
 import pytest
+from app_clients import free_port
 from test_app import TIMEOUT_MS, _choose, _field, _narration_lines, _wait_for, browser  # noqa: F401
 
-from benchmarks.app_browser import free_port
 from review_app.episode.mcap import read_episode, write_episode
 from review_app.episode.model import CausalEvent
 from review_app.paths import demo_episode_path

@@ -1,6 +1,6 @@
 """The app's tabs over real websockets, without a browser: sessions freed on disconnect, seeks coalesced.
 
-Clients are :class:`~benchmarks.app_clients.HeadlessClient`: they
+Clients are ``app_clients.HeadlessClient``: they
 speak viser's protocol as the page does, so connects and disconnects go
 through viser's real paths (also a tab that leaves while its session is still
 being built, as a reload does). Memory is checked by live objects and by
@@ -15,9 +15,8 @@ import tracemalloc
 
 import numpy as np
 import pytest
+from app_clients import HeadlessClient, free_port
 
-from benchmarks.app_browser import free_port
-from benchmarks.app_clients import HeadlessClient
 from review_app.paths import demo_episode_path
 from review_app.viewer import Session, load_review, serve
 

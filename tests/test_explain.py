@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import ask_days
 import pytest
 
-from benchmarks import ask_days
 from review_app.ask import (
     ask,
     check_rephrasing,

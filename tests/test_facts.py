@@ -6,10 +6,10 @@ import statistics
 from datetime import datetime
 from zoneinfo import ZoneInfo
 
+import ask_days
 import pytest
+from ask_days import AT, TZ, t_of
 
-from benchmarks import ask_days
-from benchmarks.ask_days import AT, TZ, t_of
 from review_app.ask import ask
 from review_app.memory import Memory, ingest_episode
 from review_app.simulate.run import simulate

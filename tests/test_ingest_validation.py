@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from mcap_ros2.writer import Writer as Ros2Writer
+from synthetic_episodes import EpisodeBuilder
 
-from benchmarks.synthetic import EpisodeBuilder
 from review_app.cli.program import main
 from review_app.episode.mcap import write_episode
 from review_app.episode.mcap.format import JOINT_STATE_MSGDEF, TF_MESSAGE_MSGDEF

@@ -418,11 +418,10 @@ def test_cli_errors_name_the_valid_choices(mem: Memory, capsys: pytest.CaptureFi
 
 
 def test_cli_ingest_reads_episode_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    episode_io = pytest.importorskip("review_app.episode.mcap")
-    if not hasattr(episode_io, "read_episode") or not hasattr(episode_io, "write_episode"):
-        pytest.skip("episode reader not there yet")
+    from review_app.episode import write_episode
+
     f = tmp_path / "ep1.mcap"
-    episode_io.write_episode(episode(), f)
+    write_episode(episode(), f)
     mem = tmp_path / "m.sqlite"
     assert main(["ingest", str(f), "--memory", str(mem), "--quiet"]) == 0
     assert "stored episode ep1" in capsys.readouterr().out

@@ -13,8 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from narration_examples import EXAMPLE1_TEXT, EXAMPLE2_TEXT, T0, example1, example2
+from synthetic_story import synthetic_story
 
-from benchmarks.narrate_speed import synthetic_story
 from review_app.episode.model import EpisodeMeta, ObjectState
 from review_app.errors import QueryError, TemplateError, UnknownNameError
 from review_app.memory import Memory, ingest_episode, ingest_records, object_links

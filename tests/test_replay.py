@@ -9,10 +9,28 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from benchmarks.app_step import demo_like_episode
 from review_app.episode.model import Episode, EpisodeMeta, ObjectState, PlanStep
-from review_app.robot.model import load_robot
+from review_app.robot.model import Robot, load_robot
 from review_app.viewer.replay import Replay, _wxyz_batch, wxyz_from_rotation
+
+
+def demo_like_episode(robot: Robot, n: int) -> Episode:
+    """A base drive then an arm reach, like the demo's pick (no simulator needed)."""
+    names = robot.required_joints
+    t = 1.7e9 + np.arange(n) / 100.0
+    positions = np.zeros((n, len(names)))
+    half = n // 2
+    s = np.clip((np.arange(n) - half) / max(n - half, 1), 0.0, 1.0)
+    for joint, target in (
+        ("r_shoulder_lift_joint", 0.6),
+        ("r_elbow_flex_joint", -1.2),
+        ("r_wrist_flex_joint", -0.6),
+    ):
+        positions[:, names.index(joint)] = target * (3 * s**2 - 2 * s**3)
+    drive = np.clip(np.arange(n) / max(half, 1), 0.0, 1.0)
+    base = np.column_stack([1.5 + 1.9 * drive, np.full(n, 7.0), 0.3 * drive])
+    meta = EpisodeMeta("replay", "pr2", "armar3", "", "", float(t[0]))
+    return Episode(meta, t, names, positions, base)
 
 
 @pytest.fixture(scope="module")

@@ -263,8 +263,9 @@ def test_action_records_take_their_parameter_meanings_from_the_domain(tmp_path: 
 
 
 def test_real_pr2_bag_invents_no_grasps(pr2_bag: Path) -> None:
-    rosbag_import = pytest.importorskip("review_app.importers.ros")
-    episode = rosbag_import.import_rosbag(pr2_bag, robot=robot()).episode
+    from review_app.importers import import_rosbag
+
+    episode = import_rosbag(pr2_bag, robot=robot()).episode
     records = segment_episode(episode, robot(), kitchen())
     assert _of(records, GraspRecord) == []
     for r in records:
@@ -337,13 +338,11 @@ SCENARIOS = ("pick_and_place", "green_cup", "failed_grasp", "table_setting", "co
 
 @cache
 def simulated(name: str) -> Episode:
-    simulate = pytest.importorskip("review_app.simulate.run")
-    try:
-        if name == "day":  # a quarter of an hour of the generated day: pour, wipe, stir, shift, ...
-            return simulate.simulate("day", seed=0, hours=0.25)
-        return simulate.simulate(name, seed=0)
-    except Exception as exc:  # noqa: BLE001 - a scenario file not there yet
-        pytest.skip(f"scenario {name} not available: {exc}")
+    from review_app.simulate import simulate
+
+    if name == "day":  # a quarter of an hour of the generated day: pour, wipe, stir, shift, ...
+        return simulate("day", seed=0, hours=0.25)
+    return simulate(name, seed=0)
 
 
 def _held_changes(ep: Episode) -> list[tuple[str, float, str, str]]:

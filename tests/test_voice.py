@@ -11,6 +11,7 @@ import sys
 import wave
 from pathlib import Path
 
+import ask_days
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -308,10 +309,6 @@ def test_spoken_and_typed_questions_get_the_same_answer(tmp_path: Path) -> None:
     """The ask pipeline on the CORTEX scenario answers the spoken paper questions as the typed ones."""
     from review_app.ask import ask
 
-    ask_days = pytest.importorskip(
-        "benchmarks.ask_days",
-        reason="the ask feature's CORTEX-day memory builder is not there yet",
-    )
     memory, _truth = ask_days.build(tmp_path / "memory.sqlite")
     for k, question in enumerate(PAPER_QUESTIONS):
         heard = voice.transcribe(espeak_wav(question, tmp_path / f"p{k}.wav")).text
@@ -542,10 +539,6 @@ def test_voice_benchmark_smoke() -> None:
 
 @pytest.fixture(scope="module")
 def cortex_memory(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, float]:
-    ask_days = pytest.importorskip(
-        "benchmarks.ask_days",
-        reason="the ask feature's CORTEX-day memory builder is not there yet",
-    )
     path = tmp_path_factory.mktemp("voice-memory") / "memory.sqlite"
     memory, _truth = ask_days.build(path)
     close = getattr(memory, "close", None)

@@ -49,14 +49,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _read(path: Path):  # noqa: ANN202 - the reader's Episode
-    try:
-        from review_app.episode import read_episode
-    except ImportError as exc:  # pragma: no cover - the reader lands in another issue
-        raise ReviewAppError(f"cannot read episode files: {exc}") from None
-    return read_episode(path)
-
-
 def _ingest_log(memory, path: Path, args: argparse.Namespace):  # noqa: ANN001, ANN202
     """Store a paper-format record log as one episode named after the file."""
     from review_app.episode import EpisodeMeta
@@ -73,6 +65,7 @@ def _ingest_log(memory, path: Path, args: argparse.Namespace):  # noqa: ANN001, 
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from review_app.episode import read_episode
     from review_app.memory import Memory, ingest_episode
     from review_app.robot import load_robot
     from review_app.world import load_kitchen
@@ -112,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
                         f"{path}: stored record log as episode {report.episode_id}: {report.n_records} records"
                     )
                     continue
-                episode = _read(path)
+                episode = read_episode(path)
                 report = ingest_episode(
                     memory,
                     episode,
