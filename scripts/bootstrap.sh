@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-DEBIAN_PACKAGES="chromium libportaudio2 espeak-ng sox"
+DEBIAN_PACKAGES="chromium libportaudio2 espeak-ng sox postgresql"
 
 if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null; then
   missing=""

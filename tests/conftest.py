@@ -46,3 +46,27 @@ def alfred_samples() -> tuple[Path, Path]:
 def alfred_sample(request: pytest.FixtureRequest) -> Path:
     """Each real ALFRED trajectory in turn (ids ``Kettle``, ``Pot``)."""
     return _data_file(request.param)
+
+
+@pytest.fixture(scope="session")
+def pg_server():  # noqa: ANN201 - tests.pg.PgServer
+    """A real PostgreSQL server for the session (Debian's binaries; fails loudly if it cannot start)."""
+    import shutil
+
+    from tests.pg import start_server
+
+    server = start_server()
+    yield server
+    from review_app.memory.postgres import _close_pools
+
+    _close_pools()
+    server.stop()
+    shutil.rmtree(server.data_dir.parent, ignore_errors=True)
+
+
+@pytest.fixture(params=["sqlite", "postgresql"])
+def memory_url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
+    """A new memory's location in each backend: an SQLite file, then an empty PostgreSQL database."""
+    if request.param == "sqlite":
+        return str(tmp_path / "m.sqlite")
+    return request.getfixturevalue("pg_server").new_database()

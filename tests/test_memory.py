@@ -87,6 +87,15 @@ def _ingest(mem: Memory, ep: Episode, **kw):
     return ingest_episode(mem, ep, robot=robot(), kitchen=kitchen(), **kw)
 
 
+#: The memory's tables, in both backends.
+TABLES = ("causal_events", "episodes", "object_states", "record_objects", "records")
+
+
+def _rows(mem: Memory) -> list:
+    """Every row of every table, through the memory's own connection (SQLite or PostgreSQL)."""
+    return [(t, sorted(mem._conn.execute(f"SELECT * FROM {t}").fetchall())) for t in TABLES]
+
+
 def _snapshot(path: Path) -> list:
     with sqlite3.connect(path) as conn:
         tables = [
@@ -96,10 +105,10 @@ def _snapshot(path: Path) -> list:
 
 
 # ------------------------------------------------------------------ ingestion
-def test_ingest_stores_every_record_with_ids_in_time_order(tmp_path: Path) -> None:
+def test_ingest_stores_every_record_with_ids_in_time_order(memory_url: str) -> None:
     ep = episode()
     expected = segment_episode(ep, robot(), kitchen())
-    with Memory.open(tmp_path / "m.sqlite") as mem:
+    with Memory.open(memory_url) as mem:
         report = _ingest(mem, ep, source_path="x.mcap")
         stored = mem.query()
         assert report.n_records == len(expected) == len(stored)
@@ -120,14 +129,13 @@ def test_ingest_stores_every_record_with_ids_in_time_order(tmp_path: Path) -> No
         assert mem.causal_events()[0].causes == ("put-down",) and mem.causal_events()[0].id > 0
 
 
-def test_same_episode_twice_is_refused_unless_replace(tmp_path: Path) -> None:
-    path = tmp_path / "m.sqlite"
-    with Memory.open(path) as mem:
+def test_same_episode_twice_is_refused_unless_replace(memory_url: str) -> None:
+    with Memory.open(memory_url) as mem:
         _ingest(mem, episode())
-        before = _snapshot(path)
+        before = _rows(mem)
         with pytest.raises(MemoryStoreError, match=r"episode 'ep1' is already in the memory .*--replace"):
             _ingest(mem, episode())
-        assert _snapshot(path) == before
+        assert _rows(mem) == before
         old_ids = {r.id for r in mem.query()}
         report = _ingest(mem, episode(), replace=True)
         assert report.replaced
@@ -138,12 +146,11 @@ def test_same_episode_twice_is_refused_unless_replace(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("interrupt", [KeyboardInterrupt, RuntimeError])
 def test_a_crash_mid_ingest_leaves_the_memory_as_it_was(
-    tmp_path: Path, interrupt: type[BaseException]
+    memory_url: str, interrupt: type[BaseException]
 ) -> None:
-    path = tmp_path / "m.sqlite"
-    with Memory.open(path) as mem:
+    with Memory.open(memory_url) as mem:
         _ingest(mem, episode())
-        before = _snapshot(path)
+        before = _rows(mem)
         calls = []
 
         def crash(stage: str, done: int, total: int) -> None:
@@ -154,10 +161,10 @@ def test_a_crash_mid_ingest_leaves_the_memory_as_it_was(
         with pytest.raises(interrupt):
             _ingest(mem, episode("ep2", T0 + 3600), progress=crash)
         assert "write" in calls
-        assert _snapshot(path) == before
+        assert _rows(mem) == before
         with pytest.raises(interrupt):  # a replace that crashes keeps the old episode
             _ingest(mem, episode(), replace=True, progress=crash)
-        assert _snapshot(path) == before
+        assert _rows(mem) == before
         _ingest(mem, episode("ep2", T0 + 3600))  # and the memory still works
         assert [e.episode_id for e in mem.episodes()] == ["ep1", "ep2"]
 
@@ -184,10 +191,25 @@ def three_episodes(folder: str) -> Path:
     return path
 
 
-@pytest.fixture
-def mem(tmp_path_factory: pytest.TempPathFactory):
-    path = three_episodes(str(tmp_path_factory.getbasetemp()))
-    with Memory.open(path, create=False) as m:
+_PG_THREE_EPISODES: dict[int, str] = {}
+
+
+@pytest.fixture(params=["sqlite", "postgresql"])
+def mem(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory):
+    """The three episodes' memory, in each backend (made once per session)."""
+    if request.param == "sqlite":
+        where: str | Path = three_episodes(str(tmp_path_factory.getbasetemp()))
+    else:
+        server = request.getfixturevalue("pg_server")
+        if server.port not in _PG_THREE_EPISODES:
+            url = server.new_database("three")
+            with Memory.open(url) as m:
+                _ingest(m, episode("ep1", T0))
+                _ingest(m, episode("ep2", T0 + 3 * 3600, hand="left", obj="greencup"))
+                _ingest(m, episode("ep3", T0 + 86400 + 60, obj="greencup"))
+            _PG_THREE_EPISODES[server.port] = url
+        where = _PG_THREE_EPISODES[server.port]
+    with Memory.open(where, create=False) as m:
         yield m
 
 
@@ -339,7 +361,9 @@ def test_a_failing_migration_leaves_the_old_schema(tmp_path: Path, monkeypatch: 
         raise sqlite3.OperationalError("disk full")
 
     monkeypatch.setitem(schema_module._MIGRATIONS, 2, broken)
-    with pytest.raises(MemoryStoreError, match=r"migrating memory schema 1 -> 2 failed: disk full"):
+    with pytest.raises(
+        MemoryStoreError, match=rf"migrating memory schema 1 -> {SCHEMA_VERSION} failed: disk full"
+    ):
         Memory.open(path)
     with sqlite3.connect(path) as conn:
         assert conn.execute("PRAGMA user_version").fetchone()[0] == 1
@@ -440,8 +464,8 @@ def test_memory_benchmark_smoke() -> None:
     assert np.isfinite(figures["query_10min_window_ms_median"])
 
 
-def test_days_of_episodes_in_different_timezones(tmp_path: Path) -> None:
-    with Memory.open(tmp_path / "m.sqlite") as mem:
+def test_days_of_episodes_in_different_timezones(memory_url: str) -> None:
+    with Memory.open(memory_url) as mem:
         for eid, tz in (("ny", "America/New_York"), ("tokyo", "Asia/Tokyo")):
             meta = EpisodeMeta(eid, "pr2", "armar3", "", "", T0, tz, "log")
             ingest_records(mem, meta, [GraspRecord("grasp", "cup", T0, "left")])
@@ -466,8 +490,8 @@ def test_a_failed_grasp_links_the_hand_moves_of_its_plan_step() -> None:
     assert links == [(0, "redcup", "direct"), (1, "redcup", "during")]
 
 
-def test_remove_forgets_an_episode_and_its_objects(tmp_path: Path) -> None:
-    with Memory.open(tmp_path / "m.sqlite") as mem:
+def test_remove_forgets_an_episode_and_its_objects(memory_url: str) -> None:
+    with Memory.open(memory_url) as mem:
         _ingest(mem, episode())
         _ingest(mem, episode("ep2", T0 + 3600, hand="left", obj="greencup"))
         mem.remove("ep1")

@@ -14,6 +14,8 @@ from .logline import parse_time as parse_time
 from .logline import read_log as read_log
 from .logline import write_log as write_log
 from .motion import SegmentParams as SegmentParams
+from .postgres import is_memory_url as is_memory_url
+from .postgres import memory_location as memory_location
 from .reader import MemoryReader as MemoryReader
 from .records import RECORD_TYPES as RECORD_TYPES
 from .records import ActionRecord as ActionRecord
@@ -58,7 +60,9 @@ __all__ = [
     "format_time",
     "ingest_episode",
     "ingest_records",
+    "is_memory_url",
     "kitchen_for",
+    "memory_location",
     "object_links",
     "parse_record",
     "parse_time",

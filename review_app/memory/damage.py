@@ -12,6 +12,7 @@ import inspect
 import json
 import shlex
 import sqlite3
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol, TypeVar, cast
@@ -131,6 +132,12 @@ def unusable(path: Path, exc: sqlite3.Error) -> MemoryStoreError | None:
     return None
 
 
+def _server_errors() -> tuple[type[BaseException], ...]:
+    """The database server's error classes, once psycopg is loaded (a PostgreSQL memory is open)."""
+    psycopg = sys.modules.get("psycopg")
+    return (psycopg.Error,) if psycopg is not None else ()
+
+
 def guard(method: _Function) -> _Function:
     """``method`` with SQLite's errors from a damaged (busy, full, read-only) file as clear messages.
 
@@ -140,9 +147,12 @@ def guard(method: _Function) -> _Function:
 
     @functools.wraps(method)
     def guarded(memory: _MemoryFile, *args: Any, **kwargs: Any) -> Any:
+        caught: tuple[type[BaseException], ...] = (sqlite3.DatabaseError, json.JSONDecodeError)
         try:
             return method(memory, *args, **kwargs)
-        except (sqlite3.DatabaseError, json.JSONDecodeError) as exc:
+        except caught + _server_errors() as exc:
+            if not isinstance(exc, caught):
+                raise MemoryStoreError(f"the memory {memory.path} failed: {str(exc).strip()}") from None
             if is_damage(exc):
                 raise damaged(memory.path, damage_detail(memory.path, exc), memory._conn) from None
             plain = unusable(memory.path, exc) if isinstance(exc, sqlite3.Error) else None

@@ -68,6 +68,7 @@ def ingest_episode(
     source_path: str | Path | None = None,
     progress: Progress | None = None,
     force: bool = False,
+    robot_id: str = "",
 ) -> IngestReport:
     """Segment ``episode`` and store it with its causal events and object states.
 
@@ -111,6 +112,7 @@ def ingest_episode(
         replace=replace,
         source_path=source_path,
         progress=progress,
+        robot_id=robot_id,
     )
     return IngestReport(
         episode_id=eid,
@@ -138,10 +140,12 @@ def ingest_records(
     replace: bool = False,
     source_path: str | Path | None = None,
     progress: Progress | None = None,
+    robot_id: str = "",
 ) -> IngestReport:
     """Store already segmented records of one episode (one transaction).
 
     Use for records read back from a paper-format log file, or made elsewhere.
+    ``robot_id`` tells the robots of a fleet's memory apart (two PR2s: ``pr2-lab``, ``pr2-kitchen``).
     """
     eid = meta.episode_id
     if not eid:
@@ -158,7 +162,6 @@ def ingest_records(
     conn = memory._conn
     t0 = time.perf_counter()
     replaced = False
-    total = len(ordered)
     try:
         conn.execute("BEGIN IMMEDIATE")
         if memory._has_episode(eid):
@@ -167,7 +170,9 @@ def ingest_records(
             conn.execute("DELETE FROM episodes WHERE episode_id = ?", (eid,))
             replaced = True
         conn.execute(
-            "INSERT INTO episodes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            "INSERT INTO episodes(episode_id, robot, map, scene, task, start_time, t_start, t_stop, timezone, "
+            "source, source_path, n_samples, max_record_s, ingested_at, robot_id) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
             (
                 eid,
                 meta.robot,
@@ -183,26 +188,10 @@ def ingest_records(
                 int(n_samples),
                 max_record_s,
                 time.time(),
+                robot_id,
             ),
         )
-        chunk = 5000
-        insert = (
-            "INSERT INTO records(episode_id, type, t_start, t_stop, name, hand, object, range, outcome, "
-            "parameters, roles, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11) "
-            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
-        )
-        for k in range(0, total, chunk):
-            rows = [record_row(r) for r in ordered[k : k + chunk]]
-            conn.executemany(insert, rows)
-            if progress:
-                progress("write", min(k + chunk, total), total)
-        # ids are consecutive: one connection, AUTOINCREMENT, no concurrent writer inside the transaction
-        first, last, count = conn.execute(
-            "SELECT MIN(id), MAX(id), COUNT(*) FROM records WHERE episode_id = ?", (eid,)
-        ).fetchone()
-        if total and (count != total or last - first + 1 != total):
-            raise sqlite3.IntegrityError(f"record ids of {eid!r} are not consecutive")
-        ids = list(range(int(first or 0), int(first or 0) + total))
+        ids = memory._write_records([record_row(r) for r in ordered], progress)
         conn.executemany(
             "INSERT INTO record_objects(record_id, object, role) VALUES (?, ?, ?)",
             [(ids[k], obj, role) for k, obj, role in links],

@@ -26,7 +26,7 @@ __all__ = ["APPLICATION_ID", "SCHEMA_VERSION"]
 #: ``PRAGMA application_id`` of a review-app memory ("RAPM").
 APPLICATION_ID = 0x5241504D
 #: Current schema version (``PRAGMA user_version``).
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 
 _SCHEMA_V1 = """
@@ -76,6 +76,12 @@ CREATE TABLE record_objects (
     PRIMARY KEY (object, record_id)
 ) WITHOUT ROWID;
 CREATE INDEX record_objects_record ON record_objects(record_id);
+"""
+
+# v3: which robot of a fleet an episode is from (a shared memory holds many robots of one kind).
+_SCHEMA_V3 = """
+ALTER TABLE episodes ADD COLUMN robot_id TEXT NOT NULL DEFAULT '';
+CREATE INDEX episodes_robot ON episodes(robot_id);
 """
 
 COLUMNS = (
@@ -208,14 +214,25 @@ def _migrate_to_2(conn: sqlite3.Connection) -> None:
         )
 
 
+def _migrate_to_3(conn: sqlite3.Connection) -> None:
+    columns = {d[0] for d in conn.execute("SELECT * FROM episodes LIMIT 0").description}
+    if "robot_id" not in columns:  # (a memory made older by hand may have it already)
+        _run_script(conn, _SCHEMA_V3)
+
+
 #: version -> step that brings a memory from version - 1 to it.
-_MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {1: _migrate_to_1, 2: _migrate_to_2}
+_MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {
+    1: _migrate_to_1,
+    2: _migrate_to_2,
+    3: _migrate_to_3,
+}
 
 
 #: Tables each schema version adds (a memory of version v holds those of every version up to v).
 TABLES_OF_VERSION: dict[int, tuple[str, ...]] = {
     1: ("episodes", "records", "causal_events", "object_states"),
     2: ("record_objects",),
+    3: (),
 }
 
 

@@ -14,17 +14,18 @@ from __future__ import annotations
 import datetime as dt
 import json
 import sqlite3
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import Any, cast
 
 from review_app.clock import day_bounds
 from review_app.episode import CausalEvent, EpisodeMeta, ObjectState
 from review_app.errors import MemoryStoreError, QueryError, UnknownNameError
 
 from .damage import damage_detail, damaged, guard_public_methods, is_damage, unusable
+from .postgres import PgConnection, is_memory_url, open_url
 from .records import RECORD_TYPES, ActionRecord, Record
 from .schema import (
     APPLICATION_ID,
@@ -59,6 +60,8 @@ class EpisodeInfo:
     #: Record counts by type.
     record_counts: dict[str, int]
     ingested_at: float
+    #: Which robot of a fleet the episode is from ("" when the ingest named none).
+    robot_id: str = ""
 
     @property
     def n_records(self) -> int:
@@ -93,9 +96,12 @@ def _quoted(name: str) -> str:
 class Memory:
     """One memory file. Open with :meth:`open`; use as a context manager."""
 
-    def __init__(self, conn: sqlite3.Connection, path: Path) -> None:
+    def __init__(self, conn: sqlite3.Connection, path: Path, *, server: PgConnection | None = None) -> None:
         self._conn = conn
+        #: The file, or a PostgreSQL memory's URL (password hidden).
         self.path = path
+        #: A PostgreSQL memory's connection (``_conn`` is it too, taking the same SQL); None for a file.
+        self._server = server
 
     # --------------------------------------------------------------- opening
     @classmethod
@@ -111,6 +117,9 @@ class Memory:
                 corrupt pages, its header or schema overwritten (the message
                 says what can be done).
         """
+        if is_memory_url(path):
+            server = open_url(str(path), create=create, target_version=target_version)
+            return cls(cast(sqlite3.Connection, server), cast(Path, server.shown), server=server)
         path = Path(path)
         if not path.exists() and not create:
             raise MemoryStoreError(
@@ -190,7 +199,7 @@ class Memory:
         return int(self._conn.execute("PRAGMA user_version").fetchone()[0])
 
     def close(self) -> None:
-        self._conn.close()
+        (self._server or self._conn).close()
 
     def __enter__(self) -> Memory:
         return self
@@ -248,6 +257,8 @@ class Memory:
 
     def _keys_of_episode_rows(self) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
         """``(table, column)`` pairs whose column holds a record id, and those holding an episode id."""
+        if self._server is not None:
+            return self._server.keys_of_episode_rows()
         conn = self._conn
         by_record: list[tuple[str, str]] = []
         by_episode: list[tuple[str, str]] = []
@@ -267,6 +278,34 @@ class Memory:
             by_episode += [(table, col) for col in sorted(episode_columns)]
         return by_record, by_episode
 
+    def _write_records(
+        self, rows: Sequence[tuple[Any, ...]], progress: Callable[[str, int, int], None] | None
+    ) -> list[int]:
+        """Insert record rows (inside the caller's transaction); their ids, in order."""
+        if self._server is not None:
+            return self._server.write_records(rows, progress)
+        conn = self._conn
+        total = len(rows)
+        chunk = 5000
+        insert = (
+            "INSERT INTO records(episode_id, type, t_start, t_stop, name, hand, object, range, outcome, "
+            "parameters, roles, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+        )
+        for k in range(0, total, chunk):
+            conn.executemany(insert, rows[k : k + chunk])
+            if progress:
+                progress("write", min(k + chunk, total), total)
+        if not total:
+            return []
+        # ids are consecutive: one writer (the file's lock) inside the transaction, AUTOINCREMENT
+        first, last, count = conn.execute(
+            "SELECT MIN(id), MAX(id), COUNT(*) FROM records WHERE episode_id = ?", (rows[0][0],)
+        ).fetchone()
+        if count != total or last - first + 1 != total:
+            raise sqlite3.IntegrityError(f"record ids of {rows[0][0]!r} are not consecutive")
+        return list(range(int(first), int(first) + total))
+
     def _transaction(self) -> _Transaction:
         return _Transaction(self._conn)
 
@@ -280,7 +319,7 @@ class Memory:
             counts.setdefault(eid, {})[rtype] = n
         rows = self._conn.execute(
             "SELECT episode_id, robot, map, scene, task, start_time, t_start, t_stop, timezone, source, "
-            "source_path, n_samples, ingested_at FROM episodes ORDER BY t_start, episode_id"
+            "source_path, n_samples, ingested_at, robot_id FROM episodes ORDER BY t_start, episode_id"
         ).fetchall()
         return [
             EpisodeInfo(
@@ -298,6 +337,7 @@ class Memory:
                 n_samples=r[11],
                 record_counts=counts.get(r[0], {}),
                 ingested_at=r[12],
+                robot_id=r[13],
             )
             for r in rows
         ]
@@ -366,7 +406,7 @@ class Memory:
                     f"{prefix}episode_id IN (SELECT episode_id FROM episodes WHERE timezone = ?))"
                 )
                 args.extend([stop, start, start - self._max_record_s(), tz])
-            where.append("(" + (" OR ".join(parts) or "0") + ")")
+            where.append("(" + (" OR ".join(parts) or "1 = 0") + ")")
         return where, args
 
     def _max_record_s(self) -> float:
@@ -518,7 +558,7 @@ class Memory:
         cols = "t, name, x, y, z, facility, characteristic, held_by, kind"
         rows = []
         if t_from is not None:
-            base = " AND ".join(where) if where else "1"
+            base = " AND ".join(where) if where else "1 = 1"
             rows += self._conn.execute(
                 f"SELECT {cols} FROM object_states o WHERE {base} AND t < ? AND t = "
                 "(SELECT MAX(t) FROM object_states p WHERE p.name = o.name AND p.episode_id = o.episode_id "

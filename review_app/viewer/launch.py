@@ -12,7 +12,7 @@ from pathlib import Path
 
 from review_app.episode import Episode, read_episode
 from review_app.errors import ReviewAppError, UnknownNameError
-from review_app.memory import Memory, ingest_episode
+from review_app.memory import Memory, ingest_episode, is_memory_url
 from review_app.robot import Robot, load_robot
 from review_app.viewer.app import ReviewApp, start_app
 from review_app.viewer.narration_bridge import narration_source
@@ -38,7 +38,7 @@ class ReviewInputs:
 def load_review(
     *,
     episode_file: Path | None,
-    memory_path: Path | None,
+    memory_path: Path | str | None,
     episode_id: str | None,
     robot_path: Path | None = None,
     maps_dir: Path | None = None,
@@ -57,7 +57,7 @@ def load_review(
     memory = None
     if episode_file is None:
         assert memory_path is not None and episode_id is not None
-        if not memory_path.exists():
+        if not is_memory_url(memory_path) and not Path(memory_path).exists():
             raise ReviewAppError(f"memory not found: {memory_path}")
         memory = Memory.open(memory_path, create=False)
         info = {e.episode_id: e for e in memory.episodes()}

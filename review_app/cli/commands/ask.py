@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
 from review_app.ask import ROLES
 from review_app.cli.voice_options import add_audio_arguments, add_speak_argument
 from review_app.errors import QueryError
+from review_app.memory import memory_location
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,7 +26,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help='the question, e.g. "Why did you stop following me?" (or ask it aloud: --audio FILE.wav, --listen)',
     )
-    p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
+    p.add_argument(
+        "--memory",
+        type=memory_location,
+        required=True,
+        help="episodic memory: an SQLite file or a postgresql:// URL",
+    )
     p.add_argument("--role", default="auto", choices=("auto", *ROLES), help="who asks (default: recognised)")
     p.add_argument(
         "--at",

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
 from review_app.clock import local_time
+from review_app.memory import memory_location
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,7 +17,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "file each came from. --remove ID forgets one episode with all its records, causal events and "
         "object states, in one transaction (e.g. one whose stored data breaks narration).",
     )
-    p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
+    p.add_argument(
+        "--memory",
+        type=memory_location,
+        required=True,
+        help="episodic memory: an SQLite file or a postgresql:// URL",
+    )
     p.add_argument(
         "--remove",
         default=None,

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from review_app.errors import ReviewAppError
+from review_app.memory import memory_location
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,7 +27,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "files", nargs="+", type=Path, metavar="FILE.mcap", help="episode files (or .log record files)"
     )
     p.add_argument(
-        "--memory", type=Path, required=True, help="episodic memory file (SQLite; created if missing)"
+        "--memory",
+        type=memory_location,
+        required=True,
+        help="episodic memory: an SQLite file (created if missing) or a postgresql:// URL",
     )
     p.add_argument("--replace", action="store_true", help="replace episodes already in the memory")
     p.add_argument(

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from review_app.cli.voice_options import add_speak_argument
 from review_app.errors import QueryError
+from review_app.memory import memory_location
 
 _FORMATS = ("txt", "md", "json", "srt", "vtt", "mcap")
 
@@ -25,7 +26,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "are in the memory's timezone, UTC when its episodes use several). srt and vtt cue times count from "
         "the episode's start; mcap holds foxglove.Log messages on the episode's clock.",
     )
-    p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
+    p.add_argument(
+        "--memory",
+        type=memory_location,
+        required=True,
+        help="episodic memory: an SQLite file or a postgresql:// URL",
+    )
     p.add_argument("--episode", default=None, help="one episode id only")
     p.add_argument("--day", default=None, help="a date YYYY-MM-DD, in each episode's own timezone")
     p.add_argument("--from", dest="t_from", default=None, metavar="T", help="window start")
@@ -46,7 +52,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from review_app.clock import memory_zone, parse_time_option
-    from review_app.memory import Memory
+    from review_app.memory import Memory, is_memory_url
     from review_app.narrate import Levels, NarrationQuery, query_transcript
 
     levels = Levels(args.semantic, args.abstraction, args.specificity)
@@ -56,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
             day = dt.date.fromisoformat(args.day)
         except ValueError:
             raise QueryError(f"--day {args.day!r} is not a date YYYY-MM-DD") from None
-    if args.memory is not None and not Path(args.memory).is_file():
+    if args.memory is not None and not is_memory_url(args.memory) and not Path(args.memory).is_file():
         raise QueryError(f"memory file not found: {args.memory}")
     with Memory.open(args.memory, create=False) as memory:
         tz = memory_zone(memory.episodes())

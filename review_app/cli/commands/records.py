@@ -6,11 +6,10 @@ import argparse
 import datetime as dt
 import json
 import sys
-from pathlib import Path
 
 from review_app.clock import clock_text, memory_zone, parse_time_option
 from review_app.errors import QueryError
-from review_app.memory import RECORD_TYPES, Record
+from review_app.memory import RECORD_TYPES, Record, memory_location
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +20,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "away from it. Times T are epoch seconds or ISO date-times (naive ones are in the memory's timezone: "
         "that of its latest episode).",
     )
-    p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
+    p.add_argument(
+        "--memory",
+        type=memory_location,
+        required=True,
+        help="episodic memory: an SQLite file or a postgresql:// URL",
+    )
     p.add_argument("--day", default=None, help="a date YYYY-MM-DD, in each episode's own timezone")
     p.add_argument("--from", dest="t_from", default=None, metavar="T", help="window start")
     p.add_argument("--to", dest="t_to", default=None, metavar="T", help="window end")

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from review_app.cli.serving import add_server_arguments, serve_until_interrupted, url, wait
 from review_app.errors import ReviewAppError
+from review_app.memory import memory_location
 
 __all__ = ["register", "run"]
 
@@ -19,7 +20,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "episode id from `review-app episodes`. Prints the URL and serves until Ctrl-C.",
     )
     p.add_argument("episode_file", nargs="?", type=Path, help="episode file (.mcap)")
-    p.add_argument("--memory", type=Path, help="episodic memory (.sqlite) holding the episode")
+    p.add_argument(
+        "--memory",
+        type=memory_location,
+        help="episodic memory (an SQLite file or a postgresql:// URL) holding the episode",
+    )
     p.add_argument("--episode", help="episode id in --memory")
     add_server_arguments(p)
     p.set_defaults(func=run)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from review_app.errors import QueryError
+from review_app.memory import memory_location
 
 if TYPE_CHECKING:
     from review_app.memory import Memory
@@ -22,7 +22,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "relations as tell them apart (to the left of the stove). Left and right are the listener's "
         "(standing in the middle of the kitchen) or the robot's (from its base pose at that time).",
     )
-    p.add_argument("--memory", type=Path, required=True, help="episodic memory file (SQLite)")
+    p.add_argument(
+        "--memory",
+        type=memory_location,
+        required=True,
+        help="episodic memory: an SQLite file or a postgresql:// URL",
+    )
     p.add_argument("object", metavar="OBJECT", help="object name, as the memory knows it (e.g. greencup)")
     p.add_argument(
         "--at",
