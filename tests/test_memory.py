@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from synthetic_episodes import EpisodeBuilder
 
 import review_app.memory.schema as schema_module
-from benchmarks.synthetic import EpisodeBuilder
 from review_app.cli.program import main
 from review_app.episode.model import CausalEvent, Episode, EpisodeMeta
 from review_app.errors import MemoryDamagedError, MemoryStoreError, QueryError, UnknownNameError

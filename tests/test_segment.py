@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from synthetic_episodes import EpisodeBuilder, synthetic_day
 
-from benchmarks.synthetic import EpisodeBuilder, synthetic_day
 from review_app.domain import load_domain
 from review_app.episode.model import Episode, PlanStep
 from review_app.memory import UNKNOWN_OBJECT, SegmentParams, segment_episode
