@@ -49,6 +49,8 @@ def day_file(hours: float) -> tuple[Path, Path]:
     digest = hashlib.sha256(Path(writer.__file__).read_bytes() + Path(fmt.__file__).read_bytes())
     root = Path(tempfile.gettempdir()) / "review_app_bench"
     root.mkdir(exist_ok=True)
+    digest.update(Path(__file__).with_name("mcap_read.py").read_bytes())
+    digest.update((Path(writer.__file__).parents[1] / "overview.py").read_bytes())
     stem = f"stream-day-{hours:g}h-{digest.hexdigest()[:12]}"
     path, overview = root / f"{stem}.mcap", root / f"{stem}.npz"
     if not (path.exists() and overview.exists()):

@@ -34,7 +34,7 @@ __all__ = [
     "write_overview",
 ]
 
-OVERVIEW_VERSION = 1
+OVERVIEW_VERSION = 2
 #: The most points kept of the base path and the joints.
 PATH_POINTS = 4000
 
@@ -107,10 +107,6 @@ def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
     path = Path(path)
     events = {
         "plan": [[s.name, list(s.parameters), s.t_start, s.t_stop, s.outcome] for s in overview.plan],
-        "objects": [
-            [o.t, o.name, list(o.position), o.facility, o.characteristic, o.held_by, o.kind]
-            for o in overview.objects
-        ],
         "causal": [[c.t, c.event, list(c.causes)] for c in overview.causal],
         "base_targets": [[b.t, b.x, b.y, b.theta] for b in overview.base_targets],
     }
@@ -126,20 +122,45 @@ def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         with part.open("wb") as f:
-            np.savez(
-                f,
-                head=np.array(json.dumps(head)),
-                events=np.array(json.dumps(events)),
-                path_t=overview.path_t,
-                path_joints=overview.path_joints,
-                path_base=overview.path_base,
-                yaw_turn_ns=overview.yaw_turn_ns,
-                yaw_turns=overview.yaw_turns,
-            )
+            arrays = {
+                "head": np.array(json.dumps(head)),
+                "events": np.array(json.dumps(events)),
+                "path_t": overview.path_t,
+                "path_joints": overview.path_joints,
+                "path_base": overview.path_base,
+                "yaw_turn_ns": overview.yaw_turn_ns,
+                "yaw_turns": overview.yaw_turns,
+                **_object_columns(overview.objects),
+            }
+            np.savez(f, allow_pickle=False, **arrays)
         os.replace(part, path)
     except OSError as exc:
         part.unlink(missing_ok=True)
         raise EpisodeFileError(f"cannot write the episode overview {path}: {exc.strerror or exc}") from None
+
+
+_TEXT_COLUMNS = ("name", "facility", "characteristic", "held_by", "kind")
+_OBJECT_COLUMNS = ("object_t", "object_position", *(f"object_{c}" for c in _TEXT_COLUMNS))
+
+
+def _object_columns(objects: tuple[ObjectState, ...]) -> dict[str, np.ndarray]:
+    """The object states as columns (a day holds hundreds of thousands: JSON would take seconds to read)."""
+    out = {
+        "object_t": np.array([o.t for o in objects], dtype=np.float64),
+        "object_position": np.array([o.position for o in objects], dtype=np.float64).reshape(-1, 3),
+    }
+    for c in _TEXT_COLUMNS:
+        out[f"object_{c}"] = np.array([getattr(o, c) for o in objects], dtype=str)
+    return out
+
+
+def _objects_of(columns: dict[str, np.ndarray]) -> tuple[ObjectState, ...]:
+    texts = [columns[f"object_{c}"].tolist() for c in _TEXT_COLUMNS]
+    positions = map(tuple, columns["object_position"].tolist())
+    return tuple(
+        ObjectState(t, n, p, f, c, h, k)
+        for t, p, n, f, c, h, k in zip(columns["object_t"].tolist(), positions, *texts, strict=True)
+    )
 
 
 def read_overview(path: str | Path) -> EpisodeOverview:
@@ -154,6 +175,7 @@ def read_overview(path: str | Path) -> EpisodeOverview:
             head = json.loads(str(z["head"]))
             events = json.loads(str(z["events"]))
             arrays = {k: z[k] for k in ("path_t", "path_joints", "path_base", "yaw_turn_ns", "yaw_turns")}
+            objects = _objects_of({k: z[k] for k in _OBJECT_COLUMNS})
     except FileNotFoundError:
         raise EpisodeFileError(f"episode overview not found: {path}") from None
     except (OSError, ValueError, KeyError) as exc:
@@ -171,9 +193,7 @@ def read_overview(path: str | Path) -> EpisodeOverview:
             joint_names=tuple(head["joint_names"]),
             **{k: readonly(v) for k, v in arrays.items()},
             plan=tuple(PlanStep(n, tuple(p), a, b, o) for n, p, a, b, o in events["plan"]),
-            objects=tuple(
-                ObjectState(t, n, tuple(p), f, c, h, k) for t, n, p, f, c, h, k in events["objects"]
-            ),
+            objects=objects,
             causal=tuple(CausalEvent(t, e, tuple(c)) for t, e, c in events["causal"]),
             base_targets=tuple(BaseTarget(*b) for b in events["base_targets"]),
         )
