@@ -18,7 +18,9 @@ import math
 import re
 import time
 import tomllib
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import Any
 
@@ -29,11 +31,27 @@ from review_app.errors import DataFileError, TemplateError, TemplateSandboxError
 from review_app.number_words import load_number_words
 from review_app.paths import data_dir
 from review_app.templating import TemplateSandbox
+from review_app.world import KitchenNames
 
 __all__ = [
     "available_languages",
     "format_number",
 ]
+
+#: The names of the kitchen being narrated (its maps/<kitchen>/names.toml): they win over the
+#: language's [names] while :func:`kitchen_names` is in force (the rendering of one narration).
+_KITCHEN_NAMES: ContextVar[KitchenNames | None] = ContextVar("review_app_kitchen_names", default=None)
+
+
+@contextmanager
+def kitchen_names(names: KitchenNames) -> Iterator[None]:
+    """While in force, ``name(x)`` in a template shows ``x`` as the kitchen's own names say, where they do."""
+    token = _KITCHEN_NAMES.set(names)
+    try:
+        yield
+    finally:
+        _KITCHEN_NAMES.reset(token)
+
 
 _COMMON_SLOTS = frozenset({"semantic", "abstraction", "specificity", "count", "duration_s"})
 _PLATFORM_SLOTS = _COMMON_SLOTS | {
@@ -232,6 +250,10 @@ class _Language:
         return [self.word(k) for k in keys]
 
     def name(self, key: str, case: str = "") -> str:
+        own = _KITCHEN_NAMES.get()
+        shown = own.shown(key, self.lang, case) if own is not None else None
+        if shown is not None:
+            return shown
         hit = self._name_cache.get((key, case))
         if hit is None:
             hit = self._name_cache[(key, case)] = self._name(key, case)

@@ -32,7 +32,7 @@ from . import language as _languages
 from .aggregate import _aggregate
 from .content import _action_items, _action_steps, _derived_steps, _Item, _primitive_items
 from .fusion import FusionConfig
-from .language import _SLOTS_BY_FOLDER, _Language, _language, _tree_stamp
+from .language import _SLOTS_BY_FOLDER, _Language, _language, _tree_stamp, kitchen_names
 from .levels import PRIMITIVE_TYPES, Levels, NarrationQuery, Segment
 from .tasks import _rules, _task_items
 
@@ -85,11 +85,12 @@ def _story_filter(records: Sequence[Record], names: set[str]) -> list[Record]:
 # ---------------------------------------------------------------------------- narrate
 
 
-def _render(items: Sequence[_Item], lang: _Language) -> list[Segment]:
+def _render(items: Sequence[_Item], lang: _Language, kitchen: Kitchen) -> list[Segment]:
     segments = []
     for it in items:
         slots = it.slots or _SLOTS_BY_FOLDER[it.folder]
-        text = lang.render(it.template, slots, it.values)
+        with kitchen_names(kitchen.names):  # the kitchen's own names win over the language's
+            text = lang.render(it.template, slots, it.values)
         if not text:
             continue
         segments.append(
@@ -140,15 +141,15 @@ def narrate_records(
     primitives = [r for r in records if not isinstance(r, ActionRecord)]
     if levels.semantic == 3 and (primitives or not actions):
         items = _primitive_items(primitives, kitchen, levels, objmap, cfg)
-        return _render(_aggregate(items) if levels.specificity <= 2 else items, language)
+        return _render(_aggregate(items) if levels.specificity <= 2 else items, language, kitchen)
     # E = 3 over a plan without sensor records tells the plan: the finest level there is
     steps = _action_steps(actions) if actions else _derived_steps(records, kitchen, objmap, cfg)
     if levels.semantic >= 2:
-        return _render(_action_items(steps, levels, objmap, language, kitchen), language)
+        return _render(_action_items(steps, levels, objmap, language, kitchen), language, kitchen)
     items = _task_items(steps, levels, objmap, language, _rules(rules_path))
     if names:
         items = [it for it in items if names & set(it.objects)]
-    return _render(items, language)
+    return _render(items, language, kitchen)
 
 
 # ---------------------------------------------------------------------------- Algorithm 1 over the memory

@@ -9,7 +9,6 @@ centroids, supports, salience). Also where a listener stands unless told.
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -18,7 +17,7 @@ import numpy as np
 
 from review_app.episode import ObjectState
 from review_app.errors import DataFileError, UnknownNameError
-from review_app.world import Kitchen, ObjectInstance, latest_states
+from review_app.world import Kitchen, ObjectInstance, latest_states, words_of
 
 from .templates import SpatialTemplates, load_spatial_templates
 
@@ -115,12 +114,6 @@ class Environment:
         return [j for j, e in enumerate(self.entities) if j != i and e.noun == noun]
 
 
-def _spelled(name: str) -> str:
-    spaced = re.sub(r"(?<=[a-z])(?=[0-9])", " ", name)
-    spaced = re.sub(r"(?<=[a-z])(?=[A-Z])", " ", spaced).replace("_", " ")
-    return f"the {spaced.lower()}"
-
-
 def _rectangle(cx: float, cy: float, dx: float, dy: float) -> np.ndarray:
     hx, hy = dx / 2, dy / 2
     return np.array([[cx - hx, cy - hy], [cx + hx, cy - hy], [cx + hx, cy + hy], [cx - hx, cy + hy]])
@@ -156,7 +149,8 @@ def environment_model(
     for f in kitchen.facilities.values():
         poly = np.asarray(f.footprint(), dtype=float)
         poly.setflags(write=False)
-        noun = tpl.names.get(f.name, _spelled(f.name))
+        # the kitchen's own name (its names.toml), else the templates', else its id's words
+        noun = kitchen.names.shown(f.name, "en") or tpl.names.get(f.name) or f"the {words_of(f.name)}"
         entities.append(
             Entity(
                 id=len(entities),
@@ -187,7 +181,10 @@ def environment_model(
         poly.setflags(write=False)
         noun = tpl.kinds.get(kind, f"the {kind}")
         characteristic = s.characteristic or (spec.characteristic if spec else "")
-        if s.name in tpl.names:
+        own = kitchen.names.shown(s.name, "en")
+        if own is not None:
+            label = own
+        elif s.name in tpl.names:
             label = tpl.names[s.name]
         elif characteristic and len(characteristic.split()) <= 2:
             label = f"the {characteristic} {kind}"
