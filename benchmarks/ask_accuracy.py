@@ -1,0 +1,37 @@
+"""Ask accuracy on the question set of tests/ask_truth: per kind, confidently wrong, refused.
+
+A four-day memory in two kitchens (generated days, failed grasps, a follow run) is simulated,
+written as MCAP files and ingested; every question's truth is computed from the MCAP files alone
+(tests/ask_truth/truth.py), never from the parser or the memory. ``--hours`` sets each day's work.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+from tests.ask_truth.run import evaluate, report
+
+
+def run(hours: float = 1.0, show_failures: int = 0) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        summary, rows = evaluate(Path(tmp), hours=hours)
+        elapsed = time.perf_counter() - t0
+    print(report(summary, rows, show_failures=show_failures))
+    print(f"({elapsed:.1f} s including simulating {hours:g} h per day)")
+    return summary
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--hours", type=float, default=1.0)
+    p.add_argument("--show-failures", type=int, default=0)
+    a = p.parse_args()
+    run(a.hours, a.show_failures)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,88 @@
+"""The ask question set (tests/ask_truth): its truth from the episode files, and the accuracy thresholds."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from tests.ask_truth.build import AT, TZ, build
+from tests.ask_truth.questions import Expect, Question, build_questions, grade
+from tests.ask_truth.run import KITCHENS, evaluate
+from tests.ask_truth.truth import Truth
+
+KINDS = {
+    "describe", "at_time", "first", "last", "where_object", "where_robot", "count", "rank",
+    "duration", "before", "after", "failure", "why", "yesno", "narrate",
+}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[Path], Truth]:
+    memory, files = build(tmp_path_factory.mktemp("ask_truth"))
+    return memory, files, Truth(files, zone=TZ)
+
+
+def test_the_set_has_250_questions_of_every_kind(built) -> None:
+    _, _, truth = built
+    questions = build_questions(truth, AT, KITCHENS)
+    assert len(questions) >= 250
+    assert {q.kind for q in questions} == KINDS
+    assert len({q.text for q in questions}) >= 0.9 * len(questions), "phrasings repeat too often"
+    assert all("{" not in q.text for q in questions), "an unfilled slot"
+
+
+def test_truth_counts_tasks_and_visits_not_steps(built) -> None:
+    _, _, truth = built
+    monday = truth.days()[0]
+    window = truth.window(monday)
+    steps = truth.in_window(window)
+    tasks = truth.tasks(window)
+    # A task is several steps; a visit is one arrival, far fewer than the steps at a place.
+    assert 5 <= tasks < len(steps) / 2
+    visits = truth.visits(window)
+    touching = Counter(s.place for s in steps)
+    assert all(visits[p] < touching[p] for p in visits)
+    assert truth.days()[-1] == truth.day_of(AT)
+    kitchens = {s.kitchen for s in truth.steps}
+    assert kitchens == set(KITCHENS)
+
+
+def test_truth_finds_the_missed_grasp_and_the_aborted_following(built) -> None:
+    _, _, truth = built
+    monday = truth.days()[0]
+    failed = truth.failures(truth.window(monday))
+    assert [(s.action, s.obj, s.outcome) for s in failed] == [("grasp", "redcup", "failure")]
+    tuesday = truth.days()[1]
+    assert [s.outcome for s in truth.failures(truth.window(tuesday))] == ["aborted"]
+    assert truth.failures(truth.window(truth.days()[-1])) == []
+
+
+def test_grading_tells_correct_refused_and_wrong_apart() -> None:
+    q = Question("count", "How many tasks did you do on Monday?", AT, Expect(number=7))
+    assert grade(q, "I did seven tasks on Monday.") == "correct"
+    assert grade(q, "I did 7 tasks on Monday.") == "correct"
+    assert grade(q, "I did 31 actions on Monday.") == "wrong"
+    assert grade(q, "I don't know which day you mean by Monday.") == "refused"
+    d = Question("duration", "How long?", AT, Expect(duration_s=3900.0))
+    assert grade(d, "It took 1 h 5 min.") == "correct"
+    assert grade(d, "It took 65 minutes.") == "correct"
+    assert grade(d, "It took 5 min.") == "wrong"
+    y = Question("yesno", "Did a grasp fail?", AT, Expect(yes=False))
+    assert grade(y, "No: I searched Thursday and no grasp failed.") == "correct"
+    assert grade(y, "Yes, one thing went wrong.") == "wrong"
+    w = Question("where_object", "Where is the milk?", AT, Expect(things=(("fridge",),)))
+    assert grade(w, "The milk is in the fridge.") == "correct"
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 15: the question parser and memory answers have not landed (44.7% correct, 42% wrong)",
+)
+def test_ask_meets_the_accuracy_thresholds(tmp_path: Path) -> None:
+    summary, _ = evaluate(tmp_path)
+    assert summary["correct"] >= 0.95
+    assert summary["confidently_wrong"] < 0.02
+    assert min(summary["per_kind"].values()) >= 0.90, summary["per_kind"]
