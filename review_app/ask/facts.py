@@ -22,7 +22,7 @@ from review_app.clock import local_time
 from review_app.memory import MemoryReader
 
 from .explanation import Provenance
-from .plan import Step, steps_from_records
+from .plan import Step, _said, steps_from_records
 from .plan import _phrase as phrase_step
 from .questions import Anchor, ParsedQuestion
 from .semantic_memory import load_semantic_memory
@@ -407,9 +407,11 @@ def where_from_memory(memory: MemoryReader, names: Sequence[str], *, at: float, 
         )
     ]
     if best.held_by:
-        text = f"The {best.name} is in my {best.held_by} hand (since {_clock(best.t, tz, at)[3:]})."
+        text = f"The {_said(best.name)} is in my {best.held_by} hand (since {_clock(best.t, tz, at)[3:]})."
     else:
-        text = f"The {best.name} is on the {best.facility} (as of {_clock(best.t, tz, at)[3:]})."
+        text = (
+            f"The {_said(best.name)} is on the {_said(best.facility)} (as of {_clock(best.t, tz, at)[3:]})."
+        )
     releases = [r for r in _query(memory, t_from=None, t_to=at, types=["release"]) if r.object == best.name]
     if releases and not best.held_by:
         r = releases[-1]

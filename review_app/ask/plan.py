@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from review_app.domain import Condition, Domain, load_domain
+from review_app.world import words_of
 
 from .explanation import Cause, Provenance, RawExplanation
 from .questions import Lexicon
@@ -143,8 +144,13 @@ class _Slots(dict[str, str]):
         return key.replace("_", " ")
 
 
+def _said(value: str) -> str:
+    """A camelCase id as its words ("coffeeMachine" -> "coffee machine"); other values as they are."""
+    return words_of(value) if re.search(r"[a-z][A-Z]", value) else value
+
+
 def _phrase(template: str, step: Step) -> str:
-    return template.format_map(_Slots(step.bindings))
+    return template.format_map(_Slots({role: _said(value) for role, value in step.bindings.items()}))
 
 
 def _step_keywords(step: Step, domain: Domain, lexicon: Lexicon | None) -> tuple[tuple[str, ...], ...]:
