@@ -4,8 +4,11 @@ from __future__ import annotations
 
 from .grasps import UNKNOWN_OBJECT as UNKNOWN_OBJECT
 from .ingest import IngestReport as IngestReport
+from .ingest import PreparedEpisode as PreparedEpisode
 from .ingest import ingest_episode as ingest_episode
 from .ingest import ingest_records as ingest_records
+from .ingest import prepare_episode as prepare_episode
+from .ingest import store_prepared as store_prepared
 from .links import object_links as object_links
 from .logline import format_record as format_record
 from .logline import format_time as format_time
@@ -49,6 +52,7 @@ __all__ = [
     "Memory",
     "MemoryReader",
     "PlatformRecord",
+    "PreparedEpisode",
     "RECORD_TYPES",
     "Record",
     "SCHEMA_VERSION",
@@ -66,12 +70,14 @@ __all__ = [
     "object_links",
     "parse_record",
     "parse_time",
+    "prepare_episode",
     "read_log",
     "record_from_dict",
     "record_to_dict",
     "robot_for",
     "segment_episode",
     "sort_records",
+    "store_prepared",
     "validate_for_ingest",
     "write_log",
 ]

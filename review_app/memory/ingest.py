@@ -33,7 +33,14 @@ from .segment import segment_episode
 from .store import Memory
 from .validation import kitchen_for, robot_for, validate_for_ingest
 
-__all__ = ["IngestReport", "ingest_episode", "ingest_records"]
+__all__ = [
+    "IngestReport",
+    "PreparedEpisode",
+    "ingest_episode",
+    "ingest_records",
+    "prepare_episode",
+    "store_prepared",
+]
 
 #: Progress callback: (stage, done, total).
 Progress = Callable[[str, int, int], None]
@@ -57,6 +64,95 @@ class IngestReport:
         return sum(self.record_counts.values())
 
 
+@dataclass(frozen=True)
+class PreparedEpisode:
+    """An episode checked and segmented, ready to store (:func:`store_prepared`); picklable.
+
+    Parallel ingest makes these in worker processes and stores them in the
+    parent, since an SQLite file takes one writer at a time.
+    """
+
+    meta: EpisodeMeta
+    records: tuple[Record, ...]
+    causal: tuple[CausalEvent, ...]
+    objects: tuple[ObjectState, ...]
+    t_start: float
+    t_stop: float
+    n_samples: int
+    segment_s: float
+    warnings: tuple[str, ...] = ()
+
+
+def prepare_episode(
+    episode: Episode,
+    *,
+    robot: Robot | None = None,
+    kitchen: Kitchen | None = None,
+    source_path: str | Path | None = None,
+    progress: Progress | None = None,
+    force: bool = False,
+) -> PreparedEpisode:
+    """Check and segment ``episode`` (no memory needed); see :func:`ingest_episode`.
+
+    Raises:
+        EpisodeFileError: the episode is refused (plan outside its samples,
+            outcome outside the enum, facility the map lacks, no hand placeable).
+    """
+    if robot is None:
+        robot = robot_for(episode.meta, source_path)
+    if kitchen is None:
+        kitchen = kitchen_for(episode.meta, source_path)
+    checked = validate_for_ingest(episode, robot, kitchen, force=force)
+    # One value: the map segmentation uses is the map the memory records.
+    meta = replace_fields(episode.meta, map=kitchen.reference if kitchen is not None else "")
+    if progress:
+        progress("segment", 0, 1)
+    t0 = time.perf_counter()
+    records = segment_episode(episode, robot, kitchen, progress=progress)
+    segment_s = time.perf_counter() - t0
+    if progress:
+        progress("segment", 1, 1)
+    return PreparedEpisode(
+        meta=meta,
+        records=tuple(records),
+        causal=tuple(episode.causal),
+        objects=tuple(episode.objects),
+        t_start=episode.t_start,
+        t_stop=episode.t_stop,
+        n_samples=episode.n_samples,
+        segment_s=segment_s,
+        warnings=(*episode.warnings, *(w for w in checked if w not in episode.warnings)),
+    )
+
+
+@guard
+def store_prepared(
+    memory: Memory,
+    prepared: PreparedEpisode,
+    *,
+    replace: bool = False,
+    source_path: str | Path | None = None,
+    progress: Progress | None = None,
+    robot_id: str = "",
+) -> IngestReport:
+    """Store a :class:`PreparedEpisode` in one transaction (see :func:`ingest_records`)."""
+    report = ingest_records(
+        memory,
+        prepared.meta,
+        prepared.records,
+        causal=prepared.causal,
+        objects=prepared.objects,
+        t_start=prepared.t_start,
+        t_stop=prepared.t_stop,
+        n_samples=prepared.n_samples,
+        replace=replace,
+        source_path=source_path,
+        progress=progress,
+        robot_id=robot_id,
+    )
+    return replace_fields(report, segment_s=prepared.segment_s, warnings=prepared.warnings)
+
+
 @guard
 def ingest_episode(
     memory: Memory,
@@ -77,6 +173,7 @@ def ingest_episode(
     checked first (:func:`~review_app.memory.validate_for_ingest`);
     ``force`` stores it even when its hands cannot be placed.
     One transaction: on any error or interrupt the memory stays as it was.
+    ``robot_id`` tells the robots of a fleet's memory apart.
 
     Raises:
         MemoryStoreError: the episode is already stored and ``replace`` is False.
@@ -86,43 +183,11 @@ def ingest_episode(
     eid = episode.meta.episode_id
     if not replace and memory._has_episode(eid):
         raise _already(memory, eid)
-    if robot is None:
-        robot = robot_for(episode.meta, source_path)
-    if kitchen is None:
-        kitchen = kitchen_for(episode.meta, source_path)
-    checked = validate_for_ingest(episode, robot, kitchen, force=force)
-    # One value: the map segmentation uses is the map the memory records.
-    meta = replace_fields(episode.meta, map=kitchen.reference if kitchen is not None else "")
-    if progress:
-        progress("segment", 0, 1)
-    t0 = time.perf_counter()
-    records = segment_episode(episode, robot, kitchen, progress=progress)
-    segment_s = time.perf_counter() - t0
-    if progress:
-        progress("segment", 1, 1)
-    report = ingest_records(
-        memory,
-        meta,
-        records,
-        causal=episode.causal,
-        objects=episode.objects,
-        t_start=episode.t_start,
-        t_stop=episode.t_stop,
-        n_samples=episode.n_samples,
-        replace=replace,
-        source_path=source_path,
-        progress=progress,
-        robot_id=robot_id,
+    prepared = prepare_episode(
+        episode, robot=robot, kitchen=kitchen, source_path=source_path, progress=progress, force=force
     )
-    return IngestReport(
-        episode_id=eid,
-        record_counts=report.record_counts,
-        n_causal=report.n_causal,
-        n_object_states=report.n_object_states,
-        replaced=report.replaced,
-        segment_s=segment_s,
-        write_s=report.write_s,
-        warnings=(*episode.warnings, *(w for w in checked if w not in episode.warnings)),
+    return store_prepared(
+        memory, prepared, replace=replace, source_path=source_path, progress=progress, robot_id=robot_id
     )
 
 
