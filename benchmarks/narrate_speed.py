@@ -101,9 +101,9 @@ def synthetic_story(
                 EndEffectorRecord(
                     at,
                     "right",
-                    tuple(a),  # type: ignore[arg-type]
+                    tuple(a),
                     in_base(a),
-                    tuple(b),  # type: ignore[arg-type]
+                    tuple(b),
                     in_base(b),
                     t,
                     t + dur,
@@ -154,7 +154,7 @@ def synthetic_story(
         t += 0.5
         add(GraspRecord("release", obj, t, "right", episode_id=episode_id))
         states.append(ObjectState(t, obj, tuple(place), dst, kitchen.objects[obj].characteristic, ""))
-        where[obj], pos[obj] = dst, tuple(place)  # type: ignore[assignment]
+        where[obj], pos[obj] = dst, tuple(place)
         add(
             ActionRecord(
                 "put-down", ("robot", "right", dst, obj), _GRASP_ROLES, t_p, t, episode_id=episode_id
@@ -176,7 +176,7 @@ def _fields(r: Record) -> dict[str, object]:
     return {f.name: getattr(r, f.name) for f in fields(r) if f.init}
 
 
-def _timed(fn, repeats: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+def _timed(fn, repeats: int) -> tuple[float, float]:
     """Best wall-clock and best CPU seconds of ``repeats`` calls (the machine is shared)."""
     wall = cpu = math.inf
     for _ in range(repeats):

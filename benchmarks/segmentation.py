@@ -40,7 +40,7 @@ def generated_hour(robot: Robot, index: int, *, hour_s: float = 3600.0) -> tuple
                 episode = simulate(
                     "day", hours=hour_s / 3600.0, seed=index + 1000 * attempt, start_time=start, robot=robot
                 )
-            except Exception:  # noqa: BLE001, S112 - a seed whose generated plan fails: try another
+            except Exception:  # a seed whose generated plan fails: try another
                 continue
             return (
                 episode,

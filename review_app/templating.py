@@ -89,12 +89,12 @@ _SIZED = (str, bytes, list, tuple)
 class _Guard(NodeTransformer):
     """Routes every loop's iterable and every ``~`` through the sandbox's checks."""
 
-    def visit_For(self, node: nodes.For) -> nodes.Node:  # noqa: N802 (jinja's visitor naming)
+    def visit_For(self, node: nodes.For) -> nodes.Node:  # jinja's visitor naming
         self.generic_visit(node)
         node.iter = _env_call("guard_iter", [cast(nodes.Expr, node.iter)], node.iter.lineno)
         return node
 
-    def visit_Concat(self, node: nodes.Concat) -> nodes.Node:  # noqa: N802
+    def visit_Concat(self, node: nodes.Concat) -> nodes.Node:
         self.generic_visit(node)
         return _env_call("guard_concat", list(node.nodes), node.lineno)
 
@@ -329,7 +329,7 @@ class TemplateSandbox(ImmutableSandboxedEnvironment):
 
     # ------------------------------------------------------------------ sandbox hooks
 
-    def call(__self, __context: Any, __obj: Any, *args: Any, **kwargs: Any) -> Any:  # noqa: N805
+    def call(__self, __context: Any, __obj: Any, *args: Any, **kwargs: Any) -> Any:
         if id(__obj) in __self.trusted:
             if kwargs:  # what the compiler adds inside loops and blocks, for context functions
                 kwargs.pop("_loop_vars", None)
@@ -418,7 +418,7 @@ class TemplateSandbox(ImmutableSandboxedEnvironment):
         texts = [p if isinstance(p, str) else str(p) for p in parts]
         self._check_size(sum(map(len, texts)), "'~'")
         if self.autoescape:
-            return markup_join(parts)  # type: ignore[no-any-return]
+            return markup_join(parts)
         return "".join(texts)
 
     def _check_size(self, n: int, what: str) -> None:

@@ -49,7 +49,7 @@ def alfred_sample(request: pytest.FixtureRequest) -> Path:
 
 
 @pytest.fixture(scope="session")
-def pg_server():  # noqa: ANN201 - tests.pg.PgServer
+def pg_server():  # tests.pg.PgServer
     """A real PostgreSQL server for the session (Debian's binaries; fails loudly if it cannot start)."""
     import shutil
 

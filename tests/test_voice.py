@@ -453,7 +453,7 @@ class FakeSoundDevice:
     def play(self, data: np.ndarray, samplerate: int, blocking: bool) -> None:
         self.played.append((np.array(data), samplerate))
 
-    def InputStream(self, *, samplerate: int, channels: int, dtype: str, blocksize: int) -> object:  # noqa: N802
+    def InputStream(self, *, samplerate: int, channels: int, dtype: str, blocksize: int) -> object:
         fake = self
 
         class Stream:

@@ -184,10 +184,10 @@ def end_effector_records(
         EndEffectorRecord(
             range=ranges[k],
             hand=hand,
-            position_start_world=tuple(w0[k]),  # type: ignore[arg-type]
-            position_start_base=tuple(b0[k]),  # type: ignore[arg-type]
-            position_stop_world=tuple(w1[k]),  # type: ignore[arg-type]
-            position_stop_base=tuple(b1[k]),  # type: ignore[arg-type]
+            position_start_world=tuple(w0[k]),
+            position_start_base=tuple(b0[k]),
+            position_stop_world=tuple(w1[k]),
+            position_stop_base=tuple(b1[k]),
             t_start=t0[k],
             t_stop=t1[k],
             episode_id=eid,

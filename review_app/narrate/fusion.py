@@ -165,8 +165,8 @@ def fuse_platforms(
     fs, fe = facing(kitchen, start, **look), facing(kitchen, stop, **look)
     return [
         PlatformFacts(
-            start=tuple(start[i]),  # type: ignore[arg-type]
-            stop=tuple(stop[i]),  # type: ignore[arg-type]
+            start=tuple(start[i]),
+            stop=tuple(stop[i]),
             duration_s=float(dur[i]),
             distance_m=float(dist[i]),
             speed_m_s=float(speed[i]),
@@ -262,8 +262,8 @@ def fuse_tcp(
     return [
         TcpFacts(
             hand=r.hand,
-            start_world=tuple(sw[i]),  # type: ignore[arg-type]
-            stop_world=tuple(ew[i]),  # type: ignore[arg-type]
+            start_world=tuple(sw[i]),
+            stop_world=tuple(ew[i]),
             duration_s=du[i],
             distance_m=dl[i],
             speed_m_s=sp[i],

@@ -88,7 +88,7 @@ def _file_descriptor_set(message: type[Message]) -> bytes:
     fds = descriptor_pb2.FileDescriptorSet()
     seen: set[str] = set()
 
-    def add(fd) -> None:  # type: ignore[no-untyped-def]
+    def add(fd) -> None:
         if fd.name in seen:
             return
         seen.add(fd.name)

@@ -103,7 +103,7 @@ def _object_states(run: _Run, t: np.ndarray, joints: np.ndarray, base: np.ndarra
                     spec.characteristic,
                     holder,
                     spec.kind,
-                )  # type: ignore[arg-type]
+                )
             )
     states.sort(key=lambda s: (s.t, s.name))
     return tuple(states)

@@ -63,7 +63,7 @@ class _Motion:
     def config(self, q: np.ndarray | None = None) -> np.ndarray:
         """The Pinocchio configuration of joints ``q`` (default: now) at the current base pose."""
         values = self.q if q is None else q
-        return self.robot.configuration(dict(zip(self.names, values, strict=True)), tuple(self.pose))  # type: ignore[arg-type]
+        return self.robot.configuration(dict(zip(self.names, values, strict=True)), tuple(self.pose))
 
     def hold(self) -> None:
         """Hold the joints still until now: a keyframe at this tick, if there is none."""
@@ -188,7 +188,7 @@ class _Motion:
         duration, peak = _trapezoid(abs(delta), speed, _TURN_ACCEL)
         n = max(1, int(math.ceil(duration / _DT)))
         end = (start[0], start[1], start[2] + delta)
-        self.base_moves.append(_BaseMove(self.tick, n, "turn", start, end, abs(delta), peak, _TURN_ACCEL))  # type: ignore[arg-type]
+        self.base_moves.append(_BaseMove(self.tick, n, "turn", start, end, abs(delta), peak, _TURN_ACCEL))
         self.tick += n
         self.pose = np.array([end[0], end[1], float(_wrap(end[2]))])
 
@@ -201,7 +201,7 @@ class _Motion:
         duration, peak = _trapezoid(dist, speed * self.speed, _BASE_ACCEL)
         n = max(1, int(math.ceil(duration / _DT)))
         end = (x, y, start[2])
-        self.base_moves.append(_BaseMove(self.tick, n, "drive", start, end, dist, peak, _BASE_ACCEL))  # type: ignore[arg-type]
+        self.base_moves.append(_BaseMove(self.tick, n, "drive", start, end, dist, peak, _BASE_ACCEL))
         self.tick += n
         self.pose = np.array([x, y, self.pose[2]])
 

@@ -262,7 +262,7 @@ class _Run:
                 return
         self.undock()
         try:
-            path = self.planner.plan(tuple(self.motion.pose[:2]), stand.approach)  # type: ignore[arg-type]
+            path = self.planner.plan(tuple(self.motion.pose[:2]), stand.approach)
         except NoPathError as exc:
             raise self.fail(str(exc)) from None
         for x, y in path[1:]:

@@ -49,7 +49,7 @@ def _chunk_start(buf: Any, body: int, n: int) -> bytes | None:
 
             return bytes(lz4.frame.LZ4FrameDecompressor().decompress(raw))
         return None
-    except Exception:  # noqa: BLE001 - whatever a cut-off chunk holds, recover what decodes
+    except Exception:  # whatever a cut-off chunk holds, recover what decodes
         return None
 
 

@@ -133,6 +133,6 @@ def _iso(t: float, tz: str = "UTC") -> str:
         from zoneinfo import ZoneInfo
 
         zone: Any = ZoneInfo(tz)
-    except Exception:  # noqa: BLE001 - unknown zone names fall back to UTC
+    except Exception:  # unknown zone names fall back to UTC
         zone = UTC
     return datetime.fromtimestamp(t, zone).isoformat(timespec="milliseconds")

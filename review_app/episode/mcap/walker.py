@@ -526,7 +526,7 @@ class _FileWalker:
                 try:
                     with contextlib.redirect_stderr(io.StringIO()):  # its parser prints before raising
                         decoder = DecoderFactory().decoder_for("cdr", schema_record)
-                except Exception as exc:  # noqa: BLE001 - any schema parse failure is the file's problem
+                except Exception as exc:  # any schema parse failure is the file's problem
                     raise EpisodeFileError(
                         f"{s.name}: cannot parse the schema {schema.name}: {exc}"
                     ) from None
