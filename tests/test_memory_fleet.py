@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from test_memory import T0, episode
+from test_memory import T0, _ingest, episode
 
 from review_app.cli.program import main
 from review_app.episode import write_episode
@@ -158,3 +158,33 @@ def test_four_ingests_at_once_one_killed_mid_way(pg_server, tmp_path: Path) -> N
         assert _rows_of(mem, "ep3") == complete
         ids = [r.id for r in mem.query()]
         assert len(ids) == len(set(ids))
+
+
+@pytest.mark.parametrize("direction", ["sqlite-to-postgresql", "postgresql-to-sqlite"])
+def test_memory_copy_moves_a_memory_between_backends(
+    direction: str,
+    pg_server,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],  # noqa: ANN001
+) -> None:
+    url, path = pg_server.new_database("copy"), str(tmp_path / "m.sqlite")
+    source, target = (path, url) if direction == "sqlite-to-postgresql" else (url, path)
+    with Memory.open(source) as mem:
+        for k in range(2):
+            _ingest(mem, episode(f"ep{k}", T0 + 3600 * k), robot_id="pr2-lab")
+        before = mem.query()
+        objects = mem.query(objects=["vitaliscereal"])
+        causal = mem.causal_events()
+        states = mem.object_states()
+    assert main(["memory", "copy", source, target, "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert f"copied {source} to {target}: 2 episodes, {len(before)} records" in out
+    with Memory.open(target, create=False) as copy:
+        assert copy.query() == before  # ids kept
+        assert copy.query(objects=["vitaliscereal"]) == objects
+        assert copy.causal_events() == causal and copy.object_states() == states
+        assert [e.robot_id for e in copy.episodes()] == ["pr2-lab", "pr2-lab"]
+        _ingest(copy, episode("ep9", T0 + 86400))  # new ids follow the copied ones
+        assert min(r.id for r in copy.query(episode_id="ep9")) > max(r.id for r in before)
+    assert main(["memory", "copy", source, target, "--quiet"]) == 2
+    assert "already holds 3 episode(s); copy into a new, empty memory" in capsys.readouterr().err

@@ -41,6 +41,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "say": ("say", "speak text aloud with the robot's voice (Piper), or write it to a WAV file"),
     "export": ("export", "write an episode and its narration for Foxglove (.mcap) or Rerun (.rrd)"),
     "clip": ("clip", "render an MP4 of the 3D replay of a time range with the narration as subtitles"),
+    "memory": ("memory", "copy a whole memory between an SQLite file and PostgreSQL (memory copy SRC DST)"),
     "bench": ("bench", "run the speed benchmarks and write their figures as JSON"),
 }
 

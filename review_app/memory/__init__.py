@@ -35,6 +35,7 @@ from .segment import sort_records as sort_records
 from .store import EpisodeInfo as EpisodeInfo
 from .store import Memory as Memory
 from .store import StoredCausalEvent as StoredCausalEvent
+from .transfer import copy_memory as copy_memory
 from .validation import EpisodeCheck as EpisodeCheck
 from .validation import check_episode as check_episode
 from .validation import kitchen_for as kitchen_for
@@ -60,6 +61,7 @@ __all__ = [
     "StoredCausalEvent",
     "UNKNOWN_OBJECT",
     "check_episode",
+    "copy_memory",
     "format_record",
     "format_time",
     "ingest_episode",

@@ -171,6 +171,20 @@ class PgConnection:
                         progress("write", min(k + step, total), total)
         return ids
 
+    def copy_rows(self, table: str, columns: str, rows: Iterable[Sequence[Any]]) -> None:
+        """``COPY`` rows of ``columns`` into ``table`` (the bulk insert of memory copy and the benchmarks)."""
+        with self.raw.cursor() as cursor, cursor.copy(f"COPY {table} ({columns}) FROM STDIN") as copy:
+            for row in rows:
+                copy.write_row(row)
+
+    def advance_sequences(self, tables: Iterable[str]) -> None:
+        """Move each table's id sequence past its largest id (after rows were copied in with their ids)."""
+        for table in tables:
+            self.execute(
+                f"SELECT setval(pg_get_serial_sequence('{table}', 'id'), "
+                f"GREATEST((SELECT MAX(id) FROM {table}), 1), (SELECT MAX(id) IS NOT NULL FROM {table}))"
+            )
+
 
 # -------------------------------------------------------------------- pools
 _pools: dict[str, Any] = {}

@@ -306,6 +306,14 @@ class Memory:
             raise sqlite3.IntegrityError(f"record ids of {rows[0][0]!r} are not consecutive")
         return list(range(int(first), int(first) + total))
 
+    def _insert_rows(self, table: str, columns: str, rows: Sequence[Sequence[Any]]) -> None:
+        """Insert rows of ``columns`` into one of the memory's tables (in bulk; the caller's transaction)."""
+        if self._server is not None:
+            self._server.copy_rows(table, columns, rows)
+            return
+        marks = ", ".join("?" * len(columns.split(",")))
+        self._conn.executemany(f"INSERT INTO {table}({columns}) VALUES ({marks})", rows)
+
     def _transaction(self) -> _Transaction:
         return _Transaction(self._conn)
 
