@@ -1,0 +1,134 @@
+"""Every value the English narration states, recomputed from the episode file (issue 14, item 7).
+
+For each bundled scenario, a generated day in both kitchens and the two ALFRED samples, the
+episode is written, read back from its file and segmented; the narrator tells it at all 27
+levels; :mod:`tests.narration_truth` recomputes each number, direction, turn sense, count and
+landmark of every sentence from the episode file alone (base poses from the samples, TCP
+positions by forward kinematics, landmarks from the map files), never calling the narrator or
+the segmenter, and compares within the rounding the sentence shows.
+
+The kinds of claim listed in :data:`KNOWN_FALSE` are still told wrongly (see issue 14,
+items 1 and 2): a platform move's direction from the heading before its turn on the spot,
+the base's speed over the time spent turning, the hand's straight distance said as the path
+it travelled, counts of recorded segments said as counts of moves, merged turns summed
+without their sign (more in the set's comments). Their test is a strict xfail: it fails the
+day they are all fixed, so the entry goes then.
+"""
+
+from __future__ import annotations
+
+import collections
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from review_app.episode import Episode, read_episode, write_episode
+from review_app.importers import import_alfred
+from review_app.memory import segment_episode
+from review_app.narrate import Levels, narrate_records
+from review_app.robot import load_robot
+from review_app.simulate import available_scenarios, generate_day, simulate, simulate_scenario
+from review_app.world import load_kitchen
+from tests.narration_truth import Report, Truth, check_segments
+
+LEVELS = [Levels(e, a, s) for e in (1, 2, 3) for a in (1, 2, 3) for s in (1, 2, 3)]
+
+#: Kinds of claim the narrator still gets wrong (issue 14 items 1, 2); everything else must be true.
+KNOWN_FALSE = frozenset(
+    {
+        # item 1: direction from the heading before the turn on the spot; merged turns summed unsigned
+        "direction",
+        "net turn of a move",
+        "turn sense of a move",
+        "turn speed of a move",
+        # item 1: counts of recorded segments said as counts of moves; summed move time said as the span
+        "how many hand moves",
+        "how many moves",
+        "merged hand moves' duration",
+        # item 2: speed over the time spent turning; the straight distance said as the path
+        "driving speed",
+        "hand distance travelled (mm)",
+        "hand speed (mm/s)",
+        # E = 2 names the plan's places, not where the base was (the dishwasher for the sink beside it)
+        "move from (the plan's place)",
+        "move to (the plan's place)",
+        # ALFRED samples only, not yet explained (narrator or checker): grasp positions a few cm off
+        # the TCP's, and the nearest object to the hand at a move's end
+        "grasped position (mm)",
+        "released position (mm)",
+        "hand stop landmark",
+        "hand stop near",
+    }
+)
+
+
+@dataclass
+class Checked:
+    report: Report
+    by_kind: collections.Counter[str]
+
+
+def _kind(disagreement: str) -> str:
+    return disagreement.rsplit("': ", 1)[-1].split(" said ")[0]
+
+
+def _episodes(tmp: Path) -> dict[str, Path]:
+    robot = load_robot()
+    out: dict[str, Path] = {}
+    for name in available_scenarios():
+        ep = simulate(name, seed=0, hours=0.1 if name == "day" else None)
+        out[name] = tmp / f"{name}.mcap"
+        write_episode(ep, out[name])
+    for kitchen in ("armar3", "loft"):
+        ep = simulate_scenario(generate_day(0.1, 3, kitchen, robot=robot), seed=3, robot=robot)
+        out[f"day-{kitchen}"] = tmp / f"day-{kitchen}.mcap"
+        write_episode(ep, out[f"day-{kitchen}"])
+    data = Path(__file__).resolve().parent / "data" / "alfred"
+    for sample in sorted(data.glob("*.traj_data.json")):
+        result = import_alfred(sample, map_root=tmp / "maps", robot=robot)
+        key = "alfred-" + sample.name.split("-")[1]
+        out[key] = tmp / f"{key}.mcap"
+        write_episode(result.episode, out[key])
+    return out
+
+
+def _kitchen_of(ep: Episode, tmp: Path):  # noqa: ANN202 - world.Kitchen
+    imported = tmp / "maps" / ep.meta.map
+    return load_kitchen(str(imported) if imported.is_dir() else ep.meta.map)
+
+
+@pytest.fixture(scope="module")
+def checked(tmp_path_factory: pytest.TempPathFactory) -> Checked:
+    tmp = tmp_path_factory.mktemp("truth")
+    robot = load_robot()
+    total = Report()
+    for path in _episodes(tmp).values():
+        ep = read_episode(path)
+        kitchen = _kitchen_of(ep, tmp)
+        records = segment_episode(ep, robot, kitchen)
+        truth = Truth(read_episode(path), robot, kitchen)  # the checker's own read of the file
+        for levels in LEVELS:
+            segments = narrate_records(records, kitchen, levels, object_states=ep.objects)
+            total.add(check_segments(truth, segments))
+    return Checked(total, collections.Counter(_kind(d) for d in total.disagreements))
+
+
+def test_every_sentence_is_understood_and_thousands_of_values_are_checked(checked: Checked) -> None:
+    report = checked.report
+    print(
+        f"\ntruth checker: {report.sentences} sentences, {report.values} values, by kind {dict(checked.by_kind)}"
+    )
+    assert not report.unparsed, "sentences the checker cannot read:\n" + "\n".join(report.unparsed[:20])
+    assert report.values >= 5000
+
+
+def test_coordinates_times_turns_landmarks_and_regions_are_true(checked: Checked) -> None:
+    wrong = [d for d in checked.report.disagreements if _kind(d) not in KNOWN_FALSE]
+    assert not wrong, f"{len(wrong)} false values:\n" + "\n".join(wrong[:20])
+
+
+@pytest.mark.xfail(strict=True, reason="issue 14 items 1-2: directions, speeds, path lengths, counts")
+def test_directions_speeds_paths_and_counts_are_true(checked: Checked) -> None:
+    wrong = [d for d in checked.report.disagreements if _kind(d) in KNOWN_FALSE]
+    assert not wrong, f"{len(wrong)} false values:\n" + "\n".join(wrong[:20])
