@@ -73,7 +73,6 @@ class HeadlessClient:
         self._on_message = on_message
         self._lock = threading.Lock()
         self._uuid_from_label: dict[str, str] = {}
-        self._messages_seen = 0
         self._closed = threading.Event()
         self._reader = threading.Thread(target=self._read, name="headless-viser-client", daemon=True)
         self._reader.start()
@@ -100,15 +99,9 @@ class HeadlessClient:
 
     def _note(self, message: dict[str, Any]) -> None:
         with self._lock:
-            self._messages_seen += 1
             props = message.get("props")
             if message.get("type") != "GuiRemoveMessage" and isinstance(props, dict) and "label" in props:
                 self._uuid_from_label.setdefault(str(props["label"]), str(message["uuid"]))
-
-    @property
-    def messages_seen(self) -> int:
-        with self._lock:
-            return self._messages_seen
 
     def wait_for_input(self, label: str, *, timeout_s: float = 120.0) -> str:
         """Wait until the GUI input labelled ``label`` has arrived; return its uuid."""

@@ -105,16 +105,6 @@ class Generation:
     #: Time to the first generated token (reading the prompt, then one token).
     first_token_s: float = 0.0
 
-    @property
-    def tokens_per_s(self) -> float:
-        """Generated tokens per second after the first (the decoding speed)."""
-        decode_s = self.seconds - self.first_token_s
-        return (self.completion_tokens - 1) / decode_s if self.completion_tokens > 1 and decode_s > 0 else 0.0
-
-    @property
-    def prompt_tokens_per_s(self) -> float:
-        return self.prompt_tokens / self.first_token_s if self.first_token_s > 0 else 0.0
-
 
 class LlamaRefiner:
     """A GGUF chat model behind ``(system, prompt) -> text``, greedy and deterministic."""

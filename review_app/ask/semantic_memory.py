@@ -70,9 +70,6 @@ class SemanticMemory:
                 return desc, {k: _spell(v.replace("_", " ")) for k, v in m.groupdict().items()}
         return None
 
-    def pattern_matches(self, pattern: str, event: str) -> bool:
-        return bool(_compile(pattern).match(event))
-
     def describe(self, event: str) -> tuple[str, tuple[tuple[str, ...], ...]]:
         """The description of ``event`` and its keyword groups (slots filled).
 
