@@ -19,6 +19,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "app_seek_load",
     "segmentation",
     "memory_query",
+    "fleet_memory",
     "spatial_speed",
     "spatial_usage",
     "narrate_speed",

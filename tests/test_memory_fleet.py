@@ -188,3 +188,16 @@ def test_memory_copy_moves_a_memory_between_backends(
         assert min(r.id for r in copy.query(episode_id="ep9")) > max(r.id for r in before)
     assert main(["memory", "copy", source, target, "--quiet"]) == 2
     assert "already holds 3 episode(s); copy into a new, empty memory" in capsys.readouterr().err
+
+
+def test_fleet_benchmark_smoke(pg_server, monkeypatch: pytest.MonkeyPatch) -> None:  # noqa: ANN001
+    from benchmarks import BENCH_MODULES, fleet_memory
+
+    assert "fleet_memory" in BENCH_MODULES
+    monkeypatch.setenv("REVIEW_APP_PG_URL", pg_server.new_database("bench"))
+    monkeypatch.setenv("REVIEW_APP_FLEET_RECORDS", "20000")
+    figures = fleet_memory.run(quick=True)
+    for backend in ("sqlite", "postgresql"):
+        assert figures[f"{backend}_window_ms_median"] > 0 and figures[f"{backend}_build_s"] >= 0
+    assert all(figures[f"ingest_postgresql_{p}proc_records_s"] > 0 for p in (1, 2, 4))
+    assert figures["ingest_sqlite_1proc_records_s"] > 0
