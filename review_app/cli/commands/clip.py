@@ -8,7 +8,7 @@ import re
 import sys
 from pathlib import Path
 
-from review_app.cli.commands.export import add_input_arguments, levels_of, load_inputs
+from review_app.cli.share_inputs import add_input_arguments, levels_of, load_inputs
 from review_app.errors import QueryError
 
 __all__ = ["clip_time", "register", "run"]

@@ -5,54 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
 
+from review_app.cli.share_inputs import add_input_arguments, levels_of, load_inputs
 from review_app.errors import ReviewAppError
 
-if TYPE_CHECKING:
-    from review_app.narrate import Levels
-    from review_app.share import ShareInputs
-
-__all__ = ["EXPORT_FORMATS", "add_input_arguments", "levels_of", "load_inputs", "register", "run", "summary"]
+__all__ = ["EXPORT_FORMATS", "register", "run", "summary"]
 
 #: Format -> the file suffix it writes.
 EXPORT_FORMATS = {"foxglove": ".mcap", "rerun": ".rrd"}
-
-
-def add_input_arguments(p: argparse.ArgumentParser) -> None:
-    """The episode, memory, levels and data-folder options that ``export`` and ``clip`` share."""
-    p.add_argument(
-        "episode",
-        help="episode file (.mcap), or with --memory the id of an episode in it (see `review-app episodes`)",
-    )
-    p.add_argument(
-        "--memory",
-        type=Path,
-        default=None,
-        help="episodic memory (.sqlite) to narrate from (default: the episode file ingested into a scratch memory)",
-    )
-    p.add_argument(
-        "--levels",
-        nargs=3,
-        type=int,
-        default=[2, 2, 2],
-        metavar=("E", "A", "S"),
-        help="narration levels: semantic, abstraction, specificity, each 1..3 (default 2 2 2)",
-    )
-    p.add_argument("--lang", default="en", help="template language (a folder of templates/, default en)")
-    p.add_argument("--templates", type=Path, default=None, help="templates folder (default: the bundled one)")
-    p.add_argument(
-        "--robot",
-        type=Path,
-        default=None,
-        help="robot description (.toml or .urdf); default: the episode's own",
-    )
-    p.add_argument(
-        "--maps", type=Path, default=None, help="folder of kitchen maps (default: the bundled maps/)"
-    )
-    p.add_argument(
-        "--scenes", type=Path, default=None, help="folder of scene geometry (default: the bundled scenes/)"
-    )
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -82,26 +42,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="joint states and transforms at most this often, 0 for every sample (default 30)",
     )
     p.set_defaults(func=run)
-
-
-def levels_of(values: list[int]) -> Levels:
-    """``--levels E A S`` as :class:`Levels` (a bad level is a QueryError naming the range)."""
-    from review_app.narrate import Levels
-
-    return Levels(*values)
-
-
-def load_inputs(args: argparse.Namespace) -> ShareInputs:
-    """Episode, robot, kitchen and memory for ``args.episode`` (a scratch memory without ``--memory``)."""
-    from review_app.share import load_share_inputs
-
-    return load_share_inputs(
-        args.episode,
-        memory_path=args.memory,
-        robot_path=args.robot,
-        maps_dir=args.maps,
-        scenes_dir=args.scenes,
-    )
 
 
 def run(args: argparse.Namespace) -> int:
