@@ -1,6 +1,6 @@
 """Asking the robot: answer latency, recognition accuracy, fact-guard rejections.
 
-Budgets (DESIGN.md): a why-question answered by template under 20 ms; one
+Budgets (docs/architecture.md): a why-question answered by template under 20 ms; one
 rephrased by the default local model (SmolLM2-135M GGUF) under 2 s. The memory
 is the two-day fixture of :mod:`benchmarks.ask_days`. Recognition
 accuracy is measured on the held-out questions of ``data/questions``.
