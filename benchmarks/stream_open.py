@@ -38,21 +38,26 @@ def _generate(path: str, overview: str, n: int) -> None:
 
     episode = synthetic_episode(n, seed=19)
     write_overview(episode_overview(episode), overview)
-    write_episode(episode, path)
+    if not Path(path).exists():
+        write_episode(episode, path)
 
 
 def day_file(hours: float) -> tuple[Path, Path]:
-    """The cached synthetic day of ``hours`` and its overview (generated in a child process once)."""
+    """The cached synthetic day of ``hours`` and its overview (generated in a child process once).
+
+    The file is keyed by the writer and the synthetic episode's code; its overview by those
+    and the overview's format version, so a new overview format does not rewrite the 2 GB file.
+    """
     from review_app.episode.mcap import format as fmt
     from review_app.episode.mcap import writer
+    from review_app.episode.overview import OVERVIEW_VERSION
 
     digest = hashlib.sha256(Path(writer.__file__).read_bytes() + Path(fmt.__file__).read_bytes())
     root = Path(tempfile.gettempdir()) / "review_app_bench"
     root.mkdir(exist_ok=True)
     digest.update(Path(__file__).with_name("mcap_read.py").read_bytes())
-    digest.update((Path(writer.__file__).parents[1] / "overview.py").read_bytes())
     stem = f"stream-day-{hours:g}h-{digest.hexdigest()[:12]}"
-    path, overview = root / f"{stem}.mcap", root / f"{stem}.npz"
+    path, overview = root / f"{stem}.mcap", root / f"{stem}.overview-v{OVERVIEW_VERSION}.npz"
     if not (path.exists() and overview.exists()):
         ctx = multiprocessing.get_context("spawn")
         child = ctx.Process(target=_generate, args=(str(path), str(overview), int(hours * 3600 * 100)))

@@ -178,3 +178,35 @@ def test_overview_round_trips_and_names_a_bad_file(long_file, tmp_path):
         read_overview(bad)
     with pytest.raises(EpisodeFileError, match="episode overview not found"):
         read_overview(tmp_path / "none.npz")
+
+
+def test_a_postgresql_memory_keeps_its_overviews_in_the_cache_keyed_by_database(tmp_path, monkeypatch):
+    from review_app.episode.overview import overview_path
+
+    monkeypatch.setenv("REVIEW_APP_CACHE", str(tmp_path))
+    with_password = overview_path("postgresql://ann:secret@db.lab:5433/fleet", "day/1")
+    assert with_password.parent.parent == tmp_path / "overviews"
+    assert with_password.name == "day%2F1.npz"
+    assert "secret" not in str(with_password) and "ann" not in str(with_password)
+    # The memory's shown URL (password hidden) and another user of the same database: the same folder.
+    assert overview_path("postgresql://ann:***@db.lab:5433/fleet", "day/1") == with_password
+    assert overview_path("postgres://bob@db.lab:5433/fleet", "day/1") == with_password
+    assert overview_path("postgresql://db.lab:5433/other", "day/1").parent != with_password.parent
+    assert overview_path(tmp_path / "m.sqlite", "e") == tmp_path / "m.sqlite.overview" / "e.npz"
+
+
+def test_an_overview_with_object_columns_of_unequal_lengths_is_refused(long_file, tmp_path):
+    from review_app.episode.overview import read_overview, write_overview
+
+    ov = episode_overview(read_episode(long_file))
+    assert len(ov.object_columns) > 0
+    path = tmp_path / "ov.npz"
+    write_overview(ov, path)
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["object_held_by"] = arrays["object_held_by"][:-1]
+    np.savez(path, **arrays)
+    with pytest.raises(
+        EpisodeFileError, match=r"ov.npz: the overview's contents are malformed: object state columns"
+    ):
+        read_overview(path)

@@ -11,11 +11,14 @@ chunks around the playhead only.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
-from urllib.parse import quote
+from urllib.parse import quote, urlsplit
 
 import numpy as np
 
@@ -27,6 +30,7 @@ from review_app.errors import EpisodeFileError
 __all__ = [
     "OVERVIEW_VERSION",
     "EpisodeOverview",
+    "ObjectColumns",
     "episode_overview",
     "overview_path",
     "path_indices",
@@ -48,6 +52,59 @@ def path_indices(n_samples: int, points: int = PATH_POINTS) -> np.ndarray:
     return index
 
 
+_TEXT_COLUMNS = ("name", "facility", "characteristic", "held_by", "kind")
+_OBJECT_COLUMNS = ("object_t", "object_position", *(f"object_{c}" for c in _TEXT_COLUMNS))
+
+
+@dataclass(frozen=True)
+class ObjectColumns:
+    """An episode's object states as columns (a day holds hundreds of thousands: one Python
+    object each would take seconds to build); arrays read-only, in the episode's order."""
+
+    #: (N,) times, epoch s; (N, 3) positions in the map frame, metres.
+    t: np.ndarray
+    position: np.ndarray
+    #: (N,) strings each: the :class:`~review_app.episode.model.ObjectState` fields of that name.
+    name: np.ndarray
+    facility: np.ndarray
+    characteristic: np.ndarray
+    held_by: np.ndarray
+    kind: np.ndarray
+
+    @classmethod
+    def of(cls, objects: tuple[ObjectState, ...]) -> ObjectColumns:
+        """The columns of ``objects``."""
+        texts = {c: readonly(np.array([getattr(o, c) for o in objects], dtype=str)) for c in _TEXT_COLUMNS}
+        return cls(
+            t=readonly(np.array([o.t for o in objects], dtype=np.float64)),
+            position=readonly(np.array([o.position for o in objects], dtype=np.float64).reshape(-1, 3)),
+            **texts,
+        )
+
+    def __post_init__(self) -> None:
+        n = self.t.shape[0]
+        shapes = {c: getattr(self, c).shape for c in ("position", *_TEXT_COLUMNS)}
+        if self.t.ndim != 1 or shapes["position"] != (n, 3) or any(shapes[c] != (n,) for c in _TEXT_COLUMNS):
+            shown = ", ".join(f"{c} {s}" for c, s in {"t": self.t.shape, **shapes}.items())
+            raise ValueError(f"object state columns of unequal lengths ({shown})")
+
+    def __len__(self) -> int:
+        return int(self.t.size)
+
+    def states(self) -> tuple[ObjectState, ...]:
+        """The states as :class:`~review_app.episode.model.ObjectState` values (slow for a day's)."""
+        texts = [getattr(self, c).tolist() for c in _TEXT_COLUMNS]
+        positions = map(tuple, self.position.tolist())
+        return tuple(
+            ObjectState(t, n, p, f, c, h, k)
+            for t, p, n, f, c, h, k in zip(self.t.tolist(), positions, *texts, strict=True)
+        )
+
+
+def _no_objects() -> ObjectColumns:
+    return ObjectColumns.of(())
+
+
 @dataclass(frozen=True)
 class EpisodeOverview:
     """The whole episode at a glance (see the module docs); arrays read-only."""
@@ -65,9 +122,15 @@ class EpisodeOverview:
     yaw_turn_ns: np.ndarray
     yaw_turns: np.ndarray
     plan: tuple[PlanStep, ...] = ()
-    objects: tuple[ObjectState, ...] = ()
+    #: The object states, as columns (:attr:`objects` gives them as values).
+    object_columns: ObjectColumns = field(default_factory=_no_objects)
     causal: tuple[CausalEvent, ...] = ()
     base_targets: tuple[BaseTarget, ...] = ()
+
+    @cached_property
+    def objects(self) -> tuple[ObjectState, ...]:
+        """The object states as values (built on first use: slow for a day's)."""
+        return self.object_columns.states()
 
 
 def episode_overview(episode: Episode, *, points: int = PATH_POINTS) -> EpisodeOverview:
@@ -90,16 +153,52 @@ def episode_overview(episode: Episode, *, points: int = PATH_POINTS) -> EpisodeO
         yaw_turn_ns=readonly(seconds_to_ns(episode.t[change])),
         yaw_turns=readonly(turns[change]),
         plan=episode.plan,
-        objects=episode.objects,
+        object_columns=ObjectColumns.of(episode.objects),
         causal=episode.causal,
         base_targets=episode.base_targets,
     )
 
 
-def overview_path(memory_path: str | Path, episode_id: str) -> Path:
-    """Where the overview of ``episode_id`` lives: ``<memory>.overview/<episode id>.npz``."""
-    memory_path = Path(memory_path)
-    return memory_path.with_name(memory_path.name + ".overview") / f"{quote(episode_id, safe='')}.npz"
+_URL_SCHEMES = ("postgresql:", "postgres:")
+
+
+def overview_path(memory: str | Path, episode_id: str) -> Path:
+    """Where the overview of ``episode_id`` in ``memory`` lives.
+
+    Beside a memory file: ``<memory>.overview/<episode id>.npz``. A PostgreSQL memory
+    (``postgresql://...``) is not a path: its overviews are kept on this machine, in
+    ``$REVIEW_APP_CACHE`` (else ``~/.cache/review_app``) ``/overviews/<database>/<episode id>.npz``,
+    the database named by its host, port and name (never its user or password), so every
+    user of one database on this machine shares them; another machine builds its own.
+    """
+    name = f"{quote(episode_id, safe='')}.npz"
+    text = str(memory)
+    if text.lower().startswith(_URL_SCHEMES):
+        return _cache_root() / "overviews" / _database_key(text) / name
+    memory = Path(memory)
+    return memory.with_name(memory.name + ".overview") / name
+
+
+def _cache_root() -> Path:
+    root = os.environ.get("REVIEW_APP_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "review_app"
+    )
+    return Path(root)
+
+
+def _database_key(url: str) -> str:
+    """A folder name for the database ``url`` names: host, port and database, user and password left out."""
+    parts = urlsplit(url)
+    host = parts.hostname or ""
+    try:
+        port = parts.port or 5432
+    except ValueError:
+        port = 5432
+    query = "&".join(sorted(q for q in parts.query.split("&") if q and not q.lower().startswith("password=")))
+    place = f"{host}:{port}{parts.path}" + (f"?{query}" if query else "")
+    digest = hashlib.sha256(place.encode()).hexdigest()[:12]
+    shown = re.sub(r"[^A-Za-z0-9._-]+", "_", f"{host or 'local'}-{port}-{parts.path.strip('/') or 'db'}")
+    return f"{shown[:60]}-{digest}"
 
 
 def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
@@ -130,7 +229,7 @@ def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
                 "path_base": overview.path_base,
                 "yaw_turn_ns": overview.yaw_turn_ns,
                 "yaw_turns": overview.yaw_turns,
-                **_object_columns(overview.objects),
+                **_object_arrays(overview.object_columns),
             }
             np.savez(f, allow_pickle=False, **arrays)
         os.replace(part, path)
@@ -139,28 +238,11 @@ def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
         raise EpisodeFileError(f"cannot write the episode overview {path}: {exc.strerror or exc}") from None
 
 
-_TEXT_COLUMNS = ("name", "facility", "characteristic", "held_by", "kind")
-_OBJECT_COLUMNS = ("object_t", "object_position", *(f"object_{c}" for c in _TEXT_COLUMNS))
-
-
-def _object_columns(objects: tuple[ObjectState, ...]) -> dict[str, np.ndarray]:
-    """The object states as columns (a day holds hundreds of thousands: JSON would take seconds to read)."""
-    out = {
-        "object_t": np.array([o.t for o in objects], dtype=np.float64),
-        "object_position": np.array([o.position for o in objects], dtype=np.float64).reshape(-1, 3),
-    }
+def _object_arrays(columns: ObjectColumns) -> dict[str, np.ndarray]:
+    out = {"object_t": columns.t, "object_position": columns.position}
     for c in _TEXT_COLUMNS:
-        out[f"object_{c}"] = np.array([getattr(o, c) for o in objects], dtype=str)
+        out[f"object_{c}"] = getattr(columns, c)
     return out
-
-
-def _objects_of(columns: dict[str, np.ndarray]) -> tuple[ObjectState, ...]:
-    texts = [columns[f"object_{c}"].tolist() for c in _TEXT_COLUMNS]
-    positions = map(tuple, columns["object_position"].tolist())
-    return tuple(
-        ObjectState(t, n, p, f, c, h, k)
-        for t, p, n, f, c, h, k in zip(columns["object_t"].tolist(), positions, *texts, strict=True)
-    )
 
 
 def read_overview(path: str | Path) -> EpisodeOverview:
@@ -175,7 +257,7 @@ def read_overview(path: str | Path) -> EpisodeOverview:
             head = json.loads(str(z["head"]))
             events = json.loads(str(z["events"]))
             arrays = {k: z[k] for k in ("path_t", "path_joints", "path_base", "yaw_turn_ns", "yaw_turns")}
-            objects = _objects_of({k: z[k] for k in _OBJECT_COLUMNS})
+            objects = {k: z[k] for k in _OBJECT_COLUMNS}
     except FileNotFoundError:
         raise EpisodeFileError(f"episode overview not found: {path}") from None
     except (OSError, ValueError, KeyError) as exc:
@@ -193,7 +275,11 @@ def read_overview(path: str | Path) -> EpisodeOverview:
             joint_names=tuple(head["joint_names"]),
             **{k: readonly(v) for k, v in arrays.items()},
             plan=tuple(PlanStep(n, tuple(p), a, b, o) for n, p, a, b, o in events["plan"]),
-            objects=objects,
+            object_columns=ObjectColumns(
+                t=readonly(objects["object_t"].astype(np.float64, copy=False)),
+                position=readonly(objects["object_position"].astype(np.float64, copy=False).reshape(-1, 3)),
+                **{c: readonly(objects[f"object_{c}"].astype(str, copy=False)) for c in _TEXT_COLUMNS},
+            ),
             causal=tuple(CausalEvent(t, e, tuple(c)) for t, e, c in events["causal"]),
             base_targets=tuple(BaseTarget(*b) for b in events["base_targets"]),
         )

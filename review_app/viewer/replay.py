@@ -213,18 +213,19 @@ class Replay:
         return out
 
     # --------------------------------------------------------------- objects
-    def _index_objects(self) -> dict[str, tuple[np.ndarray, np.ndarray, list[str]]]:
-        by_name: dict[str, list] = {}
-        for state in self.overview.objects:
-            by_name.setdefault(state.name, []).append(state)
+    def _index_objects(self) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Each object's states: times (sorted), positions and whether held, from the overview's columns."""
+        columns = self.overview.object_columns
+        if not len(columns):
+            return {}
+        names, codes = np.unique(columns.name, return_inverse=True)
+        order = np.lexsort((columns.t, codes))  # by name, then time; stable
+        bounds = np.searchsorted(codes[order], np.arange(names.size + 1))
+        held = columns.held_by != ""
         out = {}
-        for name, states in by_name.items():
-            states.sort(key=lambda s: s.t)
-            out[name] = (
-                np.array([s.t for s in states]),
-                np.array([s.position for s in states], dtype=float),
-                [s.held_by for s in states],
-            )
+        for k, name in enumerate(names.tolist()):
+            rows = order[bounds[k] : bounds[k + 1]]
+            out[name] = (columns.t[rows], columns.position[rows], held[rows])
         return out
 
     @property
@@ -254,11 +255,10 @@ class Replay:
     def _timeline_marks(self) -> tuple[TimelineMark, ...]:
         marks = [TimelineMark(s.t_start, "action", s.name) for s in self.overview.plan]
         for name, (times, _, held) in self._objects.items():
-            for k in range(1, len(times)):
-                if held[k] and not held[k - 1]:
-                    marks.append(TimelineMark(float(times[k]), "grasp", f"grasp {name}"))
-                elif held[k - 1] and not held[k]:
-                    marks.append(TimelineMark(float(times[k]), "release", f"release {name}"))
+            change = np.flatnonzero(held[1:] != held[:-1]) + 1
+            for k, t in zip(change.tolist(), times[change].tolist(), strict=True):
+                kind = "grasp" if held[k] else "release"
+                marks.append(TimelineMark(float(t), kind, f"{kind} {name}"))
         marks += [TimelineMark(c.t, "causal", c.event) for c in self.overview.causal]
         return tuple(sorted(marks, key=lambda m: m.t))
 
