@@ -62,6 +62,7 @@ class Case:
 
 
 SCENARIOS: dict[str, Case] = {
+    "cafe_latte": Case(where="espressoCup", why="Why did you go to the coffee machine?"),
     "cortex_follow": Case(where="greencup", why="Why did you stop following me?"),
     # a quarter of an hour keeps the module quick; the generator is the same as for a whole day
     "day": Case(where="sponge", why="Why did you go to the sink?", simulate_args=("--hours", "0.25")),

@@ -47,7 +47,7 @@ def test_dynamic_objects_have_facility_and_characteristic() -> None:
         assert all(s > 0 for s in o.size)
 
 
-@pytest.mark.parametrize("name", ["armar3", "loft"])
+@pytest.mark.parametrize("name", ["armar3", "loft", "cafe"])
 def test_objects_lie_on_or_in_their_facility(name: str) -> None:
     k = load_kitchen(name)
     for o in k.objects.values():
@@ -67,7 +67,7 @@ def test_second_kitchen_has_another_layout_and_other_names() -> None:
     assert set(available_kitchens()) >= {"armar3", "loft"}
 
 
-@pytest.mark.parametrize("name", ["armar3", "loft"])
+@pytest.mark.parametrize("name", ["armar3", "loft", "cafe"])
 def test_facility_boxes_do_not_overlap_and_fit_the_floor(name: str) -> None:
     k = load_kitchen(name)
     xmin, ymin, xmax, ymax = k.floor
@@ -103,7 +103,7 @@ def test_unknown_names_list_the_known_ones() -> None:
         k.facility("oven")
     with pytest.raises(UnknownNameError, match="unknown object 'spoon'"):
         k.object("spoon")
-    with pytest.raises(UnknownNameError, match="unknown kitchen 'mars'; known kitchens: armar3, loft"):
+    with pytest.raises(UnknownNameError, match="unknown kitchen 'mars'; known kitchens: armar3, cafe, loft"):
         load_kitchen("mars")
 
 

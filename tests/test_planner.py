@@ -18,7 +18,7 @@ from review_app.simulate.planner import (
 )
 from review_app.world.kitchen import Kitchen, load_kitchen
 
-KITCHENS = ("armar3", "loft")
+KITCHENS = ("armar3", "loft", "cafe")
 _PLANNERS: dict[str, BasePlanner] = {}
 
 

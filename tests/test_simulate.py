@@ -629,7 +629,7 @@ def test_simulate_speed_benchmark_smoke() -> None:
     assert figures["day_hours"] == 0.05
 
 
-@pytest.mark.parametrize("kitchen", ["armar3", "loft"])
+@pytest.mark.parametrize("kitchen", ["armar3", "loft", "cafe"])
 @pytest.mark.parametrize("seed", [1, 2])
 def test_generated_days_keep_every_invariant(kitchen: str, seed: int, robot: Robot) -> None:
     ep = simulate("day", seed=seed, hours=0.06, kitchen=kitchen)
