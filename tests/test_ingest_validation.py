@@ -197,6 +197,9 @@ def test_an_unknown_timezone_is_refused_with_the_plan_times_in_utc(tmp_path, cap
     )
     assert "the joint states cover only 03:24:48.000 .. " in err and "2017-03-29, UTC)" in err
     assert stored(memory) == []
+    assert main(["info", str(tmp_path / "ep.mcap")]) == 0  # the file is still described, its times in UTC
+    info = capsys.readouterr().out
+    assert "2017-03-29T03:24:48.000+00:00" in info and "unknown timezone 'Mars/Olympus'" in info
 
 
 def test_every_problem_is_listed_in_one_refusal(tmp_path, capsys):

@@ -16,6 +16,9 @@ from typing import Any
 
 import numpy as np
 
+from review_app.clock import zone
+from review_app.errors import TimezoneError
+
 from .format import _NS, _YAW_TURN, YAW_STEP_RAD
 
 __all__ = ["ns_to_seconds", "seconds_to_ns"]
@@ -129,10 +132,13 @@ def _yaw_mode(theta: np.ndarray) -> dict[str, str]:
 
 
 def _iso(t: float, tz: str = "UTC") -> str:
-    try:
-        from zoneinfo import ZoneInfo
+    """``t`` as ISO text on the clock of ``tz`` (review_app.clock); in UTC when ``tz`` is unknown.
 
-        zone: Any = ZoneInfo(tz)
-    except Exception:  # unknown zone names fall back to UTC
-        zone = UTC
-    return datetime.fromtimestamp(t, zone).isoformat(timespec="milliseconds")
+    A file's description still shows its times then: ``info`` and ``ingest`` say that the
+    episode's timezone is unknown (memory.validation refuses to store it).
+    """
+    try:
+        clock: Any = zone(tz)
+    except TimezoneError:
+        clock = UTC
+    return datetime.fromtimestamp(t, clock).isoformat(timespec="milliseconds")
