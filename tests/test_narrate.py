@@ -153,14 +153,19 @@ def test_numbers_in_sentences_agree_with_the_records() -> None:
         (rid,) = seg.record_ids  # S=3: no aggregation
         r = by_id[rid]
         if isinstance(r, PlatformRecord):
-            dist = math.dist(r.pose_start[:2], r.pose_stop[:2])
+            # the path driven, the speed over the time driving, the net turn; a record without them
+            # (this story's are made by hand, as stored before schema 4): straight distance, shortest turn
+            straight = math.dist(r.pose_start[:2], r.pose_stop[:2])
+            dist = straight if r.path_m is None else r.path_m
             dur = r.t_stop - r.t_start
+            moving = dur if r.moving_s is None else r.moving_s
+            shortest = (r.pose_stop[2] - r.pose_start[2] + math.pi) % (2 * math.pi) - math.pi
             m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
             if m is None:  # a turn on the spot
                 assert "on the spot" in seg.text and dist < 0.005, seg.text
             else:
-                assert close(m.group(1), dist) and close(m.group(2), dist / dur), seg.text
-            turn = abs(math.degrees((r.pose_stop[2] - r.pose_start[2] + math.pi) % (2 * math.pi) - math.pi))
+                assert close(m.group(1), dist) and close(m.group(2), dist / moving), seg.text
+            turn = abs(math.degrees(shortest if r.turn_rad is None else r.turn_rad))
             rm = re.search(
                 rf"(?:rotated|turned) {NUMBER} degrees? to the (left|right) (?:on the spot )?with a speed of {NUMBER} degrees?/s",
                 seg.text,
@@ -177,7 +182,8 @@ def test_numbers_in_sentences_agree_with_the_records() -> None:
         elif isinstance(r, EndEffectorRecord):
             m = re.search(rf"for a total of {NUMBER} mm with a speed of {NUMBER} mm/s", seg.text)
             assert m, seg.text
-            dist = 1000 * math.dist(r.position_start_world, r.position_stop_world)
+            straight = 1000 * math.dist(r.position_start_world, r.position_stop_world)
+            dist = straight if r.path_m is None else 1000 * r.path_m  # the path, where the record has it
             dur = r.t_stop - r.t_start
             assert close(m.group(1), dist) and close(m.group(2), dist / dur), seg.text
             assert close(re.search(rf"It took {NUMBER} seconds?", seg.text).group(1), dur)  # type: ignore[union-attr]
@@ -193,13 +199,24 @@ def test_aggregated_numbers_are_sums_of_the_records() -> None:
     for seg in merged:
         recs = [by_id[i] for i in seg.record_ids]
         assert len({r.type for r in recs}) == 1
-        count_word = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}[len(recs)]
-        assert count_word in seg.text, seg.text
+        # what the robot did: records with no pause between them are one move, not several
+        moves = 1 + sum(int(b.t_start - a.t_stop > 0.3) for a, b in zip(recs, recs[1:], strict=False))
+        if moves == 1:
+            assert not re.search(r"twice|times", seg.text), seg.text
+        else:
+            count_word = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}[moves]
+            assert count_word in seg.text, seg.text
         if isinstance(recs[0], EndEffectorRecord):
-            total = sum(1000 * math.dist(r.position_start_world, r.position_stop_world) for r in recs)  # type: ignore[union-attr]
-            dur = sum(r.t_stop - r.t_start for r in recs)
-            m = re.search(rf"{NUMBER} mm in all with a speed of {NUMBER} mm/s", seg.text)
-            assert m and close(m.group(1), total) and close(m.group(2), total / dur), seg.text
+            total = sum(
+                1000
+                * (math.dist(r.position_start_world, r.position_stop_world) if r.path_m is None else r.path_m)  # type: ignore[union-attr]
+                for r in recs
+            )
+            dur = recs[-1].t_stop - recs[0].t_start
+            m = re.search(
+                rf"(?:{NUMBER} mm in all|for a total of {NUMBER} mm) with a speed of {NUMBER} mm/s", seg.text
+            )
+            assert m and close(m.group(1) or m.group(2), total) and close(m.group(3), total / dur), seg.text
         assert seg.t_start == recs[0].t_start and seg.t_stop == max(r.t_stop for r in recs)
 
 
@@ -579,15 +596,17 @@ def test_simulated_numbers_agree_with_the_raw_trajectory(simulated) -> None:  # 
         if not isinstance(r, PlatformRecord):
             continue
         i0, i1 = (int(np.argmin(np.abs(t - x))) for x in (r.t_start, r.t_stop))
-        dist = float(np.hypot(*(poses[i1, :2] - poses[i0, :2])))
+        step = np.hypot(*np.diff(poses[i0 : i1 + 1, :2], axis=0).T)
+        dist = float(np.sum(step))  # the path driven
         turn = abs(math.degrees(math.remainder(poses[i1, 2] - poses[i0, 2], math.tau)))
-        dur = float(t[i1] - t[i0])
+        dt = np.diff(t[i0 : i1 + 1])
+        driving = float(np.sum(dt[step > 0.01 * dt]))  # time spent driving, not turning on the spot
         m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
         if m is None:  # a turn on the spot
             assert "on the spot" in seg.text and dist < 0.01, seg.text
         else:
             assert num(m.group(1)) == pytest.approx(dist, abs=0.01), seg.text
-            assert num(m.group(2)) == pytest.approx(dist / dur, abs=0.01), seg.text
+            assert num(m.group(2)) == pytest.approx(dist / driving, abs=0.01), seg.text
         rm = re.search(rf"(?:rotated|turned) {NUMBER} degrees?", seg.text)
         assert (num(rm.group(1)) if rm else 0.0) == pytest.approx(turn, abs=0.6), seg.text
         checked += 1

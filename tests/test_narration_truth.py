@@ -37,19 +37,6 @@ LEVELS = [Levels(e, a, s) for e in (1, 2, 3) for a in (1, 2, 3) for s in (1, 2, 
 #: Kinds of claim the narrator still gets wrong (issue 14 items 1, 2); everything else must be true.
 KNOWN_FALSE = frozenset(
     {
-        # item 1: direction from the heading before the turn on the spot; merged turns summed unsigned
-        "direction",
-        "net turn of a move",
-        "turn sense of a move",
-        "turn speed of a move",
-        # item 1: counts of recorded segments said as counts of moves; summed move time said as the span
-        "how many hand moves",
-        "how many moves",
-        "merged hand moves' duration",
-        # item 2: speed over the time spent turning; the straight distance said as the path
-        "driving speed",
-        "hand distance travelled (mm)",
-        "hand speed (mm/s)",
         # E = 2 names the plan's places, not where the base was (the dishwasher for the sink beside it)
         "move from (the plan's place)",
         "move to (the plan's place)",
@@ -132,3 +119,51 @@ def test_coordinates_times_turns_landmarks_and_regions_are_true(checked: Checked
 def test_directions_speeds_paths_and_counts_are_true(checked: Checked) -> None:
     wrong = [d for d in checked.report.disagreements if _kind(d) in KNOWN_FALSE]
     assert not wrong, f"{len(wrong)} false values:\n" + "\n".join(wrong[:20])
+
+
+# ------------------------------------------------------- the cases issue 14 names, as told now
+def _told(scenario: str, levels: Levels) -> dict[float, str]:
+    """The English narration of a bundled scenario: sentence by its start (seconds into the episode)."""
+    robot = load_robot()
+    ep = simulate(scenario, seed=0)
+    kitchen = load_kitchen(ep.meta.map)
+    records = segment_episode(ep, robot, kitchen)
+    t0 = float(ep.t[0])
+    segments = narrate_records(records, kitchen, levels, object_states=ep.objects)
+    return {round(s.t_start - t0, 2): s.text for s in segments}
+
+
+def test_a_turn_on_the_spot_then_a_drive_forwards_is_told_forwards_at_its_driving_speed() -> None:
+    # pick_and_place at 21.99 s: the base turns 165 degrees on the spot, then drives forwards;
+    # it was told "I moved backwards ... with a speed of 0.19 m/s" (direction from the heading before
+    # the turn, speed over the time spent turning too)
+    told = _told("pick_and_place", Levels(3, 3, 2))
+    assert told[21.99] == (
+        "I moved forwards from the south to the centre of the kitchen, towards the fridge. "
+        "I moved a total of 1.36 metres with a speed of 0.38 m/s and rotated 165 degrees to the left "
+        "with a speed of 23.2 degrees/s, which took 7.12 seconds."
+    )
+
+
+def test_merged_moves_say_their_net_turn_with_its_sense_and_count_what_the_robot_did() -> None:
+    told = _told("loft_breakfast", Levels(3, 2, 2))
+    # was "..., three times. ... rotated 259 degrees to the left" (turns summed without their sign)
+    assert told[149.9] == (
+        "I started in open space, nearest to the diningtable and arrived around the vicinity of the "
+        "diningtable. I moved a total of 1.56 metres with a speed of 0.27 m/s and rotated 94.3 degrees "
+        "to the right with a speed of 7.75 degrees/s, which took 12.2 seconds."
+    )
+    # was "I moved around the shelf twice. ... without turning" for a net 84.8 degrees right
+    assert told[0.0] == (
+        "I moved around the shelf. I moved a total of 1.28 metres with a speed of 0.29 m/s and rotated "
+        "84.8 degrees to the right with a speed of 12.8 degrees/s, which took 6.62 seconds."
+    )
+
+
+def test_one_approach_of_the_hand_is_one_move_of_the_path_it_travelled() -> None:
+    # was "I moved my right hand around the jam four times, 366 mm in all" (four recorded segments of
+    # one approach; the straight distances summed)
+    told = _told("loft_breakfast", Levels(3, 2, 2))
+    assert (
+        told[58.63] == "I moved my right hand around the jam for a total of 370 mm with a speed of 172 mm/s."
+    )

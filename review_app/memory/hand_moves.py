@@ -128,6 +128,21 @@ def _cut_motion(points: np.ndarray, params: SegmentParams, lookahead: int) -> li
     return sorted(c for c in cuts if 0 <= c < n)
 
 
+def _path_lengths(
+    kin: Kinematics, hand: str, motions: list[tuple[int, int]], starts: np.ndarray, stops: np.ndarray
+) -> list[float]:
+    """The world path the TCP travelled over each segment [start, stop], at every sample (FK)."""
+    idx = np.concatenate([np.arange(a, b + 1) for a, b in motions])
+    world = kin.tcp_world(idx, hand)
+    step = np.linalg.norm(np.diff(world, axis=0), axis=1)
+    step[np.diff(idx) != 1] = 0.0  # no path between one motion and the next
+    arc = np.concatenate(([0.0], np.cumsum(step)))
+    where = {
+        int(i): k for k, i in enumerate(idx.tolist())
+    }  # (a motion's last sample may be the next one's first)
+    return [float(arc[where[int(b)]] - arc[where[int(a)]]) for a, b in zip(starts, stops, strict=True)]
+
+
 def end_effector_records(
     episode: Episode,
     kin: Kinematics,
@@ -162,6 +177,7 @@ def end_effector_records(
     bounds = np.cumsum([0] + [p.size for p in pieces])
     seg_start: list[int] = []
     seg_stop: list[int] = []
+    kept: list[tuple[int, int]] = []
     for m, piece in enumerate(pieces):
         foot = foot_all[bounds[m] : bounds[m + 1]]
         if float(np.max(np.linalg.norm(foot - foot[0], axis=1))) < params.tcp_min_travel_m:
@@ -169,9 +185,11 @@ def end_effector_records(
         cuts = piece[_cut_motion(foot, params, lookahead)]
         seg_start.extend(cuts[:-1].tolist())
         seg_stop.extend(cuts[1:].tolist())
+        kept.append((int(piece[0]), int(piece[-1])))
     if not seg_start:
         return []
     starts, stops = np.array(seg_start), np.array(seg_stop)
+    paths = _path_lengths(kin, hand, kept, starts, stops)
     # exact positions at the segment ends, world and arm base
     ends = np.unique(np.concatenate((starts, stops)))
     world, in_base = kin.tcp(ends, hand)
@@ -191,6 +209,7 @@ def end_effector_records(
             t_start=t0[k],
             t_stop=t1[k],
             episode_id=eid,
+            path_m=paths[k],
         )
         for k in range(starts.size)
     ]

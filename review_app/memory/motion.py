@@ -75,6 +75,8 @@ class SegmentParams:
     base_min_turn_rad: float = 0.05
     #: Without targets: base poses are examined at this rate.
     base_sample_rate_hz: float = 10.0
+    #: The base drives (for its driving time, speed and direction) while faster than this between samples.
+    base_driving_m_s: float = 0.01
 
 
 def true_runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -51,14 +51,38 @@ def _base_motion(
     return merge_runs(t, np.concatenate((la, aa)), np.concatenate((lb, ab)), merge_gap_s)
 
 
-def _platform_record(episode: Episode, i0: int, i1: int) -> PlatformRecord:
-    """The platform record of the base move from sample ``i0`` to sample ``i1``."""
+def _platform_record(episode: Episode, i0: int, i1: int, params: SegmentParams) -> PlatformRecord:
+    """The platform record of the base move from sample ``i0`` to sample ``i1``.
+
+    Besides the poses: the path the base drove, the time it spent driving, the direction of
+    the drive relative to its own heading while it drove (a move that turns on the spot first
+    then drives forwards says forwards), and the net turn, signed.
+    """
+    t, base = episode.t, episode.base_poses
+    path_m = moving_s = 0.0
+    direction: float | None = None
+    if i1 > i0:
+        dt = np.diff(t[i0 : i1 + 1])
+        step = np.hypot(*np.diff(base[i0 : i1 + 1, :2], axis=0).T)
+        driving = step > params.base_driving_m_s * np.where(dt > 0, dt, np.inf)
+        path_m = float(np.sum(step))
+        moving_s = float(np.sum(dt[driving]))
+        moved = np.flatnonzero(driving)
+        if moved.size:
+            d = base[i0 + moved[-1] + 1, :2] - base[i0 + moved[0], :2]
+            heading = float(base[i0 + int(moved[moved.size // 2]), 2])
+            direction = math.remainder(math.atan2(float(d[1]), float(d[0])) - heading, 2 * math.pi)
+    turn = float(np.sum(np.remainder(np.diff(base[i0 : i1 + 1, 2]) + math.pi, 2 * math.pi) - math.pi))
     return PlatformRecord(
         pose_start=_pose(episode, i0),
         pose_stop=_pose(episode, i1),
-        t_start=float(episode.t[i0]),
-        t_stop=float(episode.t[i1]),
+        t_start=float(t[i0]),
+        t_stop=float(t[i1]),
         episode_id=episode.meta.episode_id,
+        path_m=path_m,
+        moving_s=moving_s,
+        drive_direction_rad=direction,
+        turn_rad=turn,
     )
 
 
@@ -94,7 +118,7 @@ def platform_from_targets(episode: Episode, params: SegmentParams) -> list[Platf
         ends = b[: np.searchsorted(a, e, side="left")]
         ends = ends[ends > s]
         stop = int(min(ends.max(), e)) if ends.size else s
-        out.append(_platform_record(episode, s, stop))
+        out.append(_platform_record(episode, s, stop, params))
     return out
 
 
@@ -143,5 +167,5 @@ def platform_from_poses(episode: Episode, params: SegmentParams) -> list[Platfor
             continue
         vertices = idx[_douglas_peucker(pts, params.base_straight_tolerance_m)]
         for v0, v1 in zip(vertices[:-1].tolist(), vertices[1:].tolist(), strict=True):
-            out.append(_platform_record(episode, v0, v1))
+            out.append(_platform_record(episode, v0, v1, params))
     return out

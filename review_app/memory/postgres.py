@@ -33,7 +33,7 @@ __all__ = ["PgConnection", "is_memory_url", "memory_location", "open_url", "reda
 #: Columns a record row holds, in the order :func:`~review_app.memory.schema.record_row` gives them.
 RECORD_COLUMNS = (
     "episode_id, type, t_start, t_stop, name, hand, object, range, outcome, parameters, roles, "
-    "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11"
+    "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, path_m"
 )
 
 _URL_SCHEMES = ("postgresql://", "postgres://")

@@ -67,6 +67,15 @@ class PlatformRecord:
     t_stop: float
     episode_id: str = ""
     id: int = 0
+    #: Length of the path the base drove (metres); None in records stored before schema 4.
+    path_m: float | None = None
+    #: Time the base spent driving (translating), seconds; None if unknown.
+    moving_s: float | None = None
+    #: Direction of the drive relative to the base's own heading while it drove
+    #: (radians, 0 forwards, +pi/2 leftwards); None if it did not drive or is unknown.
+    drive_direction_rad: float | None = None
+    #: Net turn, signed (positive = left), unwrapped over the move; None if unknown.
+    turn_rad: float | None = None
     type: str = field(default="platform", init=False)
 
 
@@ -85,6 +94,8 @@ class EndEffectorRecord:
     t_stop: float
     episode_id: str = ""
     id: int = 0
+    #: Length of the path the TCP travelled in the world (metres); None in records stored before schema 4.
+    path_m: float | None = None
     type: str = field(default="endEffector", init=False)
 
 
@@ -129,6 +140,10 @@ def record_to_dict(r: Record) -> dict[str, Any]:
     return out
 
 
+def _optional(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
 def record_from_dict(d: dict[str, Any]) -> Record:
     """Inverse of :func:`record_to_dict`."""
     try:
@@ -150,6 +165,10 @@ def record_from_dict(d: dict[str, Any]) -> Record:
                 tuple(d["pose_stop"]),
                 float(d["t_start"]),
                 float(d["t_stop"]),
+                path_m=_optional(d.get("path_m")),
+                moving_s=_optional(d.get("moving_s")),
+                drive_direction_rad=_optional(d.get("drive_direction_rad")),
+                turn_rad=_optional(d.get("turn_rad")),
                 **common,
             )
         if rtype == "endEffector":
@@ -162,6 +181,7 @@ def record_from_dict(d: dict[str, Any]) -> Record:
                 position_stop_base=tuple(d["position_stop_base"]),
                 t_start=float(d["t_start"]),
                 t_stop=float(d["t_stop"]),
+                path_m=_optional(d.get("path_m")),
                 **common,
             )
         if rtype in ("grasp", "release"):

@@ -26,7 +26,7 @@ __all__ = ["APPLICATION_ID", "SCHEMA_VERSION"]
 #: ``PRAGMA application_id`` of a review-app memory ("RAPM").
 APPLICATION_ID = 0x5241504D
 #: Current schema version (``PRAGMA user_version``).
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 
 
 _SCHEMA_V1 = """
@@ -84,9 +84,15 @@ ALTER TABLE episodes ADD COLUMN robot_id TEXT NOT NULL DEFAULT '';
 CREATE INDEX episodes_robot ON episodes(robot_id);
 """
 
+# v4: the path a platform or TCP move travelled (its straight distance is in the poses); a
+# platform row also keeps its drive's direction, its net turn and its driving time in p6..p8.
+_SCHEMA_V4 = """
+ALTER TABLE records ADD COLUMN path_m REAL
+"""
+
 COLUMNS = (
     "id, episode_id, type, t_start, t_stop, name, hand, object, range, outcome, parameters, roles, "
-    "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11"
+    "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, path_m"
 )
 
 #: Record types whose rows leave the pose columns p0..p11 empty (``row_record`` reads only the first 12).
@@ -97,12 +103,14 @@ UNPOSED_TYPES = frozenset({"action", "grasp", "release"})
 def record_row(r: Record) -> tuple[Any, ...]:
     p: list[float | None] = [None] * 12
     name = hand = obj = rng = outcome = parameters = roles = None
+    path_m: float | None = None
     if isinstance(r, ActionRecord):
         name, outcome = r.name, r.outcome
         parameters, roles = json.dumps(list(r.parameters)), json.dumps(list(r.parameter_roles))
         hand, obj = r.parameter("hand"), r.parameter("object")
     elif isinstance(r, PlatformRecord):
-        p[0:6] = [*r.pose_start, *r.pose_stop]
+        p[0:9] = [*r.pose_start, *r.pose_stop, r.drive_direction_rad, r.turn_rad, r.moving_s]
+        path_m = r.path_m
     elif isinstance(r, EndEffectorRecord):
         rng, hand = r.range, r.hand
         p[0:12] = [
@@ -111,11 +119,26 @@ def record_row(r: Record) -> tuple[Any, ...]:
             *r.position_stop_world,
             *r.position_stop_base,
         ]
+        path_m = r.path_m
     elif isinstance(r, GraspRecord):
         obj, hand = r.object, r.hand
     else:  # pragma: no cover - the Record union is closed
         raise TypeError(f"not a record: {r!r}")
-    return (r.episode_id, r.type, r.t_start, r.t_stop, name, hand, obj, rng, outcome, parameters, roles, *p)
+    return (
+        r.episode_id,
+        r.type,
+        r.t_start,
+        r.t_stop,
+        name,
+        hand,
+        obj,
+        rng,
+        outcome,
+        parameters,
+        roles,
+        *p,
+        path_m,
+    )
 
 
 def _fast(cls: type, fields: dict[str, Any]) -> Any:
@@ -152,10 +175,11 @@ def row_record(row: tuple[Any, ...]) -> Record:
                 "t_stop": t1,
                 "episode_id": eid,
                 "id": rid,
+                "path_m": p[12],
             },
         )
     if rtype == "platform":
-        p = row[12:18]
+        p = row[12:]
         return _fast(
             PlatformRecord,
             {
@@ -165,6 +189,10 @@ def row_record(row: tuple[Any, ...]) -> Record:
                 "t_stop": t1,
                 "episode_id": eid,
                 "id": rid,
+                "drive_direction_rad": p[6],
+                "turn_rad": p[7],
+                "moving_s": p[8],
+                "path_m": p[12],
             },
         )
     if rtype == "action":
@@ -220,11 +248,19 @@ def _migrate_to_3(conn: sqlite3.Connection) -> None:
         _run_script(conn, _SCHEMA_V3)
 
 
+def _migrate_to_4(conn: sqlite3.Connection) -> None:
+    # records stored before keep path_m NULL: the narrator then says their straight distance
+    columns = {d[0] for d in conn.execute("SELECT * FROM records LIMIT 0").description}
+    if "path_m" not in columns:  # (a memory made older by hand may have it already)
+        _run_script(conn, _SCHEMA_V4)
+
+
 #: version -> step that brings a memory from version - 1 to it.
 _MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {
     1: _migrate_to_1,
     2: _migrate_to_2,
     3: _migrate_to_3,
+    4: _migrate_to_4,
 }
 
 
@@ -233,6 +269,7 @@ TABLES_OF_VERSION: dict[int, tuple[str, ...]] = {
     1: ("episodes", "records", "causal_events", "object_states"),
     2: ("record_objects",),
     3: (),
+    4: (),
 }
 
 

@@ -289,8 +289,8 @@ class Memory:
         chunk = 5000
         insert = (
             "INSERT INTO records(episode_id, type, t_start, t_stop, name, hand, object, range, outcome, "
-            "parameters, roles, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11) "
-            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+            "parameters, roles, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, path_m) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
         )
         for k in range(0, total, chunk):
             conn.executemany(insert, rows[k : k + chunk])

@@ -21,7 +21,7 @@ _TABLES: tuple[tuple[str, str, str], ...] = (
     (
         "records",
         "id, episode_id, type, t_start, t_stop, name, hand, object, range, outcome, parameters, roles, "
-        "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11",
+        "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, path_m",
         "id",
     ),
     ("record_objects", "record_id, object, role", "record_id, object"),

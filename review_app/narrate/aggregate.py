@@ -2,9 +2,12 @@
 
 Two items are similar when their aggregation keys (set at content selection:
 the same places at A = 2, the same regions and tendency at A = 3) are equal
-and they are at most :data:`~.levels.MERGE_GAP_S` apart; the merged item sums
-durations, distances and turns, keeps the last stop, recomputes the speeds and
-counts how many it holds.
+and they are at most :data:`~.levels.MERGE_GAP_S` apart; the merged item spans
+from the first start to the last stop, sums paths, driving times and signed turns
+(the net turn, its sense from its sign), keeps the last stop, recomputes the speeds
+(a base's over the time it drove, a hand's over the span) and counts what the robot
+did: records that follow one another without a pause (a hand's approach cut into
+pieces, a turn on the spot and the drive after it) are one move.
 """
 
 from __future__ import annotations
@@ -15,9 +18,11 @@ from .levels import MERGE_GAP_S
 __all__: list[str] = []
 
 _SUM_KEYS = {
-    "platform": ("duration_s", "distance_m", "rotation_deg"),
-    "endEffector": ("duration_s", "distance_mm"),
+    "platform": ("distance_m", "moving_s", "rotation_signed_deg"),
+    "endEffector": ("distance_mm",),
 }
+#: Records less than this apart are one move (the robot did not stop between them).
+PAUSE_S = 0.3
 _STOP_KEYS = {
     "platform": (
         "stop_x_m",
@@ -49,14 +54,19 @@ def _aggregate(items: list[_Item]) -> list[_Item]:
                 v[k] = v[k] + it.values[k]
             for k in _STOP_KEYS.get(it.folder, ()):
                 v[k] = it.values[k]
-            v["count"] += 1
-            dur = v["duration_s"]
+            if it.t_start - prev.t_stop > PAUSE_S:
+                v["count"] += 1
+            prev.t_stop = max(prev.t_stop, it.t_stop)
+            dur = v["duration_s"] = prev.t_stop - prev.t_start
             if it.folder == "platform":
-                v["speed_m_s"] = v["distance_m"] / dur if dur > 0 else 0.0
-                v["rotation_speed_deg_s"] = v["rotation_deg"] / dur if dur > 0 else 0.0
+                moving = v["moving_s"]
+                v["speed_m_s"] = v["distance_m"] / moving if moving > 0 else 0.0
+                turn = v["rotation_signed_deg"]
+                v["rotation_deg"] = abs(turn)
+                v["turn"] = "left" if turn > 1e-9 else "right" if turn < -1e-9 else ""
+                v["rotation_speed_deg_s"] = abs(turn) / dur if dur > 0 else 0.0
             else:
                 v["speed_mm_s"] = v["distance_mm"] / dur if dur > 0 else 0.0
-            prev.t_stop = max(prev.t_stop, it.t_stop)
             prev.ids.extend(it.ids)
             prev.base_span = _span(prev.base_span, it.base_span)
             prev.tcp_span = _span(prev.tcp_span, it.tcp_span)

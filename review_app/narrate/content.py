@@ -96,6 +96,8 @@ def _platform_items(
             "duration_s": f.duration_s,
             "distance_m": f.distance_m,
             "speed_m_s": f.speed_m_s,
+            "moving_s": f.moving_s,
+            "rotation_signed_deg": math.degrees(f.rotation_rad),
             "rotation_deg": abs(math.degrees(f.rotation_rad)),
             "rotation_speed_deg_s": math.degrees(f.rotation_speed_rad_s),
             "turn": "left" if f.rotation_rad > 1e-9 else "right" if f.rotation_rad < -1e-9 else "",

@@ -6,10 +6,14 @@ nearest facility (platform) or the nearest static mark or kitchen accessory
 with the mark it heads for by angular distance (equations 1 to 3); the moving
 tendency (leftwards, upwards, towards X), the base's rough region of the
 kitchen and its facing direction are derived; and distance, duration, speed,
-rotation angle and rotation speed are mined from the start and stop poses.
+rotation angle and rotation speed are mined from the records.
 
-The rotation of a platform move is the shortest turn between its start and
-stop headings (the record holds no more): the paper's example
+A record of memory schema 4 keeps the path a move travelled, and a platform
+record its driving time, the direction of its drive relative to the base's own
+heading while driving, and its net signed turn: a move that turns on the spot
+and then drives forwards is told forwards, its speed over the time it drove.
+For older records the distance is the straight one between start and stop and
+the rotation the shortest turn between the headings: the paper's example
 (-1.56999 -> 2.3293 rad) prints 223.4 degrees, the plain difference; that is
 136.6 degrees the other way, which is what a base turns and what we tell.
 
@@ -86,9 +90,13 @@ class PlatformFacts:
     start: tuple[float, float, float]
     stop: tuple[float, float, float]
     duration_s: float
+    #: Path driven (the straight distance for records that lack it).
     distance_m: float
+    #: Time spent driving, without the time turning on the spot.
+    moving_s: float
+    #: Over the time spent driving.
     speed_m_s: float
-    #: Signed shortest turn stop - start, radians (positive = counter-clockwise = left).
+    #: Signed net turn stop - start, radians (positive = counter-clockwise = left).
     rotation_rad: float
     rotation_speed_rad_s: float
     start_place: Landmark
@@ -148,14 +156,23 @@ def fuse_platforms(
     start = np.array([r.pose_start for r in records], dtype=float)
     stop = np.array([r.pose_stop for r in records], dtype=float)
     dur = np.array([r.t_stop - r.t_start for r in records], dtype=float)
-    dist = np.linalg.norm(stop[:, :2] - start[:, :2], axis=1)
-    rot = wrap_angle(stop[:, 2] - start[:, 2])
+    straight = np.linalg.norm(stop[:, :2] - start[:, :2], axis=1)
+    shortest = wrap_angle(stop[:, 2] - start[:, 2])
+    # records of schema 4 keep the path, driving time, drive direction and net turn; older ones
+    # fall back to the straight distance, the whole duration, the start heading and the shortest turn
+    dist = np.array([straight[i] if r.path_m is None else r.path_m for i, r in enumerate(records)])
+    moving = np.array([dur[i] if r.moving_s is None else r.moving_s for i, r in enumerate(records)])
+    rot = np.array([shortest[i] if r.turn_rad is None else r.turn_rad for i, r in enumerate(records)])
     safe = np.where(dur > 0, dur, np.inf)
-    speed, rot_speed = dist / safe, np.abs(rot) / safe
+    speed, rot_speed = dist / np.where(moving > 0, moving, np.inf), np.abs(rot) / safe
     sp = nearest_facility(kitchen, start[:, :2], threshold_m=cfg.platform_threshold_m)
     ep = nearest_facility(kitchen, stop[:, :2], threshold_m=cfg.platform_threshold_m)
     sr, er = region(kitchen, start[:, :2]), region(kitchen, stop[:, :2])
     tend = base_tendency(start, stop, min_m=cfg.tendency_min_m)
+    keys = ("forwards", "leftwards", "backwards", "rightwards")
+    for i, r in enumerate(records):
+        if r.drive_direction_rad is not None and tend[i]:
+            tend[i] = keys[int(round(r.drive_direction_rad / (math.pi / 2))) % 4]
     names = list(kitchen.facilities)
     points = np.array([kitchen.facilities[n].position for n in names], dtype=float).reshape(-1, 2)
     toward = heading_target(
@@ -169,6 +186,7 @@ def fuse_platforms(
             stop=tuple(stop[i]),
             duration_s=float(dur[i]),
             distance_m=float(dist[i]),
+            moving_s=float(moving[i]),
             speed_m_s=float(speed[i]),
             rotation_rad=float(rot[i]),
             rotation_speed_rad_s=float(rot_speed[i]),
@@ -206,7 +224,11 @@ def fuse_tcp(
     e_b = np.array([r.position_stop_base for r in records], dtype=float)
     t0 = np.array([r.t_start for r in records], dtype=float)
     dur = np.array([r.t_stop - r.t_start for r in records], dtype=float)
-    dist = np.linalg.norm(e_w - s_w, axis=1)
+    straight = np.linalg.norm(e_w - s_w, axis=1)
+    # the path travelled where the record keeps it (schema 4), else the straight distance
+    dist = np.array(
+        [straight[i] if r.path_m is None else r.path_m for i, r in enumerate(records)], dtype=float
+    )
     speed = dist / np.where(dur > 0, dur, np.inf)
     tend = tcp_tendency(s_b, e_b, min_m=cfg.tendency_min_m, share=cfg.tendency_share)
     # candidates per record: marks (fixed) + objects (as the map instance in force at its start)
@@ -228,6 +250,8 @@ def fuse_tcp(
         held_by.append({o.held_by: o.name for o in inst.values() if o.held_by})
     cand = np.concatenate([np.broadcast_to(marks, (n, len(mark_names), 3)), obj_pos[inverse]], axis=1)
     valid = np.concatenate([np.ones((n, len(mark_names)), dtype=bool), obj_free[inverse]], axis=1)
+    if not names:  # no map and no objects: one candidate nothing is near
+        names, cand, valid = [""], np.zeros((n, 1, 3)), np.zeros((n, 1), dtype=bool)
     rows = np.arange(n)
 
     def nearest(p: np.ndarray) -> list[Landmark]:
