@@ -210,3 +210,44 @@ def test_an_overview_with_object_columns_of_unequal_lengths_is_refused(long_file
         EpisodeFileError, match=r"ov.npz: the overview's contents are malformed: object state columns"
     ):
         read_overview(path)
+
+
+def test_ingest_stores_the_overview_beside_the_memory_and_remove_takes_it_away(
+    scenario_file, tmp_path, capsys
+):
+    from review_app.cli import main
+    from review_app.episode.overview import overview_path, read_overview
+
+    memory = tmp_path / "mem.sqlite"
+    assert main(["ingest", str(scenario_file), "--memory", str(memory), "--quiet"]) == 0
+    episode = read_episode(scenario_file)
+    eid = episode.meta.episode_id
+    stored = overview_path(memory, eid)
+    assert stored == tmp_path / "mem.sqlite.overview" / f"{eid}.npz"
+    back, expected = read_overview(stored), episode_overview(episode)
+    assert (back.episode_id, back.n_samples, back.t_stop) == (eid, episode.n_samples, episode.t_stop)
+    np.testing.assert_array_equal(back.path_base, expected.path_base)
+    assert back.objects == episode.objects and back.plan == episode.plan
+    capsys.readouterr()
+    assert main(["episodes", "--memory", str(memory), "--remove", eid]) == 0
+    assert capsys.readouterr().out.startswith(f"removed episode {eid} from {memory}:")
+    assert not stored.exists()
+
+
+def test_an_overview_that_cannot_be_written_is_a_warning_not_a_failed_ingest(scenario_file, tmp_path):
+    from review_app.episode.overview import overview_path
+    from review_app.memory import Memory, ingest_episode
+
+    memory_file = tmp_path / "mem.sqlite"
+    episode = read_episode(scenario_file)
+    overview_path(memory_file, "x").parent.parent.joinpath("mem.sqlite.overview").write_text(
+        "a file, not a folder"
+    )
+    with Memory.open(memory_file) as memory:
+        report = ingest_episode(memory, episode)
+        assert [e.episode_id for e in memory.episodes()] == [episode.meta.episode_id]
+    assert any(
+        w.startswith("cannot write the episode overview ")
+        and w.endswith("the viewer will read the whole episode file to show it")
+        for w in report.warnings
+    ), report.warnings

@@ -11,6 +11,7 @@ chunks around the playhead only.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -234,7 +235,8 @@ def write_overview(overview: EpisodeOverview, path: str | Path) -> None:
             np.savez(f, allow_pickle=False, **arrays)
         os.replace(part, path)
     except OSError as exc:
-        part.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):  # e.g. its folder could not be made
+            part.unlink(missing_ok=True)
         raise EpisodeFileError(f"cannot write the episode overview {path}: {exc.strerror or exc}") from None
 
 

@@ -11,6 +11,7 @@ segmentation.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as dt
 import json
 import sqlite3
@@ -20,8 +21,17 @@ from dataclasses import dataclass, field
 from dataclasses import replace as replace_fields
 from pathlib import Path
 
-from review_app.episode import CausalEvent, Episode, EpisodeMeta, ObjectState
-from review_app.errors import MemoryStoreError
+from review_app.episode import (
+    CausalEvent,
+    Episode,
+    EpisodeMeta,
+    EpisodeOverview,
+    ObjectState,
+    episode_overview,
+    overview_path,
+    write_overview,
+)
+from review_app.errors import EpisodeFileError, MemoryStoreError
 from review_app.robot import Robot
 from review_app.world import Kitchen
 
@@ -81,6 +91,8 @@ class PreparedEpisode:
     n_samples: int
     segment_s: float
     warnings: tuple[str, ...] = ()
+    #: What the viewer shows of the whole episode, stored beside the memory with the episode.
+    overview: EpisodeOverview | None = None
 
 
 def prepare_episode(
@@ -122,6 +134,7 @@ def prepare_episode(
         n_samples=episode.n_samples,
         segment_s=segment_s,
         warnings=(*episode.warnings, *(w for w in checked if w not in episode.warnings)),
+        overview=episode_overview(episode) if episode.n_samples else None,
     )
 
 
@@ -135,7 +148,12 @@ def store_prepared(
     progress: Progress | None = None,
     robot_id: str = "",
 ) -> IngestReport:
-    """Store a :class:`PreparedEpisode` in one transaction (see :func:`ingest_records`)."""
+    """Store a :class:`PreparedEpisode` in one transaction (see :func:`ingest_records`).
+
+    Then its overview is written where :func:`~review_app.episode.overview_path` puts it for
+    this memory (the viewer opens a long episode through it); one that cannot be written is a
+    warning in the report (the episode is stored; the viewer then reads the whole file).
+    """
     report = ingest_records(
         memory,
         prepared.meta,
@@ -150,7 +168,13 @@ def store_prepared(
         progress=progress,
         robot_id=robot_id,
     )
-    return replace_fields(report, segment_s=prepared.segment_s, warnings=prepared.warnings)
+    warnings = prepared.warnings
+    if prepared.overview is not None:
+        try:
+            write_overview(prepared.overview, overview_path(memory.path, report.episode_id))
+        except EpisodeFileError as exc:
+            warnings = (*warnings, f"{exc}; the viewer will read the whole episode file to show it")
+    return replace_fields(report, segment_s=prepared.segment_s, warnings=warnings)
 
 
 @guard
@@ -286,6 +310,9 @@ def ingest_records(
         if conn.in_transaction:
             conn.execute("ROLLBACK")
         raise
+    if replaced:  # the old episode's overview, if any, shows another episode
+        with contextlib.suppress(OSError):
+            overview_path(memory.path, eid).unlink(missing_ok=True)
     counts: dict[str, int] = {}
     for r in ordered:
         counts[r.type] = counts.get(r.type, 0) + 1

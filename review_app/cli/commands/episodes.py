@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from review_app.clock import local_time
+from review_app.clock import has_wall_clock, local_time
 from review_app.memory import memory_location
 
 
@@ -42,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
         if args.remove is not None:
             removed = memory.remove(args.remove)
             left = len(memory.episodes())
+            _remove_overview(args.memory, args.remove)
             shown = ", ".join(
                 _count(removed.get(table, 0), noun)
                 for table, noun in (
@@ -66,7 +67,11 @@ def run(args: argparse.Namespace) -> int:
         f"{'episode':{width}s}  {'start':25s} {'duration':>9s} {'records':>8s}  timezone, robot, map, scene: task"
     )
     for i in infos:
-        start = local_time(i.t_start, i.timezone).isoformat(timespec="seconds")
+        start = (
+            local_time(i.t_start, i.timezone).isoformat(timespec="seconds")
+            if has_wall_clock(i.t_start)
+            else f"{i.t_start:.3f} s (sim time)"
+        )
         counts = ", ".join(f"{n} {t}" for t, n in sorted(i.record_counts.items()))
         print(
             f"{i.episode_id:{width}s}  {start:25s} {i.duration_s:8.1f}s {i.n_records:8d}  "
@@ -74,6 +79,20 @@ def run(args: argparse.Namespace) -> int:
         )
         print(f"{'':{width}s}  {counts or 'no records'}; from {i.source_path or i.source}")
     return 0
+
+
+def _remove_overview(memory: object, episode_id: str) -> None:
+    """The removed episode's overview goes too (it would show a later episode of that id wrongly)."""
+    from review_app.episode import overview_path
+
+    path = overview_path(str(memory), episode_id)
+    try:
+        path.unlink(missing_ok=True)
+    except OSError as exc:
+        print(
+            f"warning: the episode's overview {path} could not be removed: {exc.strerror or exc}",
+            file=sys.stderr,
+        )
 
 
 def _count(n: int, noun: str) -> str:
