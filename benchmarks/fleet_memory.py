@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
+import shutil
 import statistics
 import tempfile
 import time
@@ -197,6 +198,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
 
             _close_pools()
             server.stop()
+            shutil.rmtree(server.data_dir.parent, ignore_errors=True)
     return figures
 
 
