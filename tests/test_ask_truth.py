@@ -77,10 +77,6 @@ def test_grading_tells_correct_refused_and_wrong_apart() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 15: the question parser and memory answers have not landed (47.7% correct, 38.9% confidently wrong at 0.5 h a day)",
-)
 def test_ask_meets_the_accuracy_thresholds(tmp_path: Path) -> None:
     summary, _ = evaluate(tmp_path)
     assert summary["correct"] >= 0.95

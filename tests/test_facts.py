@@ -78,7 +78,8 @@ def test_how_often_success_and_failure(days) -> None:
     a = ask(memory, "How often did grasping fail today?", at=AT)
     assert a.text.startswith(f"{failed} of my {len(today)} grasps failed today")
     cup = ask(memory, "How many times did you grasp the green cup?", at=AT)
-    assert cup.text.startswith("I grasped the greencup 2 times (1 succeeded, 1 did not)")
+    # a grasp counts when it held the cup; the missed attempt is said beside it (issue 15: units)
+    assert cup.text.startswith("I picked up the greencup 1 time (1 more attempt missed)")
     assert ask(memory, "How many times did you pour yesterday?", at=AT).text.startswith("I poured 1 time")
 
 
@@ -112,7 +113,7 @@ def test_did_anything_go_wrong(days) -> None:
     assert kinds == {"record", "causal"}
     fine = ask(memory, "Did anything go wrong yesterday?", at=AT)
     assert (
-        fine.text.startswith("Nothing went wrong yesterday") and "all 11 of my actions succeeded" in fine.text
+        fine.text.startswith("No, nothing went wrong yesterday") and "all 11 of my steps succeeded" in fine.text
     )
 
 

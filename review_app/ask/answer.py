@@ -9,7 +9,7 @@ never the language model), a location, or a narration.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from review_app.clock import clock_text, memory_zone
@@ -20,9 +20,11 @@ from review_app.memory import ActionRecord, MemoryReader
 from .classifiers import load_examples
 from .explanation import Provenance, RawExplanation, explain_event
 from .facts import answer_fact, where_from_memory
+from .intent import MemoryQuery, understand
 from .plan import explain_step, steps_from_records
 from .prompt import Refiner, refine, template_answer
 from .questions import Lexicon, ParsedQuestion, narration_levels, parse_question
+from .recall import answer_query
 from .semantic_memory import SemanticMemory, load_semantic_memory
 
 __all__ = ["Answer", "ask", "memory_lexicon"]
@@ -235,7 +237,20 @@ def ask(
     tz = memory_zone(memory.episodes())
     dom = load_domain()
     ctx = _Context(memory, at, tz, memory_lexicon(memory, dom), dom, load_semantic_memory())
+    query = understand(question, lexicon=ctx.lexicon, at=at, tz=tz)
+    if query is not None and query.kind == "describe" and _part_of_a_day(query):
+        query = None  # a morning, an hour: the steps themselves, listed (facts' what)
+    if query is not None and query.kind == "where_object" and query.objects:
+        parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        parsed = replace(parsed, kind="where", event="where", objects=query.objects)
+        return _answer_where(parsed, ctx, (f"query where_object ('{query.cue}')",))
+    if query is not None and query.kind not in ("why", "narrate"):
+        answered = _answer_query(query, ctx, role)
+        if answered is not None:
+            return answered
     parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+    if query is not None and query.kind == "narrate":
+        parsed = replace(parsed, kind="narrate", event="narrate")
     notes = [
         f"event {parsed.event} (p={parsed.event_confidence:.2f})",
         f"role {parsed.role} ({'given' if parsed.role_given else f'p={parsed.role_confidence:.2f}'})",
@@ -290,6 +305,63 @@ def ask(
             text = f"{raw.text} (I could not rephrase this without changing the facts, so these are the recorded facts.)"
     return Answer(
         text, raw.text, raw.event, parsed.role, "why", raw.provenance, None, refined_by, tuple(notes)
+    )
+
+
+# --------------------------------------------------------------------------- the typed query
+
+#: Below this confidence the parser's reading is not answered: the answer says what it did not understand.
+MIN_QUERY_CONFIDENCE = 0.5
+_NEEDS_OBJECT = ("where_object", "why_failure")
+
+
+def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None:
+    """Answer a question the rule parser read, from the memory alone (None: the older paths answer it)."""
+    notes = (
+        f"query {query.kind} (unit {query.unit or '-'}, confidence {query.confidence:.2f}; '{query.cue}')",
+        f"asked at {clock_text(ctx.at, ctx.tz)} {ctx.tz}",
+        *((f"time: {query.window.label}",) if query.window else ()),
+    )
+    shown_role = role if role != "auto" else "unknown"
+    missing = query.kind in _NEEDS_OBJECT and not query.objects
+    if query.unknown and (query.confidence < MIN_QUERY_CONFIDENCE or missing):
+        text = _unknown_name_text(query, ctx)
+        return Answer(text, "", "unknown", shown_role, "unknown", (), None, "template", notes)
+    if missing:
+        text = f"I don't know which object you mean; I know {_known_objects(ctx)}."
+        return Answer(text, "", "unknown", shown_role, "unknown", (), None, "template", notes)
+    fact = answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    if fact is None:
+        return None
+    return Answer(
+        fact.text,
+        fact.raw,
+        "where" if query.kind == "where_object" else f"query.{query.kind}",
+        shown_role,
+        "where" if query.kind == "where_object" else "fact",
+        fact.provenance,
+        None,
+        "template",
+        notes,
+    )
+
+
+def _part_of_a_day(query: MemoryQuery) -> bool:
+    w = query.window
+    return w is not None and w.t_to - w.t_from < 20 * 3600
+
+
+def _known_objects(ctx: _Context) -> str:
+    names = sorted(set(ctx.memory.object_names()))
+    return ", ".join(f"the {n}" for n in names[:12]) + (" and more" if len(names) > 12 else "")
+
+
+def _unknown_name_text(query: MemoryQuery, ctx: _Context) -> str:
+    word = query.unknown[0]
+    places = sorted(set(ctx.lexicon.places.values()))
+    return (
+        f"I don't know which object or place you mean by '{word}'; I know the objects "
+        f"{_known_objects(ctx)} and the places {', '.join(places[:12])}."
     )
 
 

@@ -65,7 +65,7 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     from now (in the last N hours/minutes, this week) and "since <expr>". The
     window never reaches past ``at``: the robot only knows its past.
     """
-    s = " " + re.sub(r"[^\w:\-/ ]+", " ", text.lower()) + " "
+    s = " " + re.sub(r"[^\w:\-/ ]+|(?<!\d):|:(?!\d)", " ", text.lower()) + " "  # "Monday: ..." is Monday
     zone = clock_zone(tz)
     num = _number_pattern()
     now = datetime.fromtimestamp(at, zone)
@@ -119,7 +119,13 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
 
     # A clock time.
     point: datetime | None = None
-    m = re.search(r" at (\d{1,2}):(\d{2})(?: ?(am|pm))? ", s) or re.search(r" at (\d{1,2}) ?(am|pm) ", s)
+    m = (
+        re.search(r" (?:at|about|around) (\d{1,2}):(\d{2})(?: ?(am|pm))? ", s)
+        or re.search(r" at (\d{1,2}) ?(am|pm) ", s)
+        or re.search(
+            r" (?:at |about |around )?(\d{1,2})(?: o clock)? (?=in the (?:morning|afternoon|evening) )", s
+        )
+    )
     if m:
         hour = int(m.group(1))
         minute = int(m.group(2)) if m.lastindex and m.lastindex >= 2 and m.group(2).isdigit() else 0
@@ -128,6 +134,9 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
             hour += 12
         if ampm == "am" and hour == 12:
             hour = 0
+        # "2:30 in the afternoon", "9 in the evening": a twelve-hour clock the part of the day places
+        if ampm is None and hour < 12 and re.search(r" (in the )?(afternoon|evening|tonight) ", s):
+            hour += 12
         if hour < 24 and minute < 60:
             base = day or today
             point = base.replace(hour=hour, minute=minute)

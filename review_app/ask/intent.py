@@ -1,0 +1,376 @@
+"""A question as a typed memory query: :func:`understand`.
+
+Rules over the question's words (no trained model): the kind of question
+(describe a period, first/last, where an object is, where the robot was,
+count, rank, duration, before/after an event, what went wrong, why a step
+failed, yes/no, a narration request), the things it names (through the
+kitchens' display and spoken names, with the spaces people put in or leave
+out of a name and small misspellings), the time window
+(:func:`~review_app.ask.time_expressions.resolve_time`), the unit counted
+(task, step, visit, grasp) and a confidence. A question none of the rules
+fits gives None and the intent classifiers take over.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from dataclasses import dataclass
+
+from .questions import Lexicon
+from .time_expressions import TimeWindow, resolve_time
+
+__all__ = ["Mention", "MemoryQuery", "find_mentions", "understand"]
+
+#: Kinds a :class:`MemoryQuery` can have.
+KINDS = (
+    "describe", "first", "last", "where_object", "where_robot", "count", "rank", "duration",
+    "before", "after", "failure", "why_failure", "yesno", "narrate",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Mention:
+    """Words of the question that name a thing: an object (several names it may mean) or a place."""
+
+    phrase: str
+    kind: str  # "object" or "place"
+    names: tuple[str, ...]
+    start: int  # word index
+    end: int
+    #: 1.0 for a name as known; below for a misspelling matched by similarity.
+    score: float = 1.0
+
+
+@dataclass(frozen=True)
+class MemoryQuery:
+    """What a question asks of the memory."""
+
+    text: str
+    kind: str
+    #: What is counted or ranked: "task", "step", "visit", "grasp", "object", "place" or "".
+    unit: str
+    #: The domain action the question names ("open", "wipe"), else "".
+    action: str
+    objects: tuple[tuple[str, ...], ...]
+    places: tuple[str, ...]
+    window: TimeWindow | None
+    #: For before/after: the named event's action, objects and places.
+    event_action: str = ""
+    event_objects: tuple[tuple[str, ...], ...] = ()
+    event_places: tuple[str, ...] = ()
+    #: The activity a duration or yes/no question is about ("follow", "abort"), else "".
+    activity: str = ""
+    #: "failure" when the question is about something failing, missing or going wrong, else "".
+    outcome: str = ""
+    #: How sure the parser is that it read the question right (0..1).
+    confidence: float = 1.0
+    #: Words in a slot that needs a name and that name nothing known ("the gizmo").
+    unknown: tuple[str, ...] = ()
+    #: The words that chose the kind.
+    cue: str = ""
+
+    @property
+    def object_names(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(n for names in self.objects for n in names))
+
+
+# --------------------------------------------------------------------------- names
+
+
+def _words(text: str) -> list[str]:
+    return re.sub(r"[^\w\- ]+", " ", text.lower().replace("'s ", " ")).split()
+
+
+def _keys(lexicon: Lexicon) -> dict[str, tuple[str, tuple[str, ...]]]:
+    """Phrase (and the phrase without spaces) -> (kind, names); places win a tie."""
+    out: dict[str, tuple[str, tuple[str, ...]]] = {}
+    for phrase, names in lexicon.objects.items():
+        for key in (phrase, phrase.replace(" ", "")):
+            out.setdefault(key, ("object", names))
+    for phrase, place in lexicon.places.items():
+        for key in (phrase, phrase.replace(" ", "")):
+            out[key] = ("place", (place,))
+    return out
+
+
+_KEYS: dict[int, dict[str, tuple[str, tuple[str, ...]]]] = {}
+_STOP = frozenset(
+    "the a an my your you i me it this that of on at in to from with for and or did do was were "
+    "is are be been any some what which where when how why".split()
+)
+
+
+def find_mentions(text: str, lexicon: Lexicon) -> list[Mention]:
+    """Objects and places named in ``text``, longest phrase first, in order.
+
+    A phrase matches as known, without its spaces ("cup board" is the cupboard,
+    "porridge bowl" the porridgebowl), without a plural s, or, for a word of five
+    letters or more after "the", by similarity (a misspelling, "fridgee").
+    """
+    keys = _KEYS.get(id(lexicon))
+    if keys is None:
+        keys = _KEYS.setdefault(id(lexicon), _keys(lexicon))
+    words = _words(text)
+    taken = [False] * len(words)
+    found: list[Mention] = []
+    for n in (4, 3, 2, 1):
+        for i in range(len(words) - n + 1):
+            if any(taken[i : i + n]):
+                continue
+            gram = words[i : i + n]
+            if gram[0] in _STOP or gram[-1] in _STOP:
+                continue
+            phrase = " ".join(gram)
+            hit = None
+            for key in (phrase, phrase.replace(" ", ""), phrase[:-1] if phrase.endswith("s") else ""):
+                if key and key in keys:
+                    hit = keys[key]
+                    break
+            if hit is None:
+                continue
+            found.append(Mention(phrase, hit[0], hit[1], i, i + n))
+            for j in range(i, i + n):
+                taken[j] = True
+    for i, w in enumerate(words):  # misspellings: "the fridgee", "the spunge"
+        if taken[i] or len(w) < 5 or i == 0 or words[i - 1] != "the":
+            continue
+        close = difflib.get_close_matches(w, [k for k in keys if " " not in k], n=1, cutoff=0.85)
+        if close:
+            kind, names = keys[close[0]]
+            found.append(Mention(w, kind, names, i, i + 1, score=0.8))
+            taken[i] = True
+    return sorted(found, key=lambda m: m.start)
+
+
+def _unknown_names(text: str, mentions: list[Mention]) -> tuple[str, ...]:
+    """Words after "the" that name nothing known ("the gizmo"), leaving out time and question words."""
+    words = _words(text)
+    named = {j for m in mentions for j in range(m.start, m.end)}
+    out = []
+    for i, w in enumerate(words[:-1]):
+        if w != "the" or i + 1 in named:
+            continue
+        nxt = words[i + 1]
+        if nxt in _NOT_NAMES or nxt.isdigit() or nxt in _STOP:
+            continue
+        out.append(nxt)
+    return tuple(out)
+
+
+_NOT_NAMES = frozenset(
+    "first last final next day morning afternoon evening night week moment time way most therapist "
+    "following alarm path battery robot kitchen world same other previous whole end start beginning "
+    "thing things place spot object objects step steps task tasks action actions one ones".split()
+)
+
+
+# --------------------------------------------------------------------------- kinds
+
+_YESNO = r"^(did|was|were|have|has|had|do|does|is|are|could|can)\b"
+_GRASP_WORDS = r"\b(grasp\w*|grab\w*|pick\w*|picked|grip\w*|hold\w*|held|handle\w*)\b"
+_VISIT_WORDS = r"\b(visit\w*|trips?|go|went|gone|been|drive|drove|move[sd]?|travel\w*|arriv\w*)\b"
+_TASK_WORDS = r"\b(tasks?|jobs?|chores?|errands?|assignments?)\b"
+_FAIL_WORDS = r"\b(fail\w*|miss\w*|wrong|problems?|trouble|errors?|unsuccessful\w*|go wrong)\b"
+_LEVEL_CUES = (
+    r"\bsumm?ar(y|ies|i[sz]e\w*)\b|\boverview\b|\bstep by step\b|\bin (full |great |every )?detail\b|"
+    r"\bdetailed\b|\bprecise(ly)?\b|\bexact(ly)?\b|\brough(ly)?\b|\bcoordinates?\b|\bbrief(ly)?\b|"
+    r"\bin general\b|\bvaguely\b"
+)
+
+
+def _action(text: str, lexicon: Lexicon, mentions: list[Mention]) -> str:
+    """The first domain action the words name, outside the names ("place setting" is no verb)."""
+    words = _words(text)
+    named = {j for m in mentions for j in range(m.start, m.end)}
+    rest = " ".join(w if j not in named else "_" for j, w in enumerate(words))
+    rest = re.sub(
+        r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b",
+        "_",
+        rest,
+    )
+    acts = lexicon.actions_in(rest)
+    return acts[0] if acts else ""
+
+
+def _verb(word: str, lexicon: Lexicon) -> str:
+    """The action a verb form names, trying its stems ("stirring" -> stir, "wiping" -> wipe)."""
+    stems = [word]
+    for suffix in ("ing", "ed", "s"):
+        if word.endswith(suffix) and len(word) > len(suffix) + 2:
+            base = word[: -len(suffix)]
+            stems += [base, base + "e"]
+            if len(base) > 2 and base[-1] == base[-2]:
+                stems.append(base[:-1])
+    return next((lexicon.verbs[w] for w in stems if w in lexicon.verbs), "")
+
+
+def _event_clause(s: str) -> tuple[str, str] | None:
+    """("before"|"after", the words naming the event) of a sequence question."""
+    patterns = (
+        r"\b(?:just|right|immediately|directly)? ?(before|after) (?:you|i|the robot) (.+)$",
+        r"\b(?:came|happened|was) (?:just |right |immediately |directly )?(before|after) (?:you )?(.+)$",
+        r"\bnext (?:step|thing|action) (after) (?:you )?(.+)$",
+        r"\b(after) (?:you (?:had )?)?(.+?),? what did you do(?: next)?\b",
+        r"\bonce you had (.+?),? what (?:did you do|came) next\b",
+        r"\bwhen you had (.+?),? what did you do next\b",
+        r"\b(before|after) (grasping|picking|putting|pouring|wiping|stirring|opening|closing|moving)\b(.*)$",
+    )
+    for k, p in enumerate(patterns):
+        if m := re.search(p, s):
+            if k in (4, 5):
+                return "after", m.group(1)
+            if k == 6:
+                return m.group(1), m.group(2) + m.group(3)
+            return m.group(1), m.group(2)
+    if re.search(r"\bwhat did you do next\b|\bwhat came next\b", s):
+        return "after", s
+    return None
+
+
+def _kind(s: str, has_point: bool) -> tuple[str, str]:
+    """(kind, cue) from the question's words, or ("", "") when no rule fits."""
+
+    def hit(p: str) -> str:
+        m = re.search(p, s)
+        return m.group(0) if m else ""
+
+    if (w := hit(r"^(why|how come|what (made|caused|led to))\b")) and re.search(
+        r"\b(fail\w*|miss\w*|second (try|attempt|go)|retr(y|ied|ies)|again|not work|didn t work)\b", s
+    ):
+        return "why_failure", w
+    if w := hit(r"^(why|how come|what (made|caused|led)( to)?)\b|\bwhat for\b|\bfor what reason\b"):
+        return "why", w
+    if w := hit(r"\bwhat did you \w+ (the )?[\w ]+ for\b"):
+        return "why", w
+    if w := hit(
+        r"\bwhere were you\b|\bwhich place were you\b|\bwhere was the robot\b|\bwhat place were you\b|\bwhere did you stand\b"
+    ):
+        return "where_robot", w
+    # a yes/no question: its first question word is an auxiliary ("Tuesday: did you ...", not "what did you")
+    first = re.search(
+        r"\b(what|which|where|when|why|how|who|whom|whose|did|was|were|have|has|had|do|does|is|are|could|can)\b",
+        s,
+    )
+    yesno = bool(first and re.match(_YESNO, first.group(0)))
+    if yesno and re.search(_GRASP_WORDS, s) and re.search(_FAIL_WORDS, s):
+        return "yesno", "yes/no: " + hit(_FAIL_WORDS)
+    if (
+        w := hit(
+            r"\bwhat went wrong\b|\bwhich problems?\b|\bany (failures?|problems?|errors?)\b|\bwhat (failed|problems?)\b"
+        )
+    ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|fail\w*)\b"))):
+        return "failure", w
+    if w := hit(r"\bhow (many|often)\b|\bnumber of\b|\bhow much\b(?! time)"):
+        return "count", w
+    if w := hit(r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)"):
+        if re.search(r"^(which|what|where)\b|\b(which|what) \w+ did you\b", s):
+            return "rank", w
+    if w := hit(r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b"):
+        return "duration", w
+    if _event_clause(s) is not None and not re.search(r"\b(just|right|immediately|directly|next)\b", s):
+        return "", ""  # "what did you do after you grasped the cereal": the steps after it, the facts' what
+    if (
+        _event_clause(s) is not None
+        and re.search(r"\b(just|right|immediately|directly|next)\b", s)
+        and re.search(r"^(what|which|where|how|once|when|right|just|immediately|directly|after|before)\b", s)
+    ):
+        relation = _event_clause(s)
+        assert relation is not None
+        return relation[0], relation[0]
+    if w := hit(
+        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b|\bwhere the \w[\w ]* (is|are)\b"
+    ):
+        return "where_object", w
+    if yesno:
+        return "yesno", "yes/no"
+    if re.match(r"when\b", s):
+        return "", ""  # "when did you first grasp the cup": a time, the facts' when
+    if w := hit(r"\bfirst\b|\bearliest\b|\bhow did you (start|begin)\b|\bto (start|begin) with\b"):
+        return "first", w
+    if w := hit(
+        r"\blast\b(?! (night|week|hour|minute|day|few))|\bfinal\b|\blatest\b|\bhow did you (end|finish)\b"
+    ):
+        return "last", w
+    if w := hit(_LEVEL_CUES):
+        return "narrate", w
+    if w := hit(
+        r"^describe\b|\bwhat did you do\b|\btell me about\b|\brundown\b|\bhow did (your|the) day go\b|"
+        r"\bhow was your day\b|\bwhat have you (done|been doing)\b|\bwhat happened\b(?! at)|\brecap\b"
+    ):
+        if not has_point:
+            return "describe", w
+    return "", ""
+
+
+def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
+    if kind == "rank":
+        if re.search(r"^where\b|\b(place|spot|location|facility|where)\b|" + _VISIT_WORDS, s):
+            return "place"
+        return "object"
+    if kind not in ("count", "yesno"):
+        return ""
+    if re.search(_TASK_WORDS, s):
+        return "task"
+    if re.search(r"\b(steps?|actions?)\b", s):
+        return "step"
+    places = [m for m in mentions if m.kind == "place"]
+    if (
+        places
+        and (re.search(_VISIT_WORDS, s) or re.search(r"\bwere you (at|in|by)\b", s))
+        and action in ("", "move")
+    ):
+        return "visit"
+    if action == "grasp" or re.search(_GRASP_WORDS, s):
+        return "grasp"
+    return "step"
+
+
+def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> MemoryQuery | None:
+    """Read ``text`` as a :class:`MemoryQuery`, or None where no rule fits it."""
+    s = " ".join(_words(text))
+    window = resolve_time(text, at=at, tz=tz)
+    kind, cue = _kind(s, window is not None and window.point is not None)
+    if not kind:
+        return None
+    mentions = find_mentions(text, lexicon)
+    head_mentions, event_mentions = mentions, []
+    event_action = ""
+    if kind in ("before", "after"):
+        clause = _event_clause(s)
+        assert clause is not None
+        offset = len(s[: s.rfind(clause[1])].split()) if clause[1] in s else 0
+        event_mentions = [m for m in mentions if m.start >= offset]
+        head_mentions = [m for m in mentions if m.start < offset]
+        event_action = _action(clause[1], lexicon, find_mentions(clause[1], lexicon))
+    action = _action(text, lexicon, mentions)
+    if kind == "duration":
+        action = next((a for w in s.split() if w.endswith("ing") and (a := _verb(w, lexicon))), action)
+    activity = ""
+    if re.search(r"\bfollow\w*\b", s):
+        activity = "following"
+    elif re.search(r"\babort\w*|\bcancel\w*|\bg(a|i)ve up\b|\babandon\w*", s):
+        activity = "abort"
+    objects = tuple(m.names for m in head_mentions if m.kind == "object")
+    places = tuple(dict.fromkeys(m.names[0] for m in head_mentions if m.kind == "place"))
+    confidence = min([1.0, *(m.score for m in mentions)])
+    unknown = _unknown_names(text, mentions)
+    if unknown and kind in ("where_object", "why_failure", "yesno", "count", "before", "after"):
+        confidence = min(confidence, 0.3)
+    return MemoryQuery(
+        text=text,
+        kind=kind,
+        unit=_unit(s, kind, action, head_mentions),
+        action=action,
+        objects=objects,
+        places=places,
+        window=window,
+        event_action=event_action,
+        event_objects=tuple(m.names for m in event_mentions if m.kind == "object"),
+        event_places=tuple(dict.fromkeys(m.names[0] for m in event_mentions if m.kind == "place")),
+        activity=activity,
+        outcome="failure" if re.search(_FAIL_WORDS, s) else "",
+        confidence=confidence,
+        unknown=unknown,
+        cue=cue,
+    )

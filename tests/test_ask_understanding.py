@@ -1,0 +1,203 @@
+"""Question understanding into a typed memory query, and answers computed from the memory (issue 15).
+
+One test per failure the issue's "Why" lists, in wording of its own (not the question set's), on the
+four-day memory of tests/ask_truth (Mon-Wed in armar3, Thu in the loft, failed grasps Mon and Wed, the
+follow run Tue); the facts asserted come from the episode files through tests/ask_truth/truth.py.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+
+import pytest
+
+from review_app.ask import ask, memory_lexicon, resolve_time
+from review_app.ask.intent import find_mentions, understand
+from review_app.memory import Memory
+from tests.ask_truth.build import AT, TZ, build
+from tests.ask_truth.truth import Truth
+
+
+@pytest.fixture(scope="module")
+def world(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Memory, Truth]]:
+    memory_path, files = build(tmp_path_factory.mktemp("understanding"), hours=0.5)
+    memory = Memory.open(memory_path, create=False)
+    yield memory, Truth(files, zone=TZ)
+    memory.close()
+
+
+def _ask(world: tuple[Memory, Truth], text: str) -> str:
+    return ask(world[0], text, at=AT).text
+
+
+def _numbers(text: str) -> list[int]:
+    return [int(n) for n in re.findall(r"\b\d+\b", re.sub(r"\d{4}-\d\d-\d\d|\d\d:\d\d(:\d\d)?", " ", text))]
+
+
+# --- time phrases -------------------------------------------------------------------------------
+
+
+def test_a_clock_time_in_the_afternoon_is_after_noon() -> None:
+    w = resolve_time("what happened monday at 3:15 in the afternoon", at=AT, tz=TZ)
+    assert w is not None and "2017-04-03 15:15" in w.label
+    w = resolve_time("tell me about 8 in the evening on tuesday", at=AT, tz=TZ)
+    assert w is not None and "2017-04-04 20:00" in w.label
+
+
+def test_before_noon_and_weekdays_keep_their_window(world) -> None:
+    truth = world[1]
+    tuesday = truth.days()[1]
+    w = resolve_time("before noon on tuesday", at=AT, tz=TZ)
+    assert w is not None and (w.t_from, w.t_to) == truth.window(tuesday, 0, 12)
+    expected = truth.tasks(truth.window(tuesday, 0, 12))
+    text = _ask(world, "Before noon on Tuesday, how many jobs did you get through?")
+    assert expected in _numbers(text), text
+
+
+def test_an_afternoon_time_is_not_answered_with_the_night(world) -> None:
+    # Monday 16:40 is in the failed-grasp episode; 4:40 at night nothing happened.
+    text = _ask(world, "Where were you at 4:40 in the afternoon on Monday?")
+    assert "stove" in text or "sink" in text, text
+    assert "nothing" not in text
+
+
+# --- units --------------------------------------------------------------------------------------
+
+
+def test_a_count_of_tasks_counts_tasks_not_plan_steps(world) -> None:
+    memory, truth = world
+    wednesday = truth.days()[2]
+    tasks, steps = truth.tasks(truth.window(wednesday)), len(truth.in_window(truth.window(wednesday)))
+    text = _ask(world, "On Wednesday, how many tasks did you complete?")
+    assert _numbers(text)[0] == tasks and tasks < steps, text
+
+
+def test_a_count_of_trips_counts_arrivals_not_every_step_there(world) -> None:
+    _, truth = world
+    monday = truth.days()[0]
+    arrivals = truth.visits(truth.window(monday))["fridge"]
+    touching = sum(1 for s in truth.in_window(truth.window(monday)) if s.place == "fridge")
+    text = _ask(world, "Monday: how many times did you drive over to the fridge?")
+    assert arrivals in _numbers(text) and touching not in _numbers(text), text
+
+
+# --- rankings, sequence, last -------------------------------------------------------------------
+
+
+def test_most_used_questions_get_a_ranking(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    top = truth.grasps(truth.window(thursday)).most_common(1)[0][0]
+    text = _ask(world, "On Thursday, what object did you grab the most?")
+    assert top in text.replace(" ", ""), text
+    top_place = truth.visits(truth.window(thursday)).most_common(1)[0][0]
+    text = _ask(world, "Which spot did you drive to most often on Thursday?")
+    assert top_place in text.replace(" ", ""), text
+
+
+def test_just_before_an_action_anchors_on_that_action(world) -> None:
+    _, truth = world
+    monday = truth.days()[0]
+    failed_episode = [s for s in truth.failures(truth.window(monday))][0].episode
+    put = [s for s in truth.steps if s.episode == failed_episode and s.action == "put-down"][0]
+    before = truth.neighbour(put, -1)
+    assert before is not None
+    text = _ask(
+        world, "On Monday afternoon, what came directly before you set the red cup down on the sideboard?"
+    )
+    assert before.place in text.replace(" ", ""), text
+
+
+def test_last_on_a_day_is_the_days_last_step(world) -> None:
+    _, truth = world
+    tuesday = truth.days()[1]
+    last = truth.in_window(truth.window(tuesday))[-1]
+    text = _ask(world, "What was the very last thing you did on Tuesday?")
+    assert (last.obj or last.place) in text.replace(" ", ""), text
+    assert "sideboard" in text and "09:00" not in text
+
+
+# --- failures -----------------------------------------------------------------------------------
+
+
+def test_a_yes_no_about_failed_grasps_does_not_count_the_following(world) -> None:
+    # Tuesday's only failure is the aborted following: no grasp failed.
+    text = _ask(world, "Tuesday: did you fumble any grasp, did one fail?")
+    assert text.startswith("No"), text
+    assert "searched" in text
+    text = _ask(world, "Were any of your grasps unsuccessful on Wednesday?")
+    assert text.startswith("Yes"), text
+
+
+def test_why_a_grasp_needed_another_attempt_names_the_missed_first_grasp(world) -> None:
+    text = _ask(world, "How come you had to grab the red cup again on Wednesday?")
+    assert "missed" in text or "empty" in text, text
+    assert "because I had to hold" not in text
+
+
+def test_how_long_following_answers_a_duration_not_why(world) -> None:
+    _, truth = world
+    t0 = truth.event_times("Robot.task = following")[0]
+    t1 = truth.event_times("Robot.task_abort = following")[0]
+    text = _ask(world, "For what length of time were you following the therapist? How long was it?")
+    secs = float(re.search(r"(\d+(?:\.\d+)?) s\b", text).group(1))  # type: ignore[union-attr]
+    assert abs(secs - (t1 - t0)) < 1.0, text
+
+
+# --- descriptions, where ------------------------------------------------------------------------
+
+
+def test_describing_every_day_is_bounded_with_day_boundaries(world) -> None:
+    text = _ask(world, "Describe each of your days this week.")
+    assert len(text) < 3000, len(text)
+    for day in ("Monday", "Tuesday", "Wednesday", "Thursday"):
+        assert f"On {day}" in text, text
+    assert text.index("On Monday") < text.index("On Tuesday") < text.index("On Thursday")
+
+
+def test_where_were_you_at_a_time_is_answered_not_refused(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    step = next(
+        s
+        for s in truth.in_window(truth.window(thursday))
+        if s.action not in ("move", "wait") and s.t_stop - s.t_start > 5
+    )
+    from datetime import datetime
+
+    t = datetime.fromtimestamp(step.t_start + 2, truth.zone)
+    text = _ask(world, f"Thursday at {t.hour}:{t.minute:02d}, where were you standing?")
+    assert "don't know" not in text
+    assert step.place in text.replace(" ", "") or (t.second > 58), text
+
+
+def test_a_narration_in_full_detail_with_coordinates_is_the_primitive_level(world) -> None:
+    answer = ask(
+        world[0],
+        "Walk me through Wednesday with exact coordinates and in full detail: how did you move?",
+        at=AT,
+    )
+    lv = answer.levels
+    assert lv is not None and (lv.semantic, lv.abstraction, lv.specificity) == (3, 1, 3)
+
+
+# --- names and refusals -------------------------------------------------------------------------
+
+
+def test_names_match_with_or_without_spaces_and_misspelled(world) -> None:
+    lexicon = memory_lexicon(world[0])
+    found = find_mentions("did you open the cup board or the porridge bowl near the fridgee", lexicon)
+    assert [(m.kind, m.names[0]) for m in found] == [
+        ("place", "cupboard"), ("object", "porridgebowl"), ("place", "fridge")
+    ]  # fmt: skip
+    q = understand("How many times did you go to the dish washer yesterday?", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and (q.kind, q.unit, q.places) == ("count", "visit", ("dishwasher",))
+
+
+def test_an_unknown_name_is_refused_saying_what_was_not_understood(world) -> None:
+    text = _ask(world, "Where did you leave the flux capacitor?")
+    assert text.startswith("I don't know which object or place you mean by 'flux'"), text
+    assert "the milk" in text and "fridge" in text
+    text = _ask(world, "Did you pick up the toaster on Monday?")
+    assert "'toaster'" in text and not text.startswith(("Yes", "No")), text
