@@ -211,7 +211,7 @@ def test_choosing_a_segment_seeks_and_highlights(browser, app):
     _set_number(page, "semantic E", 2)
     _wait_for(lambda: session.query()[3][0] == 2 and len(session.segments) >= 2, "E=2 narration")
     target = session.segments[1]
-    _choose(page, "segment", session._segment_options[1])
+    _choose(page, "segment", session._narrated.labels[1])
     _wait_for(lambda: session.chosen == 1, "segment 2 chosen")
     assert abs(session.t - target.t_start) < 0.02
     expected = target.t_start - session.replay.t_start
@@ -341,7 +341,7 @@ def test_the_speak_toggle_sends_the_segment_as_audio_to_the_page(browser, app):
     _wait_for(lambda: session.narrated_query is not None and session.narrated_query[3][0] == 2, "E=2")
     page.get_by_text("speak", exact=True).first.click()
     _wait_for(lambda: session.panels.speak_checkbox.value, "speak on")
-    _choose(page, "segment", session._segment_options[1])
+    _choose(page, "segment", session._narrated.labels[1])
     _wait_for(lambda: session.segments[1].text in session.spoken, "the segment spoken")
     audio = page.locator("audio").first
     audio.wait_for(state="attached")

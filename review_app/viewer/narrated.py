@@ -3,12 +3,23 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from review_app.viewer.markup import md
 
-__all__ = ["Narrated"]
+__all__ = ["CHOOSE", "MAX_OPTIONS", "PAGE_LINES", "Narrated"]
+
+#: The most segments the segment dropdown lists (a search narrows them).
+MAX_OPTIONS = 200
+#: The segment dropdown's first option, so that any segment, the first too, can be chosen.
+CHOOSE = "(choose a segment)"
+
+#: The most segment lines the narration pane renders at once (the rest are paged out).
+PAGE_LINES = 40
+#: Lines kept above the current segment's, so it stays near the top of the pane while playing.
+CONTEXT_LINES = 3
 
 
 def _segment_label(k: int, seg, t_start: float) -> str:
@@ -56,6 +67,72 @@ class Narrated:
         """Index of the last segment whose span holds ``t``, or None."""
         inside = np.flatnonzero((self.starts <= t) & (t <= self.ends))
         return int(inside[-1]) if inside.size else None
+
+    def holds(self, index: int, t: float) -> bool:
+        """Whether segment ``index``'s span holds ``t``."""
+        return 0 <= index < self.starts.size and bool(self.starts[index] <= t <= self.ends[index])
+
+    def next_after(self, t: float) -> int | None:
+        """The first segment that starts after ``t``, or None."""
+        k = int(np.searchsorted(self.starts, t + 1e-6, side="left"))
+        return k if k < self.starts.size else None
+
+    def last_before(self, t: float) -> int | None:
+        """The last segment that starts before ``t``, or None."""
+        k = int(np.searchsorted(self.starts, t - 1e-6, side="left")) - 1
+        return k if k >= 0 else None
+
+    @cached_property
+    def options(self) -> tuple[str, ...]:
+        """The segment dropdown's options with no search (shared by every tab showing this query)."""
+        return (CHOOSE, *self.labels[:MAX_OPTIONS]) if self.labels else ()
+
+    @cached_property
+    def option_segment(self) -> dict[str, int]:
+        """The segment each of :attr:`options` stands for."""
+        return {label: k for k, label in enumerate(self.labels[:MAX_OPTIONS])}
+
+    @cached_property
+    def _folded(self) -> tuple[str, ...]:
+        return tuple(seg.text.casefold() for seg in self.segments)
+
+    def find(self, words: str) -> tuple[int, ...]:
+        """Indices of the segments whose text holds every word of ``words`` (any case)."""
+        wanted = words.casefold().split()
+        return tuple(k for k, text in enumerate(self._folded) if all(w in text for w in wanted))
+
+    def page(
+        self,
+        *,
+        chosen: int | None,
+        current: int | None,
+        only: tuple[int, ...] | None = None,
+        size: int = PAGE_LINES,
+    ) -> str:
+        """At most ``size`` lines of the pane, from a few above the current (else the chosen) segment.
+
+        ``only`` limits the lines to those segments (a search's matches). A line above
+        the list says which of how many are shown when not all are.
+        """
+        shown = range(len(self.lines)) if only is None else only
+        n = len(shown)
+        focus = current if current is not None else chosen
+        at = 0
+        if focus is not None and n:
+            at = int(np.searchsorted(np.asarray(shown), focus))
+        first = max(0, at - CONTEXT_LINES)
+        picked = shown[first : first + size]
+        lines = [self._line(k, chosen=chosen, current=current) for k in picked]
+        if n > len(picked):
+            lines.insert(0, f"_segments {first + 1}–{first + len(picked)} of {n:,} shown_\n")
+        return "\n".join(lines)
+
+    def _line(self, k: int, *, chosen: int | None, current: int | None) -> str:
+        if k == current:
+            return f"- ▶ **`{self.whens[k]}` {self.texts_md[k]}**"
+        if k == chosen:
+            return f"- ◆ _`{self.whens[k]}` {self.texts_md[k]}_"
+        return self.lines[k]
 
     def markdown(self, *, chosen: int | None, current: int | None) -> str:
         """The panel's text: every segment's line, the chosen one and the current one marked."""

@@ -11,11 +11,10 @@ from datetime import datetime
 from typing import Any
 from zoneinfo import ZoneInfo
 
-import numpy as np
 import viser
-import viser.uplot
 
 from review_app.viewer.markup import md
+from review_app.viewer.plots import PlotSeries, plot_series
 from review_app.viewer.replay import Replay
 
 __all__ = [
@@ -33,6 +32,9 @@ EPISODE_STATE_FORMATS = ("txt", "md", "json", "srt", "vtt")
 ASK_STYLES = ("as the facts say", "rephrased by the local LLM")
 ALL_OBJECTS = "(all objects)"
 NO_SEGMENTS = "(no segments)"
+#: Widths (px) of the docked controls (left) and narration (right) columns.
+CONTROLS_WIDTH = 340
+NARRATION_WIDTH = 440
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,7 @@ class Panels:
     s_slider: viser.GuiSliderHandle[int]
     # Narration
     narration_status: viser.GuiMarkdownHandle
+    find_text: viser.GuiTextHandle
     segment_dropdown: viser.GuiDropdownHandle[Any]
     segment_steps: viser.GuiButtonGroupHandle
     speak_checkbox: viser.GuiCheckboxHandle
@@ -73,6 +76,7 @@ class Panels:
     audio: viser.GuiHtmlHandle
     # Plots, export
     plot: viser.GuiUplotHandle
+    plot_data: PlotSeries
     format_dropdown: viser.GuiDropdownHandle[Any]
     export_button: viser.GuiButtonHandle
     ask: AskPanel
@@ -93,7 +97,6 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         step_buttons = gui.add_button_group("step", ("◀ step back", "step forward ▶"))
         speed_dropdown = gui.add_dropdown("speed", PLAY_SPEEDS, initial_value="1x")
         loop_checkbox = gui.add_checkbox("loop", False)
-        events_md = gui.add_markdown(events_markdown(r))
     with gui.add_folder("Query"):
         range_slider = gui.add_multi_slider(
             "from / to (s)",
@@ -108,31 +111,6 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         e_slider = gui.add_slider("semantic E", min=1, max=3, step=1, initial_value=3)
         a_slider = gui.add_slider("abstraction A", min=1, max=3, step=1, initial_value=2)
         s_slider = gui.add_slider("specificity S", min=1, max=3, step=1, initial_value=2)
-    with gui.add_folder("Narration"):
-        narration_status = gui.add_markdown("")
-        segment_dropdown = gui.add_dropdown("segment", (NO_SEGMENTS,), initial_value=NO_SEGMENTS)
-        segment_steps = gui.add_button_group("go to", ("◀ previous segment", "next segment ▶"))
-        speak_checkbox = gui.add_checkbox(
-            "speak",
-            False,
-            hint="read each segment aloud as the playhead reaches it (audio plays in this page)",
-        )
-        narration_md = gui.add_markdown("")
-        audio = gui.add_html("")
-    with gui.add_folder("Plots", expand_by_default=False):
-        plot = gui.add_uplot(
-            speed_plot_data(r, r.t_start),
-            series=(
-                viser.uplot.Series(label="t (s)"),
-                viser.uplot.Series(label="base m/s", stroke="#3050e0", width=1.5, spanGaps=True),
-                *(
-                    viser.uplot.Series(label=f"TCP {h} m/s", stroke=c, width=1.5, spanGaps=True)
-                    for h, c in zip(r.tcp_paths, ("#e03030", "#20a040"), strict=False)
-                ),
-                viser.uplot.Series(label="playhead", stroke="#000000", width=2),
-            ),
-            aspect=2.0,
-        )
     with gui.add_folder("Export"):
         format_dropdown = gui.add_dropdown("format", EPISODE_STATE_FORMATS, initial_value="txt")
         export_button = gui.add_button("Download transcript", icon=viser.Icon.DOWNLOAD)
@@ -144,6 +122,38 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
             speak=gui.add_checkbox("speak the answer", False),
             answer=gui.add_markdown(""),
         )
+    with gui.add_folder("Events"):
+        events_md = gui.add_markdown(events_markdown(r))
+    # The narration beside the 3D view, always in sight; the plots under the controls.
+    main = gui.main_panel
+    main.dock_left()
+    main.set_width(CONTROLS_WIDTH)
+    narration_panel = gui.add_panel()
+    with narration_panel.add_tab("Narration", viser.Icon.MESSAGE):
+        narration_status = gui.add_markdown("")
+        find_text = gui.add_text("find", "", hint="show only the segments whose text holds these words")
+        segment_dropdown = gui.add_dropdown("segment", (NO_SEGMENTS,), initial_value=NO_SEGMENTS)
+        segment_steps = gui.add_button_group("go to", ("◀ previous segment", "next segment ▶"))
+        speak_checkbox = gui.add_checkbox(
+            "speak",
+            False,
+            hint="read each segment aloud as the playhead reaches it (audio plays in this page)",
+        )
+        narration_md = gui.add_markdown("")
+        audio = gui.add_html("")
+    narration_panel.dock_right()
+    narration_panel.set_width(NARRATION_WIDTH)
+    plots_panel = gui.add_panel()
+    with plots_panel.add_tab("Plots", viser.Icon.CHART_LINE):
+        plot_data = plot_series(r)
+        plot = gui.add_uplot(
+            plot_data.data(r.t_start),
+            series=plot_data.uplot_series(),
+            scales=plot_data.uplot_scales(),
+            axes=plot_data.uplot_axes(),
+            aspect=1.5,
+        )
+    plots_panel.dock_below(main)
     return Panels(
         time_slider=time_slider,
         clock=clock,
@@ -158,12 +168,14 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         a_slider=a_slider,
         s_slider=s_slider,
         narration_status=narration_status,
+        find_text=find_text,
         segment_dropdown=segment_dropdown,
         segment_steps=segment_steps,
         speak_checkbox=speak_checkbox,
         narration_md=narration_md,
         audio=audio,
         plot=plot,
+        plot_data=plot_data,
         format_dropdown=format_dropdown,
         export_button=export_button,
         ask=ask,
@@ -175,28 +187,11 @@ def events_markdown(replay: Replay) -> str:
     r = replay
     rows = [f"| {m.t - r.t_start:.2f} s | {md(m.kind)} | {md(m.label)} |" for m in r.timeline_marks()]
     if not rows:
-        return "**Events**: none"
-    return "**Events**\n\n| time | kind | event |\n|---:|---|---|\n" + "\n".join(rows)
+        return "none"
+    return "| time | kind | event |\n|---:|---|---|\n" + "\n".join(rows)
 
 
 def clock_text(replay: Replay, t: float, timezone: str) -> str:
     """The playhead as seconds into the episode and as wall-clock time in ``timezone``."""
     wall = datetime.fromtimestamp(t, ZoneInfo(timezone)).strftime("%Y-%m-%d %H:%M:%S.%f")[:-3]
     return f"`{t - replay.t_start:8.2f} s` · {wall} {md(timezone)}"
-
-
-def speed_plot_data(replay: Replay, t: float) -> tuple[np.ndarray, ...]:
-    """Base and TCP speed over time (at most about 600 points) with a vertical playhead at ``t``."""
-    series = replay.speed_series()
-    times = series["t"]
-    stride = max(1, len(times) // 600)
-    times = times[::stride]
-    ys = [series["base"][::stride]] + [series[f"tcp_{h}"][::stride] for h in replay.tcp_paths]
-    top = max(float(np.nanmax(y)) if y.size else 0.0 for y in ys) or 1.0
-    playhead_t = t - replay.t_start
-    k = int(np.searchsorted(times, playhead_t))
-    t_out = np.insert(times, [k, k], [playhead_t, playhead_t])
-    ys_out = [np.insert(y.astype(float), [k, k], [np.nan, np.nan]) for y in ys]
-    head = np.full(t_out.shape, np.nan)
-    head[k], head[k + 1] = 0.0, top
-    return (t_out, *ys_out, head)

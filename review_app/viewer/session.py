@@ -17,7 +17,7 @@ import viser
 
 from review_app.errors import ReviewAppError
 from review_app.viewer.markup import html_text, md
-from review_app.viewer.narrated import NOTHING_NARRATED, Narrated
+from review_app.viewer.narrated import CHOOSE, MAX_OPTIONS, NOTHING_NARRATED, Narrated
 from review_app.viewer.narration_bridge import NarrationSource
 from review_app.viewer.panels import (
     ALL_OBJECTS,
@@ -25,7 +25,6 @@ from review_app.viewer.panels import (
     NO_SEGMENTS,
     build_panels,
     clock_text,
-    speed_plot_data,
 )
 from review_app.viewer.playback import REFRESH_S, PendingSeeks
 from review_app.viewer.replay import Replay
@@ -84,12 +83,17 @@ class Session:
         self._speech_request = ""
         self._slider_sent = 0.0
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
+        #: The segment each dropdown option stands for.
+        self._option_segment: dict[str, int] = {}
+        #: The segments a search in the narration pane found (None: no search, all shown).
+        self.found: tuple[int, ...] | None = None
         self._updating_dropdown = False
         #: Set while the ask box moves the level sliders, which then narrate once, not per slider.
         self._setting_levels = False
         self._lock = threading.RLock()
         #: The shared narration on show (segments, labels, escaped texts, spans).
         self._narrated = NOTHING_NARRATED
+        self._status = ""
         #: Plot playhead and segment under the playhead: when last drawn, and whether a later
         #: seek still has to draw them.
         self._last_refresh = 0.0
@@ -119,6 +123,7 @@ class Session:
             self._narrated = NOTHING_NARRATED
             self.segments = ()
             self._segment_options = (NO_SEGMENTS,)
+            self._option_segment = {}
             self.last_answer = None
             self.spoken = []
             if hasattr(self, "scene"):
@@ -140,6 +145,7 @@ class Session:
             handle.on_update(lambda _: self._query_changed())
         p.export_button.on_click(lambda _: self.export(p.format_dropdown.value))
         p.segment_dropdown.on_update(lambda _: self._on_segment_dropdown())
+        p.find_text.on_update(lambda _: self.find(p.find_text.value))
         p.segment_steps.on_click(
             lambda event: self._step_segment(-1 if "previous" in event.target.value else 1)
         )
@@ -209,7 +215,7 @@ class Session:
             return
         self._refresh_due = False
         self._last_refresh = now
-        self.panels.plot.data = speed_plot_data(self.replay, self.t)
+        self.panels.plot.data = self.panels.plot_data.data(self.t)
         self._mark_current()
 
     def refresh_pending(self) -> None:
@@ -275,29 +281,59 @@ class Session:
             self.segments = narrated.segments
             self.chosen = None
             self.current = None
-            p.narration_status.content = status
-            self._segment_options = narrated.labels or (NO_SEGMENTS,)
-            self._updating_dropdown = True
-            p.segment_dropdown.options = self._segment_options
-            p.segment_dropdown.value = self._segment_options[0]  # type: ignore[misc]  # viser's handles do set values at run time
-            self._updating_dropdown = False
+            self._status = status
+            self._apply_find(p.find_text.value)
             self._show_highlight(None)
             self._mark_current(force=True)
         self.narrated_query = (t_from, t_to, objects, levels)
         self.last_narrate_s = time.perf_counter() - started
 
+    def find(self, words: str) -> None:
+        """Show only the segments whose text holds ``words`` (all of them when blank)."""
+        with self._lock, self.client.atomic():
+            if self.closed:
+                return
+            self._apply_find(words)
+            self._mark_current(force=True)
+
+    def _apply_find(self, words: str) -> None:
+        """Set the found segments, the status line and the dropdown's options (under the lock)."""
+        n = self._narrated
+        self.found = n.find(words) if words.strip() else None
+        status = self._status
+        if self.found is not None:
+            status += f" · {len(self.found):,} hold “{md(words.strip())}”"
+        self.panels.narration_status.content = status
+        if not n.labels:
+            self._segment_options, self._option_segment = (NO_SEGMENTS,), {}
+        elif self.found is None:
+            self._segment_options, self._option_segment = n.options, n.option_segment
+        else:
+            self._segment_options = (CHOOSE, *(n.labels[k] for k in self.found[:MAX_OPTIONS]))
+            self._option_segment = {n.labels[k]: k for k in self.found[:MAX_OPTIONS]}
+        self._updating_dropdown = True
+        self.panels.segment_dropdown.options = self._segment_options
+        self.panels.segment_dropdown.value = self._segment_options[0]  # type: ignore[misc]  # viser's handles do set values at run time
+        self._updating_dropdown = False
+
     def _on_segment_dropdown(self) -> None:
         if self._updating_dropdown or not self.segments:
             return
-        value = self.panels.segment_dropdown.value
-        if value in self._segment_options:
-            self.choose(self._segment_options.index(value))
+        index = self._option_segment.get(self.panels.segment_dropdown.value)
+        if index is not None:
+            self.choose(index)
 
     def _step_segment(self, direction: int) -> None:
         if not self.segments:
             return
-        base = self.chosen if self.chosen is not None else (self.current if self.current is not None else -1)
-        self.choose(min(max(base + direction, 0), len(self.segments) - 1))
+        base = self.chosen if self.chosen is not None else self.current
+        if base is None:  # in a gap between segments: the next one after it, or the last one before
+            index = self._narrated.next_after(self.t) if direction > 0 else self._narrated.last_before(self.t)
+            if index is None:
+                return
+        else:
+            index = min(max(base + direction, 0), len(self.segments) - 1)
+        self.choose(index)
 
     def choose(self, index: int) -> None:
         """Choose narration segment ``index``: seek to its start and highlight it."""
@@ -306,9 +342,10 @@ class Session:
         self._show_highlight(index)
         self._mark_current(force=True)
         dropdown = self.panels.segment_dropdown
-        if dropdown.value != self._segment_options[index]:
+        label = self._narrated.labels[index]
+        if dropdown.value != label and label in self._option_segment:
             self._updating_dropdown = True
-            dropdown.value = self._segment_options[index]  # type: ignore[misc]  # viser's handles do set values at run time
+            dropdown.value = label  # type: ignore[misc]  # viser's handles do set values at run time
             self._updating_dropdown = False
 
     def segment_under_playhead(self) -> int | None:
@@ -317,10 +354,15 @@ class Session:
 
     def _mark_current(self, *, force: bool = False) -> None:
         current = self.segment_under_playhead()
-        if current == self.current and not force:
+        left = self.chosen is not None and not self._narrated.holds(self.chosen, self.t)
+        if left:
+            self.chosen = None  # playback has left the chosen segment: its highlight goes with it
+        if current == self.current and not force and not left:
             return
         self.current = current
-        self.panels.narration_md.content = self._narrated.markdown(chosen=self.chosen, current=current)
+        self.panels.narration_md.content = self._narrated.page(
+            chosen=self.chosen, current=current, only=self.found
+        )
         if current is not None and self.panels.speak_checkbox.value:
             self.say(self.segments[current].text)
         if self.chosen is None:

@@ -1,0 +1,119 @@
+"""The Plots panel's data: base and TCP speeds, gripper openings and the playhead, on clock time.
+
+uPlot (viser's ``add_uplot``) reads its x axis as epoch seconds on a time scale, so the
+x values are the episode's own clock (not seconds from its start, which uPlot shows as
+1 January 1970). uPlot takes NaN for a number: one NaN anywhere makes a series' range
+NaN and nothing is drawn, so no NaN is ever sent: a gap in a speed is bridged by
+straight-line interpolation, and the playhead is a series of its own on a fixed 0-1
+scale that sits below the plot (-1) except for one vertical stroke at the playhead.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import viser.uplot
+
+from review_app.errors import ReviewAppError
+from review_app.viewer.replay import Replay
+
+__all__ = ["MAX_POINTS", "PlotSeries", "plot_series"]
+
+#: The most samples a plot is sent (the path grid is thinned to this).
+MAX_POINTS = 1200
+#: Where the playhead series sits when it is not the playhead: below its 0-1 scale, off the plot.
+_OFF = -1.0
+
+_SPEED_COLOURS = ("#3050e0", "#e03030", "#20a040", "#c06000")
+_GRIPPER_COLOURS = ("#a040c0", "#00a0a0")
+
+
+def _finite(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``y`` with NaN and infinities bridged by straight lines (all zero when nothing is known)."""
+    y = np.asarray(y, dtype=float)
+    known = np.isfinite(y)
+    if known.all():
+        return y
+    if not known.any():
+        return np.zeros_like(y)
+    return np.interp(t, t[known], y[known])
+
+
+@dataclass(frozen=True)
+class PlotSeries:
+    """What the Plots panel draws: one time grid (epoch s) and named series on it."""
+
+    t: np.ndarray
+    #: (label, values, colour, scale) per series: scale "y" is m/s, "open" is 0 (closed) to 1 (open).
+    series: tuple[tuple[str, np.ndarray, str, str], ...]
+
+    @cached_property
+    def _top(self) -> float:
+        return max((float(np.max(y)) for _, y, _, s in self.series if s == "y" and y.size), default=1.0)
+
+    def uplot_series(self) -> tuple[viser.uplot.Series, ...]:
+        """uPlot's series options, in the order :meth:`data` gives the arrays."""
+        out = [viser.uplot.Series(label="clock")]
+        for label, _, colour, scale in self.series:
+            out.append(viser.uplot.Series(label=label, stroke=colour, width=1.5, scale=scale))
+        out.append(viser.uplot.Series(label="playhead", stroke="#000000", width=2, scale="playhead"))
+        return tuple(out)
+
+    def uplot_scales(self) -> dict[str, viser.uplot.Scale]:
+        """A time x axis, m/s on the left, the 0-1 gripper opening on the right, the fixed playhead."""
+        return {
+            "x": viser.uplot.Scale(time=True),
+            "y": viser.uplot.Scale(auto=True),
+            "open": viser.uplot.Scale(auto=False, range=(0.0, 1.05)),
+            "playhead": viser.uplot.Scale(auto=False, range=(0.0, 1.0)),
+        }
+
+    def uplot_axes(self) -> tuple[viser.uplot.Axis, ...]:
+        axes = [viser.uplot.Axis(), viser.uplot.Axis(scale="y", label="m/s")]
+        if any(scale == "open" for *_, scale in self.series):
+            axes.append(viser.uplot.Axis(scale="open", side=1, label="gripper open", grid={"show": False}))
+        return tuple(axes)
+
+    def data(self, t_playhead: float) -> tuple[np.ndarray, ...]:
+        """The arrays for uPlot: x, each series, then the playhead's vertical stroke at ``t_playhead``."""
+        t = self.t
+        head_t = float(np.clip(t_playhead, t[0], t[-1])) if t.size else float(t_playhead)
+        k = int(np.searchsorted(t, head_t))
+        inserted = np.full(4, head_t)
+        t_out = np.insert(t, k, inserted)
+        out = [t_out]
+        for _, y, _, _ in self.series:
+            at = float(np.interp(head_t, t, y)) if t.size else 0.0
+            out.append(np.insert(y, k, np.full(4, at)))
+        head = np.full(t_out.shape, _OFF)
+        head[k : k + 4] = (_OFF, 0.0, 1.0, _OFF)
+        out.append(head)
+        return tuple(out)
+
+
+def plot_series(replay: Replay, *, max_points: int = MAX_POINTS) -> PlotSeries:
+    """Base speed, each hand's TCP speed and gripper opening, on the replay's path grid (thinned)."""
+    r = replay
+    speeds = r.speed_series()
+    stride = max(1, int(np.ceil(r.path_t.size / max_points)))
+    t = np.asarray(r.path_t[::stride], dtype=float)
+    series: list[tuple[str, np.ndarray, str, str]] = [
+        ("base m/s", _finite(t, speeds["base"][::stride]), _SPEED_COLOURS[0], "y")
+    ]
+    for k, hand in enumerate(r.tcp_paths):
+        colour = _SPEED_COLOURS[(k + 1) % len(_SPEED_COLOURS)]
+        series.append((f"TCP {hand} m/s", _finite(t, speeds[f"tcp_{hand}"][::stride]), colour, "y"))
+    overview = r.overview
+    for k, hand in enumerate(r.robot.hands):
+        try:
+            opening = r.robot.gripper_opening(overview.joint_names, overview.path_joints[::stride], hand)
+        except ReviewAppError:
+            continue  # the log lacks this gripper's joint: nothing to draw for it
+        colour = _GRIPPER_COLOURS[k % len(_GRIPPER_COLOURS)]
+        series.append((f"{hand} gripper open", _finite(t, opening), colour, "open"))
+    for _, y, _, _ in series:
+        y.setflags(write=False)
+    t.setflags(write=False)
+    return PlotSeries(t=t, series=tuple(series))
