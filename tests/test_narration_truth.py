@@ -7,12 +7,7 @@ landmark of every sentence from the episode file alone (base poses from the samp
 positions by forward kinematics, landmarks from the map files), never calling the narrator or
 the segmenter, and compares within the rounding the sentence shows.
 
-The kinds of claim listed in :data:`KNOWN_FALSE` are still told wrongly (see issue 14,
-items 1 and 2): a platform move's direction from the heading before its turn on the spot,
-the base's speed over the time spent turning, the hand's straight distance said as the path
-it travelled, counts of recorded segments said as counts of moves, merged turns summed
-without their sign (more in the set's comments). Their test is a strict xfail: it fails the
-day they are all fixed, so the entry goes then.
+Every claim must agree: none is excused.
 """
 
 from __future__ import annotations
@@ -33,21 +28,6 @@ from review_app.world import load_kitchen
 from tests.narration_truth import Report, Truth, check_segments
 
 LEVELS = [Levels(e, a, s) for e in (1, 2, 3) for a in (1, 2, 3) for s in (1, 2, 3)]
-
-#: Kinds of claim the narrator still gets wrong (issue 14 items 1, 2); everything else must be true.
-KNOWN_FALSE = frozenset(
-    {
-        # E = 2 names the plan's places, not where the base was (the dishwasher for the sink beside it)
-        "move from (the plan's place)",
-        "move to (the plan's place)",
-        # ALFRED samples only, not yet explained (narrator or checker): grasp positions a few cm off
-        # the TCP's, and the nearest object to the hand at a move's end
-        "grasped position (mm)",
-        "released position (mm)",
-        "hand stop landmark",
-        "hand stop near",
-    }
-)
 
 
 @dataclass
@@ -110,15 +90,9 @@ def test_every_sentence_is_understood_and_thousands_of_values_are_checked(checke
     assert report.values >= 5000
 
 
-def test_coordinates_times_turns_landmarks_and_regions_are_true(checked: Checked) -> None:
-    wrong = [d for d in checked.report.disagreements if _kind(d) not in KNOWN_FALSE]
-    assert not wrong, f"{len(wrong)} false values:\n" + "\n".join(wrong[:20])
-
-
-@pytest.mark.xfail(strict=True, reason="issue 14 items 1-2: directions, speeds, path lengths, counts")
-def test_directions_speeds_paths_and_counts_are_true(checked: Checked) -> None:
-    wrong = [d for d in checked.report.disagreements if _kind(d) in KNOWN_FALSE]
-    assert not wrong, f"{len(wrong)} false values:\n" + "\n".join(wrong[:20])
+def test_every_value_direction_count_and_landmark_is_true(checked: Checked) -> None:
+    wrong = checked.report.disagreements
+    assert not wrong, f"{len(wrong)} false values, by kind {dict(checked.by_kind)}:\n" + "\n".join(wrong[:20])
 
 
 # ------------------------------------------------------- the cases issue 14 names, as told now

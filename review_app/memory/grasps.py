@@ -109,10 +109,10 @@ def grasp_records(
                 state = "free"
                 continue
         tk = float(t[k])
+        point = kin.tcp_world(np.array([k]), hand)[0]
         if kind == "release" and state == "holding":
             name = held
         else:
-            point = kin.tcp_world(np.array([k]), hand)[0]
             name = objects.nearest(point, tk, hand=hand, max_distance_m=params.object_max_distance_m)
             name = name or UNKNOWN_OBJECT
             if kind == "release" and name == UNKNOWN_OBJECT:
@@ -120,6 +120,13 @@ def grasp_records(
                 continue
         state, held = ("holding", name) if kind == "grasp" else ("free", "")
         out.append(
-            GraspRecord(kind=kind, object=name, t_happen=tk, hand=hand, episode_id=episode.meta.episode_id)
+            GraspRecord(
+                kind=kind,
+                object=name,
+                t_happen=tk,
+                hand=hand,
+                episode_id=episode.meta.episode_id,
+                position_world=(float(point[0]), float(point[1]), float(point[2])),
+            )
         )
     return out

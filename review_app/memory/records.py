@@ -110,6 +110,8 @@ class GraspRecord:
     hand: str = ""
     episode_id: str = ""
     id: int = 0
+    #: The TCP's world position when it happened (metres); None in records stored before schema 4.
+    position_world: Point3D | None = None
 
     @property
     def type(self) -> str:
@@ -132,6 +134,8 @@ def record_to_dict(r: Record) -> dict[str, Any]:
     out: dict[str, Any] = {"type": r.type, "id": r.id, "episode_id": r.episode_id}
     if isinstance(r, GraspRecord):
         out.update(object=r.object, hand=r.hand, t_happen=r.t_happen)
+        if r.position_world is not None:
+            out["position_world"] = list(r.position_world)
         return out
     for key, value in vars(r).items():
         if key in out:
@@ -185,7 +189,11 @@ def record_from_dict(d: dict[str, Any]) -> Record:
                 **common,
             )
         if rtype in ("grasp", "release"):
-            return GraspRecord(rtype, d["object"], float(d["t_happen"]), d.get("hand", ""), **common)
+            at = d.get("position_world")
+            position = None if at is None else (float(at[0]), float(at[1]), float(at[2]))
+            return GraspRecord(
+                rtype, d["object"], float(d["t_happen"]), d.get("hand", ""), position_world=position, **common
+            )
     except (KeyError, TypeError, ValueError) as exc:
         raise QueryError(f"not a record: {d!r} ({exc})") from None
     raise UnknownNameError("record type", str(d.get("type")), RECORD_TYPES)

@@ -85,7 +85,8 @@ CREATE INDEX episodes_robot ON episodes(robot_id);
 """
 
 # v4: the path a platform or TCP move travelled (its straight distance is in the poses); a
-# platform row also keeps its drive's direction, its net turn and its driving time in p6..p8.
+# platform row also keeps its drive's direction, its net turn and its driving time in p6..p8,
+# a grasp or release row the TCP's world position in p0..p2.
 _SCHEMA_V4 = """
 ALTER TABLE records ADD COLUMN path_m REAL
 """
@@ -95,8 +96,9 @@ COLUMNS = (
     "p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, path_m"
 )
 
-#: Record types whose rows leave the pose columns p0..p11 empty (``row_record`` reads only the first 12).
-UNPOSED_TYPES = frozenset({"action", "grasp", "release"})
+#: Record types whose rows leave the pose columns empty (``row_record`` reads only the first 12).
+#: Grasps and releases are not (schema 4 keeps the TCP's position in p0..p2).
+UNPOSED_TYPES = frozenset({"action"})
 
 
 # ------------------------------------------------------------ record <-> row
@@ -122,6 +124,8 @@ def record_row(r: Record) -> tuple[Any, ...]:
         path_m = r.path_m
     elif isinstance(r, GraspRecord):
         obj, hand = r.object, r.hand
+        if r.position_world is not None:
+            p[0:3] = list(r.position_world)
     else:  # pragma: no cover - the Record union is closed
         raise TypeError(f"not a record: {r!r}")
     return (
@@ -209,9 +213,18 @@ def row_record(row: tuple[Any, ...]) -> Record:
                 "id": rid,
             },
         )
+    at = row[12:15] if row[12] is not None else None
     return _fast(
         GraspRecord,
-        {"kind": rtype, "object": obj, "t_happen": t0, "hand": hand or "", "episode_id": eid, "id": rid},
+        {
+            "kind": rtype,
+            "object": obj,
+            "t_happen": t0,
+            "hand": hand or "",
+            "episode_id": eid,
+            "id": rid,
+            "position_world": None if at is None else (at[0], at[1], at[2]),
+        },
     )
 
 

@@ -11,6 +11,7 @@ next, a hand's reach and grasp is a grasp at the facility).
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -261,6 +262,38 @@ def _action_steps(actions: Sequence[ActionRecord]) -> list[_Step]:
         params = {r: v for r, v in zip(roles, a.parameters, strict=False)}
         steps.append(_Step(a.name, params, a.t_start, a.t_stop, [a.id], a.outcome, has_base=a.name == "move"))
     return steps
+
+
+def _ground_moves(steps: Sequence[_Step], records: Sequence[Record], kitchen: Kitchen) -> None:
+    """Name a plan's move by where the base was, not the plan's place (in place).
+
+    A plan's "move to the dishwasher" may end at the sink beside it: where the platform
+    records show the base at the step's start and (if it succeeded) its end, the nearest
+    facility to it there is the place said. A failed move keeps the place it was going to.
+    """
+    plats = sorted((r for r in records if isinstance(r, PlatformRecord)), key=lambda r: (r.t_start, r.id))
+    if not plats:
+        return
+    starts = [r.t_start for r in plats]
+    moves: list[tuple[_Step, int, int]] = []
+    xy: list[tuple[float, float]] = []
+    for s in steps:
+        if s.name != "move" or not ({"from", "to"} & s.params.keys()):
+            continue
+        i = bisect.bisect_left(starts, s.t_start - 1e-6)
+        j = bisect.bisect_right(starts, s.t_stop + 1e-6) - 1
+        if i > j or i >= len(plats):
+            continue
+        moves.append((s, i, j))
+        xy += [plats[i].pose_start[:2], plats[j].pose_stop[:2]]
+    if not moves:
+        return
+    places = nearest_facility(kitchen, np.array(xy, dtype=float), threshold_m=math.inf)
+    for k, (s, _, _) in enumerate(moves):
+        if "from" in s.params:
+            s.params["from"] = places[2 * k].name
+        if "to" in s.params and s.outcome == "success":
+            s.params["to"] = places[2 * k + 1].name
 
 
 def _derived_steps(

@@ -211,8 +211,9 @@ def fuse_tcp(
 ) -> list[TcpFacts]:
     """Fuse endEffector records with the static marks and dynamic objects maps (vectorised).
 
-    Candidates are the static marks plus the kitchen accessories not held at
-    the record's start, as the dynamic objects map had them then.
+    Candidates are the static marks plus the kitchen accessories not held, as
+    the dynamic objects map had them at the record's start (for its start and
+    heading) and at its stop (for its stop).
     """
     cfg = config or FusionConfig()
     n = len(records)
@@ -236,7 +237,10 @@ def fuse_tcp(
     obj_names = objects.names
     names = mark_names + obj_names
     marks = np.array([kitchen.marks[m].position for m in mark_names], dtype=float).reshape(-1, 3)
-    versions, inverse = np.unique(objects.version(t0), return_inverse=True)
+    t1 = np.array([r.t_stop for r in records], dtype=float)
+    # the objects map as it was at each record's start and at its stop (one state per version)
+    both = np.concatenate((objects.version(t0), objects.version(t1)))
+    versions, inverse = np.unique(both, return_inverse=True)
     obj_pos = np.zeros((len(versions), len(obj_names), 3))
     obj_free = np.zeros((len(versions), len(obj_names)), dtype=bool)
     held_by: list[dict[str, str]] = []
@@ -248,13 +252,19 @@ def fuse_tcp(
                 obj_pos[v, j] = o.position
                 obj_free[v, j] = not o.held_by
         held_by.append({o.held_by: o.name for o in inst.values() if o.held_by})
-    cand = np.concatenate([np.broadcast_to(marks, (n, len(mark_names), 3)), obj_pos[inverse]], axis=1)
-    valid = np.concatenate([np.ones((n, len(mark_names)), dtype=bool), obj_free[inverse]], axis=1)
+    inverse, inverse_stop = inverse[:n], inverse[n:]
+    mark_pos = np.broadcast_to(marks, (n, len(mark_names), 3))
+    mark_ok = np.ones((n, len(mark_names)), dtype=bool)
+    cand = np.concatenate([mark_pos, obj_pos[inverse]], axis=1)
+    valid = np.concatenate([mark_ok, obj_free[inverse]], axis=1)
+    cand_stop = np.concatenate([mark_pos, obj_pos[inverse_stop]], axis=1)
+    valid_stop = np.concatenate([mark_ok, obj_free[inverse_stop]], axis=1)
     if not names:  # no map and no objects: one candidate nothing is near
         names, cand, valid = [""], np.zeros((n, 1, 3)), np.zeros((n, 1), dtype=bool)
+        cand_stop, valid_stop = cand, valid
     rows = np.arange(n)
 
-    def nearest(p: np.ndarray) -> list[Landmark]:
+    def nearest(p: np.ndarray, cand: np.ndarray = cand, valid: np.ndarray = valid) -> list[Landmark]:
         d = np.where(valid, np.linalg.norm(cand - p[:, None, :], axis=2), np.inf)
         idx = np.argmin(d, axis=1)
         best = d[rows, idx].tolist()
@@ -265,7 +275,9 @@ def fuse_tcp(
             for i, b in zip(idx.tolist(), best, strict=True)
         ]
 
-    start_place, stop_place = nearest(s_w), nearest(e_w)
+    # a move's stop is told by the objects as they were then: one just released is there again,
+    # one just grasped is in the hand, not a place the hand went to
+    start_place, stop_place = nearest(s_w), nearest(e_w, cand_stop, valid_stop)
     # eq. 1-3 in the x, y plane
     r_tcp = e_w[:, :2] - s_w[:, :2]
     r_obj = cand[:, :, :2] - s_w[:, None, :2]
@@ -311,8 +323,9 @@ def fuse_grasps(
 ) -> list[GraspFacts]:
     """Fuse grasp/release records: where it happened, at which facility, the object's characteristic.
 
-    The position is the hand's (the stop of the latest endEffector record of
-    that hand, unless the base moved since), else the object's logged state.
+    The position is the TCP's when it happened (recorded since memory schema 4),
+    else the hand's (the stop of the latest endEffector record of that hand,
+    unless the base moved since), else the object's logged state.
     The place is the facility whose box holds that position, else the one the
     base stood at (the paper infers a hand's range from the platform), else
     the object's facility.
@@ -334,7 +347,9 @@ def fuse_grasps(
         times, pos = by_hand.get(r.hand, ([], []))
         i = bisect.bisect_right(times, t + 1e-6) - 1
         j = bisect.bisect_right(base_stops, t + 1e-6) - 1
-        if i >= 0 and t - times[i] < 10.0 and not (j >= 0 and base[j].t_stop > times[i] + 1e-6):
+        if r.position_world is not None:  # where the TCP was when it happened (schema 4)
+            position = r.position_world
+        elif i >= 0 and t - times[i] < 10.0 and not (j >= 0 and base[j].t_stop > times[i] + 1e-6):
             position = pos[i]
         elif state is not None:
             position = state.position

@@ -30,7 +30,7 @@ from review_app.world import Kitchen, ObjectMap, load_kitchen
 
 from . import language as _languages
 from .aggregate import _aggregate
-from .content import _action_items, _action_steps, _derived_steps, _Item, _primitive_items
+from .content import _action_items, _action_steps, _derived_steps, _ground_moves, _Item, _primitive_items
 from .fusion import FusionConfig
 from .language import _SLOTS_BY_FOLDER, _Language, _language, _tree_stamp, kitchen_names
 from .levels import PRIMITIVE_TYPES, Levels, NarrationQuery, Segment
@@ -144,6 +144,8 @@ def narrate_records(
         return _render(_aggregate(items) if levels.specificity <= 2 else items, language, kitchen)
     # E = 3 over a plan without sensor records tells the plan: the finest level there is
     steps = _action_steps(actions) if actions else _derived_steps(records, kitchen, objmap, cfg)
+    if actions:
+        _ground_moves(steps, primitives, kitchen)
     if levels.semantic >= 2:
         return _render(_action_items(steps, levels, objmap, language, kitchen), language, kitchen)
     items = _task_items(steps, levels, objmap, language, _rules(rules_path))
