@@ -201,3 +201,14 @@ def test_an_unknown_name_is_refused_saying_what_was_not_understood(world) -> Non
     assert "the milk" in text and "fridge" in text
     text = _ask(world, "Did you pick up the toaster on Monday?")
     assert "'toaster'" in text and not text.startswith(("Yes", "No")), text
+
+
+def test_a_yes_no_about_an_action_on_anything_and_a_total_working_time(world) -> None:
+    _, truth = world
+    wednesday = truth.days()[2]
+    assert _ask(world, "Did you put anything down on Wednesday?").startswith("Yes")
+    work = truth.in_window(truth.window(wednesday))
+    span = work[-1].t_stop - work[0].t_start
+    text = _ask(world, "What's the total time you spent working on Wednesday?")
+    h, m = divmod(round(span) // 60, 60)
+    assert f"{h} h {m} min" in text, text

@@ -266,7 +266,9 @@ def _kind(s: str, has_point: bool) -> tuple[str, str]:
     if w := hit(r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)"):
         if re.search(r"^(which|what|where)\b|\b(which|what) \w+ did you\b", s):
             return "rank", w
-    if w := hit(r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b"):
+    if w := hit(
+        r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b|\btotal time\b|\btime (did )?you spen[dt]\b"
+    ):
         return "duration", w
     if _event_clause(s) is not None and not re.search(r"\b(just|right|immediately|directly|next)\b", s):
         return "", ""  # "what did you do after you grasped the cereal": the steps after it, the facts' what

@@ -265,7 +265,7 @@ def _duration_of(q: MemoryQuery, ctx: _Ctx) -> FactAnswer | None:
             f"{q.action.replace('-', ' ')} step{'s' if len(hits) != 1 else ''}{_span(q)}.",
             hits,
         )
-    if re.search(r"\bfirst\b.*\blast\b|\bbusy\b|\bwork(ed)?\b|\bday\b", q.text.lower()):
+    if re.search(r"\bfirst\b.*\blast\b|\bbusy\b|\bwork(ed|ing)?\b|\bday\b", q.text.lower()):
         if not steps:
             return _nothing(q, ctx)
         t0, t1 = float(steps[0].t_start), max(float(r.t_stop) for r in steps)
@@ -579,6 +579,11 @@ def _yesno(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
         if hits:
             return _fact(f"Yes: {_say(hits[0])} at {_clock(float(hits[0].t_start), ctx)}.", hits)
         return _fact(f"No: {searched} and found nothing at the {_said(q.places[0])}.", steps)
+    if q.action:
+        hits = [r for r in steps if r.name == q.action and r.outcome == "success"]
+        if hits:
+            return _fact(f"Yes: {_say(hits[0])} at {_clock(float(hits[0].t_start), ctx)}.", hits)
+        return _fact(f"No: {searched} and did not {q.action.replace('-', ' ')} anything.", steps)
     return _fact(
         'I don\'t understand what you want me to check; ask e.g. "Did you open the fridge yesterday?"'
     )
