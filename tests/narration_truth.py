@@ -270,7 +270,7 @@ _BASE_TURN = re.compile(
     rf"|on the spot by less than a degree), which took {_NUM} seconds?\."
 )
 _BASE_MOVE = re.compile(
-    rf"I moved a total of {_NUM} metres? with a speed of {_NUM} m/s"
+    rf"I moved a total of {_NUM} (?:metres?|(?P<mm>mm)) with a speed of {_NUM} (?:m/s|(?P<mm_s>mm/s))"
     rf"(?: and rotated {_NUM} degrees? to the (?P<sense>left|right) with a speed of {_NUM} degrees?/s| without turning)"
     rf", which took {_NUM} seconds?\."
 )
@@ -441,16 +441,19 @@ class Checker:
         if m:
             path = tr.base_path_m(t0, t1)
             moving = tr.base_moving_s(t0, t1)
-            self.num("distance travelled", m.group(1), path)
-            self.num("driving speed", m.group(2), path / moving if moving > 0 else 0.0)
+            # a distance or speed said in millimetres is checked in millimetres (at the digits it shows)
+            to_shown, to_speed = (1000.0 if m.group("mm") else 1.0), (1000.0 if m.group("mm_s") else 1.0)
+            speed = path / moving if moving > 0 else 0.0
+            self.num("distance travelled", m.group(1), path * to_shown)
+            self.num("driving speed", m.group(3), speed * to_speed)
             turn = tr.net_turn_rad(t0, t1)
-            if m.group(3) is not None:
-                self.num("net turn of a move", m.group(3), abs(math.degrees(turn)))
+            if m.group(5) is not None:
+                self.num("net turn of a move", m.group(5), abs(math.degrees(turn)))
                 self.same("turn sense of a move", m.group("sense"), "left" if turn > 0 else "right")
-                self.num("turn speed of a move", m.group(5), abs(math.degrees(turn)) / (t1 - t0))
+                self.num("turn speed of a move", m.group(7), abs(math.degrees(turn)) / (t1 - t0))
             else:
                 self.num("net turn of a move", "0", abs(math.degrees(turn)))
-            self.num("duration", m.group(6), t1 - t0)
+            self.num("duration", m.group(8), t1 - t0)
             return self._facing(rest[m.end() :].strip(), t0, t1)
         return False
 

@@ -16,7 +16,7 @@ from narration_examples import EXAMPLE1_TEXT, EXAMPLE2_TEXT, T0, example1, examp
 from synthetic_story import synthetic_story
 
 from review_app.episode.model import EpisodeMeta, ObjectState
-from review_app.errors import QueryError, TemplateError, UnknownNameError
+from review_app.errors import DataFileError, QueryError, TemplateError, UnknownNameError
 from review_app.memory import Memory, ingest_episode, ingest_records, object_links
 from review_app.memory.records import ActionRecord, EndEffectorRecord, GraspRecord, PlatformRecord, Record
 from review_app.narrate import (
@@ -160,11 +160,18 @@ def test_numbers_in_sentences_agree_with_the_records() -> None:
             dur = r.t_stop - r.t_start
             moving = dur if r.moving_s is None else r.moving_s
             shortest = (r.pose_stop[2] - r.pose_start[2] + math.pi) % (2 * math.pi) - math.pi
-            m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
+            m = re.search(rf"a total of {NUMBER} (metres?|mm) with a speed of {NUMBER} (m/s|mm/s)", seg.text)
             if m is None:  # a turn on the spot
                 assert "on the spot" in seg.text and dist < 0.005, seg.text
             else:
-                assert close(m.group(1), dist) and close(m.group(2), dist / moving), seg.text
+                # under 0.1 m (m/s) said in millimetres (mm/s)
+                assert (m.group(2) == "mm") == (dist < 0.1) and (m.group(4) == "mm/s") == (
+                    dist / moving < 0.1
+                )
+                in_mm = [1000 if "mm" in m.group(k) else 1 for k in (2, 4)]
+                assert close(m.group(1), dist * in_mm[0]) and close(m.group(3), dist / moving * in_mm[1]), (
+                    seg.text
+                )
             turn = abs(math.degrees(shortest if r.turn_rad is None else r.turn_rad))
             rm = re.search(
                 rf"(?:rotated|turned) {NUMBER} degrees? to the (left|right) (?:on the spot )?with a speed of {NUMBER} degrees?/s",
@@ -601,12 +608,13 @@ def test_simulated_numbers_agree_with_the_raw_trajectory(simulated) -> None:  # 
         turn = abs(math.degrees(math.remainder(poses[i1, 2] - poses[i0, 2], math.tau)))
         dt = np.diff(t[i0 : i1 + 1])
         driving = float(np.sum(dt[step > 0.01 * dt]))  # time spent driving, not turning on the spot
-        m = re.search(rf"a total of {NUMBER} metres? with a speed of {NUMBER} m/s", seg.text)
+        m = re.search(rf"a total of {NUMBER} (metres?|mm) with a speed of {NUMBER} (m/s|mm/s)", seg.text)
         if m is None:  # a turn on the spot
             assert "on the spot" in seg.text and dist < 0.01, seg.text
         else:
-            assert num(m.group(1)) == pytest.approx(dist, abs=0.01), seg.text
-            assert num(m.group(2)) == pytest.approx(dist / driving, abs=0.01), seg.text
+            shown = [num(m.group(k)) / (1000 if "mm" in m.group(k + 1) else 1) for k in (1, 3)]
+            assert shown[0] == pytest.approx(dist, abs=0.01), seg.text
+            assert shown[1] == pytest.approx(dist / driving, abs=0.01), seg.text
         rm = re.search(rf"(?:rotated|turned) {NUMBER} degrees?", seg.text)
         assert (num(rm.group(1)) if rm else 0.0) == pytest.approx(turn, abs=0.6), seg.text
         checked += 1
@@ -648,3 +656,30 @@ def test_sentences_are_separated_at_every_level_and_language():
             records, kitchen, Levels(e, a, s), lang=lang, object_states=episode.objects
         ):
             assert not re.search(r"[.;!?][A-ZÄÖÜ]", seg.text), (lang, e, a, s, seg.text)
+
+
+def test_a_short_move_is_said_in_millimetres() -> None:
+    # 0.0455 m was "0.05 metres": under 0.1 m (or 0.1 m/s) the language's [smaller_units] says mm
+    short = PlatformRecord(
+        (3.4, 7.0, 0.0), (3.4455, 7.0, 0.0), T0, T0 + 1.0, id=1, path_m=0.0455, moving_s=0.7, turn_rad=0.0
+    )
+    (en,) = narrate_records([short], kitchen(), Levels(3, 1, 2))
+    assert en.text.endswith(
+        "I moved a total of 45.5 mm with a speed of 65 mm/s without turning, which took 1 second."
+    ), en.text
+    (de,) = narrate_records([short], kitchen(), Levels(3, 1, 2), lang="de")
+    assert "45,5 mm" in de.text and "65 mm/s" in de.text, de.text
+    longer = PlatformRecord((3.4, 7.0, 0.0), (3.6, 7.0, 0.0), T0, T0 + 1.0, id=2, path_m=0.2, moving_s=1.0)
+    (seg,) = narrate_records([longer], kitchen(), Levels(3, 1, 2))
+    assert "a total of 0.2 metres with a speed of 0.2 m/s" in seg.text, seg.text
+
+
+def test_a_bad_smaller_units_table_is_refused_with_its_place(tmp_path: Path) -> None:
+    shutil.copytree(data_dir("templates"), tmp_path / "templates")
+    lang = tmp_path / "templates" / "en" / "lang.toml"
+    lang.write_text(lang.read_text().replace('metre = { unit = "mm"', 'metre = { unit = "furlong"'))
+    short = PlatformRecord((3.4, 7.0, 0.0), (3.4455, 7.0, 0.0), T0, T0 + 1.0, id=1)
+    with pytest.raises(
+        DataFileError, match=r"\[smaller_units\] metre: 'metre' and 'furlong' must both be in \[units\]"
+    ):
+        narrate_records([short], kitchen(), Levels(3, 1, 2), templates_dir=tmp_path / "templates")

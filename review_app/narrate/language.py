@@ -163,6 +163,29 @@ def format_number(value: float, *, decimal_point: str = ".", thousands_separator
     return text.replace(",", "\0").replace(".", decimal_point).replace("\0", thousands_separator)
 
 
+def _smaller_units(
+    table: Any, units: dict[str, list[str]], lang_path: Path
+) -> dict[str, tuple[str, float, float]]:
+    """``[smaller_units]``: unit -> (smaller unit, factor, said in it below this value)."""
+    out: dict[str, tuple[str, float, float]] = {}
+    for unit, entry in dict(table).items():
+        where = f"{lang_path}: [smaller_units] {unit}"
+        if not isinstance(entry, dict) or set(entry) != {"unit", "factor", "below"}:
+            raise DataFileError(
+                f"{where}: expected {{ unit = ..., factor = ..., below = ... }}, got {entry!r}"
+            )
+        if unit not in units or entry["unit"] not in units:
+            raise DataFileError(
+                f"{where}: {unit!r} and {entry['unit']!r} must both be in [units]; known: {', '.join(sorted(units))}"
+            )
+        try:
+            factor, below = float(entry["factor"]), float(entry["below"])
+        except (TypeError, ValueError):
+            raise DataFileError(f"{where}: factor and below must be numbers, got {entry!r}") from None
+        out[unit] = (str(entry["unit"]), factor, below)
+    return out
+
+
 class _Language:
     """One language's templates and words (``templates/<lang>/``)."""
 
@@ -182,6 +205,7 @@ class _Language:
         self.thousands_separator = str(doc.get("thousands_separator", ","))
         self.and_word = str(doc.get("and", "and"))
         self.units: dict[str, list[str]] = {k: list(v) for k, v in doc.get("units", {}).items()}
+        self.smaller_units = _smaller_units(doc.get("smaller_units", {}), self.units, lang_path)
         self.times: dict[str, str] = {str(k): str(v) for k, v in doc.get("times", {}).items()}
         self.numbers = load_number_words(lang, root)
         self.words: dict[str, str] = {str(k): str(v) for k, v in doc.get("words", {}).items()}
@@ -228,6 +252,9 @@ class _Language:
             raise TemplateError(
                 f"{self.lang_path}: no unit {unit!r} in [units]; known: {', '.join(sorted(self.units))}"
             )
+        smaller = self.smaller_units.get(unit)
+        if smaller is not None and 0 < abs(float(value)) < smaller[2]:
+            unit, value = smaller[0], float(value) * smaller[1]  # 0.0455 metres: "45.5 mm"
         text = self.num(value)
         one, other = (self.units[unit] + self.units[unit])[:2]
         return f"{text} {one if text == '1' else other}"
