@@ -122,8 +122,10 @@ def test_hostile_names_show_as_text_and_nothing_in_them_runs(browser, hostile_ap
     assert any(IFRAME in line for line in _narration_lines(page))
     row = page.locator("div.mantine-Flex-root", has=page.get_by_text("object", exact=True)).first
     row.locator("input:not([type=hidden]):not([type=checkbox])").first.click()
+    # only the object the robot held is offered (the renamed cereal); the others were not involved
     for name in RENAMED.values():
-        assert page.get_by_role("option", name=name, exact=True).count() == 1, name
+        expected = 1 if name == IFRAME else 0
+        assert page.get_by_role("option", name=name, exact=True).count() == expected, name
     page.keyboard.press("Escape")
 
     # the ask box answers with the names in it

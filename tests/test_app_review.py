@@ -288,3 +288,38 @@ def test_segment_controls_choose_the_first_step_forward_from_a_gap_and_let_go(br
     session.seek(session.segments[0].t_stop + 0.5 if len(session.segments) > 1 else session.replay.t_stop)
     _wait_for(lambda: session.chosen is None, "the chosen segment let go")
     page.close()
+
+
+def test_controls_tell_the_truth_about_levels_objects_and_the_time_box(browser, demo):
+    page, session = _open(browser, demo)
+    r = session.replay
+
+    def box(label: str) -> str:
+        return _row(page, label).locator("input:not([type=hidden]):not([type=checkbox])").first.input_value()
+
+    # a level typed past 3 is used, and shown, as 3: the narration stays
+    _set_number(page, "semantic E", 5)
+    _wait_for(lambda: box("semantic E") == "3", "the E box back at 3")
+    _wait_for(lambda: session.narrated_query[3][0] == 3 and session.segments, "a narration at E=3")
+    assert "semantic level" not in page.evaluate("document.body.innerText")
+    # below E = 3, A and S are disabled and the page says why
+    _set_number(page, "semantic E", 2)
+    _wait_for(lambda: session.panels.a_slider.disabled, "A disabled at E=2")
+    assert session.panels.s_slider.disabled
+    page.get_by_text("shape the narration at E = 3 only", exact=False).wait_for()
+    _set_number(page, "semantic E", 3)
+    _wait_for(lambda: not session.panels.a_slider.disabled, "A enabled at E=3")
+    _wait_for(
+        lambda: page.get_by_text("shape the narration at E = 3 only", exact=False).is_hidden(),
+        "the note hidden",
+    )
+    # the object filter offers the one object the robot held, not all seven in the kitchen
+    _row(page, "object").locator("input:not([type=hidden]):not([type=checkbox])").first.click()
+    options = page.get_by_role("option").all_inner_texts()
+    page.keyboard.press("Escape")
+    assert sorted(options) == sorted(["(all objects)", "vitaliscereal"]), options
+    # a time typed past the end shows where the playhead went, in the box and the clock
+    _set_number(page, "time (s)", 100)
+    _wait_for(lambda: abs(session.t - r.t_stop) < 1e-6, "the playhead at the end")
+    _wait_for(lambda: abs(float(box("time (s)")) - round(r.t_stop - r.t_start, 2)) < 0.011, "the box clamped")
+    page.close()

@@ -32,6 +32,7 @@ EPISODE_STATE_FORMATS = ("txt", "md", "json", "srt", "vtt")
 ASK_STYLES = ("as the facts say", "rephrased by the local LLM")
 ALL_OBJECTS = "(all objects)"
 NO_SEGMENTS = "(no segments)"
+LEVELS_NOTE = "_Abstraction A and specificity S shape the narration at E = 3 only._"
 #: Widths (px) of the docked controls (left) and narration (right) columns.
 CONTROLS_WIDTH = 340
 NARRATION_WIDTH = 440
@@ -66,6 +67,8 @@ class Panels:
     e_slider: viser.GuiSliderHandle[int]
     a_slider: viser.GuiSliderHandle[int]
     s_slider: viser.GuiSliderHandle[int]
+    #: Said while E < 3, when abstraction and specificity do not apply.
+    levels_note: viser.GuiMarkdownHandle
     # Narration
     narration_status: viser.GuiMarkdownHandle
     find_text: viser.GuiTextHandle
@@ -106,11 +109,15 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
             initial_value=(0.0, round(duration, 2)),
         )
         object_dropdown = gui.add_dropdown(
-            "object", (ALL_OBJECTS, *r.object_names), initial_value=ALL_OBJECTS
+            "object",
+            (ALL_OBJECTS, *involved_objects(r)),
+            initial_value=ALL_OBJECTS,
+            hint="the objects the robot held in this episode",
         )
         e_slider = gui.add_slider("semantic E", min=1, max=3, step=1, initial_value=3)
         a_slider = gui.add_slider("abstraction A", min=1, max=3, step=1, initial_value=2)
         s_slider = gui.add_slider("specificity S", min=1, max=3, step=1, initial_value=2)
+        levels_note = gui.add_markdown(LEVELS_NOTE, visible=False)
     with gui.add_folder("Export"):
         format_dropdown = gui.add_dropdown("format", EPISODE_STATE_FORMATS, initial_value="txt")
         export_button = gui.add_button("Download transcript", icon=viser.Icon.DOWNLOAD)
@@ -167,6 +174,7 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         e_slider=e_slider,
         a_slider=a_slider,
         s_slider=s_slider,
+        levels_note=levels_note,
         narration_status=narration_status,
         find_text=find_text,
         segment_dropdown=segment_dropdown,
@@ -180,6 +188,12 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         export_button=export_button,
         ask=ask,
     )
+
+
+def involved_objects(replay: Replay) -> list[str]:
+    """The objects the robot held at some time in the episode (every object when it held none)."""
+    held = sorted({state.name for state in replay.overview.objects if state.held_by})
+    return held or list(replay.object_names)
 
 
 def events_markdown(replay: Replay) -> str:

@@ -29,9 +29,15 @@ from review_app.viewer.panels import (
 from review_app.viewer.playback import REFRESH_S, PendingSeeks
 from review_app.viewer.replay import Replay
 from review_app.viewer.scene import TabScene
+from review_app.viewer.wording import in_clock_times
 from review_app.world import Kitchen
 
 __all__ = ["Session", "SessionHost"]
+
+
+def _level(value: float) -> int:
+    """A narration level as the narrator takes it: a whole number from 1 to 3."""
+    return int(min(max(round(float(value)), 1), 3))
 
 
 class SessionHost(Protocol):
@@ -200,7 +206,7 @@ class Session:
         with self.client.atomic():
             self.scene.show(self.t)
             self.frames_drawn += 1
-            if not from_slider:
+            if not from_slider or abs(self.t - t) > 1e-9:  # a typed time past the ends shows clamped
                 self._slider_sent = round(self.t - r.t_start, 2)
                 self.panels.time_slider.value = self._slider_sent  # type: ignore[misc]  # viser's handles do set values at run time
             self.panels.clock.content = clock_text(r, self.t, self.app.timezone)
@@ -256,10 +262,18 @@ class Session:
         lo, hi = p.range_slider.value
         obj = p.object_dropdown.value
         objects = () if obj == ALL_OBJECTS else (obj,)
-        levels = (int(p.e_slider.value), int(p.a_slider.value), int(p.s_slider.value))
+        levels = (_level(p.e_slider.value), _level(p.a_slider.value), _level(p.s_slider.value))
         return r.t_start + float(lo), r.t_start + float(hi), objects, levels
 
     def _query_changed(self) -> None:
+        p = self.panels
+        for slider in (p.e_slider, p.a_slider, p.s_slider):
+            if slider.value != _level(slider.value):  # typed out of 1-3: the box shows what is used
+                slider.value = _level(slider.value)  # type: ignore[misc]  # viser's handles do set values at run time
+                return  # that update narrates
+        semantic_only = _level(p.e_slider.value) < 3
+        p.a_slider.disabled = p.s_slider.disabled = semantic_only
+        p.levels_note.visible = semantic_only
         if not self._setting_levels:
             self.renarrate()
 
@@ -273,7 +287,9 @@ class Session:
             narrated = self.app.narrated(query)  # shared with every tab showing this query
             status = narrated.status
         except ReviewAppError as exc:
-            narrated, status = NOTHING_NARRATED, f"**{md(exc)}**"
+            r = self.replay
+            said = in_clock_times(str(exc), t_start=r.t_start, t_stop=r.t_stop, timezone=self.app.timezone)
+            narrated, status = NOTHING_NARRATED, f"**{md(said)}**"
         with self._lock, self.client.atomic():
             if self.closed:
                 return
