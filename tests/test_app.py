@@ -142,7 +142,7 @@ def _narration_lines(page) -> list[str]:
 
 def _cli_texts(memory_path: Path, session) -> list[str]:
     t_from, t_to, objects, (e, a, s) = session.query()
-    args = ["narrate", "--memory", str(memory_path), "--episode", session.app.replay.episode.meta.episode_id]
+    args = ["narrate", "--memory", str(memory_path), "--episode", session.app.replay.overview.episode_id]
     args += ["--from", repr(t_from), "--to", repr(t_to), "--semantic", str(e), "--abstraction", str(a)]
     args += ["--specificity", str(s), "--format", "json"]
     for name in objects:
@@ -241,7 +241,7 @@ def test_export_downloads_the_same_bytes_as_the_cli(browser, app, memory_path):
             "--memory",
             str(memory_path),
             "--episode",
-            session.replay.episode.meta.episode_id,
+            session.replay.overview.episode_id,
             "--from",
             repr(t_from),
             "--to",

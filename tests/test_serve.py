@@ -9,6 +9,7 @@ import sys
 
 import pytest
 
+from review_app.episode import overview_path
 from review_app.episode.mcap import read_episode, write_episode
 from review_app.errors import ReviewAppError, UnknownNameError
 from review_app.paths import demo_episode_path
@@ -30,7 +31,10 @@ def test_bundled_demo_is_what_the_simulator_makes_today():
 
 def test_load_review_of_the_demo_ingests_it_into_a_scratch_memory():
     inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    assert inputs.episode_id == inputs.episode.meta.episode_id
+    # Ingest stored the overview beside the scratch memory, so the replay streams the file.
+    assert inputs.episode is None and inputs.replay is not None
+    assert inputs.episode_id == inputs.replay.overview.episode_id
+    assert overview_path(inputs.memory.path, inputs.episode_id).is_file()
     assert [e.episode_id for e in inputs.memory.episodes()] == [inputs.episode_id]
     assert "pick_and_place" in inputs.title
 
@@ -166,3 +170,60 @@ def test_the_error_page_on_port_0_prints_its_real_url(tmp_path):
     finally:
         proc.terminate()
         proc.communicate(timeout=30)
+
+
+def _ingested_demo(tmp_path):
+    from review_app.memory import Memory, ingest_episode
+
+    episode_file = tmp_path / "demo.mcap"
+    shutil.copy(demo_episode_path(), episode_file)
+    memory_file = tmp_path / "m.sqlite"
+    episode = read_episode(episode_file)
+    with Memory.open(memory_file) as memory:
+        ingest_episode(memory, episode, source_path=str(episode_file))
+    return episode, memory_file
+
+
+def test_serving_a_memorys_episode_streams_it_through_the_stored_overview(tmp_path, monkeypatch):
+    from review_app.viewer import launch
+
+    episode, memory_file = _ingested_demo(tmp_path)
+    eid = episode.meta.episode_id
+    monkeypatch.setattr(launch, "read_episode", _never_read_whole)
+    inputs = load_review(episode_file=None, memory_path=memory_file, episode_id=eid)
+    assert inputs.episode is None and inputs.replay is not None
+    assert inputs.title == f"pick_and_place · {eid}"
+    poses = inputs.replay.link_poses(episode.t_start + 3.0)
+    i = int((episode.t <= episode.t_start + 3.0).sum()) - 1
+    assert tuple(poses.base_position[:2]) == tuple(episode.base_poses[i, :2])
+
+
+def _never_read_whole(path):
+    raise AssertionError(f"{path} was read whole")
+
+
+def test_a_memory_ingested_without_an_overview_gets_one_the_first_time_it_is_served(tmp_path, capsys):
+    episode, memory_file = _ingested_demo(tmp_path)
+    eid = episode.meta.episode_id
+    stored = overview_path(memory_file, eid)
+    stored.unlink()
+    inputs = load_review(episode_file=None, memory_path=memory_file, episode_id=eid)
+    assert stored.is_file() and inputs.episode is None  # built once, then streamed
+
+
+def test_an_overview_of_another_recording_is_said_and_the_file_read_whole(tmp_path, capsys):
+    from review_app.episode import episode_overview, read_overview, write_overview
+
+    episode, memory_file = _ingested_demo(tmp_path)
+    eid = episode.meta.episode_id
+    other = simulate("pick_and_place", seed=3)
+    write_overview(episode_overview(other), overview_path(memory_file, eid))
+    inputs = load_review(episode_file=None, memory_path=memory_file, episode_id=eid)
+    err = capsys.readouterr().err
+    assert f"the stored overview {overview_path(memory_file, eid)} is of another recording than " in err
+    assert "then ingest it again with --replace); reading the whole episode file instead" in err
+    assert inputs.replay is not None and inputs.replay.t_stop == episode.t_stop
+    # The overview is built again from the file, so the next serve streams with no warning.
+    assert read_overview(overview_path(memory_file, eid)).t_stop == episode.t_stop
+    load_review(episode_file=None, memory_path=memory_file, episode_id=eid)
+    assert "warning" not in capsys.readouterr().err

@@ -10,8 +10,18 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from review_app.episode import Episode, read_episode
-from review_app.errors import ReviewAppError, UnknownNameError
+from review_app.episode import (
+    Episode,
+    EpisodeOverview,
+    EpisodeStream,
+    episode_overview,
+    open_episode_stream,
+    overview_path,
+    read_episode,
+    read_overview,
+    write_overview,
+)
+from review_app.errors import EpisodeFileError, ReviewAppError, UnknownNameError
 from review_app.memory import Memory, ingest_episode, is_memory_url
 from review_app.robot import Robot, load_robot
 from review_app.viewer.app import ReviewApp, start_app
@@ -26,13 +36,17 @@ __all__ = ["ReviewInputs", "load_review", "serve"]
 class ReviewInputs:
     """What the app needs, loaded and checked before any server starts."""
 
-    episode: Episode
+    #: The episode read whole; None when it is replayed through its chunk index
+    #: (:attr:`replay` is then :meth:`Replay.streamed`, from the stored overview).
+    episode: Episode | None
     robot: Robot
     kitchen: Kitchen
     memory: Memory
     episode_id: str
     title: str
     timezone: str
+    #: What the app replays: through the stream when an overview is stored, else the episode read whole.
+    replay: Replay | None = None
 
 
 def load_review(
@@ -49,6 +63,11 @@ def load_review(
     Give an episode file, or a memory and the id of an episode in it (whose file the
     memory names). An episode file alone is ingested into a scratch memory, removed at exit.
     The episode's warnings (e.g. a recording cut off) are printed to stderr.
+
+    The replay reads the episode through its chunk index (only the chunks around the
+    playhead) with the overview ingest stored (:func:`~review_app.episode.overview_path`),
+    so a day-long episode opens without reading the file. An episode of a memory without
+    one is read whole once and its overview stored for the next time.
     """
     if episode_file is None and (memory_path is None or episode_id is None):
         raise ReviewAppError("give an episode file, or --memory MEM.sqlite with --episode ID")
@@ -70,19 +89,81 @@ def load_review(
                 "the app needs the file to replay the robot"
             )
         episode_file = Path(source)
-    episode = read_episode(episode_file)
-    for warning in episode.warnings:
+    stored = None if memory is None else overview_path(memory_path or memory.path, str(episode_id))
+    stream, overview = _streamed(episode_file, stored)
+    episode: Episode | None = None
+    if stream is not None:
+        meta, read_warnings = stream.meta, stream.warnings
+    else:
+        episode = read_episode(episode_file)
+        meta, read_warnings = episode.meta, episode.warnings
+    for warning in read_warnings:
         print(f"warning: {warning}", file=sys.stderr)
-    robot = load_robot(robot_path or _robot_of(episode.meta.robot, episode_file))
-    kitchen = load_kitchen(_map_of(episode.meta.map, episode_file), maps_dir=maps_dir, scenes_dir=scenes_dir)
+    robot = load_robot(robot_path or _robot_of(meta.robot, episode_file))
+    kitchen = load_kitchen(_map_of(meta.map, episode_file), maps_dir=maps_dir, scenes_dir=scenes_dir)
     if memory is None:
+        assert episode is not None
         scratch_dir = tempfile.mkdtemp(prefix="review-app-")
         atexit.register(shutil.rmtree, scratch_dir, ignore_errors=True)  # a scratch memory, not the user's
         memory = Memory.open(Path(scratch_dir) / "memory.sqlite")
+        # Ingest stores the overview beside the scratch memory: the replay then streams too.
         ingest_episode(memory, episode, robot=robot, kitchen=kitchen, source_path=str(episode_file))
-    meta = episode.meta
+        stream, overview = _streamed(episode_file, overview_path(memory.path, meta.episode_id))
+    elif stream is None and stored is not None:
+        assert episode is not None
+        if _store_overview(episode, stored):
+            stream, overview = _streamed(episode_file, stored)
+    if stream is not None and overview is not None:
+        episode = None  # the arrays read for ingest go; the stream reads what is shown
+        replay = Replay.streamed(stream, overview, robot)
+    else:
+        assert episode is not None
+        replay = Replay(episode, robot)
     title = f"{meta.scene or meta.task or episode_file.name} · {meta.episode_id}"
-    return ReviewInputs(episode, robot, kitchen, memory, meta.episode_id, title, meta.timezone)
+    return ReviewInputs(episode, robot, kitchen, memory, meta.episode_id, title, meta.timezone, replay)
+
+
+def _streamed(
+    episode_file: Path, stored: Path | None
+) -> tuple[EpisodeStream, EpisodeOverview] | tuple[None, None]:
+    """The episode's stream and its stored overview, or (None, None) when there is no usable overview.
+
+    An overview of another recording (the file written again since ingest) or of an older
+    format is said on stderr and not used (the caller builds a new one from the file read
+    whole); a file the stream cannot index is read whole.
+    """
+    if stored is None or not stored.is_file():
+        return None, None
+    try:
+        overview = read_overview(stored)
+        stream = open_episode_stream(episode_file)
+    except EpisodeFileError as exc:
+        print(f"warning: {exc}; reading the whole episode file instead", file=sys.stderr)
+        return None, None
+    same = overview.joint_names == stream.joint_names and (overview.t_start, overview.t_stop) == (
+        stream.t_start,
+        stream.t_stop,
+    )
+    if not same:
+        stream.close()
+        print(
+            f"warning: the stored overview {stored} is of another recording than {episode_file} "
+            "(was the file written again? then ingest it again with --replace); "
+            "reading the whole episode file instead",
+            file=sys.stderr,
+        )
+        return None, None
+    return stream, overview
+
+
+def _store_overview(episode: Episode, stored: Path) -> bool:
+    """Store the overview of an episode ingested before overviews were (it streams next time)."""
+    try:
+        write_overview(episode_overview(episode), stored)
+    except EpisodeFileError as exc:
+        print(f"warning: {exc}", file=sys.stderr)
+        return False
+    return True
 
 
 def _robot_of(name: str, episode_file: Path) -> Path | None:
@@ -101,8 +182,13 @@ def _map_of(name: str, episode_file: Path) -> str:
 
 def serve(inputs: ReviewInputs, *, host: str, port: int) -> ReviewApp:
     """Start the app for ``inputs`` on ``host:port`` (0: a free port); returns the running app."""
+    replay = inputs.replay
+    if replay is None:
+        if inputs.episode is None:
+            raise ValueError("ReviewInputs holds neither an episode nor a replay")
+        replay = Replay(inputs.episode, inputs.robot)
     return start_app(
-        Replay(inputs.episode, inputs.robot),
+        replay,
         inputs.kitchen,
         narration=narration_source(inputs.memory, inputs.episode_id),
         title=inputs.title,

@@ -120,6 +120,11 @@ class Replay:
             array.setflags(write=False)
         self._objects = self._index_objects()
 
+    @property
+    def stream(self) -> EpisodeStream | None:
+        """What a streamed replay reads the samples through (None for an episode in memory)."""
+        return self._stream
+
     # ------------------------------------------------------------------ time
     @property
     def t_start(self) -> float:
