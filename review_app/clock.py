@@ -16,6 +16,11 @@ timezone (``Europe/Berlin``). This module is the one place that turns one into t
   :data:`TIME_RANGE_S` (``nan``, ``inf``, ``1e20`` are refused naming the option).
 - :func:`local_time`, :func:`clock_text` and :func:`day_bounds` show and bound times on a
   zone's clock.
+- :func:`shown_time` is how every view (``info``, the page's clock, ``narrate`` and ``records``
+  headers) shows a time of a log: on the wall clock when the log has one, else as time
+  elapsed since its start. The rule (:func:`has_wall_clock`): a log that starts before
+  :data:`WALL_CLOCK_FROM_S` (2000-01-01 UTC) runs on simulation time (Gazebo starts near 0)
+  or a clock never set, so its dates would be 1970's and mean nothing.
 """
 
 from __future__ import annotations
@@ -30,12 +35,17 @@ from review_app.errors import QueryError, TimezoneError
 
 __all__ = [
     "TIME_RANGE_S",
+    "ELAPSED_NOTE",
+    "WALL_CLOCK_FROM_S",
     "ZonedEpisode",
     "clock_text",
     "day_bounds",
+    "elapsed_text",
+    "has_wall_clock",
     "local_time",
     "memory_zone",
     "parse_time_option",
+    "shown_time",
     "zone",
 ]
 
@@ -146,3 +156,37 @@ def day_bounds(day: dt.date, tz: str | dt.tzinfo) -> tuple[float, float]:
     z = zone(tz)
     start = dt.datetime.combine(day, dt.time(), z).timestamp()
     return start, dt.datetime.combine(day + dt.timedelta(days=1), dt.time(), z).timestamp()
+
+
+#: Epoch seconds from which a log's times are taken as a wall clock (2000-01-01T00:00:00Z); earlier
+#: starts are simulation time or an unset clock and are shown as elapsed time.
+WALL_CLOCK_FROM_S = dt.datetime(2000, 1, 1, tzinfo=dt.UTC).timestamp()
+
+#: What a view says once about a log without a wall clock.
+ELAPSED_NOTE = "no wall clock (simulation time): times are elapsed since the start"
+
+
+def has_wall_clock(t_start: float) -> bool:
+    """Whether a log starting at epoch seconds ``t_start`` has a wall clock (starts in 2000 or later)."""
+    return math.isfinite(t_start) and t_start >= WALL_CLOCK_FROM_S
+
+
+def elapsed_text(seconds: float, *, milliseconds: bool = True) -> str:
+    """``+0:00:12.345``: seconds since a log's start as hours, minutes and seconds (``-`` before it)."""
+    sign = "-" if seconds < 0 else "+"
+    whole_ms = round(abs(seconds) * 1000)
+    h, rest = divmod(whole_ms, 3_600_000)
+    m, rest = divmod(rest, 60_000)
+    s, ms = divmod(rest, 1000)
+    return f"{sign}{h}:{m:02d}:{s:02d}" + (f".{ms:03d}" if milliseconds else "")
+
+
+def shown_time(
+    t: float, tz: str | dt.tzinfo, *, t_start: float, date: bool = True, milliseconds: bool = False
+) -> str:
+    """A log's time ``t`` as people see it: :func:`clock_text` on ``tz``'s clock when the log (which starts
+    at ``t_start``) has a wall clock, else :func:`elapsed_text` since ``t_start`` with ``elapsed`` after it.
+    """
+    if has_wall_clock(t_start):
+        return clock_text(t, tz, date=date, milliseconds=milliseconds)
+    return f"{elapsed_text(t - t_start, milliseconds=milliseconds)} elapsed"

@@ -683,3 +683,55 @@ def test_a_bad_smaller_units_table_is_refused_with_its_place(tmp_path: Path) -> 
         DataFileError, match=r"\[smaller_units\] metre: 'metre' and 'furlong' must both be in \[units\]"
     ):
         narrate_records([short], kitchen(), Levels(3, 1, 2), templates_dir=tmp_path / "templates")
+
+
+# ------------------------------------------------------------------ a window where nothing happened
+
+
+def test_an_idle_window_says_the_robot_stayed_where_it_was(tmp_path: Path) -> None:
+    move = PlatformRecord(
+        (0.5, 5.0, 0.0), (3.4, 7.0, 0.0), T0, T0 + 10.0, path_m=3.5, moving_s=9.0, turn_rad=0.0
+    )
+    with Memory.open(tmp_path / "mem.sqlite") as mem:
+        meta = EpisodeMeta("idle", "armar3", "armar3", "", "wait", T0, "UTC", "synthetic")
+        ingest_records(mem, meta, [move], t_start=T0, t_stop=T0 + 40.0)
+        # after the drive to the sideboard, 16 s in which nothing was recorded: no error, a stay
+        (en,) = narrate_query(mem, NarrationQuery(Levels(3, 2, 2), t_from=T0 + 20.0, t_to=T0 + 36.0))
+        assert en.text == "I stayed at the sideboard for 16 seconds; I did not move my arms."
+        assert (en.t_start, en.t_stop) == (T0 + 20.0, T0 + 36.0)
+        (de,) = narrate_query(
+            mem, NarrationQuery(Levels(2, 2, 2), t_from=T0 + 20.0, t_to=T0 + 36.0), lang="de"
+        )
+        assert de.text.startswith("Ich blieb bei ") and de.text.endswith(
+            "16 Sekunden lang; meine Arme bewegte ich nicht."
+        ), de.text
+        # a window outside every episode still says there is nothing to narrate
+        with pytest.raises(QueryError, match=r"no records in the queried window .*nothing to narrate"):
+            narrate_query(mem, NarrationQuery(Levels(3, 2, 2), t_from=T0 + 100.0, t_to=T0 + 120.0))
+
+
+def test_the_idle_real_pr2_bag_is_narrated_as_a_stay_with_exit_code_0(tmp_path: Path) -> None:
+    # the real PR2's 13.4 s bag: the arms barely move and the base stands, so there is no record;
+    # `narrate` said "no records in the queried window; nothing to narrate" and failed
+    import subprocess
+    import sys
+
+    def cli(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [sys.executable, "-m", "review_app.cli", *args], capture_output=True, text=True, timeout=300
+        )
+
+    data = Path(__file__).resolve().parent / "data"
+    mcap, mem = tmp_path / "pr2.mcap", tmp_path / "mem.sqlite"
+    robot = str(data / "pr1012_jsk.urdf")
+    out = cli("import", str(data / "pr2_pr1012_sensors.bag"), "--out", str(mcap), "--quiet", "--robot", robot)
+    assert out.returncode == 0, out.stderr
+    assert cli("ingest", str(mcap), "--memory", str(mem)).returncode == 0
+    told = cli("narrate", "--memory", str(mem))
+    assert told.returncode == 0, told.stderr
+    assert told.stdout.strip().endswith("I stayed where I was for 13.4 seconds; I did not move my arms.")
+    german = cli("narrate", "--memory", str(mem), "--lang", "de")
+    assert german.returncode == 0, german.stderr
+    assert german.stdout.strip().endswith(
+        "Ich blieb, wo ich war, 13,4 Sekunden lang; meine Arme bewegte ich nicht."
+    )

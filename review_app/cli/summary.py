@@ -19,6 +19,14 @@ def _duration(seconds: float) -> str:
     return f"{seconds:.3f} s"
 
 
+def _start_line(info: dict[str, Any]) -> str:
+    from review_app.clock import ELAPSED_NOTE, has_wall_clock
+
+    if has_wall_clock(info["start_time"]):
+        return f"start       {info['start_time_iso']}  ({info['timezone']})"
+    return f"start       {info['start_time']:.3f} s on the log's clock  ({ELAPSED_NOTE})"
+
+
 def format_summary(info: dict[str, Any]) -> str:
     """The text ``review-app info`` prints for a :func:`review_app.episode.episode_summary` dict."""
     lines = [
@@ -28,7 +36,7 @@ def format_summary(info: dict[str, Any]) -> str:
         f"map         {info['map'] or '(not named)'}",
         f"scene       {info['scene'] or '-'}",
         f"task        {info['task'] or '-'}",
-        f"start       {info['start_time_iso']}  ({info['timezone']})",
+        _start_line(info),
         f"duration    {_duration(info['duration_s'])}",
         f"samples     {info['samples']:,} at {info['rate_hz']:.1f} Hz",
         f"joints      {len(info['joints'])}: {', '.join(info['joints'])}",

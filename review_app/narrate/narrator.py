@@ -32,6 +32,7 @@ from . import language as _languages
 from .aggregate import _aggregate
 from .content import _action_items, _action_steps, _derived_steps, _ground_moves, _Item, _primitive_items
 from .fusion import FusionConfig
+from .idle import idle_items
 from .language import _SLOTS_BY_FOLDER, _Language, _language, _tree_stamp, kitchen_names
 from .levels import PRIMITIVE_TYPES, Levels, NarrationQuery, Segment
 from .tasks import _rules, _task_items
@@ -168,7 +169,10 @@ def narrate_query(
     """Algorithm 1: select the records of interest from ``memory``, fuse them with the maps, narrate.
 
     ``memory`` is a :class:`~review_app.memory.MemoryReader` (``query``, ``episode_meta``,
-    ``object_states``, ``object_names``). An empty window raises :class:`QueryError`;
+    ``object_states``, ``object_names``). A window in which an episode was logged but
+    holds no record is told as a stay ("I stayed at the sideboard for 16 seconds; I did
+    not move my arms"); one with no episode at all, or an object's story with nothing of
+    the object in it, raises :class:`QueryError`;
     an unknown object raises :class:`UnknownNameError` listing the known ones.
     """
     levels = query.levels
@@ -198,7 +202,16 @@ def narrate_query(
         if not records:
             records = list(memory.query(**window, types=("action",)))
     if not records:
-        raise QueryError(f"no records in the queried window ({_describe_window(query)}); nothing to narrate")
+        # logged but nothing done: say that the robot stayed (an object's story with nothing in it is an error)
+        stays = (
+            [] if query.objects else idle_items(memory, query, lambda m: _kitchen(m or "armar3", maps_dir))
+        )
+        if not stays:
+            raise QueryError(
+                f"no records in the queried window ({_describe_window(query)}); nothing to narrate"
+            )
+        told = _language(lang, templates_dir)
+        return [s for kitchen, item in stays for s in _render([item], told, kitchen)]
     by_episode: dict[str, list[Record]] = {}
     for r in records:
         by_episode.setdefault(r.episode_id, []).append(r)

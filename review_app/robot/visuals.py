@@ -8,6 +8,7 @@ and said so in the warnings the viewer shows on the page and ``info`` prints.
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
@@ -30,43 +31,74 @@ class VisualGeometry:
     warnings: tuple[str, ...]
 
 
-def _resolved(geometry: ET.Element, robot: Robot) -> bool:
-    """Resolve the mesh of a ``<geometry>`` in place; False when it names a file that cannot be found."""
+def _resolved(geometry: ET.Element, robot: Robot, unreadable: frozenset[str] = frozenset()) -> bool:
+    """Resolve the mesh of a ``<geometry>`` in place; False when it names a file that cannot be found
+    (or one of ``unreadable``, files the mesh loader refused)."""
     mesh = geometry.find("mesh")
     if mesh is None:
         return True  # a box, cylinder or sphere
     uri = mesh.get("filename", "")
     urdf_dir = robot.urdf_path.parent if robot.urdf_path.exists() else None
     found = resolve_mesh(uri, urdf_dir=urdf_dir, search_dirs=robot.package_dirs)
-    if found is None:
+    if found is None or str(found.resolve()) in unreadable:
         return False
     mesh.set("filename", str(found.resolve()))
     return True
 
 
+#: How many unreadable mesh files are stood in for before giving up on a URDF.
+MAX_UNREADABLE = 64
+_NO_MESHES = re.compile(r"(?:No meshes found in file|file) (/\S+)")
+
+
 def visual_geometry(robot: Robot) -> VisualGeometry:
-    """The visual geometry of ``robot`` with every mesh resolved or stood in for."""
+    """The visual geometry of ``robot`` with every mesh resolved or stood in for.
+
+    A mesh file the loader refuses (not a mesh, or one it cannot read) is stood in for as a
+    missing one is, and said in the warnings.
+    """
+    unreadable: set[str] = set()
+    while True:
+        try:
+            return _visual_geometry(robot, frozenset(unreadable))
+        except ValueError as exc:
+            match = _NO_MESHES.search(str(exc))
+            if match is None or match.group(1) in unreadable or len(unreadable) >= MAX_UNREADABLE:
+                raise
+            unreadable.add(match.group(1))
+
+
+def _visual_geometry(robot: Robot, unreadable: frozenset[str]) -> VisualGeometry:
     root = ET.fromstring(robot.urdf_text.encode())
-    from_collision, boxes = [], []
+    from_collision, boxes, unread = [], [], []
     for link in root.iter("link"):
         name = link.get("name", "?")
         collisions = [c.find("geometry") for c in link.findall("collision")]
         for visual in link.findall("visual"):
             geometry = visual.find("geometry")
-            if geometry is None or _resolved(geometry, robot):
+            if geometry is None or _resolved(geometry, robot, unreadable):
                 continue
             uri = geometry.find("mesh").get("filename", "")  # type: ignore[union-attr]
-            stand_in = next((c for c in collisions if c is not None and _resolved(c, robot)), None)
+            # found but refused by the loader (not a mesh), rather than not found
+            refused = _resolved(geometry, robot)
+            stand_in = next(
+                (c for c in collisions if c is not None and _resolved(c, robot, unreadable)), None
+            )
             for child in list(geometry):
                 geometry.remove(child)
             if stand_in is not None:
                 for child in stand_in:
                     geometry.append(child)
-                from_collision.append(f"{name} ({uri})")
             else:
                 size = f"{STAND_IN_BOX_M} {STAND_IN_BOX_M} {STAND_IN_BOX_M}"
                 ET.SubElement(geometry, "box", size=size)
-                boxes.append(f"{name} ({uri})")
+            if refused:
+                shape = (
+                    "its collision shape" if stand_in is not None else f"a {STAND_IN_BOX_M * 100:.0f} cm box"
+                )
+                unread.append(f"{name} ({uri}: drawn as {shape})")
+            else:
+                (from_collision if stand_in is not None else boxes).append(f"{name} ({uri})")
     warnings = []
     where = ", ".join(str(d) for d in robot.package_dirs[:4])
     if from_collision:
@@ -79,6 +111,11 @@ def visual_geometry(robot: Robot) -> VisualGeometry:
         warnings.append(
             f"{len(boxes)} meshes of {robot.name} not found and no collision shape to draw instead: drawn as "
             f"{STAND_IN_BOX_M * 100:.0f} cm boxes: {', '.join(boxes[:6])}{' ...' if len(boxes) > 6 else ''}"
+        )
+    if unread:
+        warnings.append(
+            f"{len(unread)} mesh files of {robot.name} could not be read (not a mesh the loader knows): "
+            f"{', '.join(unread[:4])}{' ...' if len(unread) > 4 else ''}"
         )
     text = ET.tostring(root, encoding="unicode")
     model = pin.buildGeomFromUrdfString(robot.model, text, pin.GeometryType.VISUAL)

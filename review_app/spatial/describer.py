@@ -43,7 +43,7 @@ from typing import Any
 from review_app.episode import ObjectState
 from review_app.errors import QueryError, UnknownNameError
 from review_app.memory import MemoryReader, PlatformRecord
-from review_app.world import Kitchen, ObjectMap, latest_states, load_kitchen
+from review_app.world import NO_MAP, Kitchen, ObjectMap, latest_states, load_kitchen, no_map
 
 from .environment import Environment, ObjectsAtT, _by_name, environment_model
 from .realization import _capitalize, realize
@@ -191,8 +191,35 @@ def _kitchen_of(memory: MemoryReader, episode_id: str | None, at: float | None) 
     if at is not None:
         started = [e for e in episodes if e.t_start <= at]
         episodes = started or episodes
+    if episodes and not max(episodes, key=lambda e: e.t_start).map:
+        return no_map()  # the episode asked about names no map: there is no kitchen to tell places by
     maps = [e.map for e in reversed(episodes) if e.map]
     return load_kitchen(maps[0] if maps else "armar3")
+
+
+def _without_map(
+    memory: MemoryReader, object_name: str, *, at: float | None, episode_id: str | None, viewpoint: str
+) -> Description:
+    """Where ``object_name`` was in an episode without a map: its coordinates if the log has them."""
+    episodes = memory.episodes()
+    if episode_id is not None:
+        episodes = [e for e in episodes if e.episode_id == episode_id] or episodes
+    latest = max(episodes, key=lambda e: e.t_start)
+    known = set(memory.object_names())
+    states = (
+        memory.object_states(name=object_name, t_to=at, episode_id=episode_id) if object_name in known else []
+    )
+    place = f"episode {latest.episode_id}" if episode_id is None else f"episode {episode_id}"
+    if not states:
+        seen = f"; the objects the memory has seen: {', '.join(sorted(known))}" if known else ""
+        raise QueryError(
+            f"I have no map of the place of {place} (it names none), and no sighting of {object_name!r} "
+            f"there{' up to that time' if at is not None else ''}{seen}"
+        )
+    x, y, z = states[-1].position
+    location = f"at ({x:.2f} m, {y:.2f} m, {z:.2f} m)"
+    text = f"I have no map of the place of {place}; the {object_name} was last seen {location}."
+    return Description(text, location, (), object_name, True, viewpoint)
 
 
 def where(
@@ -222,6 +249,8 @@ def where(
     if episode_id is None and object_name in known:
         episode_id = _episode_of(memory, object_name, at)
     kitchen = kitchen or _kitchen_of(memory, episode_id, at)
+    if kitchen.name == NO_MAP:
+        return _without_map(memory, object_name, at=at, episode_id=episode_id, viewpoint=viewpoint)
     if object_name not in known and object_name not in kitchen.objects:
         raise UnknownNameError("object", object_name, sorted(known | set(kitchen.objects)))
     seen = memory.object_states(t_to=at, episode_id=episode_id)

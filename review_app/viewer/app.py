@@ -17,7 +17,6 @@ import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
-import numpy as np
 import viser
 
 from review_app.errors import ReviewAppError
@@ -26,7 +25,7 @@ from review_app.viewer.narrated import Narrated
 from review_app.viewer.narration_bridge import NarrationSource
 from review_app.viewer.playback import run_frames
 from review_app.viewer.replay import Replay
-from review_app.viewer.scene import draw_kitchen
+from review_app.viewer.scene import NO_MAP, draw_kitchen, draw_paths
 from review_app.viewer.session import Session
 from review_app.world import Kitchen
 
@@ -71,12 +70,19 @@ def start_app(
     timezone: str = "UTC",
     host: str = "127.0.0.1",
     port: int = 8080,
+    warnings: tuple[str, ...] = (),
 ) -> ReviewApp:
-    """Check the port, start a viser server and the review app on it."""
+    """Check the port, start a viser server and the review app on it; ``warnings`` are shown on the page."""
     check_port(host, port)
     server = viser.ViserServer(host=host, port=port, verbose=False)
     app = ReviewApp(
-        server=server, replay=replay, kitchen=kitchen, narration=narration, title=title, timezone=timezone
+        server=server,
+        replay=replay,
+        kitchen=kitchen,
+        narration=narration,
+        title=title,
+        timezone=timezone,
+        warnings=warnings,
     )
     app.start()
     return app
@@ -114,6 +120,8 @@ class ReviewApp:
     narration: NarrationSource
     title: str
     timezone: str = "UTC"
+    #: What the page says above every tab's panels (meshes stood in for, no map, hands not computed).
+    warnings: tuple[str, ...] = ()
     sessions: dict[int, Session] = field(default_factory=dict)
     _stop: threading.Event = field(default_factory=threading.Event)
     _sessions_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
@@ -134,14 +142,9 @@ class ReviewApp:
         self.server.initial_camera.position = (cx - 0.15 * span, y0 - 0.25 * span, 0.6 * span)
         self.server.initial_camera.look_at = (cx, cy + 0.05 * span, 0.3)
         self.server.initial_camera.up = (0.0, 0.0, 1.0)
-        path = self.replay.base_path
-        self.server.scene.add_line_segments(
-            "/kitchen/base_path",
-            np.stack([path[:-1], path[1:]], axis=1),
-            colors=(120, 120, 200),
-            thickness=2.0,
-            thickness_units="screen",
-        )
+        draw_paths(self.server.scene, self.replay, tcp_trails=self.kitchen.name == NO_MAP)
+        if self.warnings:  # shown to every tab, above its panels: meshes stood in for, no map, ...
+            self.server.gui.add_markdown("\n\n".join(f"⚠ {md(w)}" for w in self.warnings))
         # A tab that reloads while its session is still being built gets a few of that build's
         # messages queued to its closed connection (the session is closed as soon as its build
         # sees the client gone); viser warns about each such connection, which is expected here.

@@ -27,6 +27,8 @@ from review_app.robot import Robot, load_robot
 from review_app.viewer.app import ReviewApp, start_app
 from review_app.viewer.narration_bridge import narration_source
 from review_app.viewer.replay import Replay
+from review_app.viewer.robot_drawing import robot_meshes
+from review_app.viewer.scene import open_floor
 from review_app.world import Kitchen, load_kitchen
 
 __all__ = ["ReviewInputs", "load_review", "serve"]
@@ -40,11 +42,15 @@ class ReviewInputs:
     #: (:attr:`replay` is then :meth:`Replay.streamed`, from the stored overview).
     episode: Episode | None
     robot: Robot
+    #: The episode's map; when it names none, an open floor sized to where the robot went
+    #: (:func:`~review_app.viewer.scene.open_floor`, named :data:`~review_app.viewer.scene.NO_MAP`).
     kitchen: Kitchen
     memory: Memory
     episode_id: str
     title: str
     timezone: str
+    #: What the page says: meshes stood in for, no map, hands not computed.
+    warnings: tuple[str, ...] = ()
     #: What the app replays: through the stream when an overview is stored, else the episode read whole.
     replay: Replay | None = None
 
@@ -100,14 +106,26 @@ def load_review(
     for warning in read_warnings:
         print(f"warning: {warning}", file=sys.stderr)
     robot = load_robot(robot_path or _robot_of(meta.robot, episode_file))
-    kitchen = load_kitchen(_map_of(meta.map, episode_file), maps_dir=maps_dir, scenes_dir=scenes_dir)
+    page_warnings = list(robot_meshes(robot).warnings)
+    kitchen = None
+    if meta.map:
+        kitchen = load_kitchen(_map_of(meta.map, episode_file), maps_dir=maps_dir, scenes_dir=scenes_dir)
+    else:
+        page_warnings.append(
+            "no map: the episode names none, so the robot is drawn on an open floor sized to where it went, "
+            "and the narration speaks of coordinates and directions, not places"
+        )
     if memory is None:
         assert episode is not None
         scratch_dir = tempfile.mkdtemp(prefix="review-app-")
         atexit.register(shutil.rmtree, scratch_dir, ignore_errors=True)  # a scratch memory, not the user's
         memory = Memory.open(Path(scratch_dir) / "memory.sqlite")
+        # A log whose hands cannot be placed is still replayed: stored anyway, said on the page.
         # Ingest stores the overview beside the scratch memory: the replay then streams too.
-        ingest_episode(memory, episode, robot=robot, kitchen=kitchen, source_path=str(episode_file))
+        report = ingest_episode(
+            memory, episode, robot=robot, kitchen=kitchen, source_path=str(episode_file), force=True
+        )
+        page_warnings.extend(w for w in report.warnings if w.startswith("stored anyway"))
         stream, overview = _streamed(episode_file, overview_path(memory.path, meta.episode_id))
     elif stream is None and stored is not None:
         assert episode is not None
@@ -119,8 +137,14 @@ def load_review(
     else:
         assert episode is not None
         replay = Replay(episode, robot)
+    if kitchen is None:
+        kitchen = open_floor(replay)
+    for warning in page_warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     title = f"{meta.scene or meta.task or episode_file.name} · {meta.episode_id}"
-    return ReviewInputs(episode, robot, kitchen, memory, meta.episode_id, title, meta.timezone, replay)
+    return ReviewInputs(
+        episode, robot, kitchen, memory, meta.episode_id, title, meta.timezone, tuple(page_warnings), replay
+    )
 
 
 def _streamed(
@@ -195,4 +219,5 @@ def serve(inputs: ReviewInputs, *, host: str, port: int) -> ReviewApp:
         timezone=inputs.timezone,
         host=host,
         port=port,
+        warnings=inputs.warnings,
     )

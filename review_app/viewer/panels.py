@@ -7,12 +7,11 @@ them to what they do. The texts and the plot data are plain functions of the rep
 from __future__ import annotations
 
 from dataclasses import dataclass
-from datetime import datetime
 from typing import Any
-from zoneinfo import ZoneInfo
 
 import viser
 
+from review_app.clock import has_wall_clock, shown_time
 from review_app.viewer.markup import md
 from review_app.viewer.plots import PlotSeries, plot_series
 from review_app.viewer.replay import Replay
@@ -206,6 +205,9 @@ def events_markdown(replay: Replay) -> str:
 
 
 def clock_text(replay: Replay, t: float, timezone: str) -> str:
-    """The playhead as seconds into the episode and as wall-clock time in ``timezone``."""
-    wall = datetime.fromtimestamp(t, ZoneInfo(timezone)).strftime("%Y-%m-%d %H:%M:%S.%f")[:-3]
-    return f"`{t - replay.t_start:8.2f} s` · {wall} {md(timezone)}"
+    """The playhead as seconds into the episode and as wall-clock time in ``timezone``
+    (a log without a wall clock: elapsed time, said so; see :func:`review_app.clock.shown_time`)."""
+    shown = shown_time(t, timezone, t_start=replay.t_start, milliseconds=True)
+    if not has_wall_clock(replay.t_start):
+        return f"`{t - replay.t_start:8.2f} s` · {shown} (simulation time, no wall clock)"
+    return f"`{t - replay.t_start:8.2f} s` · {shown} {md(timezone)}"

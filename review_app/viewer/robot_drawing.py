@@ -19,7 +19,7 @@ import pinocchio as pin
 import trimesh
 import viser
 
-from review_app.robot import Robot
+from review_app.robot import Robot, visual_geometry
 from review_app.viewer.replay import LinkPoses, wxyz_from_rotation
 
 __all__ = ["RobotDrawing", "RobotMeshes", "robot_meshes"]
@@ -43,9 +43,21 @@ class RobotMeshes:
     meshes: tuple[_Mesh, ...]
     #: Geometry objects that could not be drawn, with the reason.
     skipped: tuple[str, ...]
+    #: What the page and ``info`` say: meshes not found (drawn from collision shapes or boxes),
+    #: meshes that would not load.
+    warnings: tuple[str, ...] = ()
+
+
+#: Edge of the box drawn for a mesh file that exists but will not load (metres).
+UNREADABLE_MESH_BOX_M = 0.05
 
 
 def _trimesh_of(geometry_object: pin.GeometryObject) -> trimesh.Trimesh | None:
+    """The geometry as a trimesh; None when it has nothing to draw.
+
+    Raises:
+        ValueError: a mesh file that exists but neither trimesh nor the loaded model can draw.
+    """
     import coal
 
     geom = geometry_object.geometry
@@ -57,29 +69,51 @@ def _trimesh_of(geometry_object: pin.GeometryObject) -> trimesh.Trimesh | None:
         return trimesh.creation.icosphere(radius=geom.radius, subdivisions=2)
     path = geometry_object.meshPath
     if path and Path(path).is_file():
-        loaded = trimesh.load_mesh(path, force="mesh")
+        try:
+            loaded = trimesh.load_mesh(path, force="mesh")
+        except Exception as exc:  # trimesh raises many kinds for a file it cannot read
+            stand_in = _bvh_mesh(geom)
+            if stand_in is None:
+                raise ValueError(f"{path}: {exc}") from None
+            return stand_in  # Pinocchio's copy is already scaled
         loaded.apply_scale(geometry_object.meshScale)
         return loaded
     return None
 
 
-_MESH_CACHE: dict[int, RobotMeshes] = {}
+def _bvh_mesh(geom: object) -> trimesh.Trimesh | None:
+    """The triangles Pinocchio (assimp) loaded for a mesh, when it has them."""
+    try:
+        vertices = np.asarray(geom.vertices())  # type: ignore[attr-defined]
+        n_tris = int(geom.num_tris)  # type: ignore[attr-defined]
+        triangles = (geom.tri_indices(i) for i in range(n_tris))  # type: ignore[attr-defined]
+        faces = np.array([[t[0], t[1], t[2]] for t in triangles], dtype=np.int64).reshape(-1, 3)
+    except (AttributeError, TypeError, IndexError):
+        return None
+    if len(vertices) == 0 or len(faces) == 0:
+        return None
+    return trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
+
+
+#: By the URDF's text and the folders its meshes resolve in (an ``id`` of a freed model can come back).
+_MESH_CACHE: dict[tuple[str, tuple[str, ...]], RobotMeshes] = {}
 
 
 def robot_meshes(robot: Robot) -> RobotMeshes:
     """Load (once) the visual meshes of ``robot`` as vertex/face arrays."""
-    key = id(robot.model)
+    key = (robot.urdf_text, tuple(str(d) for d in robot.package_dirs))
     if key in _MESH_CACHE:
         return _MESH_CACHE[key]
-    geom_model = pin.buildGeomFromUrdf(
-        robot.model,
-        str(robot.urdf_path),
-        pin.GeometryType.VISUAL,
-        package_dirs=[str(p) for p in robot.package_dirs],
-    )
+    geometry = visual_geometry(robot)  # every mesh resolved, or stood in for with a warning
     meshes, skipped = [], []
-    for obj in geom_model.geometryObjects:
-        mesh = _trimesh_of(obj)
+    warnings = list(geometry.warnings)
+    unreadable = []
+    for obj in geometry.model.geometryObjects:
+        try:
+            mesh = _trimesh_of(obj)
+        except ValueError as exc:
+            unreadable.append(f"{obj.name} ({exc})")
+            mesh = trimesh.creation.box(extents=(UNREADABLE_MESH_BOX_M,) * 3)
         if mesh is None:
             skipped.append(
                 f"{obj.name}: no drawable geometry ({obj.meshPath or type(obj.geometry).__name__})"
@@ -97,7 +131,13 @@ def robot_meshes(robot: Robot) -> RobotMeshes:
                 wxyz=wxyz_from_rotation(obj.placement.rotation),
             )
         )
-    out = RobotMeshes(tuple(meshes), tuple(skipped))
+    if unreadable:
+        warnings.append(
+            f"{len(unreadable)} meshes of {robot.name} could not be read, drawn as "
+            f"{UNREADABLE_MESH_BOX_M * 100:.0f} cm boxes: {'; '.join(unreadable[:4])}"
+            f"{' ...' if len(unreadable) > 4 else ''}"
+        )
+    out = RobotMeshes(tuple(meshes), tuple(skipped), tuple(warnings))
     _MESH_CACHE[key] = out
     return out
 
@@ -134,6 +174,13 @@ class RobotDrawing:
         self._sent_positions = np.full((len(joint_ids), 3), np.nan)
         self._sent_wxyzs = np.full((len(joint_ids), 4), np.nan)
         self._sent_base = np.full(7, np.nan)
+
+    @property
+    def shown_positions(self) -> np.ndarray:
+        """(n, 3) the joint frames' positions last sent (relative to the base; NaN before the first show)."""
+        out = self._sent_positions.copy()
+        out.setflags(write=False)
+        return out
 
     def show(self, poses: LinkPoses, *, tolerance: float = 1e-6) -> int:
         """Move the drawing to ``poses``; returns how many poses were sent."""

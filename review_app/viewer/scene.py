@@ -13,9 +13,15 @@ import viser
 
 from review_app.viewer.replay import Replay
 from review_app.viewer.robot_drawing import RobotDrawing
-from review_app.world import Kitchen
+from review_app.world import NO_MAP, Kitchen, no_map
 
-__all__ = ["TabScene", "draw_kitchen"]
+__all__ = ["NO_MAP", "TabScene", "draw_kitchen", "draw_paths", "open_floor"]
+
+#: Floor beyond the farthest point the robot's base or hands reached (metres), and the least floor edge.
+FLOOR_MARGIN_M = 1.0
+FLOOR_MIN_EDGE_M = 3.0
+#: TCP trail colours by hand (the highlight's bold red is kept for spans).
+TCP_TRAIL_COLORS = {"right": (200, 120, 120), "left": (120, 170, 120)}
 
 
 def rgb(color: str) -> tuple[int, int, int]:
@@ -24,8 +30,45 @@ def rgb(color: str) -> tuple[int, int, int]:
     return int(color[0:2], 16), int(color[2:4], 16), int(color[4:6], 16)
 
 
+def open_floor(replay: Replay) -> Kitchen:
+    """A floor with nothing on it for a log without a map, sized to where the robot's base and hands went."""
+    points = np.concatenate([replay.base_path[:, :2], *(p[:, :2] for p in replay.tcp_paths.values())])
+    points = points[np.isfinite(points).all(axis=1)]
+    lo, hi = (points.min(axis=0), points.max(axis=0)) if len(points) else (np.zeros(2), np.zeros(2))
+    center = (lo + hi) / 2
+    half = np.maximum((hi - lo) / 2 + FLOOR_MARGIN_M, FLOOR_MIN_EDGE_M / 2)
+    x0, y0 = (float(v) for v in center - half)
+    x1, y1 = (float(v) for v in center + half)
+    return no_map((x0, y0, x1, y1))
+
+
+def draw_paths(scene: viser.SceneApi, replay: Replay, *, tcp_trails: bool) -> None:
+    """The base path on the floor, and (``tcp_trails``) each hand's TCP trail, each in one call."""
+    path = replay.base_path
+    scene.add_line_segments(
+        "/kitchen/base_path",
+        np.stack([path[:-1], path[1:]], axis=1),
+        colors=(120, 120, 200),
+        thickness=2.0,
+        thickness_units="screen",
+    )
+    if not tcp_trails:
+        return
+    for hand, trail in replay.tcp_paths.items():
+        trail = trail[np.isfinite(trail).all(axis=1)]
+        if len(trail) >= 2:
+            scene.add_line_segments(
+                f"/kitchen/tcp_trails/{hand}",
+                np.stack([trail[:-1], trail[1:]], axis=1),
+                colors=TCP_TRAIL_COLORS.get(hand, (160, 160, 160)),
+                thickness=1.5,
+                thickness_units="screen",
+            )
+
+
 def draw_kitchen(scene: viser.SceneApi, kitchen: Kitchen) -> None:
-    """Facilities as labelled boxes, static marks as small labelled spheres."""
+    """Facilities as labelled boxes, static marks as small labelled spheres; without a map
+    (:data:`NO_MAP`) the floor with a one-metre grid on it."""
     for f in kitchen.facilities.values():
         dx, dy, h = f.size
         scene.add_box(
@@ -59,6 +102,15 @@ def draw_kitchen(scene: viser.SceneApi, kitchen: Kitchen) -> None:
         position=((x0 + x1) / 2, (y0 + y1) / 2, -0.006),
         receive_shadow=True,
     )
+    if kitchen.name == NO_MAP:
+        scene.add_grid(
+            "/kitchen/grid",
+            width=x1 - x0,
+            height=y1 - y0,
+            cell_size=1.0,
+            section_size=5.0,
+            position=((x0 + x1) / 2, (y0 + y1) / 2, 0.0),
+        )
 
 
 @dataclass

@@ -7,12 +7,14 @@ nearest facility or mark, regions, headings, tendencies), shared by every stage.
 
 from __future__ import annotations
 
+from .kitchen import NO_MAP as NO_MAP
 from .kitchen import Facility as Facility
 from .kitchen import Kitchen as Kitchen
 from .kitchen import Mark as Mark
 from .kitchen import ObjectSpec as ObjectSpec
 from .kitchen import available_kitchens as available_kitchens
 from .kitchen import load_kitchen as load_kitchen
+from .kitchen import no_map as no_map
 from .kitchen import read_toml as read_toml
 from .landmarks import COMPASS as COMPASS
 from .landmarks import REGIONS as REGIONS
@@ -38,6 +40,7 @@ from .objects import ObjectStateLike as ObjectStateLike
 from .objects import latest_states as latest_states
 
 __all__ = [
+    "NO_MAP",
     "COMPASS",
     "REGIONS",
     "Facility",
@@ -60,6 +63,7 @@ __all__ = [
     "heading_target",
     "latest_states",
     "load_kitchen",
+    "no_map",
     "nearest_facility",
     "nearest_mark",
     "read_toml",

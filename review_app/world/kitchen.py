@@ -187,6 +187,18 @@ def available_kitchens(maps_dir: Path | None = None) -> list[str]:
     )
 
 
+#: The name of the kitchen of a log without a map (:func:`no_map`).
+NO_MAP = ""
+
+
+def no_map(floor: tuple[float, float, float, float] = (-2.0, -2.0, 2.0, 2.0)) -> Kitchen:
+    """The kitchen of a log without a map: a floor (x_min, y_min, x_max, y_max) and nothing on it, so
+    places are told by coordinates and directions, not landmarks."""
+    return Kitchen(
+        name=NO_MAP, facilities={}, marks={}, objects={}, floor=floor, map_dir=Path(), scene_path=Path()
+    )
+
+
 def load_kitchen(
     name: str,
     *,

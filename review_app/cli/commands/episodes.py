@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from review_app.clock import local_time
+from review_app.clock import has_wall_clock, local_time
 from review_app.memory import memory_location
 
 
@@ -67,7 +67,11 @@ def run(args: argparse.Namespace) -> int:
         f"{'episode':{width}s}  {'start':25s} {'duration':>9s} {'records':>8s}  timezone, robot, map, scene: task"
     )
     for i in infos:
-        start = local_time(i.t_start, i.timezone).isoformat(timespec="seconds")
+        start = (
+            local_time(i.t_start, i.timezone).isoformat(timespec="seconds")
+            if has_wall_clock(i.t_start)
+            else f"{i.t_start:.3f} s (sim time)"
+        )
         counts = ", ".join(f"{n} {t}" for t, n in sorted(i.record_counts.items()))
         print(
             f"{i.episode_id:{width}s}  {start:25s} {i.duration_s:8.1f}s {i.n_records:8d}  "

@@ -46,6 +46,9 @@ def episode_checks(episode: Episode, path: Path) -> list[str]:
             f"ingest refuses it unless --map names another: the map {meta.map!r} cannot be loaded: {exc}"
         )
         kitchen = None
+    from review_app.robot import visual_geometry
+
+    out.extend(visual_geometry(robot).warnings)  # meshes the viewer draws from collision shapes or boxes
     check = check_episode(episode, robot, kitchen)
     messages = check.messages()
     if out:  # the map is missing: its own checks did not run

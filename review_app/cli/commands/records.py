@@ -7,7 +7,7 @@ import datetime as dt
 import json
 import sys
 
-from review_app.clock import clock_text, memory_zone, parse_time_option
+from review_app.clock import memory_zone, parse_time_option, shown_time
 from review_app.errors import QueryError
 from review_app.memory import RECORD_TYPES, Record, memory_location
 
@@ -82,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
             objects=args.objects,
             types=args.types,
         )
-        zone_of = {e.episode_id: e.timezone for e in memory.episodes()}
+        episodes = {e.episode_id: e for e in memory.episodes()}
+        zone_of = {eid: e.timezone for eid, e in episodes.items()}
     if args.format == "json":
         print(json.dumps([record_to_dict(r) for r in records], indent=2))
     elif args.format == "log":
@@ -91,7 +92,13 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"{'id':>7s} {'type':11s} {'start':23s} {'duration':>9s}  what")
         for r in records:
-            shown = clock_text(r.t_start, zone_of.get(r.episode_id, "UTC"), milliseconds=True)
+            e = episodes.get(r.episode_id)
+            shown = shown_time(
+                r.t_start,
+                zone_of.get(r.episode_id, "UTC"),
+                t_start=e.t_start if e else r.t_start,
+                milliseconds=True,
+            )
             print(f"{r.id:7d} {r.type:11s} {shown:23s} {r.t_stop - r.t_start:8.2f}s  {_summary(r)}")
     if not records:
         print("no records match these filters", file=sys.stderr)

@@ -1,0 +1,171 @@
+"""Real robot logs served in a real browser (issue 17): the robot drawn and moving, on an open floor.
+
+Each log of tests/data is imported by the CLI without --map and served as ``review-app serve FILE``
+does (a scratch memory, forced when its hands cannot be placed). Run one test at a time (``-k``):
+each starts chromium. Screenshots go to tests/artifacts/app_real_logs/.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from app_clients import CHROMIUM_ARGS, free_port
+
+from review_app.viewer import load_review, serve
+
+pytestmark = pytest.mark.browser
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+ARTIFACTS = Path(__file__).parent / "artifacts" / "app_real_logs"
+DATA = Path(__file__).resolve().parent / "data"
+TIMEOUT_MS = 120_000
+
+if not Path(CHROMIUM).exists():
+    pytest.skip(
+        "Debian chromium is not installed (make test installs it when run as root)", allow_module_level=True
+    )
+
+sync_api = pytest.importorskip("playwright.sync_api")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+def _served(tmp_path: Path, bag: str, *extra: str):
+    episode = tmp_path / "episode.mcap"
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "review_app.cli",
+            "import",
+            str(DATA / bag),
+            "--out",
+            str(episode),
+            "--quiet",
+            *extra,
+        ],
+        check=True,
+        capture_output=True,
+        timeout=300,
+    )
+    inputs = load_review(episode_file=episode, memory_path=None, episode_id=None)
+    return serve(inputs, host="127.0.0.1", port=free_port())
+
+
+def _open(browser, app):
+    before = set(app.sessions)
+    page = browser.new_page(viewport={"width": 1400, "height": 900})
+    page.set_default_timeout(TIMEOUT_MS)
+    page.goto(f"http://127.0.0.1:{app.server.get_port()}")
+    page.get_by_text("semantic E", exact=True).wait_for()
+    deadline = time.time() + 60
+    while time.time() < deadline and not (set(app.sessions) - before):
+        time.sleep(0.1)
+    (client_id,) = set(app.sessions) - before
+    return page, app.sessions[client_id]
+
+
+def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if predicate():
+            return
+        time.sleep(0.1)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def _set_number(page, label: str, value: float) -> None:
+    row = page.locator("div.mantine-Flex-root", has=page.get_by_text(label, exact=True)).first
+    box = row.locator("input:not([type=hidden]):not([type=checkbox])").first
+    box.fill(str(value))
+    box.press("Enter")
+
+
+def _shot(page, name: str) -> np.ndarray:
+    """Screenshot of the 3D view once it has settled (viser fades the scene in)."""
+    from PIL import Image
+
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    path = ARTIFACTS / f"{name}.png"
+    previous = None
+    for _ in range(10):
+        page.wait_for_timeout(1000)
+        page.screenshot(
+            path=str(path), clip={"x": 0, "y": 0, "width": 980, "height": 900}, timeout=TIMEOUT_MS
+        )
+        shot = np.asarray(Image.open(path).convert("L"), dtype=float)
+        if previous is not None and np.mean(np.abs(shot - previous) > 25) < 0.0005:
+            return shot
+        previous = shot
+    return previous
+
+
+def test_the_panda_replays_its_own_urdf_on_an_open_floor(browser, tmp_path):
+    app = _served(tmp_path, "panda_sim_arm.bag")
+    try:
+        page, session = _open(browser, app)
+        assert "panda_joint1" in app.replay.robot.joint_names  # the URDF of the bag's /robot_description
+        page.get_by_text("no map: the episode names none", exact=False).first.wait_for()
+        # simulation time: the clock shows elapsed time, never a 1970 date
+        page.get_by_text("elapsed (simulation time, no wall clock)", exact=False).first.wait_for()
+        assert page.get_by_text("1970", exact=False).count() == 0
+        start = _shot(page, "panda_t0")
+        before = session.scene.robot.shown_positions.copy()
+        _set_number(page, "time (s)", 2.9)
+        _wait_for(lambda: abs(session.t - session.replay.t_start - 2.9) < 0.02, "the playhead at 2.9 s")
+        _wait_for(
+            lambda: np.nanmax(np.linalg.norm(session.scene.robot.shown_positions - before, axis=1)) > 0.1,
+            "the Panda's links to move in the scene",
+        )
+        later = _shot(page, "panda_t2.9")
+        changed = np.mean(np.abs(start - later) > 25)
+        assert changed > 0.002, f"only {changed:.4%} of the scene's pixels changed"
+        page.close()
+    finally:
+        app.stop()
+
+
+def test_the_real_pr2_with_its_jsk_urdf_is_drawn_with_the_missing_mesh_said(browser, tmp_path):
+    app = _served(tmp_path, "pr2_pr1012_sensors.bag", "--robot", str(DATA / "pr1012_jsk.urdf"))
+    try:
+        page, session = _open(browser, app)
+        page.get_by_text("1 meshes of pr1012_jsk not found", exact=False).first.wait_for()
+        warning = page.get_by_text("1 meshes of pr1012_jsk not found", exact=False).first.inner_text()
+        assert "kinect_link" in warning and "turtlebot_description/meshes/kinect.dae" in warning, warning
+        assert page.get_by_text("2012-10-02 11:10:10", exact=False).count() >= 1  # a wall clock of 2012
+        assert page.locator("canvas").count() >= 1
+        assert np.isfinite(session.scene.robot.shown_positions).all(), "every joint frame of the PR2 is posed"
+        _shot(page, "pr2_jsk")
+        page.close()
+    finally:
+        app.stop()
+
+
+def test_the_gazebo_pr2_moves_its_arms_in_elapsed_time(browser, tmp_path):
+    app = _served(tmp_path, "rsp_pr2_joint_states_6s.bag")
+    try:
+        page, session = _open(browser, app)
+        page.get_by_text("elapsed (simulation time, no wall clock)", exact=False).first.wait_for()
+        assert page.get_by_text("1970", exact=False).count() == 0
+        before = session.scene.robot.shown_positions.copy()
+        _set_number(page, "time (s)", 5.9)
+        _wait_for(lambda: abs(session.t - session.replay.t_start - 5.9) < 0.02, "the playhead at 5.9 s")
+        page.get_by_text("+0:00:05.900 elapsed", exact=False).first.wait_for()
+        moved = np.nanmax(np.linalg.norm(session.scene.robot.shown_positions - before, axis=1))
+        assert moved > 0.01, f"the PR2's joint frames moved only {moved:.4f} m"
+        _shot(page, "gazebo_pr2_t5.9")
+        page.close()
+    finally:
+        app.stop()
