@@ -26,7 +26,7 @@ from typing import Any
 
 from review_app.errors import QueryError, UnknownNameError
 from review_app.memory import ActionRecord, GraspRecord, MemoryReader, Record
-from review_app.world import Kitchen, ObjectMap, load_kitchen
+from review_app.world import NO_MAP, Kitchen, ObjectMap, load_kitchen, no_map
 
 from . import language as _languages
 from .aggregate import _aggregate
@@ -128,6 +128,9 @@ def narrate_records(
     """
     if not isinstance(levels, Levels):
         raise QueryError(f"levels must be a Levels(semantic, abstraction, specificity), got {levels!r}")
+    if kitchen.name == NO_MAP:
+        # No map, no places to tell plan steps or moves by: the primitives in coordinates and directions.
+        levels = Levels(3, 1, levels.specificity)
     language = _language(lang, templates_dir)
     cfg = config or FusionConfig()
     objmap = ObjectMap(kitchen, object_states)
@@ -204,7 +207,9 @@ def narrate_query(
     if not records:
         # logged but nothing done: say that the robot stayed (an object's story with nothing in it is an error)
         stays = (
-            [] if query.objects else idle_items(memory, query, lambda m: _kitchen(m or "armar3", maps_dir))
+            []
+            if query.objects
+            else idle_items(memory, query, lambda m: _kitchen(m, maps_dir) if m else no_map())
         )
         if not stays:
             raise QueryError(
@@ -219,9 +224,9 @@ def narrate_query(
     segments: list[Segment] = []
     for episode_id, recs in by_episode.items():
         meta = memory.episode_meta(episode_id)
-        map_name = meta.map or "armar3"
-        if map_name not in kitchens:
-            kitchens[map_name] = _kitchen(map_name, maps_dir)
+        map_name = meta.map
+        if map_name not in kitchens:  # no map: nothing to name places by, so coordinates and directions
+            kitchens[map_name] = _kitchen(map_name, maps_dir) if map_name else no_map()
         states = memory.object_states(
             episode_id=episode_id, t_from=min(r.t_start for r in recs), t_to=max(r.t_stop for r in recs)
         )
