@@ -6,6 +6,7 @@ The real recordings the tests read live in ``tests/data/`` (sources and licences
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -16,6 +17,13 @@ ALFRED_SAMPLES = (
     "alfred/pick_and_place_simple-Kettle-None-Shelf-1.traj_data.json",
     "alfred/pick_and_place_simple-Pot-None-SinkBasin-2.traj_data.json",
 )
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _overviews_in_a_temporary_folder(tmp_path_factory):
+    """Overviews of the tests' PostgreSQL memories go to pytest's temporary folder, not the user's
+    cache (in the environment, so ingest's worker processes see it too)."""
+    os.environ["REVIEW_APP_OVERVIEW_DIR"] = str(tmp_path_factory.mktemp("overviews"))
 
 
 def _data_file(relative: str) -> Path:

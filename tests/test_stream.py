@@ -183,6 +183,7 @@ def test_overview_round_trips_and_names_a_bad_file(long_file, tmp_path):
 def test_a_postgresql_memory_keeps_its_overviews_in_the_cache_keyed_by_database(tmp_path, monkeypatch):
     from review_app.episode.overview import overview_path
 
+    monkeypatch.delenv("REVIEW_APP_OVERVIEW_DIR", raising=False)  # conftest points it at a temporary folder
     monkeypatch.setenv("REVIEW_APP_CACHE", str(tmp_path))
     with_password = overview_path("postgresql://ann:secret@db.lab:5433/fleet", "day/1")
     assert with_password.parent.parent == tmp_path / "overviews"
@@ -193,6 +194,8 @@ def test_a_postgresql_memory_keeps_its_overviews_in_the_cache_keyed_by_database(
     assert overview_path("postgres://bob@db.lab:5433/fleet", "day/1") == with_password
     assert overview_path("postgresql://db.lab:5433/other", "day/1").parent != with_password.parent
     assert overview_path(tmp_path / "m.sqlite", "e") == tmp_path / "m.sqlite.overview" / "e.npz"
+    monkeypatch.setenv("REVIEW_APP_OVERVIEW_DIR", str(tmp_path / "ov"))
+    assert overview_path("postgresql://db.lab:5433/fleet", "e").parent.parent == tmp_path / "ov"
 
 
 def test_an_overview_with_object_columns_of_unequal_lengths_is_refused(long_file, tmp_path):

@@ -168,14 +168,16 @@ def overview_path(memory: str | Path, episode_id: str) -> Path:
 
     Beside a memory file: ``<memory>.overview/<episode id>.npz``. A PostgreSQL memory
     (``postgresql://...``) is not a path: its overviews are kept on this machine, in
-    ``$REVIEW_APP_CACHE`` (else ``~/.cache/review_app``) ``/overviews/<database>/<episode id>.npz``,
+    ``$REVIEW_APP_OVERVIEW_DIR``, else ``$REVIEW_APP_CACHE`` (else ``~/.cache/review_app``)
+    ``/overviews``, then ``/<database>/<episode id>.npz``,
     the database named by its host, port and name (never its user or password), so every
     user of one database on this machine shares them; another machine builds its own.
     """
     name = f"{quote(episode_id, safe='')}.npz"
     text = str(memory)
     if text.lower().startswith(_URL_SCHEMES):
-        return _cache_root() / "overviews" / _database_key(text) / name
+        root = os.environ.get("REVIEW_APP_OVERVIEW_DIR")
+        return (Path(root) if root else _cache_root() / "overviews") / _database_key(text) / name
     memory = Path(memory)
     return memory.with_name(memory.name + ".overview") / name
 
