@@ -49,8 +49,51 @@ def register(sub: argparse._SubParsersAction) -> None:
         "are in the log); other refusals (plan outside the samples, unknown outcome, facility the "
         "map lacks) still refuse",
     )
+    p.add_argument(
+        "--jobs",
+        type=_jobs,
+        default=1,
+        metavar="N",
+        help="ingest N files at once in worker processes (default: 1); with an SQLite memory the workers "
+        "segment and this process writes, a PostgreSQL memory takes N writers",
+    )
+    p.add_argument(
+        "--robot-id",
+        default="",
+        metavar="ID",
+        help="which robot of a fleet the episodes are from, stored with each (e.g. pr2-lab)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
+
+
+def _jobs(text: str) -> int:
+    try:
+        jobs = int(text)
+    except ValueError:
+        jobs = 0
+    if jobs < 1:
+        raise argparse.ArgumentTypeError(f"--jobs takes a whole number of processes, 1 or more, not {text!r}")
+    return jobs
+
+
+def _report_stored(path: Path, report) -> None:  # noqa: ANN001 - review_app.memory.IngestReport
+    counts = ", ".join(f"{n} {t}" for t, n in sorted(report.record_counts.items()))
+    verb = "replaced" if report.replaced else "stored"
+    print(
+        f"{path}: {verb} episode {report.episode_id}: {report.n_records} records ({counts or 'none'}), "
+        f"{report.n_causal} causal events, {report.n_object_states} object states "
+        f"[segment {report.segment_s:.2f} s, write {report.write_s:.2f} s]"
+    )
+    for w in report.warnings:
+        print(f"{path}: warning: {w}", file=sys.stderr)
+
+
+def _report_failed(path: Path, message: str) -> None:
+    hint = ""
+    if path.suffix.lower() in (".bag", ".db3", ".json"):
+        hint = f" (convert it first: review-app import {path} --out {path.with_suffix('.mcap').name})"
+    print(f"review-app ingest: {path}: {message}{hint}", file=sys.stderr)
 
 
 def _ingest_log(memory, path: Path, args: argparse.Namespace):
@@ -63,7 +106,9 @@ def _ingest_log(memory, path: Path, args: argparse.Namespace):
         raise ReviewAppError(f"{path} holds no records")
     start = min(r.t_start for r in records)
     meta = EpisodeMeta(path.stem, args.robot or "pr2", args.map or "", "", "", start, args.timezone, "log")
-    return ingest_records(memory, meta, records, replace=args.replace, source_path=path.resolve())
+    return ingest_records(
+        memory, meta, records, replace=args.replace, source_path=path.resolve(), robot_id=args.robot_id
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -82,8 +127,19 @@ def run(args: argparse.Namespace) -> int:
             f"episode file not found: {', '.join(missing)} (a ROS 2 bag folder: review-app import it first)"
         )
     failed = 0
+    serial = list(args.files)
+    if args.jobs > 1:
+        from review_app.cli.parallel_ingest import ingest_in_parallel
+
+        serial = [f for f in args.files if f.suffix.lower() == ".log"]  # read as they are: no segmenting
+        episodes = [f for f in args.files if f.suffix.lower() != ".log"]
+        failed += ingest_in_parallel(
+            args, episodes, report_stored=_report_stored, report_failed=_report_failed
+        )
+        if not serial:
+            return 2 if failed else 0
     with Memory.open(args.memory) as memory:
-        for path in args.files:
+        for path in serial:
             bar = tqdm(
                 total=100,
                 desc=path.name,
@@ -119,23 +175,13 @@ def run(args: argparse.Namespace) -> int:
                     source_path=path.resolve(),
                     progress=progress,
                     force=args.force,
+                    robot_id=args.robot_id,
                 )
             except ReviewAppError as exc:
                 bar.close()
-                hint = ""
-                if path.suffix.lower() in (".bag", ".db3", ".json"):
-                    hint = f" (convert it first: review-app import {path} --out {path.with_suffix('.mcap').name})"
-                print(f"review-app ingest: {path}: {exc}{hint}", file=sys.stderr)
+                _report_failed(path, str(exc))
                 failed += 1
                 continue
             bar.close()
-            counts = ", ".join(f"{n} {t}" for t, n in sorted(report.record_counts.items()))
-            verb = "replaced" if report.replaced else "stored"
-            print(
-                f"{path}: {verb} episode {report.episode_id}: {report.n_records} records ({counts or 'none'}), "
-                f"{report.n_causal} causal events, {report.n_object_states} object states "
-                f"[segment {report.segment_s:.2f} s, write {report.write_s:.2f} s]"
-            )
-            for w in report.warnings:
-                print(f"{path}: warning: {w}", file=sys.stderr)
+            _report_stored(path, report)
     return 2 if failed else 0
