@@ -96,7 +96,7 @@ _HANGS_MID_WRITE = textwrap.dedent(
 )
 
 
-def test_four_ingests_at_once_one_killed_mid_way(pg_server, tmp_path: Path) -> None:  # noqa: ANN001
+def test_four_ingests_at_once_one_killed_mid_way(pg_server, tmp_path: Path) -> None:
     url = pg_server.new_database("fleet")
     Memory.open(url).close()  # the schema exists: the four race on rows only
     files = _episode_files(tmp_path, 4)
@@ -165,7 +165,7 @@ def test_memory_copy_moves_a_memory_between_backends(
     direction: str,
     pg_server,
     tmp_path: Path,
-    capsys: pytest.CaptureFixture[str],  # noqa: ANN001
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
     url, path = pg_server.new_database("copy"), str(tmp_path / "m.sqlite")
     source, target = (path, url) if direction == "sqlite-to-postgresql" else (url, path)
@@ -190,7 +190,7 @@ def test_memory_copy_moves_a_memory_between_backends(
     assert "already holds 3 episode(s); copy into a new, empty memory" in capsys.readouterr().err
 
 
-def test_fleet_benchmark_smoke(pg_server, monkeypatch: pytest.MonkeyPatch) -> None:  # noqa: ANN001
+def test_fleet_benchmark_smoke(pg_server, monkeypatch: pytest.MonkeyPatch) -> None:
     from benchmarks import BENCH_MODULES, fleet_memory
 
     assert "fleet_memory" in BENCH_MODULES

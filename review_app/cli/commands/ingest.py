@@ -77,7 +77,7 @@ def _jobs(text: str) -> int:
     return jobs
 
 
-def _report_stored(path: Path, report) -> None:  # noqa: ANN001 - review_app.memory.IngestReport
+def _report_stored(path: Path, report) -> None:  # report: review_app.memory.IngestReport
     counts = ", ".join(f"{n} {t}" for t, n in sorted(report.record_counts.items()))
     verb = "replaced" if report.replaced else "stored"
     print(
