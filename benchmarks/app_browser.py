@@ -36,7 +36,8 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def run(*, quick: bool = False) -> dict[str, float | str]:
+def run(*, quick: bool = False, episode: Path | None = None) -> dict[str, float | str]:
+    """Figures on the bundled demo, or on ``episode`` (e.g. a generated day: budget 300 ms at E = 3)."""
     chromium = shutil.which("chromium") or "/usr/bin/chromium"
     if not Path(chromium).exists():
         return {"skipped": "Debian chromium is not installed"}
@@ -45,22 +46,13 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     except ImportError:
         return {"skipped": "playwright is not installed"}
 
-    from review_app.memory import Memory, ingest_episode
     from review_app.paths import demo_episode_path
     from review_app.viewer import load_review, serve
 
     workdir = Path(tempfile.mkdtemp(prefix="review-app-bench-"))
-    memory_path = workdir / "memory.sqlite"
-    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    with Memory.open(memory_path) as memory:
-        ingest_episode(
-            memory,
-            inputs.episode,
-            robot=inputs.robot,
-            kitchen=inputs.kitchen,
-            source_path=str(demo_episode_path()),
-        )
-    inputs = load_review(episode_file=None, memory_path=memory_path, episode_id=inputs.episode_id)
+    episode_file = demo_episode_path() if episode is None else Path(episode)
+    # The episode file is ingested into the scratch memory load_review makes for it (removed at exit).
+    inputs = load_review(episode_file=episode_file, memory_path=None, episode_id=None)
     app = serve(inputs, host="127.0.0.1", port=free_port())
     figures: dict[str, float | str] = {}
     try:
@@ -84,7 +76,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
                 .first.locator("input:not([type=hidden]):not([type=checkbox])")
                 .first
             )
-            latencies, server_side = [], []
+            latencies, server_side, at_e3 = [], [], []
             levels = [2, 3, 1, 3] * (1 if quick else 3)
             for level in levels:
                 box.fill(str(level))
@@ -100,9 +92,12 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
                     polling=5,
                 )
                 latencies.append(time.perf_counter() - t0)
+                if level == 3:
+                    at_e3.append(latencies[-1])
                 server_side.append(session.last_narrate_s)
             figures["slider_to_narration_shown_ms_median"] = statistics.median(latencies) * 1e3
             figures["slider_to_narration_shown_ms_max"] = max(latencies) * 1e3
+            figures["slider_to_narration_E3_ms_median"] = statistics.median(at_e3) * 1e3
             figures["renarrate_server_side_ms_median"] = statistics.median(server_side) * 1e3
 
             session.frames_drawn = 0
@@ -117,6 +112,6 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
         app.stop()
         shutil.rmtree(workdir, ignore_errors=True)
     figures["budget_page_ready_s"] = 3.0
-    figures["budget_slider_to_narration_ms"] = 150.0
+    figures["budget_slider_to_narration_ms"] = 150.0 if episode is None else 300.0
     figures["budget_playback_frames_per_s"] = 30.0
     return figures
