@@ -70,7 +70,9 @@ def visual_geometry(robot: Robot) -> VisualGeometry:
 
 def _visual_geometry(robot: Robot, unreadable: frozenset[str]) -> VisualGeometry:
     root = ET.fromstring(robot.urdf_text.encode())
-    from_collision, boxes, unread = [], [], []
+    from_collision: list[str] = []
+    boxes: list[str] = []
+    unread: list[str] = []
     for link in root.iter("link"):
         name = link.get("name", "?")
         collisions = [c.find("geometry") for c in link.findall("collision")]
