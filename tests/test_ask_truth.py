@@ -8,8 +8,9 @@ from pathlib import Path
 import pytest
 
 from tests.ask_truth.build import AT, TZ, build
+from tests.ask_truth.heldout import build_heldout
 from tests.ask_truth.questions import Expect, Question, build_questions, grade
-from tests.ask_truth.run import KITCHENS, evaluate
+from tests.ask_truth.run import KITCHENS, evaluate, report
 from tests.ask_truth.truth import Truth
 
 KINDS = {
@@ -82,3 +83,49 @@ def test_ask_meets_the_accuracy_thresholds(tmp_path: Path) -> None:
     assert summary["correct"] >= 0.95
     assert summary["confidently_wrong"] < 0.02
     assert min(summary["per_kind"].values()) >= 0.90, summary["per_kind"]
+
+
+# -- the held-out set (heldout.toml): wording written without seeing the parser or the tuned set --------
+#: Measured on 2026-12-20 (0.5 h per day); the parser was not changed for this set.
+HELDOUT_MEASURED = "62.2% correct, 19.6% confidently wrong, 18.2% refused of 143 (needs >= 90% and <= 2%)"
+
+
+def test_the_heldout_set_has_80_questions_of_every_kind_none_from_the_tuned_set(built) -> None:
+    _, _, truth = built
+    heldout = build_heldout(truth, AT, KITCHENS)
+    tuned = {q.text.lower() for q in build_questions(truth, AT, KITCHENS)}
+    assert len(heldout) >= 80
+    assert {q.kind for q in heldout} == KINDS
+    assert all("{" not in q.text for q in heldout), "an unfilled slot"
+    assert len({q.text for q in heldout}) == len(heldout), "a held-out question repeats"
+    same = [q.text for q in heldout if q.text.lower() in tuned]
+    assert not same, f"held-out questions that the tuned set also asks: {same}"
+
+
+def test_evaluate_names_the_question_sets_for_an_unknown_one(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="unknown question set 'held-out'; choose one of tuned, heldout"):
+        evaluate(tmp_path, question_set="held-out")
+
+
+@pytest.fixture(scope="module")
+def heldout_result(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, list]:
+    return evaluate(tmp_path_factory.mktemp("ask_heldout"), question_set="heldout")
+
+
+@pytest.mark.slow
+def test_heldout_figures_are_reported(heldout_result) -> None:
+    summary, rows = heldout_result
+    print("held-out set:\n" + report(summary, rows, show_failures=15))
+    assert summary["n"] == len(rows) >= 80
+    assert set(summary["per_kind"]) == KINDS
+    assert summary["correct"] + summary["confidently_wrong"] + summary["refused"] == pytest.approx(1.0)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True, reason=f"ask does not yet generalise to the held-out wording: {HELDOUT_MEASURED}"
+)
+def test_ask_generalises_to_the_heldout_wording(heldout_result) -> None:
+    summary, _ = heldout_result
+    assert summary["correct"] >= 0.90, summary
+    assert summary["confidently_wrong"] <= 0.02, summary

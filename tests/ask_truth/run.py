@@ -7,22 +7,30 @@ from pathlib import Path
 from typing import Any
 
 from .build import AT, TZ, build
+from .heldout import build_heldout
 from .questions import Question, build_questions, grade, tally
 from .truth import Truth
 
 KITCHENS = ("armar3", "loft")
+#: The question sets: the tuned one (questions.toml) and the held-out one (heldout.toml).
+SETS = {"tuned": build_questions, "heldout": build_heldout}
 
 
 def evaluate(
-    directory: Path, *, hours: float = 0.5
+    directory: Path, *, hours: float = 0.5, question_set: str = "tuned"
 ) -> tuple[dict[str, Any], list[tuple[Question, str, str]]]:
-    """Build the memory in ``directory``, ask the set, return (tally, [(question, outcome, answer)])."""
+    """Build the memory in ``directory``, ask the set, return (tally, [(question, outcome, answer)]).
+
+    ``question_set`` is ``tuned`` (questions.toml) or ``heldout`` (heldout.toml).
+    """
     from review_app.ask import ask
     from review_app.memory import Memory
 
+    if question_set not in SETS:
+        raise ValueError(f"unknown question set {question_set!r}; choose one of {', '.join(SETS)}")
     memory_path, files = build(directory, hours=hours)
     truth = Truth(files, zone=TZ)
-    questions = build_questions(truth, AT, KITCHENS)
+    questions = SETS[question_set](truth, AT, KITCHENS)
     memory = Memory.open(memory_path, create=False)
     rows: list[tuple[Question, str, str]] = []
     try:
