@@ -153,7 +153,7 @@ def test_the_real_pr2_with_its_jsk_urdf_is_drawn_with_the_missing_mesh_said(brow
         app.stop()
 
 
-def test_the_gazebo_pr2_moves_its_arms_in_elapsed_time(browser, tmp_path):
+def test_the_gazebo_pr2_is_posed_as_in_the_bag_in_elapsed_time(browser, tmp_path):
     app = _served(tmp_path, "rsp_pr2_joint_states_6s.bag")
     try:
         page, session = _open(browser, app)
@@ -163,8 +163,13 @@ def test_the_gazebo_pr2_moves_its_arms_in_elapsed_time(browser, tmp_path):
         _set_number(page, "time (s)", 5.9)
         _wait_for(lambda: abs(session.t - session.replay.t_start - 5.9) < 0.02, "the playhead at 5.9 s")
         page.get_by_text("+0:00:05.900 elapsed", exact=False).first.wait_for()
+        # the simulated PR2 stands still but for Gazebo's jitter: the drawing follows it exactly
+        expected = session.replay.link_poses(session.t).positions
+        _wait_for(
+            lambda: np.allclose(session.scene.robot.shown_positions, expected, atol=1e-6), "poses at 5.9 s"
+        )
         moved = np.nanmax(np.linalg.norm(session.scene.robot.shown_positions - before, axis=1))
-        assert moved > 0.01, f"the PR2's joint frames moved only {moved:.4f} m"
+        assert 0.0 < moved < 0.01, f"the PR2's joint frames moved {moved:.4f} m"
         _shot(page, "gazebo_pr2_t5.9")
         page.close()
     finally:
