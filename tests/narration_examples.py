@@ -84,13 +84,14 @@ def example1() -> tuple[list[Record], list[ObjectState]]:
     return records, states
 
 
-# The paper's wording, except that a thing has one display name in every sentence (issue 14):
-# the paper says "I grasped vitaliscereal", where its other sentences say "the cereal".
+# The paper's wording, except that a thing has one display name in every sentence and no map
+# id reaches a sentence (issue 14): the paper says "I grasped vitaliscereal", where its other
+# sentences say "the cereal", and "from the table center to the table corner 1".
 EXAMPLE1_TEXT = [
-    "I moved my right hand from tableCenter to tableCorner1 for a total of 44.3 mm with a speed of 8.87 mm/s.",
-    "I moved my right hand around tableCorner1 for a total of 92.6 mm with a speed of 18.5 mm/s.",
+    "I moved my right hand from the table center to the table corner 1 for a total of 44.3 mm with a speed of 8.87 mm/s.",
+    "I moved my right hand around the table corner 1 for a total of 92.6 mm with a speed of 18.5 mm/s.",
     "I grasped the cereal at the sideboard with my right hand.",
-    "I moved my right hand from tableCenter to tableCorner1 for a total of 99.2 mm with a speed of 19.8 mm/s.",
+    "I moved my right hand from the table center to the table corner 1 for a total of 99.2 mm with a speed of 19.8 mm/s.",
     "I started in the vicinity of the sideboard and arrived around the vicinity of the control table. "
     "I moved a total of 1.56 metres with a speed of 1.56 m/s and rotated 137 degrees to the right "
     "with a speed of 137 degrees/s, which took 1 second.",

@@ -30,7 +30,7 @@ from review_app.narrate import (
     narrate_records,
 )
 from review_app.paths import data_dir
-from review_app.world import Kitchen, ObjectMap, load_kitchen, nearest_facility, nearest_mark
+from review_app.world import Kitchen, ObjectMap, load_kitchen, nearest_facility, nearest_mark, words_of
 
 ALL_LEVELS = [Levels(e, a, s) for e in (1, 2, 3) for a in (1, 2, 3) for s in (1, 2, 3)]
 NUMBER = r"(-?[\d,]+(?:\.\d+)?)"
@@ -251,8 +251,14 @@ def test_landmarks_named_are_the_nearest() -> None:
             a, b = nearest_mark(
                 kitchen(), np.array([r.position_start_world, r.position_stop_world]), objects=inst
             )
+            # an object by its kind, a mark as its words (templates/en/lang.toml [unlisted_names])
+            unlisted = r"[a-z]+(?:[A-Z][a-z]*)*[0-9]*"
             display = {
-                n: f"the {kitchen().objects[n].kind}" if n in kitchen().objects else n
+                n: f"the {kitchen().objects[n].kind}"
+                if n in kitchen().objects
+                else f"the {words_of(n)}"
+                if re.fullmatch(unlisted, n)
+                else n
                 for n in (a.name, b.name)
             }
             display = {

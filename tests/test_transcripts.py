@@ -110,7 +110,7 @@ def test_txt_and_md_have_every_sentence_with_its_time() -> None:
     assert md.startswith("# ex1\n")
     for seg in segments():
         assert seg.text in txt and seg.text in md
-    assert "[00:00:04.000] I moved my right hand from tableCenter" in txt
+    assert "[00:00:04.000] I moved my right hand from the table center" in txt
 
 
 # ------------------------------------------------------------------ the CLI
@@ -161,7 +161,7 @@ def test_cli_writes_the_same_bytes_as_query_transcript(memory_path: Path, tmp_pa
     assert out.read_bytes() == want
     if fmt == "txt":
         text = want.decode()
-        assert "I moved my right hand from tableCenter to tableCorner1" in text
+        assert "I moved my right hand from the table center to the table corner 1" in text
 
 
 def test_cli_stdout_and_german(memory_path: Path, capsysbinary: pytest.CaptureFixture[bytes]) -> None:

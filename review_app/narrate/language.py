@@ -31,7 +31,7 @@ from review_app.errors import DataFileError, TemplateError, TemplateSandboxError
 from review_app.number_words import load_number_words
 from review_app.paths import data_dir
 from review_app.templating import TemplateSandbox
-from review_app.world import KitchenNames
+from review_app.world import KitchenNames, words_of
 
 __all__ = [
     "available_languages",
@@ -213,6 +213,11 @@ class _Language:
         self._name_cache: dict[tuple[str, str], str] = {}
         unlisted = doc.get("unlisted_names", {})
         self.unlisted_prefix = str(unlisted.get("prefix", ""))
+        words = unlisted.get("words", False)
+        if not isinstance(words, bool):
+            raise DataFileError(f"{lang_path}: [unlisted_names] words must be true or false, got {words!r}")
+        #: Say an unlisted id as its words ("tableCenter" -> "the table center").
+        self.unlisted_words = words
         try:
             self.unlisted_pattern = re.compile(str(unlisted.get("pattern", "$^")))
         except re.error as exc:
@@ -290,7 +295,7 @@ class _Language:
         value = self.names.get(key)
         if value is None:
             if self.unlisted_prefix and self.unlisted_pattern.fullmatch(key):
-                return self.unlisted_prefix + key
+                return self.unlisted_prefix + (words_of(key) if self.unlisted_words else key)
             return key
         if isinstance(value, dict):
             return str(value.get(case) or value.get("nom") or key)
