@@ -209,3 +209,34 @@ def test_the_panda_replays_its_own_urdf_with_moving_links(imported):
     assert moved.max() > 0.1, "the arm's links move as in the bag"
     assert np.linalg.norm(last.base_position - first.base_position) > 0.5  # the base drives 0.74 m
     inputs.memory.close()
+
+
+def test_serve_opens_a_log_whose_hands_cannot_be_placed_and_says_so(tmp_path):
+    from review_app.episode import Episode, EpisodeMeta, write_episode
+    from review_app.viewer import load_review
+
+    t = 100.0 + np.arange(50) / 10.0
+    episode = Episode(
+        meta=EpisodeMeta(
+            episode_id="head_only",
+            robot="pr2",
+            map="",
+            scene="",
+            task="",
+            start_time=float(t[0]),
+            timezone="UTC",
+        ),
+        t=t,
+        joint_names=("head_pan_joint",),
+        joint_positions=np.linspace(0.0, 0.5, t.size)[:, None],
+        base_poses=np.zeros((t.size, 3)),
+    )
+    path = tmp_path / "head_only.mcap"
+    write_episode(episode, path)
+    refused = _cli("ingest", str(path), "--memory", str(tmp_path / "m.sqlite"), ok=False)
+    assert refused.returncode != 0 and "--force stores it anyway" in refused.stderr
+    inputs = load_review(episode_file=path, memory_path=None, episode_id=None)
+    forced = [w for w in inputs.warnings if w.startswith("stored anyway (--force)")]
+    assert forced and "TCP cannot be computed" in forced[0], inputs.warnings
+    assert inputs.replay is not None and inputs.replay.t_start == 100.0
+    inputs.memory.close()
