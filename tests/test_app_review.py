@@ -139,7 +139,8 @@ def _plot(page) -> dict:
     """What the page's uPlot chart holds: its x range, series labels and data."""
     return page.evaluate(
         """() => {
-          const tp = Object.values(window.__viserTestpoints?.uplots || {})[0];
+          const tp = Object.values(window.__viserTestpoints?.uplots || {})
+            .find(tp => tp.chart.series[1].label === 'base m/s');
           if (!tp) return null;
           const u = tp.chart;
           return {x: [u.scales.x.min, u.scales.x.max], time: u.scales.x.time,
@@ -322,4 +323,51 @@ def test_controls_tell_the_truth_about_levels_objects_and_the_time_box(browser, 
     _set_number(page, "time (s)", 100)
     _wait_for(lambda: abs(session.t - r.t_stop) < 1e-6, "the playhead at the end")
     _wait_for(lambda: abs(float(box("time (s)")) - round(r.t_stop - r.t_start, 2)) < 0.011, "the box clamped")
+    page.close()
+
+
+def test_the_timeline_lanes_hold_every_item_and_zoom_by_dragging(browser, demo):
+    page, session = _open(browser, demo)
+    r = session.replay
+
+    def lanes() -> dict:
+        return page.evaluate(
+            """() => {
+              const tp = Object.values(window.__viserTestpoints?.uplots || {})
+                .find(tp => tp.chart.series[1].label === 'plan steps');
+              if (!tp) return null;
+              const u = tp.chart;
+              return {x: [u.scales.x.min, u.scales.x.max], data: u.data.map(a => Array.from(a))};
+            }"""
+        )
+
+    _wait_for(lambda: lanes() is not None, "the lanes chart")
+
+    def items(lane: int) -> list[float]:
+        data = lanes()["data"]
+        return sorted(t for t, v in zip(data[0], data[lane + 1], strict=True) if v == v)
+
+    steps = sorted(m.t for m in r.timeline_marks() if m.kind == "action")
+    grasps = sorted(m.t for m in r.timeline_marks() if m.kind in ("grasp", "release"))
+    assert items(0) == pytest.approx(steps) and items(2) == pytest.approx(grasps) and grasps
+    _wait_for(
+        lambda: items(1) == pytest.approx([s.t_start for s in session.segments]), "the narration lane at E=3"
+    )
+    _set_number(page, "semantic E", 1)
+    _wait_for(lambda: session.narrated_query[3][0] == 1, "E=1")
+    _wait_for(
+        lambda: items(1) == pytest.approx([s.t_start for s in session.segments]), "the narration lane at E=1"
+    )
+    # dragging across a fifth of the lanes zooms the time axis to about that fifth
+    over = page.locator(".u-over").first
+    box = over.bounding_box()
+    y = box["y"] + box["height"] / 2
+    page.mouse.move(box["x"] + box["width"] * 0.4, y)
+    page.mouse.down()
+    page.mouse.move(box["x"] + box["width"] * 0.6, y, steps=5)
+    page.mouse.up()
+    _wait_for(lambda: lanes()["x"][1] - lanes()["x"][0] < 0.35 * (r.t_stop - r.t_start), "the zoomed lanes")
+    # a double click shows the whole episode again
+    over.dblclick()
+    _wait_for(lambda: lanes()["x"][1] - lanes()["x"][0] > 0.95 * (r.t_stop - r.t_start), "the whole episode")
     page.close()

@@ -9,11 +9,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import viser
+import viser.uplot
 
 from review_app.clock import has_wall_clock, shown_time
 from review_app.viewer.markup import md
-from review_app.viewer.plots import PlotSeries, plot_series
+from review_app.viewer.plots import Lanes, PlotSeries, plot_series
 from review_app.viewer.replay import Replay
 
 __all__ = [
@@ -79,6 +81,9 @@ class Panels:
     # Plots, export
     plot: viser.GuiUplotHandle
     plot_data: PlotSeries
+    #: The timeline's lanes (plan steps, narration, grasps, causal events) above the plot.
+    lanes: viser.GuiUplotHandle
+    lanes_data: Lanes
     format_dropdown: viser.GuiDropdownHandle[Any]
     export_button: viser.GuiButtonHandle
     ask: AskPanel
@@ -151,12 +156,22 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
     narration_panel.set_width(NARRATION_WIDTH)
     plots_panel = gui.add_panel()
     with plots_panel.add_tab("Plots", viser.Icon.CHART_LINE):
+        lanes_data = Lanes.of(r)
+        lanes = gui.add_uplot(
+            lanes_data.data(np.zeros(0), r.t_start, r.t_stop),
+            series=lanes_data.uplot_series(),
+            scales=lanes_data.uplot_scales(),
+            axes=(viser.uplot.Axis(), viser.uplot.Axis(scale="lane", show=False)),
+            cursor={"sync": {"key": "review-timeline"}},
+            height=120,
+        )
         plot_data = plot_series(r)
         plot = gui.add_uplot(
             plot_data.data(r.t_start),
             series=plot_data.uplot_series(),
             scales=plot_data.uplot_scales(),
             axes=plot_data.uplot_axes(),
+            cursor={"sync": {"key": "review-timeline"}},
             aspect=1.5,
         )
     plots_panel.dock_below(main)
@@ -183,6 +198,8 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         audio=audio,
         plot=plot,
         plot_data=plot_data,
+        lanes=lanes,
+        lanes_data=lanes_data,
         format_dropdown=format_dropdown,
         export_button=export_button,
         ask=ask,

@@ -19,7 +19,7 @@ import viser.uplot
 from review_app.errors import ReviewAppError
 from review_app.viewer.replay import Replay
 
-__all__ = ["MAX_POINTS", "PlotSeries", "plot_series"]
+__all__ = ["LANES", "MAX_POINTS", "Lanes", "PlotSeries", "plot_series"]
 
 #: The most samples a plot is sent (the path grid is thinned to this).
 MAX_POINTS = 1200
@@ -117,3 +117,65 @@ def plot_series(replay: Replay, *, max_points: int = MAX_POINTS) -> PlotSeries:
         y.setflags(write=False)
     t.setflags(write=False)
     return PlotSeries(t=t, series=tuple(series))
+
+
+#: The timeline's lanes, top to bottom: (label, kinds of timeline marks drawn in it, colour).
+LANES = (
+    ("plan steps", ("action",), "#3050e0"),
+    ("narration", (), "#202020"),
+    ("grasps / releases", ("grasp", "release"), "#e03030"),
+    ("causal events", ("causal",), "#c06000"),
+)
+_NARRATION_LANE = 1
+
+
+@dataclass(frozen=True)
+class Lanes:
+    """The timeline's lanes chart: one row of points per lane, on clock time (uPlot, zoom by dragging).
+
+    Every item is a point at its time in its lane's row; a lane has no value (NaN, not
+    drawn) at the other lanes' times. The y scale is fixed, so NaN never reaches a range.
+    """
+
+    marks_t: np.ndarray
+    marks_lane: np.ndarray
+
+    @classmethod
+    def of(cls, replay: Replay) -> Lanes:
+        lane_of = {kind: k for k, (_, kinds, _) in enumerate(LANES) for kind in kinds}
+        marks = [(m.t, lane_of[m.kind]) for m in replay.timeline_marks() if m.kind in lane_of]
+        return cls(np.array([t for t, _ in marks], dtype=float), np.array([k for _, k in marks], dtype=int))
+
+    def uplot_series(self) -> tuple[viser.uplot.Series, ...]:
+        out = [viser.uplot.Series(label="clock")]
+        for label, _, colour in LANES:
+            out.append(
+                viser.uplot.Series(
+                    label=label,
+                    stroke="rgba(0,0,0,0)",
+                    points={"show": True, "size": 7, "fill": colour, "stroke": colour},
+                    scale="lane",
+                )
+            )
+        return tuple(out)
+
+    def uplot_scales(self) -> dict[str, viser.uplot.Scale]:
+        return {
+            "x": viser.uplot.Scale(time=True),
+            "lane": viser.uplot.Scale(auto=False, range=(-0.5, len(LANES) - 0.5)),
+        }
+
+    def data(self, segment_starts: np.ndarray, t_start: float, t_stop: float) -> tuple[np.ndarray, ...]:
+        """x (the episode's ends and every item's time, sorted) and each lane's row (NaN off its items)."""
+        times = np.concatenate([[t_start, t_stop], self.marks_t, segment_starts])
+        lanes = np.concatenate(
+            [[-1, -1], self.marks_lane, np.full(len(segment_starts), _NARRATION_LANE)]
+        ).astype(int)
+        order = np.argsort(times, kind="stable")
+        times, lanes = times[order], lanes[order]
+        rows = []
+        for k in range(len(LANES)):
+            row = np.full(times.shape, np.nan)
+            row[lanes == k] = len(LANES) - 1 - k  # the first lane on top
+            rows.append(row)
+        return (times, *rows)

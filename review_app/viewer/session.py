@@ -299,6 +299,7 @@ class Session:
             self.current = None
             self._status = status
             self._apply_find(p.find_text.value)
+            p.lanes.data = p.lanes_data.data(narrated.starts, self.replay.t_start, self.replay.t_stop)
             self._show_highlight(None)
             self._mark_current(force=True)
         self.narrated_query = (t_from, t_to, objects, levels)
