@@ -2,7 +2,7 @@
 
 uPlot (viser's ``add_uplot``) reads its x axis as epoch seconds on a time scale, so the
 x values are the episode's own clock (not seconds from its start, which uPlot shows as
-1 January 1970). uPlot takes NaN for a number: one NaN anywhere makes a series' range
+1 January 1970); a log without a wall clock (simulation time) gets a plain seconds axis. uPlot takes NaN for a number: one NaN anywhere makes a series' range
 NaN and nothing is drawn, so no NaN is ever sent: a gap in a speed is bridged by
 straight-line interpolation, and the playhead is a series of its own on a fixed 0-1
 scale that sits below the plot (-1) except for one vertical stroke at the playhead.
@@ -16,6 +16,7 @@ from functools import cached_property
 import numpy as np
 import viser.uplot
 
+from review_app.clock import has_wall_clock
 from review_app.errors import ReviewAppError
 from review_app.viewer.replay import Replay
 
@@ -48,6 +49,8 @@ class PlotSeries:
     t: np.ndarray
     #: (label, values, colour, scale) per series: scale "y" is m/s, "open" is 0 (closed) to 1 (open).
     series: tuple[tuple[str, np.ndarray, str, str], ...]
+    #: Whether ``t`` is wall-clock time (a time axis); else a log's own seconds (simulation time).
+    wall_clock: bool = True
 
     @cached_property
     def _top(self) -> float:
@@ -55,7 +58,7 @@ class PlotSeries:
 
     def uplot_series(self) -> tuple[viser.uplot.Series, ...]:
         """uPlot's series options, in the order :meth:`data` gives the arrays."""
-        out = [viser.uplot.Series(label="clock")]
+        out = [viser.uplot.Series(label="clock" if self.wall_clock else "simulation s")]
         for label, _, colour, scale in self.series:
             out.append(viser.uplot.Series(label=label, stroke=colour, width=1.5, scale=scale))
         out.append(viser.uplot.Series(label="playhead", stroke="#000000", width=2, scale="playhead"))
@@ -64,7 +67,7 @@ class PlotSeries:
     def uplot_scales(self) -> dict[str, viser.uplot.Scale]:
         """A time x axis, m/s on the left, the 0-1 gripper opening on the right, the fixed playhead."""
         return {
-            "x": viser.uplot.Scale(time=True),
+            "x": viser.uplot.Scale(time=self.wall_clock),
             "y": viser.uplot.Scale(auto=True),
             "open": viser.uplot.Scale(auto=False, range=(0.0, 1.05)),
             "playhead": viser.uplot.Scale(auto=False, range=(0.0, 1.0)),
@@ -116,7 +119,7 @@ def plot_series(replay: Replay, *, max_points: int = MAX_POINTS) -> PlotSeries:
     for _, y, _, _ in series:
         y.setflags(write=False)
     t.setflags(write=False)
-    return PlotSeries(t=t, series=tuple(series))
+    return PlotSeries(t=t, series=tuple(series), wall_clock=has_wall_clock(r.t_start))
 
 
 #: The timeline's lanes, top to bottom: (label, kinds of timeline marks drawn in it, colour).
@@ -139,15 +142,21 @@ class Lanes:
 
     marks_t: np.ndarray
     marks_lane: np.ndarray
+    #: Whether the times are wall-clock time (a time axis); else a log's own seconds.
+    wall_clock: bool = True
 
     @classmethod
     def of(cls, replay: Replay) -> Lanes:
         lane_of = {kind: k for k, (_, kinds, _) in enumerate(LANES) for kind in kinds}
         marks = [(m.t, lane_of[m.kind]) for m in replay.timeline_marks() if m.kind in lane_of]
-        return cls(np.array([t for t, _ in marks], dtype=float), np.array([k for _, k in marks], dtype=int))
+        return cls(
+            np.array([t for t, _ in marks], dtype=float),
+            np.array([k for _, k in marks], dtype=int),
+            wall_clock=has_wall_clock(replay.t_start),
+        )
 
     def uplot_series(self) -> tuple[viser.uplot.Series, ...]:
-        out = [viser.uplot.Series(label="clock")]
+        out = [viser.uplot.Series(label="clock" if self.wall_clock else "simulation s")]
         for label, _, colour in LANES:
             out.append(
                 viser.uplot.Series(
@@ -161,7 +170,7 @@ class Lanes:
 
     def uplot_scales(self) -> dict[str, viser.uplot.Scale]:
         return {
-            "x": viser.uplot.Scale(time=True),
+            "x": viser.uplot.Scale(time=self.wall_clock),
             "lane": viser.uplot.Scale(auto=False, range=(-0.5, len(LANES) - 0.5)),
         }
 
