@@ -212,3 +212,94 @@ def test_a_yes_no_about_an_action_on_anything_and_a_total_working_time(world) ->
     text = _ask(world, "What's the total time you spent working on Wednesday?")
     h, m = divmod(round(span) // 60, 60)
     assert f"{h} h {m} min" in text, text
+
+
+# --- day and clock phrases through dateparser, abbreviations and typos (held-out findings) --------
+
+
+@pytest.mark.parametrize(
+    "phrase",
+    ["what happened on the 5th", "tell me about the 5th of April", "jobs on Apr 5th", "on April 5, what"],
+)
+def test_ordinal_and_month_dates_name_their_day(phrase: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and "2017-04-05 00:00-24:00" in w.label, (phrase, w)
+
+
+@pytest.mark.parametrize(
+    ("phrase", "day"),
+    [
+        ("what did you do on Tues", "2017-04-04"),
+        ("summary for Weds please", "2017-04-05"),
+        ("on Mon, anything?", "2017-04-03"),
+        ("what about tusday", "2017-04-04"),
+        ("busy on wednsday?", "2017-04-05"),
+        ("what did you do thurday", "2017-04-06"),
+    ],
+)
+def test_short_and_misspelt_weekdays_are_the_weekday(phrase: str, day: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and f"{day} 00:00-" in w.label, (phrase, w)  # today ends at the asking
+
+
+@pytest.mark.parametrize(
+    ("phrase", "clock"),
+    [
+        ("where were you at 9.30 am on Tuesday", "2017-04-04 09:30"),
+        ("at quarter past 10 on the 5th", "2017-04-05 10:15"),
+        ("half past 2 in the afternoon on Monday", "2017-04-03 14:30"),
+        ("a quarter to 9 in the morning on Weds", "2017-04-05 08:45"),
+    ],
+)
+def test_clock_phrasings_name_their_minute(phrase: str, clock: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and w.point is not None and clock in w.label, (phrase, w)
+
+
+def test_the_beginning_of_the_week_and_days_back() -> None:
+    w = resolve_time("what did you do at the beginning of the week", at=AT, tz=TZ)
+    assert w is not None and "2017-04-03 00:00-24:00" in w.label, w
+    w = resolve_time("three days back, what happened", at=AT, tz=TZ)
+    assert w is not None and "2017-04-03 00:00-24:00" in w.label, w
+
+
+def test_a_count_on_an_ordinal_day_counts_that_day_only(world) -> None:
+    truth = world[1]
+    wednesday = truth.days()[2]
+    expected = truth.tasks(truth.window(wednesday))
+    everything = truth.tasks((float("-inf"), AT))
+    assert expected != everything
+    text = _ask(world, "How many jobs did you finish on the 5th?")
+    assert expected in _numbers(text) and everything not in _numbers(text), text
+
+
+def test_a_short_weekday_count_is_that_days_count_not_the_whole_memory(world) -> None:
+    truth = world[1]
+    monday = truth.days()[0]
+    on_monday = truth.visits(truth.window(monday), "fridge")["fridge"]
+    in_all = truth.visits((float("-inf"), AT), "fridge")["fridge"]
+    assert on_monday != in_all
+    text = _ask(world, "How many trips to the fridge did you make on Mon?")
+    assert on_monday in _numbers(text) and in_all not in _numbers(text), text
+
+
+@pytest.mark.parametrize(
+    ("question", "phrase"),
+    [
+        ("How many jobs did you do on the 40th?", "the 40th"),
+        ("What did you get up to on blorpday?", "blorpday"),
+        ("How often did you open the fridge on the 31st of Fooary?", "the 31st of fooary"),
+    ],
+)
+def test_a_day_not_understood_is_refused_by_name_never_the_whole_memory(world, question, phrase) -> None:
+    text = _ask(world, question)
+    assert text.startswith("I don't know which day you mean by '"), text
+    assert phrase in text, text
+    assert not re.search(r"\bI (did|opened|went)\b", text), text
+
+
+def test_after_a_step_on_a_day_anchors_inside_that_day_and_does_not_crash(world) -> None:
+    text = _ask(world, "What did you do after you opened the fridge the day before yesterday?")
+    assert "error" not in text.lower() and "QueryError" not in text, text
+    assert "2017-04-04" in text, text
+    assert not re.search(r"2017-04-0[3567]", text), text

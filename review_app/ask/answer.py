@@ -26,6 +26,7 @@ from .prompt import Refiner, refine, template_answer
 from .questions import Lexicon, ParsedQuestion, narration_levels, parse_question
 from .recall import answer_query
 from .semantic_memory import SemanticMemory, load_semantic_memory
+from .time_expressions import unclear_day_phrase
 
 __all__ = ["Answer", "ask", "memory_lexicon"]
 
@@ -237,6 +238,20 @@ def ask(
     tz = memory_zone(memory.episodes())
     dom = load_domain()
     ctx = _Context(memory, at, tz, memory_lexicon(memory, dom), dom, load_semantic_memory())
+    unclear = unclear_day_phrase(question, at=at, tz=tz)
+    if unclear is not None:  # a day named but not understood: never an answer over the whole memory
+        return Answer(
+            f"I don't know which day you mean by '{unclear}'; ask e.g. \"on Tuesday\", \"on the 4th of "
+            'April", "yesterday" or "two days ago".',
+            "",
+            "unknown",
+            role if role != "auto" else "unknown",
+            "unknown",
+            (),
+            None,
+            "template",
+            (f"asked at {clock_text(at, tz)} {tz}", f"time: not understood ({unclear!r})"),
+        )
     query = understand(question, lexicon=ctx.lexicon, at=at, tz=tz)
     if query is not None and query.kind == "describe" and _part_of_a_day(query):
         query = None  # a morning, an hour: the steps themselves, listed (facts' what)

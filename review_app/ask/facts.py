@@ -124,8 +124,11 @@ def _involves(r: Any, names: Sequence[str]) -> bool:
     return not names or bool({str(p) for p in r.parameters} & set(names))
 
 
-def _anchor_time(memory: MemoryReader, anchor: Anchor, at: float) -> tuple[float, float, Any] | None:
-    records = _query(memory, t_from=None, t_to=at, types=["action"])
+def _anchor_time(
+    memory: MemoryReader, anchor: Anchor, at: float, t_from: float | None = None
+) -> tuple[float, float, Any] | None:
+    """The last step matching ``anchor`` that started in [t_from, at], as (start, stop, record)."""
+    records = _query(memory, t_from=t_from, t_to=at, types=["action"])
     names = list(anchor.objects)
     hits = [r for r in records if (not anchor.action or r.name == anchor.action) and _involves(r, names)]
     if not hits:
@@ -140,9 +143,10 @@ def _what(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> F
     prov: list[Provenance] = []
     lead = "I did"
     if parsed.anchor is not None:
-        found = _anchor_time(memory, parsed.anchor, at)
+        # the named step inside the question's window ("... the day before yesterday"), not the last of all
+        found = _anchor_time(memory, parsed.anchor, t_to, t_from)
         if found is None:
-            return FactAnswer("I don't know: I find no such step to count from.", "", ())
+            return FactAnswer(f"I don't know: I find no such step{_during(parsed)} to count from.", "", ())
         a0, a1, ar = found
         prov.append(_record_prov(ar, "anchor"))
         if parsed.anchor.relation == "after":
@@ -150,6 +154,8 @@ def _what(memory: MemoryReader, parsed: ParsedQuestion, at: float, tz: str) -> F
         else:
             t_to, lead = a0, f"Before that step ({_clock(a0, tz, at)}) I did"
             t_from = t_from if t_from is not None else a0 - 3600.0
+    if t_from is not None and t_to < t_from:  # an empty window: nothing is remembered there
+        return FactAnswer(f"I have no memory of that time{_during(parsed)}: I did nothing there.", "", ())
     records = [r for r in _query(memory, t_from=t_from, t_to=t_to, types=["action"]) if _involves(r, names)]
     if parsed.anchor is not None:
         records = [r for r in records if r.id != prov[0].id]

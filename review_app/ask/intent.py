@@ -152,7 +152,7 @@ def _unknown_names(text: str, mentions: list[Mention]) -> tuple[str, ...]:
         if w != "the" or i + 1 in named:
             continue
         nxt = words[i + 1]
-        if nxt in _NOT_NAMES or nxt.isdigit() or nxt in _STOP:
+        if nxt in _NOT_NAMES or nxt.isdigit() or nxt in _STOP or re.fullmatch(r"\d+(st|nd|rd|th)", nxt):
             continue
         out.append(nxt)
     return tuple(out)

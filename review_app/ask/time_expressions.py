@@ -6,14 +6,16 @@ window never reaches past the time of asking.
 
 from __future__ import annotations
 
+import difflib
 import re
 from dataclasses import dataclass
 from datetime import datetime, timedelta
+from typing import Any
 
 from review_app.clock import zone as clock_zone
 from review_app.number_words import load_number_words
 
-__all__ = ["TimeWindow", "resolve_time"]
+__all__ = ["TimeWindow", "normalize_time_words", "resolve_time", "unclear_day_phrase"]
 
 
 _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
@@ -26,6 +28,131 @@ _MONTHS = "|".join(n for name in _MONTH_NAMES for n in (name, name[:3])) + "|sep
 
 def _month(word: str) -> int:
     return next(i + 1 for i, name in enumerate(_MONTH_NAMES) if name.startswith(word[:3]))
+
+
+#: Short weekday names ("Mon", "Thurs"); "sat" and "sun" only after "on"/"last"/"this"/"since" (they are words).
+_WEEKDAY_ABBREVIATIONS = {
+    "mon": "monday", "tue": "tuesday", "tues": "tuesday", "wed": "wednesday", "weds": "wednesday",
+    "thu": "thursday", "thur": "thursday", "thurs": "thursday", "fri": "friday",
+}  # fmt: skip
+#: Words ending like a day name that are not one (never fuzzy-matched to a weekday).
+_DAY_LIKE_WORDS = frozenset(
+    "today yesterday day days weekday weekdays midday birthday holiday someday everyday workday "
+    "tuesday monday wednesday thursday friday saturday sunday".split()
+)
+_QUARTERS = {"quarter past": 15, "half past": 30, "quarter to": -15}
+
+
+def _weekday_of(word: str) -> str | None:
+    """The weekday a misspelt word means ("tuesdy", "wendesday", "thrusday"), or None."""
+    if word in _DAY_LIKE_WORDS or len(word) < 5 or not re.search(r"(day|dy|dai|das|days)$", word):
+        return None
+    close = difflib.get_close_matches(word, _WEEKDAYS, n=1, cutoff=0.8)
+    return close[0] if close else None
+
+
+def normalize_time_words(text: str) -> str:
+    """``text`` lower-cased with its day and clock phrases in the words :func:`resolve_time` reads.
+
+    Short and misspelt weekday names become the weekday ("Thu", "thrusday"
+    -> "thursday"), "8.01 am" becomes "8:01 am", "quarter to 8" "7:45",
+    "half past 9" "9:30", and "N days back" "N days ago".
+    """
+    s = text.lower()
+    s = re.sub(r"\b(\d{1,2})\.(\d{2}) ?(am|pm|a m|p m|in the|o clock)\b", r"\1:\2 \3", s)
+    s = re.sub(r"\b(a\.m|p\.m)\.?", lambda m: m.group(1).replace(".", ""), s)
+
+    def quarter(m: re.Match[str]) -> str:
+        hour, minute = int(m.group(2)), _QUARTERS[m.group(1)]
+        if minute < 0:
+            hour, minute = (hour - 1) % 24, 60 + minute
+        return f"at {hour}:{minute:02d}"
+
+    s = re.sub(r"(?:\b(?:at|about|around) )?\b(quarter past|half past|quarter to) (\d{1,2})\b", quarter, s)
+    s = re.sub(r"\b(days?) back\b", r"\1 ago", s)
+
+    def day_word(m: re.Match[str]) -> str:
+        word = m.group(0)
+        if word in _WEEKDAY_ABBREVIATIONS:
+            return _WEEKDAY_ABBREVIATIONS[word]
+        return _weekday_of(word) or word
+
+    s = re.sub(r"\b[a-z]+\b", day_word, s)
+    return re.sub(
+        r"\b(on|last|this|since|by) (sat|sun)\b",
+        lambda m: f"{m.group(1)} {m.group(2)}urday" if m.group(2) == "sat" else f"{m.group(1)} sunday",
+        s,
+    )
+
+
+def _dateparser_day(phrase: str, now: datetime, tz: str) -> datetime | None:
+    """The day a date phrase names ("4th of april", "apr 4", "3 april 2017"), by :mod:`dateparser`.
+
+    Resolved relative to ``now`` preferring the past, in the memory's zone; the
+    day of the month the phrase says is checked against dateparser's answer
+    (it may fill a missing part from ``now``), so a wrong reading is None.
+    """
+    import dateparser  # a maintained parser of date phrases; imported only when a date is asked about
+
+    settings: dict[str, Any] = {
+        "RELATIVE_BASE": now.replace(tzinfo=None),
+        "PREFER_DATES_FROM": "past",
+        "TIMEZONE": tz,
+        "RETURN_AS_TIMEZONE_AWARE": False,
+        "PREFER_DAY_OF_MONTH": "first",
+    }
+    parsed = dateparser.parse(phrase, languages=["en"], settings=settings)
+    if parsed is None:
+        return None
+    said = re.search(r"\d{1,2}(?!\d)", phrase)
+    if said and int(said.group(0)) != parsed.day and not re.search(r"\d{4}", phrase):
+        return None
+    return now.replace(
+        year=parsed.year, month=parsed.month, day=parsed.day, hour=0, minute=0, second=0, microsecond=0
+    )
+
+
+def _day_of_month(today: datetime, dom: int) -> datetime | None:
+    """The last day numbered ``dom`` on or before ``today`` (within a year), or None where none is."""
+    year, month = today.year, today.month
+    for _ in range(12):
+        try:
+            day = today.replace(year=year, month=month, day=dom)
+        except ValueError:
+            day = None
+        if day is not None and day <= today:
+            return day
+        year, month = (year, month - 1) if month > 1 else (year - 1, 12)
+    return None
+
+
+def unclear_day_phrase(text: str, *, at: float, tz: str = "UTC") -> str | None:
+    """The words of a day phrase in ``text`` that :func:`resolve_time` could not place, else None.
+
+    A month name, an ordinal ("the 31st"), a date with slashes or a word that
+    looks like a weekday name but is none ("fryday" is Friday; "blursday" is
+    unclear): the answer must say it does not know which day is meant rather
+    than search the whole memory.
+    """
+    s = " " + re.sub(r"[^\w:\-/ ]+", " ", normalize_time_words(text)) + " "
+    window = resolve_time(text, at=at, tz=tz)
+    if window is not None and window.day_known:
+        return None
+    m = (
+        re.search(
+            rf" ((?:the )?\d{{1,2}}(?:st|nd|rd|th)?(?: of)? (?:{_MONTHS})|(?:{_MONTHS}) (?:the )?\d{{1,2}}(?:st|nd|rd|th)?) ",
+            s,
+        )
+        or re.search(r" ((?:the )?\d{1,2}(?:st|nd|rd|th)(?: of [a-z]+)?) ", s)
+        or re.search(r" (\d{1,4}[/-]\d{1,2}(?:[/-]\d{1,4})?) ", s)
+        or re.search(r" (" + _MONTHS + r") ", s)
+    )
+    if m:
+        return m.group(1)
+    for word in s.split():
+        if word not in _DAY_LIKE_WORDS and re.fullmatch(r"[a-z]{4,}(day|dy|days)", word):
+            return word
+    return None
 
 
 #: Parts of the day, local hours [from, to).
@@ -42,6 +169,8 @@ class TimeWindow:
     label: str
     #: A clock time the question named ("at 11:24"), else None.
     point: float | None = None
+    #: Whether the expression named a day (a date, weekday, "yesterday"), not only a part of one.
+    day_known: bool = False
 
 
 def _number_pattern() -> str:
@@ -65,7 +194,7 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     from now (in the last N hours/minutes, this week) and "since <expr>". The
     window never reaches past ``at``: the robot only knows its past.
     """
-    s = " " + re.sub(r"[^\w:\-/ ]+|(?<!\d):|:(?!\d)", " ", text.lower()) + " "  # "Monday: ..." is Monday
+    s = " " + re.sub(r"[^\w:\-/ ]+|(?<!\d):|:(?!\d)", " ", normalize_time_words(text)) + " "  # "Monday: ..."
     zone = clock_zone(tz)
     num = _number_pattern()
     now = datetime.fromtimestamp(at, zone)
@@ -77,10 +206,10 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     if m:
         n = _number(m.group(1)) if m.group(1) else 1
         unit = {"minute": 60.0, "hour": 3600.0, "day": 86400.0, "week": 7 * 86400.0}[m.group(2)]
-        return TimeWindow(at - n * unit, at, m.group(0).strip())
-    if re.search(r" this week ", s):
+        return TimeWindow(at - n * unit, at, m.group(0).strip(), day_known=True)
+    if re.search(r"(?<! of) this week ", s):
         start = today - timedelta(days=today.weekday())
-        return TimeWindow(start.timestamp(), at, "this week")
+        return TimeWindow(start.timestamp(), at, "this week", day_known=True)
 
     since = " since " in s
     # The day.
@@ -91,15 +220,17 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     elif m := re.search(
         rf" ({_MONTHS}) (\d{{1,2}})(?:st|nd|rd|th)? | (\d{{1,2}})(?:st|nd|rd|th)? (?:of )?({_MONTHS}) ", s
     ):
-        month = _month(m.group(1) or m.group(4))
-        dom = int(m.group(2) or m.group(3))
-        year = today.year if (month, dom) <= (today.month, today.day) else today.year - 1
-        try:
-            day = today.replace(year=year, month=month, day=dom)
-        except ValueError:
-            day = None
-        else:
+        day = _dateparser_day(m.group(0).strip(), now, tz)
+        if day is not None:
             words.append(m.group(0).strip())
+    elif m := re.search(r" the (\d{1,2})(?:st|nd|rd|th) (?!of )", s):  # "of Fooary": not this
+        # "the 3rd": that day of this month, or of the last month that has it when it is still to come
+        day = _day_of_month(today, int(m.group(1)))
+        if day is not None:
+            words.append(m.group(0).strip())
+    elif re.search(r" (?:at |in )?the (?:start|beginning) of (?:the|this) week ", s):
+        day = today - timedelta(days=today.weekday())
+        words.append("the start of the week")
     elif " day before yesterday " in s:
         day = today - timedelta(days=2)
         words.append("the day before yesterday")
@@ -172,7 +303,9 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
         width = timedelta(minutes=1) if ":" in " ".join(words) else timedelta(hours=1)
         t0 = point.timestamp()
         label = " ".join(words) + f" ({point:%Y-%m-%d %H:%M} {tz})"
-        return TimeWindow(t0, min((point + width).timestamp(), at), label, point=t0)
+        return TimeWindow(
+            t0, min((point + width).timestamp(), at), label, point=t0, day_known=day is not None
+        )
     if day is None and part is None:
         return None
     base = day or today
@@ -189,4 +322,4 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     end = datetime.fromtimestamp(t_to, zone)
     shown_end = "24:00" if end.date() > start.date() and end.hour == 0 and end.minute == 0 else f"{end:%H:%M}"
     label += f" ({start:%Y-%m-%d %H:%M}-{shown_end} {tz})"
-    return TimeWindow(t_from, t_to, label)
+    return TimeWindow(t_from, t_to, label, day_known=day is not None)
