@@ -243,7 +243,11 @@ def test_a_search_finds_a_sentence_and_choosing_it_seeks(browser, day):
     _type(page, "find", words)
     _wait_for(lambda: session.found is not None and target in session.found, "the search's matches")
     found = session.found
-    assert all(words.casefold() in session.segments[k].text.casefold() for k in found)
+    # every listed segment holds every word searched for, and not every segment does
+    for k in found:
+        text = session.segments[k].text.casefold()
+        assert all(w in text for w in words.casefold().split()), session.segments[k].text
+    assert len(found) < len(session.segments)
     _wait_for(
         lambda: 0 < len(_narration_items(page)) <= min(len(found), PAGE_LINES), "only the matches listed"
     )
