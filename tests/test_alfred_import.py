@@ -364,3 +364,123 @@ def test_map_path_in_the_metadata_is_absolute(robot, alfred_samples, tmp_path, m
     monkeypatch.chdir(tmp_path)
     ep = import_alfred(alfred_samples[0], map_root="rel", robot=robot).episode
     assert Path(ep.meta.map).is_absolute() and Path(ep.meta.map).is_dir()
+
+
+# ----------------------------------------------------------------- task-level summaries (E = 1)
+def state_change_traj(kind: str) -> dict:
+    """Pick up a mug, heat / cool / clean it as ALFRED's planner does, put it on a shelf."""
+    mug = "Mug|+00.50|+00.91|-01.50"
+    micro = "Microwave|+01.50|+00.90|-01.55"
+    fridge = "Fridge|-01.00|+00.00|-00.50"
+    sink = "SinkBasin|+01.00|+00.85|+00.50"
+    faucet = "Faucet|+01.10|+01.00|+00.70"
+    shelf = "Shelf|-01.00|+01.20|+01.50"
+
+    def high(action: str, idx: int, args: list[str]) -> dict:
+        return {"discrete_action": {"action": action, "args": args}, "high_idx": idx, "planner_action": {}}
+
+    middle = {
+        "heat": [
+            _low("OpenObject", 3, objectId=micro),
+            _low("PutObject", 3, objectId=mug, receptacleObjectId=micro),
+            _low("CloseObject", 3, objectId=micro),
+            _low("ToggleObjectOn", 3, objectId=micro),
+            _low("ToggleObjectOff", 3, objectId=micro),
+            _low("OpenObject", 3, objectId=micro),
+            _low("PickupObject", 3, objectId=mug),
+            _low("CloseObject", 3, objectId=micro),
+        ],
+        "cool": [
+            _low("OpenObject", 3, objectId=fridge),
+            _low("PutObject", 3, objectId=mug, receptacleObjectId=fridge),
+            _low("CloseObject", 3, objectId=fridge),
+            _low("OpenObject", 3, objectId=fridge),
+            _low("PickupObject", 3, objectId=mug),
+            _low("CloseObject", 3, objectId=fridge),
+        ],
+        "clean": [
+            _low("PutObject", 3, objectId=mug, receptacleObjectId=sink),
+            _low("ToggleObjectOn", 3, objectId=faucet),
+            _low("ToggleObjectOff", 3, objectId=faucet),
+            _low("PickupObject", 3, objectId=mug),
+        ],
+    }[kind]
+    lows = [
+        _low("MoveAhead", 0, moveMagnitude=0.25),
+        _low("PickupObject", 1, objectId=mug),
+        _low("RotateRight", 2),
+        _low("MoveAhead", 2, moveMagnitude=0.25),
+        *middle,
+        _low("RotateLeft", 4),
+        _low("MoveAhead", 4, moveMagnitude=0.25),
+        _low("PutObject", 5, objectId=mug, receptacleObjectId=shelf),
+    ]
+    highs = [
+        high("GotoLocation", 0, ["countertop"]),
+        high("PickupObject", 1, ["mug"]),
+        high("GotoLocation", 2, [kind]),
+        high(f"{kind.capitalize()}Object", 3, ["mug"]),
+        high("GotoLocation", 4, ["shelf"]),
+        high("PutObject", 5, ["mug", "shelf"]),
+        high("NoOp", 6, []),
+    ]
+    doc = synthetic_traj()
+    doc["task_id"] = f"trial_T20200101_120000_{kind}"
+    doc["task_type"] = f"pick_{kind}_then_place_in_recep"
+    doc["plan"] = {"high_pddl": highs, "low_actions": lows}
+    return doc
+
+
+def _task_sentences(robot, tmp_path: Path, doc: dict, *, lang: str = "en", window=None) -> list[str]:
+    from review_app.memory import segment_episode
+    from review_app.narrate import Levels, narrate_records
+
+    src = tmp_path / "t.traj_data.json"
+    src.write_text(json.dumps(doc))
+    ep = import_alfred(src, map_root=tmp_path, robot=robot).episode
+    kitchen = load_kitchen(ep.meta.map)
+    records = segment_episode(ep, robot, kitchen)
+    if window is not None:
+        step = ep.plan[window]
+        records = [r for r in records if step.t_start - 0.01 <= r.t_start and r.t_stop <= step.t_stop + 0.01]
+    segments = narrate_records(records, kitchen, Levels(1, 2, 2), object_states=ep.objects, lang=lang)
+    return [s.text for s in segments]
+
+
+@pytest.mark.parametrize(
+    ("kind", "sentence"),
+    [
+        ("heat", "I heated the mug in the microwave and put it on the shelf."),
+        ("cool", "I chilled the mug in the fridge and put it on the shelf."),
+        ("clean", "I washed the mug in the sink and put it on the shelf."),
+    ],
+)
+def test_state_change_task_is_one_sentence_that_says_the_change(robot, tmp_path, kind, sentence):
+    # was 5-7 sentences: "I opened the microwave.", "I put down the mug on the microwave.", ...,
+    # "I carried out switch-on.", "I carried out switch-off.", "I fetched the mug from the microwave ..."
+    texts = _task_sentences(robot, tmp_path, state_change_traj(kind))
+    assert texts == [sentence]
+
+
+def test_state_change_task_in_german(robot, tmp_path):
+    texts = _task_sentences(robot, tmp_path, state_change_traj("cool"), lang="de")
+    assert len(texts) == 1 and texts[0].startswith("Ich kühlte")
+    assert "switch" not in texts[0] and "fridge" not in texts[0]
+
+
+def test_slice_and_switch_name_their_object(robot, tmp_path):
+    # the synthetic trajectory: grasp the knife, slice the apple, switch the microwave on, cool the knife
+    texts = _task_sentences(robot, tmp_path, synthetic_traj())
+    assert texts[0] == "I sliced the apple with the butterknife on the counter."
+    assert texts[1] == "I switched on the microwave."  # was "I carried out switch-on."
+    assert not any("carried out" in t for t in texts), texts
+
+
+def test_a_move_names_what_the_hand_carries(robot, alfred_samples):
+    # the pot sample's second move, told alone: the pot is in the right hand all the way
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        doc = json.loads(alfred_samples[1].read_text())
+        texts = _task_sentences(robot, Path(tmp), doc, window=2)
+    assert texts == ["I went from the counter to the sink carrying the pot."]

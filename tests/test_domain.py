@@ -40,7 +40,9 @@ def _write(tmp_path: Path, text: str) -> Path:
 
 def test_bundled_domain_has_the_paper_actions_with_their_roles() -> None:
     domain = load_domain()
-    assert set(domain.names) == PAPER_ACTIONS
+    # the paper's actions, and ALFRED's switch and slice (heat, cool, clean are tasks of these)
+    assert set(domain.names) == PAPER_ACTIONS | {"switch-on", "switch-off", "slice"}
+    assert domain.schema("switch-on").parameters == ("agent", "hand", "location")
     assert domain.path == default_domain_path()
     assert domain.schema("move").parameters == ("agent", "from", "to")
     assert domain.schema("pour").parameters == ("agent", "hand", "location", "object", "target")

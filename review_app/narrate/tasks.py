@@ -52,6 +52,8 @@ class TaskRule:
     distinct: tuple[tuple[str, str], ...] = ()
     #: Variables (without "?") the rule binds; the task's template slots.
     variables: tuple[str, ...] = ()
+    #: variable -> the facility names it may take (a trailing number ignored).
+    names: Mapping[str, frozenset[str]] = field(default_factory=dict)
 
 
 def load_task_rules(path: Path | None = None) -> tuple[TaskRule, ...]:
@@ -91,6 +93,16 @@ def load_task_rules(path: Path | None = None) -> tuple[TaskRule, ...]:
                 )
             )
         distinct = tuple((str(a), str(b)) for a, b in table.get("distinct", []))
+        names_table = table.get("names", {})
+        if not isinstance(names_table, dict) or not all(
+            isinstance(v, list) and all(isinstance(n, str) for n in v) for v in names_table.values()
+        ):
+            raise DataFileError(f"{where}: 'names' must map a variable to a list of facility names")
+        for var in names_table:
+            if var not in variables:
+                raise DataFileError(
+                    f"{where}: 'names' names variable {var!r} no step binds; bound: {', '.join(variables)}"
+                )
         rules.append(
             TaskRule(
                 task=str(table["task"]),
@@ -98,6 +110,7 @@ def load_task_rules(path: Path | None = None) -> tuple[TaskRule, ...]:
                 between=tuple(str(b) for b in table.get("between", ["move", "move-hand"])),
                 distinct=distinct,
                 variables=tuple(variables),
+                names={str(k): frozenset(v) for k, v in names_table.items()},
             )
         )
     return tuple(rules)
@@ -140,6 +153,9 @@ def _match_rule(rule: TaskRule, steps: Sequence[_Step], start: int) -> tuple[int
             for a, b in rule.distinct:
                 if env.get(a.lstrip("?")) == env.get(b.lstrip("?")):
                     return None
+            for var, allowed in rule.names.items():
+                if env.get(var, "").rstrip("0123456789") not in allowed:
+                    return None
             return i, env
         st = rule.steps[k]
         j = i
@@ -177,6 +193,8 @@ def _task_items(
 ) -> list[_Item]:
     known = set(objects.names)
     items = []
+    #: hand -> the object it holds, from the grasps and put-downs told so far.
+    held: dict[str, str] = {}
     i = 0
     while i < len(steps):
         found: tuple[TaskRule, int, dict[str, str]] | None = None
@@ -212,8 +230,20 @@ def _task_items(
         chunk = steps[i:end]
         t0, t1 = chunk[0].t_start, max(s.t_stop for s in chunk)
         outcome = next((s.outcome for s in chunk if s.outcome != "success"), "success")
+        carrying: tuple[str, ...] = ()
+        if task == "go":  # what a hand held on the way: the grasps told, and the objects map
+            on_the_way = objects.at((t0 + t1) / 2)
+            carrying = tuple(
+                dict.fromkeys([*held.values(), *(n for n, o in on_the_way.items() if o.held_by)])
+            )
+        for s in chunk:
+            if s.name == "grasp" and s.outcome == "success" and s.params.get("object"):
+                held[s.params.get("hand", "")] = s.params["object"]
+            elif s.name == "put-down" and s.outcome == "success":
+                held.pop(s.params.get("hand", ""), None)
         values = {
             **_levels_slots(levels),
+            "carrying": carrying,
             "count": 1,
             "duration_s": t1 - t0,
             "task": task,
@@ -231,7 +261,7 @@ def _task_items(
         objs = tuple(dict.fromkeys(objs + tuple(v for v in env.values() if v in known)))
         ids = [x for s in chunk for x in s.ids]
         it = _Item("task", f"task/{task}.j2", values, t0, t1, ids, base, hand, tcp, objs)
-        it.slots = _TASK_SLOTS | set(rule_vars)
+        it.slots = _TASK_SLOTS | set(rule_vars) | {"carrying"}
         items.append(it)
         i = end
     return items
