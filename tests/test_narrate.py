@@ -379,10 +379,10 @@ def test_unknown_object_lists_the_known_ones() -> None:
 
 def test_german_needs_no_code() -> None:
     texts = [s.text for s in narrate_records(example2(), kitchen(), Levels(2, 2, 2), lang="de")]
-    assert texts[0] == "Ich fuhr von sideboard2 zu der Spüle. Das dauerte 1 Sekunde."
+    assert texts[0] == "Ich fuhr von der Anrichte 2 zur Spüle. Das dauerte 1 Sekunde."  # zu der -> zur
     assert (
         texts[1]
-        == "Ich hob die grüne Tasse von der Spüle mit meiner rechten Hand auf. Das dauerte 4 Sekunden."
+        == "Ich hob die grüne Tasse mit meiner rechten Hand von der Spüle auf. Das dauerte 4 Sekunden."
     )
     records, states = example1()
     de = [
@@ -391,7 +391,7 @@ def test_german_needs_no_code() -> None:
     assert "insgesamt 44,3 mm mit 8,87 mm/s" in de[0]
     assert "1,56 Meter" in de[4] and "137 Grad nach rechts" in de[4]
     (task,) = narrate_records(example2(), kitchen(), Levels(1, 1, 1), lang="de")
-    assert task.text == "Ich brachte die grüne Tasse von der Spüle zu placesetting1."
+    assert task.text == "Ich brachte die grüne Tasse von der Spüle zum Gedeck 1."
 
 
 def test_unknown_language_lists_the_known_ones() -> None:

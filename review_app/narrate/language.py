@@ -43,13 +43,20 @@ __all__ = [
 _KITCHEN_NAMES: ContextVar[KitchenNames | None] = ContextVar("review_app_kitchen_names", default=None)
 
 
+#: The facilities of the kitchen being narrated that are containers (``is_container(x)`` in a template).
+_CONTAINERS: ContextVar[frozenset[str]] = ContextVar("review_app_containers", default=frozenset())
+
+
 @contextmanager
-def kitchen_names(names: KitchenNames) -> Iterator[None]:
-    """While in force, ``name(x)`` in a template shows ``x`` as the kitchen's own names say, where they do."""
+def kitchen_names(names: KitchenNames, *, containers: frozenset[str] = frozenset()) -> Iterator[None]:
+    """While in force, ``name(x)`` in a template shows ``x`` as the kitchen's own names say, where they do,
+    and ``is_container(x)`` says whether ``x`` is one of ``containers``."""
     token = _KITCHEN_NAMES.set(names)
+    token_c = _CONTAINERS.set(containers)
     try:
         yield
     finally:
+        _CONTAINERS.reset(token_c)
         _KITCHEN_NAMES.reset(token)
 
 
@@ -210,6 +217,13 @@ class _Language:
         self.numbers = load_number_words(lang, root)
         self.words: dict[str, str] = {str(k): str(v) for k, v in doc.get("words", {}).items()}
         self.names: dict[str, Any] = dict(doc.get("names", {}))
+        #: An object's characteristic in this language ("yellow" -> "gelb"); unlisted ones unchanged.
+        self.characteristics: dict[str, str] = {
+            str(k): str(v) for k, v in doc.get("characteristics", {}).items()
+        }
+        #: The transcript's title ([title]: whole, part, memory, episode, day, window, objects, levels).
+        self.title: dict[str, str] = {str(k): str(v) for k, v in doc.get("title", {}).items()}
+        self.contractions = _contractions(doc.get("contractions", {}), lang_path)
         self._name_cache: dict[tuple[str, str], str] = {}
         unlisted = doc.get("unlisted_names", {})
         self.unlisted_prefix = str(unlisted.get("prefix", ""))
@@ -234,6 +248,8 @@ class _Language:
             coord=self.coord,
             words=self.words_of,
             number_word=self.number_word,
+            is_container=self.is_container,
+            trait=self.trait,
         )
         # The shared sandbox (review_app.templating), confined to this language's folder; the
         # helpers are called without its per-call checks.
@@ -300,6 +316,18 @@ class _Language:
         if isinstance(value, dict):
             return str(value.get(case) or value.get("nom") or key)
         return str(value)
+
+    def is_container(self, key: str) -> bool:
+        """Whether ``key`` is a container of the kitchen being narrated (its scene's ``container = true``).
+
+        One takes things out of a container and puts them into it ("aus dem Kühlschrank", "in den
+        Kühlschrank"), but from and onto a surface ("von der Anrichte", "auf den Tisch").
+        """
+        return key in _CONTAINERS.get()
+
+    def trait(self, characteristic: str) -> str:
+        """An object's characteristic ("yellow") in this language's words ([characteristics])."""
+        return self.characteristics.get(characteristic, characteristic)
 
     def join(self, items: Iterable[str]) -> str:
         items = [str(i) for i in items]
@@ -383,6 +411,11 @@ class _Language:
     def render(self, rel: str, slots: frozenset[str], values: Mapping[str, Any]) -> str:
         text = self.env.render_template(self.template(rel, slots), values)
         text = " ".join(text.split())
+        if self.contractions is not None:
+            pattern, words = self.contractions
+            text = pattern.sub(
+                lambda m: words[m.group(0)], text
+            )  # "von dem Kühlschrank" -> "vom Kühlschrank"
         if _PUNCT_HINT.search(text) is None:
             return text
         return _PUNCT.sub(_fix_punct, text)
@@ -393,6 +426,27 @@ class _Language:
         if hit is None:
             hit = self._exists[rel] = self.env.is_template(rel)
         return hit
+
+
+def _contractions(table: Any, lang_path: Path) -> tuple[re.Pattern[str], dict[str, str]] | None:
+    """``[contractions]``: preposition and article said as one word ("von dem" -> "vom"), as a regex and a map."""
+    if not isinstance(table, dict) or not all(isinstance(v, str) for v in table.values()):
+        raise DataFileError(
+            f'{lang_path}: [contractions] must map word pairs to words, e.g. "von dem" = "vom"'
+        )
+    if not table:
+        return None
+    pairs: dict[str, str] = {}
+    for pair, word in table.items():
+        pairs[pair] = word
+        pairs[pair[:1].upper() + pair[1:]] = word[:1].upper() + word[1:]
+    alternatives = "|".join(re.escape(p) for p in sorted(pairs, key=len, reverse=True))
+    return re.compile(rf"(?<!\w)(?:{alternatives})(?!\w)"), pairs
+
+
+def title_words(lang: str, templates_dir: Path | None = None) -> dict[str, str]:
+    """The language's [title] words for a transcript's title (empty: the caller's English)."""
+    return _language(lang, templates_dir).title
 
 
 #: A cheap test for the spots _PUNCT tidies (a space or comma before punctuation).

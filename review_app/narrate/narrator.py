@@ -88,9 +88,10 @@ def _story_filter(records: Sequence[Record], names: set[str]) -> list[Record]:
 
 def _render(items: Sequence[_Item], lang: _Language, kitchen: Kitchen) -> list[Segment]:
     segments = []
+    containers = frozenset(n for n, f in kitchen.facilities.items() if f.container)
     for it in items:
         slots = it.slots or _SLOTS_BY_FOLDER[it.folder]
-        with kitchen_names(kitchen.names):  # the kitchen's own names win over the language's
+        with kitchen_names(kitchen.names, containers=containers):  # the kitchen's own names win
             text = lang.render(it.template, slots, it.values)
         if not text:
             continue

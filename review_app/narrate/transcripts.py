@@ -184,22 +184,34 @@ def render_transcript(
     return ("\n".join(rows) + "\n").encode("utf-8")
 
 
-def transcript_title(query: NarrationQuery) -> str:
-    """The title a query's transcript carries (the same in the app and the CLI)."""
+def transcript_title(query: NarrationQuery, *, lang: str = "en", templates_dir: Path | None = None) -> str:
+    """The title a query's transcript carries (the same in the app and the CLI), in ``lang``'s [title] words."""
+    from .language import title_words
+
+    t = {
+        "whole": "Narration of the memory ({levels})",
+        "part": "Narration of {what} ({levels})",
+        "episode": "episode {id}",
+        "day": "day {day}",
+        "window": "t {a} to {b}",
+        "objects": "objects {names}",
+        "levels": "semantic {s}, abstraction {a}, specificity {p}",
+        **title_words(lang, templates_dir),
+    }
     what = []
     if query.episode_id:
-        what.append(f"episode {query.episode_id}")
+        what.append(t["episode"].format(id=query.episode_id))
     if query.day:
-        what.append(f"day {query.day.isoformat()}")
+        what.append(t["day"].format(day=query.day.isoformat()))
     if query.t_from is not None or query.t_to is not None:
         a = "..." if query.t_from is None else f"{query.t_from:.3f}"
         b = "..." if query.t_to is None else f"{query.t_to:.3f}"
-        what.append(f"t {a} to {b}")
+        what.append(t["window"].format(a=a, b=b))
     if query.objects:
-        what.append("objects " + ", ".join(query.objects))
+        what.append(t["objects"].format(names=", ".join(query.objects)))
     lv = query.levels
-    levels = f"semantic {lv.semantic}, abstraction {lv.abstraction}, specificity {lv.specificity}"
-    return f"Narration of {'; '.join(what) or 'the memory'} ({levels})"
+    levels = t["levels"].format(s=lv.semantic, a=lv.abstraction, p=lv.specificity)
+    return (t["part"] if what else t["whole"]).format(what="; ".join(what), levels=levels)
 
 
 def episode_start_for(memory: MemoryReader, query: NarrationQuery, segments: Sequence[Segment]) -> float:
@@ -242,5 +254,5 @@ def query_transcript(
         segments,
         fmt,
         episode_start=episode_start_for(memory, query, segments),
-        title=transcript_title(query),
+        title=transcript_title(query, lang=lang, templates_dir=templates_dir),
     )
