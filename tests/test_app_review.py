@@ -375,3 +375,35 @@ def test_the_timeline_lanes_hold_every_item_and_zoom_by_dragging(browser, demo):
     over.dblclick()
     _wait_for(lambda: lanes()["x"][1] - lanes()["x"][0] > 0.95 * (r.t_stop - r.t_start), "the whole episode")
     page.close()
+
+
+def test_next_and_previous_event_and_a_typed_clock_time_seek(browser, demo):
+    page, session = _open(browser, demo)
+    r = session.replay
+    events = sorted(m.t for m in r.timeline_marks())
+    page.get_by_role("button", name="next event ▶").click()
+    _wait_for(
+        lambda: abs(session.t - next(t for t in events if t > r.t_start + 1e-3)) < 1e-6, "the first event"
+    )
+    first = session.t
+    page.get_by_role("button", name="next event ▶").click()
+    _wait_for(lambda: abs(session.t - next(t for t in events if t > first + 1e-3)) < 1e-6, "the second event")
+    page.get_by_role("button", name="◀ previous event").click()
+    _wait_for(lambda: abs(session.t - first) < 1e-6, "back at the first event")
+    # a clock time typed in the episode's zone, then seconds into it
+    from datetime import datetime
+    from zoneinfo import ZoneInfo
+
+    clock = datetime.fromtimestamp(r.t_start + 20, ZoneInfo(demo.timezone)).strftime("%H:%M:%S")
+    _type(page, "go to", clock)
+    page.get_by_role("button", name="Go to this time").click()
+    _wait_for(lambda: abs(session.t - (r.t_start + 20)) < 1.0, f"the playhead at {clock}")
+    _type(page, "go to", "+0:05")
+    page.get_by_role("button", name="Go to this time").click()
+    _wait_for(lambda: abs(session.t - (r.t_start + 5)) < 1e-6, "the playhead at 5 s")
+    # a time outside the episode is refused in words, with the episode's clock range
+    _type(page, "go to", "12:00")
+    page.get_by_role("button", name="Go to this time").click()
+    page.get_by_text("is outside the episode, which runs from", exact=False).wait_for()
+    assert abs(session.t - (r.t_start + 5)) < 1e-6
+    page.close()

@@ -59,6 +59,10 @@ class Panels:
     clock: viser.GuiMarkdownHandle
     play_button: viser.GuiButtonHandle
     step_buttons: viser.GuiButtonGroupHandle
+    #: Seek to the previous / next plan step, grasp, release or causal event.
+    event_steps: viser.GuiButtonGroupHandle
+    go_to: viser.GuiTextHandle
+    go_button: viser.GuiButtonHandle
     speed_dropdown: viser.GuiDropdownHandle[Any]
     loop_checkbox: viser.GuiCheckboxHandle
     events_md: viser.GuiMarkdownHandle
@@ -102,6 +106,11 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         clock = gui.add_markdown("")
         play_button = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
         step_buttons = gui.add_button_group("step", ("◀ step back", "step forward ▶"))
+        event_steps = gui.add_button_group("event", ("◀ previous event", "next event ▶"))
+        go_to = gui.add_text(
+            "go to", "", hint="seconds into the episode (12.5), +h:mm:ss into it, or a clock time HH:MM[:SS]"
+        )
+        go_button = gui.add_button("Go to this time", icon=viser.Icon.CLOCK)
         speed_dropdown = gui.add_dropdown("speed", PLAY_SPEEDS, initial_value="1x")
         loop_checkbox = gui.add_checkbox("loop", False)
     with gui.add_folder("Query"):
@@ -180,6 +189,9 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         clock=clock,
         play_button=play_button,
         step_buttons=step_buttons,
+        event_steps=event_steps,
+        go_to=go_to,
+        go_button=go_button,
         speed_dropdown=speed_dropdown,
         loop_checkbox=loop_checkbox,
         events_md=events_md,

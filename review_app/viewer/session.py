@@ -13,6 +13,7 @@ import time
 from collections import deque
 from typing import Protocol
 
+import numpy as np
 import viser
 
 from review_app.errors import ReviewAppError
@@ -29,7 +30,7 @@ from review_app.viewer.panels import (
 from review_app.viewer.playback import REFRESH_S, PendingSeeks
 from review_app.viewer.replay import Replay
 from review_app.viewer.scene import TabScene
-from review_app.viewer.wording import in_clock_times
+from review_app.viewer.wording import in_clock_times, parse_time
 from review_app.world import Kitchen
 
 __all__ = ["Session", "SessionHost"]
@@ -105,6 +106,7 @@ class Session:
         self._last_refresh = 0.0
         self._refresh_due = False
         self._seeks = PendingSeeks()
+        self._event_times = np.sort([m.t for m in self.replay.timeline_marks()])
         #: Server-side seconds from each seek request's arrival to its poses queued (recent ones).
         self.seek_latencies_s: deque[float] = deque(maxlen=10_000)
         # Building takes a while on a long day; stop early if the tab has already left.
@@ -146,6 +148,8 @@ class Session:
         p.time_slider.on_update(self._slider_moved)
         p.play_button.on_click(lambda _: self.toggle_play())
         p.step_buttons.on_click(self._step_pressed)
+        p.event_steps.on_click(lambda event: self.step_event(-1 if "previous" in event.target.value else 1))
+        p.go_button.on_click(lambda _: self.go_to(p.go_to.value))
         p.speed_dropdown.on_update(lambda _: self._set_speed(p.speed_dropdown.value))
         for handle in (p.range_slider, p.object_dropdown, p.e_slider, p.a_slider, p.s_slider):
             handle.on_update(lambda _: self._query_changed())
@@ -248,6 +252,32 @@ class Session:
         button = self.panels.play_button
         button.label = "Pause" if self.playing else "Play"
         button.icon = viser.Icon.PLAYER_PAUSE if self.playing else viser.Icon.PLAYER_PLAY
+
+    def step_event(self, direction: int) -> None:
+        """Seek to the next (1) or previous (-1) plan step, grasp, release or causal event."""
+        times = self._event_times
+        if direction > 0:
+            k = int(np.searchsorted(times, self.t + 1e-3, side="left"))
+            target = float(times[k]) if k < times.size else None
+        else:
+            k = int(np.searchsorted(times, self.t - 1e-3, side="left")) - 1
+            target = float(times[k]) if k >= 0 else None
+        if target is not None:
+            self.chosen = None
+            self.request_seek(target)
+
+    def go_to(self, text: str) -> None:
+        """Seek to a typed time (seconds, +h:mm:ss or a clock time); say in words what is wrong with it."""
+        if not text.strip():
+            return
+        r = self.replay
+        try:
+            t = parse_time(text, t_start=r.t_start, t_stop=r.t_stop, timezone=self.app.timezone)
+        except ReviewAppError as exc:
+            self.client.add_notification("Cannot go to that time", str(exc), color="red")
+            return
+        self.chosen = None
+        self.request_seek(t)
 
     def step(self, direction: int) -> None:
         """Step one tenth of a second (at 1x) back or forward."""

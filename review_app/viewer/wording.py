@@ -6,7 +6,7 @@ import re
 from datetime import datetime
 from zoneinfo import ZoneInfo
 
-__all__ = ["in_clock_times"]
+__all__ = ["in_clock_times", "parse_time"]
 
 _NUMBER = re.compile(r"(?<![\w.-])\d{9,11}(?:\.\d+)?(?![\w.])")
 #: How far outside the episode an epoch-seconds number may lie and still be read as a time.
@@ -29,3 +29,51 @@ def in_clock_times(message: str, *, t_start: float, t_stop: float, timezone: str
         return f"{wall} ({t - t_start:.1f} s in)"
 
     return _NUMBER.sub(clock, message)
+
+
+_OFFSET = re.compile(r"^\+?(?:(\d+):)?(\d{1,2}):(\d{1,2}(?:\.\d+)?)$")
+_CLOCK = re.compile(r"^(\d{1,2}):(\d{2})(?::(\d{2}(?:\.\d+)?))?$")
+
+
+def parse_time(text: str, *, t_start: float, t_stop: float, timezone: str) -> float:
+    """A time the reviewer typed, as epoch seconds inside the episode.
+
+    Accepted: seconds into the episode (``12.5``), ``+h:mm:ss`` or ``+mm:ss`` into it,
+    or a clock time ``HH:MM`` / ``HH:MM:SS(.f)`` of the episode's day(s) in ``timezone``.
+
+    Raises:
+        ReviewAppError: what was typed, the accepted forms and the episode's clock range.
+    """
+    from review_app.errors import ReviewAppError
+
+    typed = text.strip()
+    zone = ZoneInfo(timezone)
+    t: float | None = None
+    try:
+        t = t_start + float(typed)
+    except ValueError:
+        pass
+    if t is None and typed.startswith("+") and (m := _OFFSET.match(typed)):
+        t = t_start + int(m.group(1) or 0) * 3600 + int(m.group(2)) * 60 + float(m.group(3))
+    if t is None and (m := _CLOCK.match(typed)):
+        hours, minutes, seconds = int(m.group(1)), int(m.group(2)), float(m.group(3) or 0)
+        if hours < 24 and minutes < 60 and seconds < 60:
+            day = datetime.fromtimestamp(t_start, zone).date()
+            while t is None or t < t_start - 1.0:
+                midnight = datetime(day.year, day.month, day.day, tzinfo=zone).timestamp()
+                t = midnight + hours * 3600 + minutes * 60 + seconds
+                if t > t_stop + 1.0:
+                    break
+                day = day.fromordinal(day.toordinal() + 1)
+    first = datetime.fromtimestamp(t_start, zone).strftime("%H:%M:%S")
+    last = datetime.fromtimestamp(t_stop, zone).strftime("%H:%M:%S")
+    if t is None:
+        raise ReviewAppError(
+            f"cannot read {typed!r} as a time: give seconds into the episode (12.5), +h:mm:ss into it, "
+            f"or a clock time HH:MM[:SS] between {first} and {last} ({timezone})"
+        )
+    if not t_start - 1.0 <= t <= t_stop + 1.0:
+        raise ReviewAppError(
+            f"{typed!r} is outside the episode, which runs from {first} to {last} ({timezone})"
+        )
+    return min(max(t, t_start), t_stop)
