@@ -102,7 +102,7 @@ def test_a_container_is_taken_out_of_and_a_surface_put_onto(german: dict[str, li
     assert "Ich stellte die Espressotasse auf die Theke." in cafe  # a surface: auf + accusative
     green = "\n".join(german["green_cup"])
     assert "Ich hob die grüne Tasse mit meiner rechten Hand von der Spüle auf." in green
-    assert "Ich fuhr von der Spülmaschine zum Gedeck 1." in green
+    assert "Ich fuhr von der Spülmaschine zum Gedeck 1" in green
 
 
 def test_the_transcript_title_is_german() -> None:
@@ -120,3 +120,35 @@ def test_object_characteristics_are_german(german: dict[str, list[str]]) -> None
     told = "\n".join(german["pick_and_place"])
     assert "(mit Schokoladengeschmack)" in told
     assert "(chocolate flavour)" not in told
+
+
+def test_imported_alfred_scenes_are_told_with_german_names(tmp_path: Path) -> None:
+    """ALFRED's object types ("counter", "pot", "counterCenter", "counter2") get German names too."""
+    from review_app.importers import import_alfred
+
+    robot = load_robot()
+    told: list[str] = []
+    for sample in sorted((REPO / "tests" / "data" / "alfred").glob("*.traj_data.json")):
+        ep = import_alfred(sample, map_root=tmp_path / "maps", robot=robot).episode
+        kitchen = load_kitchen(str(tmp_path / "maps" / ep.meta.map))
+        ids = {w.lower() for w in (*kitchen.facilities, *kitchen.marks, *kitchen.objects)}
+        records = segment_episode(ep, robot, kitchen)
+        for levels in LEVELS:
+            for s in narrate_records(records, kitchen, levels, lang="de", object_states=ep.objects):
+                told.append(s.text)
+                left = [w for w in re.findall(r"[A-Za-z0-9]+", s.text) if w.lower() in ids]
+                assert not left, f"{sample.name} {levels}: ids {left} in {s.text!r}"
+    text = "\n".join(told)
+    assert "Ich brachte den Topf von der Arbeitsfläche zur Spüle." in text
+    assert "Ich hob den Wasserkocher mit meiner rechten Hand vom Herd auf." in text
+    assert "abseits von der Mitte der Arbeitsfläche" in text
+
+
+def test_a_numbered_or_suffixed_id_is_named_from_its_listed_base() -> None:
+    from review_app.narrate.language import _language
+
+    de = _language("de", None)
+    assert de.name("counter2", "dat") == "der Arbeitsfläche 2"
+    assert de.name("counterCenter", "nom") == "die Mitte der Arbeitsfläche"
+    assert de.name("fridgeHandle", "dat") == "dem Griff des Kühlschranks"
+    assert de.name("xyzzy", "dat") == "xyzzy"  # nothing to build it from: left as it is

@@ -224,6 +224,22 @@ class _Language:
         #: The transcript's title ([title]: whole, part, memory, episode, day, window, objects, levels).
         self.title: dict[str, str] = {str(k): str(v) for k, v in doc.get("title", {}).items()}
         self.contractions = _contractions(doc.get("contractions", {}), lang_path)
+        derived = doc.get("derived_names", {})
+        #: "counter2" is said as the name of "counter" and the number ([derived_names] numbered).
+        self.numbered_names = bool(derived.get("numbered", False))
+        #: id suffix -> case -> pattern with {gen}, the name of the id without it ([derived_names.suffixes]).
+        self.name_suffixes: dict[str, dict[str, str]] = {}
+        for suffix, forms in dict(derived.get("suffixes", {})).items():
+            if (
+                not isinstance(forms, dict)
+                or "nom" not in forms
+                or not all(isinstance(v, str) for v in forms.values())
+            ):
+                raise DataFileError(
+                    f"{lang_path}: [derived_names.suffixes] {suffix}: expected {{ nom = ..., acc = ..., dat = ... }} "
+                    f"with {{gen}} for the name it is built from, got {forms!r}"
+                )
+            self.name_suffixes[str(suffix)] = {str(k): str(v) for k, v in forms.items()}
         self._name_cache: dict[tuple[str, str], str] = {}
         unlisted = doc.get("unlisted_names", {})
         self.unlisted_prefix = str(unlisted.get("prefix", ""))
@@ -307,9 +323,38 @@ class _Language:
             hit = self._name_cache[(key, case)] = self._name(key, case)
         return hit
 
+    def _derived(self, key: str, case: str, depth: int = 0) -> str | None:
+        """A name built from a listed one ([derived_names]): "counter2" -> "die Arbeitsfläche 2",
+        "counterCenter" -> "die Mitte der Arbeitsfläche"; None when ``key`` is not built so."""
+        value = self.names.get(key)
+        if value is not None:
+            return str(value.get(case) or value.get("nom") or key) if isinstance(value, dict) else str(value)
+        if depth > 2:
+            return None
+        numbered = re.fullmatch(r"(.*?[^\d])(\d+)", key) if self.numbered_names else None
+        if numbered is not None:
+            base = self._derived(numbered.group(1), case, depth + 1)
+            if base is not None:
+                return f"{base} {numbered.group(2)}"
+        for suffix, forms in self.name_suffixes.items():
+            if key.endswith(suffix) and len(key) > len(suffix):
+                stem = key[: -len(suffix)]
+                root = self.names.get(stem.rstrip("0123456789") if self.numbered_names else stem)
+                if isinstance(root, dict) and "gen" in root:
+                    of = self._derived(stem, "gen", depth + 1)  # "die Mitte der Arbeitsfläche"
+                else:
+                    dat = self._derived(stem, "dat", depth + 1)
+                    of = None if dat is None else f"von {dat}"  # no genitive given: "die Mitte von der Spüle"
+                if of is not None:
+                    return (forms.get(case) or forms["nom"]).replace("{gen}", of)
+        return None
+
     def _name(self, key: str, case: str) -> str:
         value = self.names.get(key)
         if value is None:
+            derived = self._derived(key, case) if (self.numbered_names or self.name_suffixes) else None
+            if derived is not None:
+                return derived
             if self.unlisted_prefix and self.unlisted_pattern.fullmatch(key):
                 return self.unlisted_prefix + (words_of(key) if self.unlisted_words else key)
             return key
