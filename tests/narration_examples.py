@@ -145,6 +145,7 @@ def example2() -> list[Record]:
 EXAMPLE2_TEXT = [
     "I moved from sideboard2 to the sink. It took 1 second.",
     "I picked up the green cup from the sink with my right hand. It took 4 seconds.",
-    "I moved from the sink to placesetting1. It took 1 second.",
+    # the paper: "I moved from the sink to placesetting1."; issue 14 item 4 names what the hand carries
+    "I moved from the sink to placesetting1 carrying the green cup. It took 1 second.",
     "I put down the green cup on placesetting1. It took 1 second.",
 ]

@@ -345,11 +345,19 @@ class Checker:
         """E <= 2: a plan step's time and, for a move, where the base started and ended."""
         tr = self.truth
         checked = False
-        m = re.match(r"I (?:moved|went) from (?P<a>.+?) to (?P<b>.+?)(?P<but>, but [^.]*)?\.", text)
+        m = re.match(
+            r"I (?:moved|went) from (?P<a>.+?) to (?P<b>.+?)(?: carrying (?P<carried>.+?))?(?P<but>, but [^.]*)?\.",
+            text,
+        )
         if m:
             self.name("move from (the plan's place)", m.group("a"), tr.nearest_facility(tr.pose(t0)[:2])[0])
             if not m.group("but"):  # a failed or aborted move names where it was going
                 self.name("move to (the plan's place)", m.group("b"), tr.nearest_facility(tr.pose(t1)[:2])[0])
+            if m.group("carried"):  # each object said carried is in a hand halfway along the move
+                held = sorted(n for n, (_, hand) in tr.objects_at((t0 + t1) / 2).items() if hand)
+                for phrase in m.group("carried").split(" and "):
+                    thing = next((n for n in held if tr.is_named(phrase, n)), ", ".join(held) or "nothing")
+                    self.name("move carrying (held on the way)", phrase, thing)
             checked = True
         m = _TOOK.search(text)
         if m:

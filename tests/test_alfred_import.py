@@ -431,7 +431,9 @@ def state_change_traj(kind: str) -> dict:
     return doc
 
 
-def _task_sentences(robot, tmp_path: Path, doc: dict, *, lang: str = "en", window=None) -> list[str]:
+def _task_sentences(
+    robot, tmp_path: Path, doc: dict, *, lang: str = "en", window=None, semantic: int = 1
+) -> list[str]:
     from review_app.memory import segment_episode
     from review_app.narrate import Levels, narrate_records
 
@@ -443,7 +445,7 @@ def _task_sentences(robot, tmp_path: Path, doc: dict, *, lang: str = "en", windo
     if window is not None:
         step = ep.plan[window]
         records = [r for r in records if step.t_start - 0.01 <= r.t_start and r.t_stop <= step.t_stop + 0.01]
-    segments = narrate_records(records, kitchen, Levels(1, 2, 2), object_states=ep.objects, lang=lang)
+    segments = narrate_records(records, kitchen, Levels(semantic, 2, 2), object_states=ep.objects, lang=lang)
     return [s.text for s in segments]
 
 
@@ -484,3 +486,14 @@ def test_a_move_names_what_the_hand_carries(robot, alfred_samples):
         doc = json.loads(alfred_samples[1].read_text())
         texts = _task_sentences(robot, Path(tmp), doc, window=2)
     assert texts == ["I went from the counter to the sink carrying the pot."]
+
+
+def test_plan_steps_say_the_switch_and_the_carried_object(robot, tmp_path):
+    texts = _task_sentences(robot, tmp_path, state_change_traj("heat"), semantic=2)
+    assert texts[2].startswith("I moved from the counter to the microwave carrying the mug.")
+    assert texts[6].startswith(
+        "I switched on the microwave with my right hand."
+    )  # was "I carried out switch-on"
+    assert texts[7].startswith("I switched off the microwave")
+    assert texts[11].startswith("I moved from the microwave to the shelf carrying the mug.")
+    assert not any("carried out" in t for t in texts)

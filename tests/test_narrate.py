@@ -591,7 +591,7 @@ def test_simulated_pick_and_place_is_told_at_every_level(simulated) -> None:  # 
     assert e1[0].text == "I brought the cereal from the sideboard to the control table."
     e2 = [s.text for s in narrate_query(mem, NarrationQuery(Levels(2, 2, 2), episode_id=eid))]
     assert e2[0].startswith("I picked up the cereal from the sideboard with my right hand.")
-    assert any(t.startswith("I moved from the sideboard to the control table.") for t in e2)
+    assert any(t.startswith("I moved from the sideboard to the control table carrying the cereal.") for t in e2)
     e3 = [s.text for s in narrate_query(mem, NarrationQuery(Levels(3, 2, 2), episode_id=eid))]
     assert any(t.startswith("I grasped the cereal at the sideboard") for t in e3)
     assert any(t.startswith("I released the cereal at the control table") for t in e3)

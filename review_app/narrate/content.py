@@ -32,7 +32,7 @@ from .fusion import (
     fuse_platforms,
     fuse_tcp,
 )
-from .language import _Language
+from .language import _ACTION_SLOTS, _Language
 from .levels import MERGE_GAP_S, Highlight, Levels
 
 __all__: list[str] = []
@@ -418,7 +418,18 @@ def _action_items(
     level_slots = _levels_slots(levels)
     rels: dict[str, str] = {}
     items = []
+    held: dict[str, str] = {}  # hand -> object, from the grasps and put-downs told so far
     for s in steps:
+        carrying: tuple[str, ...] = ()
+        if s.name == "move":  # what a hand held on the way: the grasps told, and the objects map
+            on_the_way = objects.at((s.t_start + s.t_stop) / 2)
+            carrying = tuple(
+                dict.fromkeys([*held.values(), *(n for n, o in on_the_way.items() if o.held_by)])
+            )
+        elif s.name == "grasp" and s.outcome == "success" and s.params.get("object"):
+            held[s.params.get("hand", "")] = s.params["object"]
+        elif s.name == "put-down" and s.outcome == "success":
+            held.pop(s.params.get("hand", ""), None)
         obj = s.params.get("object", "")
         inst = (objects.state_at(obj, s.t_start) or objects.initial(obj)) if obj else None
         values = {
@@ -435,6 +446,7 @@ def _action_items(
             "from_place": s.params.get("from", ""),
             "to_place": s.params.get("to", ""),
             "outcome": s.outcome,
+            "carrying": carrying,
             "characteristic": inst.characteristic if inst else "",
             "location_container": bool(containers.get(s.params.get("location", ""), False)),
         }
@@ -445,5 +457,7 @@ def _action_items(
                 rel = "action/default.j2"
             rels[s.name] = rel
         base, hand, tcp, objs = _step_highlight(s, known)
-        items.append(_Item("action", rel, values, s.t_start, s.t_stop, list(s.ids), base, hand, tcp, objs))
+        it = _Item("action", rel, values, s.t_start, s.t_stop, list(s.ids), base, hand, tcp, objs)
+        it.slots = _ACTION_SLOTS | {"carrying"}
+        items.append(it)
     return items
