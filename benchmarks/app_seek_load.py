@@ -218,7 +218,9 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
     path = day_file(hours)
     out: dict[str, float | str] = {"day_hours": hours, "clients": float(CLIENTS)}
     inputs = load_review(episode_file=path, memory_path=None, episode_id=None)
-    out["day_samples"] = float(inputs.episode.n_samples)
+    replay = inputs.replay
+    assert replay is not None, "load_review always builds the replay"
+    out["day_samples"] = float(replay.overview.n_samples)
     app = serve(inputs, host="127.0.0.1", port=free_port())
     try:
         port = app.server.get_port()
@@ -227,7 +229,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
 
         ctx = multiprocessing.get_context("spawn")
         ready, go, results = ctx.Event(), ctx.Event(), ctx.Queue()
-        duration = inputs.episode.duration_s
+        duration = replay.t_stop - replay.t_start
         child = ctx.Process(
             target=_clients_process, args=(port, CLIENTS, duration, scrub_s, ready, go, results)
         )
