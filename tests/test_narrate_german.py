@@ -102,7 +102,9 @@ def test_a_container_is_taken_out_of_and_a_surface_put_onto(german: dict[str, li
     assert "Ich stellte die Espressotasse auf die Theke." in cafe  # a surface: auf + accusative
     green = "\n".join(german["green_cup"])
     assert "Ich hob die grüne Tasse mit meiner rechten Hand von der Spüle auf." in green
-    assert "Ich fuhr von der Spülmaschine zum Gedeck 1" in green
+    assert (
+        "Ich fuhr mit der grünen Tasse von der Spülmaschine zum Gedeck 1." in green
+    )  # carried, then the way
 
 
 def test_the_transcript_title_is_german() -> None:
