@@ -91,7 +91,9 @@ EXAMPLE1_TEXT = [
     "I moved my right hand from the table center to the table corner 1 for a total of 44.3 mm with a speed of 8.87 mm/s.",
     "I moved my right hand around the table corner 1 for a total of 92.6 mm with a speed of 18.5 mm/s.",
     "I grasped the cereal at the sideboard with my right hand.",
-    "I moved my right hand from the table center to the table corner 1 for a total of 99.2 mm with a speed of 19.8 mm/s.",
+    # the paper's example stops here; its Table I puts the object characteristic at A = 2, S = 2
+    "I moved my right hand from the table center to the table corner 1 for a total of 99.2 mm with a speed of 19.8 mm/s."
+    " I was holding the cereal (chocolate flavour).",
     "I started in the vicinity of the sideboard and arrived around the vicinity of the control table. "
     "I moved a total of 1.56 metres with a speed of 1.56 m/s and rotated 137 degrees to the right "
     "with a speed of 137 degrees/s, which took 1 second.",

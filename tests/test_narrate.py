@@ -591,7 +591,9 @@ def test_simulated_pick_and_place_is_told_at_every_level(simulated) -> None:  # 
     assert e1[0].text == "I brought the cereal from the sideboard to the control table."
     e2 = [s.text for s in narrate_query(mem, NarrationQuery(Levels(2, 2, 2), episode_id=eid))]
     assert e2[0].startswith("I picked up the cereal from the sideboard with my right hand.")
-    assert any(t.startswith("I moved from the sideboard to the control table carrying the cereal.") for t in e2)
+    assert any(
+        t.startswith("I moved from the sideboard to the control table carrying the cereal.") for t in e2
+    )
     e3 = [s.text for s in narrate_query(mem, NarrationQuery(Levels(3, 2, 2), episode_id=eid))]
     assert any(t.startswith("I grasped the cereal at the sideboard") for t in e3)
     assert any(t.startswith("I released the cereal at the control table") for t in e3)
@@ -741,3 +743,17 @@ def test_the_idle_real_pr2_bag_is_narrated_as_a_stay_with_exit_code_0(tmp_path: 
     assert german.stdout.strip().endswith(
         "Ich blieb, wo ich war, 13,4 Sekunden lang; meine Arme bewegte ich nicht."
     )
+
+
+def test_table_1_says_the_object_characteristic_at_a2_s2_only() -> None:
+    """Table I: at A = 2, S = 2 the hand sentence adds the held object's characteristic; A = 1, S = 2 does not."""
+    records, states = example1()
+    a2s2 = [s.text for s in narrate_records(records, kitchen(), Levels(3, 2, 2), object_states=states)]
+    assert a2s2[3].endswith("19.8 mm/s. I was holding the cereal (chocolate flavour).")
+    assert "holding" not in a2s2[0]  # nothing in the hand before the grasp
+    a1s2 = [s.text for s in narrate_records(records, kitchen(), Levels(3, 1, 2), object_states=states)]
+    assert not any("chocolate" in t for t in a1s2)
+    de = [
+        s.text for s in narrate_records(records, kitchen(), Levels(3, 2, 2), object_states=states, lang="de")
+    ]
+    assert de[3].endswith("Ich hielt das Müsli (mit Schokoladengeschmack).")
