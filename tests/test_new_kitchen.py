@@ -89,7 +89,7 @@ def test_narrations_show_the_kitchens_own_names_in_each_language(memory: str) ->
     assert "] I poured the milk jug into the espresso cup." in en
     assert "coffeeMachine" not in en and "milkFridge" not in en
     de = _cli("narrate", "--memory", memory, *levels, "--lang", "de")
-    assert "] Ich fuhr von dem Tassenregal zu der Kaffeemaschine." in de
+    assert "] Ich fuhr mit der Espressotasse vom Tassenregal zur Kaffeemaschine." in de  # contracted
     assert "] Ich öffnete den Milchkühlschrank mit meiner linken Hand." in de
     task = _cli("narrate", "--memory", memory, "--semantic", "1", "--abstraction", "2", "--specificity", "2")
     assert "] I brought the espresso cup from the cup shelf to the coffee machine." in task

@@ -170,7 +170,8 @@ def test_cli_stdout_and_german(memory_path: Path, capsysbinary: pytest.CaptureFi
         == 0
     )
     out = capsysbinary.readouterr().out.decode()
-    assert "Ich fuhr von sideboard2 zu der Spüle. Das dauerte 1 Sekunde." in out
+    assert "Ich fuhr von der Anrichte 2 zur Spüle. Das dauerte 1 Sekunde." in out
+    assert "Erzählung zu Episode ex2 (semantisch 2, Abstraktion 2, Spezifität 2)" in out
 
 
 def test_cli_says_so_for_an_empty_window_and_an_unknown_object(
