@@ -473,7 +473,7 @@ def test_state_change_task_in_german(robot, tmp_path):
 def test_slice_and_switch_name_their_object(robot, tmp_path):
     # the synthetic trajectory: grasp the knife, slice the apple, switch the microwave on, cool the knife
     texts = _task_sentences(robot, tmp_path, synthetic_traj())
-    assert texts[0] == "I sliced the apple with the butterknife on the counter."
+    assert texts[0] == "I sliced the apple with the butter knife on the counter."  # ButterKnife in words
     assert texts[1] == "I switched on the microwave."  # was "I carried out switch-on."
     assert not any("carried out" in t for t in texts), texts
 
@@ -497,3 +497,29 @@ def test_plan_steps_say_the_switch_and_the_carried_object(robot, tmp_path):
     assert texts[7].startswith("I switched off the microwave")
     assert texts[11].startswith("I moved from the microwave to the shelf carrying the mug.")
     assert not any("carried out" in t for t in texts)
+
+
+def test_imported_things_are_shown_by_their_type_in_words(robot, tmp_path):
+    # after the synthetic plan: take a lettuce slice from the counter to a second counter far off
+    doc = synthetic_traj()
+    slice_id = "Lettuce|+00.45|+00.95|-01.45|LettuceSliced_1"
+    doc["plan"]["low_actions"] += [
+        _low("PickupObject", 6, objectId=slice_id),
+        _low("PutObject", 6, objectId=slice_id, receptacleObjectId="CounterTop|-02.00|+00.90|+01.00"),
+    ]
+    texts = _task_sentences(robot, tmp_path, doc, semantic=2)
+    joined = " ".join(texts)
+    assert "I picked up the sliced lettuce from the counter" in joined, joined
+    assert "I put down the sliced lettuce on the second counter." in joined, joined
+    assert "the butter knife" in joined
+    for internal in ("lettucesliced", "counter2", "butterknife"):
+        assert internal not in joined, (internal, joined)
+
+
+def test_type_words() -> None:
+    from review_app.world import type_words
+
+    assert type_words("ButterKnife") == "butter knife"
+    assert type_words("LettuceSliced") == "sliced lettuce"
+    assert type_words("FloorLamp") == "floor lamp"
+    assert type_words("Laptop") == "laptop"

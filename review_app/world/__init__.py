@@ -33,6 +33,7 @@ from .landmarks import wrap_angle as wrap_angle
 from .names import KitchenNames as KitchenNames
 from .names import ThingName as ThingName
 from .names import default_phrases as default_phrases
+from .names import type_words as type_words
 from .names import words_of as words_of
 from .objects import ObjectInstance as ObjectInstance
 from .objects import ObjectMap as ObjectMap
@@ -70,5 +71,6 @@ __all__ = [
     "region",
     "tcp_tendency",
     "wrap_angle",
+    "type_words",
     "words_of",
 ]

@@ -34,6 +34,7 @@ __all__ = [
     "ThingName",
     "default_phrases",
     "load_kitchen_names",
+    "type_words",
     "words_of",
 ]
 
@@ -48,6 +49,19 @@ def words_of(name: str) -> str:
     spaced = re.sub(r"(?<=[a-z])(?=[0-9])", " ", name)
     spaced = re.sub(r"(?<=[a-z])(?=[A-Z])", " ", spaced).replace("_", " ")
     return " ".join(spaced.lower().split())
+
+
+def type_words(type_name: str) -> str:
+    """A source's object type as words, a state suffix first: ``ButterKnife`` -> "butter knife",
+    ``LettuceSliced`` -> "sliced lettuce", ``lettucesliced`` stays one word (its case is lost)."""
+    words = words_of(type_name).split()
+    if len(words) > 1 and words[-1] in _STATE_SUFFIXES:
+        words = [words[-1], *words[:-1]]
+    return " ".join(words)
+
+
+#: Type-name endings that say a state, said before the noun ("LettuceSliced" -> "sliced lettuce").
+_STATE_SUFFIXES = frozenset({"sliced", "cracked", "cooked", "broken", "open", "closed"})
 
 
 def default_phrases(name: str) -> tuple[str, ...]:

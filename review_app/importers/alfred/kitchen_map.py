@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from review_app.world import type_words
+
 from .config import AlfredConfig
 from .thor import _Thing, _World
 
@@ -82,6 +84,7 @@ def _write_map(
             f'characteristic = ""\nkind = {json.dumps(o.kind)}\n'
         )
         scene.append(f'\n[objects.{o.name}]\nsize = [0.15, 0.15, 0.15]\ncolor = "#cc8844"\n')
+    (map_dir / "names.toml").write_text(header.replace('unit = "m"\n', "") + _names_toml(world, objects, cfg))
     (map_dir / "static_kitchen.toml").write_text("".join(kitchen))
     (map_dir / "static_marks.toml").write_text("".join(marks))
     (map_dir / "dynamic_objects.toml").write_text(
@@ -89,3 +92,40 @@ def _write_map(
     )
     (scene_dir / f"{name}.toml").write_text("".join(scene))
     return map_dir
+
+
+_ORDINALS = ("", "", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth")
+
+
+def _names_toml(world: _World, objects: list[_Thing], cfg: AlfredConfig) -> str:
+    """names.toml: every facility and object shown by its AI2-THOR type in words, once per thing.
+
+    A facility's map name (``counter``) or an object's kind (``lettucesliced``) is an id; people
+    read "the counter", "the sliced lettuce". A facility and an object at the same place are one
+    thing (a laptop picked up and switched on) and share a name; the second of a type
+    elsewhere is "the second counter".
+    """
+
+    def facility_words(thor_type: str) -> str:
+        own = str(cfg.type_info(thor_type).get("name") or "")  # "counter" for CounterTop
+        return own if own and own != thor_type.lower() else type_words(thor_type)  # "coffee machine"
+
+    things = [(f.name, facility_words(f.thor_type), f.position) for f in world.facilities]
+    things += [(o.name, type_words(o.thor_type) if o.thor_type else o.kind, o.position) for o in objects]
+    seen: dict[str, list[tuple[float, float, float]]] = {}
+    lines = []
+    for thing_id, words, pos in things:
+        places = seen.setdefault(words, [])
+        k = next((i + 1 for i, p in enumerate(places) if math.dist(p[:2], pos[:2]) < 0.3), 0)
+        if not k:
+            places.append(pos)
+            k = len(places)
+        if k == 1:
+            shown = f"the {words}"
+        elif k < len(_ORDINALS):
+            shown = f"the {_ORDINALS[k]} {words}"
+        else:
+            shown = f"{words} {k}"
+        spoken = [words, *([thing_id] if thing_id != words else [])]
+        lines.append(f"\n[en.{thing_id}]\nname = {json.dumps(shown)}\nspoken = {_toml_value(spoken)}\n")
+    return "".join(lines)

@@ -60,6 +60,8 @@ class _Thing:
     facility: str
     #: Where it was at the start: the dynamic objects map's first instance.
     start_facility: str = ""
+    #: Its AI2-THOR type ("LettuceSliced"): its display name.
+    thor_type: str = ""
 
 
 class _World:
@@ -90,7 +92,7 @@ class _World:
         if object_id not in self.objects:
             thor_type, pos = _object_id_position(object_id)
             kind = thor_type.lower()
-            self.objects[object_id] = _Thing(self._unique(kind), kind, pos, facility, facility)
+            self.objects[object_id] = _Thing(self._unique(kind), kind, pos, facility, facility, thor_type)
         return self.objects[object_id]
 
     def nearest_facility(self, position: tuple[float, float, float]) -> _Facility | None:
