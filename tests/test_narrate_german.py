@@ -150,7 +150,10 @@ def test_a_numbered_or_suffixed_id_is_named_from_its_listed_base() -> None:
     from review_app.narrate.language import _language
 
     de = _language("de", None)
-    assert de.name("counter2", "dat") == "der Arbeitsfläche 2"
+    assert de.name("counter2", "dat") == "der zweiten Arbeitsfläche"  # the second counter
+    assert de.name("pot2", "acc") == "den zweiten Topf"
+    assert de.name("lettucesliced2", "acc") == "den zweiten geschnittenen Salat"
+    assert de.name("counter12", "nom") == "die Arbeitsfläche 12"  # no ordinal word listed
     assert de.name("counterCenter", "nom") == "die Mitte der Arbeitsfläche"
     assert de.name("fridgeHandle", "dat") == "dem Griff des Kühlschranks"
     assert de.name("xyzzy", "dat") == "xyzzy"  # nothing to build it from: left as it is

@@ -227,6 +227,11 @@ class _Language:
         derived = doc.get("derived_names", {})
         #: "counter2" is said as the name of "counter" and the number ([derived_names] numbered).
         self.numbered_names = bool(derived.get("numbered", False))
+        #: n -> the stem of the n-th ("zweit"), and its ending by case (and case:article), "other" for the rest.
+        self.ordinals: list[str] = [str(o) for o in derived.get("ordinals", [])]
+        self.ordinal_endings: dict[str, str] = {
+            str(k): str(v) for k, v in dict(derived.get("ordinal_endings", {})).items()
+        }
         #: id suffix -> case -> pattern with {gen}, the name of the id without it ([derived_names.suffixes]).
         self.name_suffixes: dict[str, dict[str, str]] = {}
         for suffix, forms in dict(derived.get("suffixes", {})).items():
@@ -335,7 +340,7 @@ class _Language:
         if numbered is not None:
             base = self._derived(numbered.group(1), case, depth + 1)
             if base is not None:
-                return f"{base} {numbered.group(2)}"
+                return self._numbered(base, int(numbered.group(2)), case)
         for suffix, forms in self.name_suffixes.items():
             if key.endswith(suffix) and len(key) > len(suffix):
                 stem = key[: -len(suffix)]
@@ -348,6 +353,17 @@ class _Language:
                 if of is not None:
                     return (forms.get(case) or forms["nom"]).replace("{gen}", of)
         return None
+
+    def _numbered(self, base: str, n: int, case: str) -> str:
+        """``base`` (a name with its article) as the ``n``-th of its kind: "die zweite Arbeitsfläche",
+        "dem zweiten Topf" ([derived_names] ordinals and ordinal_endings); "base n" without them."""
+        article, _, rest = base.partition(" ")
+        if 0 < n < len(self.ordinals) and self.ordinals[n] and rest:
+            ending = self.ordinal_endings.get(f"{case}:{article}") or self.ordinal_endings.get(case)
+            if ending is None:
+                ending = self.ordinal_endings.get("other", "")
+            return f"{article} {self.ordinals[n]}{ending} {rest}"
+        return f"{base} {n}"
 
     def _name(self, key: str, case: str) -> str:
         value = self.names.get(key)
