@@ -523,3 +523,41 @@ def test_type_words() -> None:
     assert type_words("LettuceSliced") == "sliced lettuce"
     assert type_words("FloorLamp") == "floor lamp"
     assert type_words("Laptop") == "laptop"
+
+
+def test_the_room_kind_comes_from_the_floor_plan(robot, tmp_path):
+    from review_app.memory import segment_episode
+    from review_app.narrate import Levels, narrate_records
+
+    doc = synthetic_traj()
+    doc["scene"]["floor_plan"] = "FloorPlan212"  # AI2-THOR's 2xx floor plans are living rooms
+    src = tmp_path / "living.traj_data.json"
+    src.write_text(json.dumps(doc))
+    ep = import_alfred(src, map_root=tmp_path, robot=robot).episode
+    kitchen = load_kitchen(ep.meta.map)
+    assert kitchen.room == "living_room"
+    records = segment_episode(ep, robot, kitchen)
+    texts = [s.text for s in narrate_records(records, kitchen, Levels(3, 3, 1), object_states=ep.objects)]
+    joined = " ".join(texts)
+    assert " of the living room" in joined and "kitchen" not in joined, joined
+    de = " ".join(
+        s.text
+        for s in narrate_records(records, kitchen, Levels(3, 3, 1), object_states=ep.objects, lang="de")
+    )
+    assert " des Wohnzimmers" in de and "Küche" not in de, de
+
+
+def test_a_scene_with_an_unknown_room_is_refused(robot, tmp_path):
+    from review_app.errors import DataFileError
+
+    src = tmp_path / "s.traj_data.json"
+    src.write_text(json.dumps(synthetic_traj()))
+    ep = import_alfred(src, map_root=tmp_path, robot=robot).episode
+    scene = next((tmp_path / "scenes").glob("*.toml"))
+    assert 'room = "kitchen"' in scene.read_text()  # FloorPlan9 is a kitchen
+    scene.write_text(scene.read_text().replace('room = "kitchen"', 'room = "garage"'))
+    with pytest.raises(
+        DataFileError,
+        match=r"field 'room' must be one of kitchen, living_room, bedroom, bathroom, got 'garage'",
+    ):
+        load_kitchen(ep.meta.map)

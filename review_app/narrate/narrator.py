@@ -90,9 +90,10 @@ def _render(items: Sequence[_Item], lang: _Language, kitchen: Kitchen) -> list[S
     segments = []
     containers = frozenset(n for n, f in kitchen.facilities.items() if f.container)
     for it in items:
-        slots = it.slots or _SLOTS_BY_FOLDER[it.folder]
+        slots = (it.slots or _SLOTS_BY_FOLDER[it.folder]) | {"room"}
+        values = {**it.values, "room": kitchen.room}  # the kind of room, from the scene
         with kitchen_names(kitchen.names, containers=containers):  # the kitchen's own names win
-            text = lang.render(it.template, slots, it.values)
+            text = lang.render(it.template, slots, values)
         if not text:
             continue
         segments.append(

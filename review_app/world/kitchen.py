@@ -30,6 +30,8 @@ __all__ = [
 ]
 
 _UNITS = {"mm": 0.001, "cm": 0.01, "m": 1.0}
+#: The kinds of room a scene may say it is (its ``room`` field; a scene without one is a kitchen).
+ROOMS = ("kitchen", "living_room", "bedroom", "bathroom")
 
 
 @dataclass(frozen=True)
@@ -108,6 +110,8 @@ class Kitchen:
     scene_path: Path
     #: What the map folder's ``names.toml`` calls its things, per language (see :mod:`.names`).
     names: KitchenNames = field(default_factory=KitchenNames)
+    #: The kind of room (one of :data:`ROOMS`), from the scene's ``room`` field.
+    room: str = "kitchen"
 
     @property
     def reference(self) -> str:
@@ -286,6 +290,9 @@ def load_kitchen(
             color=str(shape.get("color", "#cccccc")),
         )
     floor = _vector(_field(scene, "floor", str(scene_path)), 4, s_scale, f"{scene_path}: floor")
+    room = scene.get("room", "kitchen")
+    if room not in ROOMS:
+        raise DataFileError(f"{scene_path}: field 'room' must be one of {', '.join(ROOMS)}, got {room!r}")
     return Kitchen(
         name=map_dir.name,
         facilities=facilities,
@@ -295,4 +302,5 @@ def load_kitchen(
         map_dir=map_dir,
         scene_path=scene_path,
         names=load_kitchen_names(map_dir, {*facilities, *marks, *objects}),
+        room=str(room),
     )

@@ -12,7 +12,7 @@ from review_app.importers.report import ImportReport, ImportResult
 from review_app.robot import Robot, load_robot
 
 from .config import AlfredConfig, load_alfred_config
-from .kitchen_map import _map_name, _write_map
+from .kitchen_map import _map_name, _room_of, _write_map
 from .motion import _Motion, _navigate
 from .thor import _coordinate_position, _Facility, _object_id_position, _Thing, _thor_to_map, _World
 from .trajectory import ALFRED_INTERACTIONS, ALFRED_NAVIGATION, _start_time, read_traj_data
@@ -263,7 +263,9 @@ def import_alfred(
         if f.stand is None:
             f.stand = (float(bases[-1, 0]), float(bases[-1, 1]), float(bases[-1, 2]))
     name = _map_name(doc, path)
-    map_dir = _write_map(Path(map_root).resolve(), name, world, objects_initial, bases, cfg)
+    map_dir = _write_map(
+        Path(map_root).resolve(), name, world, objects_initial, bases, cfg, room=_room_of(doc)
+    )
     notes.append(f"map: {map_dir} ({len(world.facilities)} facilities, {len(objects_initial)} objects)")
 
     initial_states = [
