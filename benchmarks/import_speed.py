@@ -34,17 +34,58 @@ _TURN_ANN = re.compile(
 _TURN_NARR = re.compile(r"\b(?:turn|turned|rotated|rotate)\b[^.]*?\b(left|right|around)\b")
 
 
-def _rosbags_alone(path: Path, topics: set[str]) -> tuple[int, float]:
+def _rosbags_alone(path: Path, topics: set[str], *, stock_types: bool = False) -> tuple[int, float]:
     from rosbags.highlevel import AnyReader
 
     t0 = time.perf_counter()
     n = 0
+    if stock_types:  # old definitions AnyReader refuses: rosbags' ROS 1 reader and the standard types
+        from rosbags.rosbag1 import Reader
+        from rosbags.typesys import Stores, get_typestore
+
+        store = get_typestore(Stores.ROS1_NOETIC)
+        with Reader(path) as bag:
+            conns = [c for c in bag.connections if c.topic in topics]
+            for conn, _, raw in bag.messages(connections=conns):
+                store.deserialize_ros1(raw, conn.msgtype)
+                n += 1
+        return n, time.perf_counter() - t0
     with AnyReader([path]) as reader:
         conns = [c for c in reader.connections if c.topic in topics]
         for conn, _, raw in reader.messages(connections=conns):
             reader.deserialize(raw, conn.msgtype)
             n += 1
     return n, time.perf_counter() - t0
+
+
+#: Logs of other robots and sources (issue 17), each against rosbags reading the topics the import read.
+OTHER_BAGS = ("rsp_pr2_joint_states_6s.bag",)
+
+
+def _other_robot_speeds(repeats: int) -> dict[str, float | str]:
+    """Import vs rosbags alone on the Gazebo PR2 bag (``joint_states``, old definitions; rosbags' AnyReader cannot open the Panda bag)."""
+    from review_app.importers import import_rosbag
+
+    out: dict[str, float | str] = {}
+    for name in OTHER_BAGS:
+        bag = realdata_dir() / name
+        if not bag.is_file():
+            continue
+        key = name.split(".")[0]
+        ours, alone = [], []
+        n_ours = n_alone = 0
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            result = import_rosbag(bag)
+            ours.append(time.perf_counter() - t0)
+            n_ours = result.report.messages_read
+            n_alone, dt = _rosbags_alone(
+                bag, {tp for tp, _, _ in result.report.topics_used}, stock_types=True
+            )
+            alone.append(dt)
+        out[f"{key}_import_to_rosbags_ratio"] = (n_ours / min(ours)) / (n_alone / min(alone))
+        out[f"{key}_import_s"] = min(ours)
+    return out
 
 
 def _speed(quick: bool) -> dict[str, float | str]:
@@ -78,6 +119,7 @@ def _speed(quick: bool) -> dict[str, float | str]:
         "import_messages": float(n_ours),
         "import_s": min(ours),
         "import_source": what,
+        **_other_robot_speeds(repeats),
     }
 
 
