@@ -3,17 +3,17 @@
 from __future__ import annotations
 
 from .mcap import FORMAT_VERSION as FORMAT_VERSION
-from .mcap import EpisodeStream as EpisodeStream
-from .mcap import EpisodeWindow as EpisodeWindow
-from .mcap import Frame as Frame
-from .mcap import open_episode_stream as open_episode_stream
 from .mcap import JSON_SCHEMAS as JSON_SCHEMAS
 from .mcap import METADATA_NAME as METADATA_NAME
 from .mcap import REQUIRED_TOPICS as REQUIRED_TOPICS
 from .mcap import TOPICS as TOPICS
 from .mcap import YAW_STEP_RAD as YAW_STEP_RAD
+from .mcap import EpisodeStream as EpisodeStream
+from .mcap import EpisodeWindow as EpisodeWindow
+from .mcap import Frame as Frame
 from .mcap import episode_summary as episode_summary
 from .mcap import ns_to_seconds as ns_to_seconds
+from .mcap import open_episode_stream as open_episode_stream
 from .mcap import read_episode as read_episode
 from .mcap import read_episode_summary as read_episode_summary
 from .mcap import seconds_to_ns as seconds_to_ns
