@@ -561,3 +561,17 @@ def test_a_scene_with_an_unknown_room_is_refused(robot, tmp_path):
         match=r"field 'room' must be one of kitchen, living_room, bedroom, bathroom, got 'garage'",
     ):
         load_kitchen(ep.meta.map)
+
+
+def test_a_thing_used_as_object_and_appliance_has_one_name(robot, tmp_path):
+    # a laptop picked up and switched off where it lies: a facility and an object of one laptop
+    doc = synthetic_traj()
+    laptop = "Laptop|+00.45|+00.91|-01.55"
+    doc["plan"]["low_actions"] += [
+        _low("PickupObject", 6, objectId=laptop),
+        _low("ToggleObjectOff", 6, objectId=laptop),
+    ]
+    texts = _task_sentences(robot, tmp_path, doc, semantic=2)
+    joined = " ".join(texts)
+    assert "I picked up the laptop" in joined and "I switched off the laptop" in joined, joined
+    assert "laptop2" not in joined and "second laptop" not in joined, joined
