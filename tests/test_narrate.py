@@ -757,3 +757,31 @@ def test_table_1_says_the_object_characteristic_at_a2_s2_only() -> None:
         s.text for s in narrate_records(records, kitchen(), Levels(3, 2, 2), object_states=states, lang="de")
     ]
     assert de[3].endswith("Ich hielt das Müsli (mit Schokoladengeschmack).")
+
+
+def test_pour_wipe_and_stir_told_alone_name_what_and_with_what() -> None:
+    """A window holding only the pour, wipe or stir (no grasp of the tool) is still one task sentence."""
+    from review_app.narrate.content import _Step
+    from review_app.narrate.language import _language
+    from review_app.narrate.narrator import _render
+    from review_app.narrate.tasks import _rules, _task_items
+    from review_app.world import ObjectMap
+
+    def step(name: str, **params: str) -> _Step:
+        return _Step(name, {"agent": "armar3", "hand": "right", **params}, T0, T0 + 2, [1])
+
+    lang = _language("en", None)
+    objects = ObjectMap(kitchen(), None)
+    cases = {
+        "I poured the milk into the bowl.": step("pour", location="sideboard", object="milk", target="bowl"),
+        "I wiped the sideboard with the sponge.": step("wipe", location="sideboard", object="sponge"),
+        "I stirred the bowl with the spoon.": step(
+            "stir", location="sideboard", object="spoon", target="bowl"
+        ),
+        "I put down the milk in the fridge.": step(
+            "put-down", location="fridge", object="milk"
+        ),  # a container
+    }
+    for sentence, s in cases.items():
+        (segment,) = _render(_task_items([s], Levels(1, 2, 2), objects, lang, _rules()), lang, kitchen())
+        assert segment.text == sentence
