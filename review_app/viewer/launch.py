@@ -21,6 +21,7 @@ from review_app.episode import (
     read_overview,
     write_overview,
 )
+from review_app.episode.mcap.storage import EpisodeURL, episode_location
 from review_app.errors import EpisodeFileError, ReviewAppError, UnknownNameError
 from review_app.memory import Memory, ingest_episode, is_memory_url
 from review_app.robot import Robot, load_robot
@@ -57,7 +58,7 @@ class ReviewInputs:
 
 def load_review(
     *,
-    episode_file: Path | None,
+    episode_file: Path | EpisodeURL | None,
     memory_path: Path | str | None,
     episode_id: str | None,
     robot_path: Path | None = None,
@@ -89,12 +90,13 @@ def load_review(
         if episode_id not in info:
             raise UnknownNameError("episode", episode_id, list(info))
         source = info[episode_id].source_path
-        if not source or not Path(source).exists():
+        location = episode_location(source) if source else None
+        if location is None or not location.is_file():
             raise ReviewAppError(
                 f"episode {episode_id!r} is in {memory_path}, but its episode file {source!r} is not found; "
                 "the app needs the file to replay the robot"
             )
-        episode_file = Path(source)
+        episode_file = location
     stored = None if memory is None else overview_path(memory_path or memory.path, str(episode_id))
     stream, overview = _streamed(episode_file, stored)
     episode: Episode | None = None
@@ -148,7 +150,7 @@ def load_review(
 
 
 def _streamed(
-    episode_file: Path, stored: Path | None
+    episode_file: Path | EpisodeURL, stored: Path | None
 ) -> tuple[EpisodeStream, EpisodeOverview] | tuple[None, None]:
     """The episode's stream and its stored overview, or (None, None) when there is no usable overview.
 
@@ -190,15 +192,19 @@ def _store_overview(episode: Episode, stored: Path) -> bool:
     return True
 
 
-def _robot_of(name: str, episode_file: Path) -> Path | None:
+def _robot_of(name: str, episode_file: Path | EpisodeURL) -> Path | None:
     if name in ("", "pr2"):
         return None
     path = Path(name)
-    return path if path.is_absolute() else (episode_file.parent / path)
+    if path.is_absolute() or isinstance(episode_file, EpisodeURL):  # no folder beside a URL
+        return path
+    return episode_file.parent / path
 
 
-def _map_of(name: str, episode_file: Path) -> str:
+def _map_of(name: str, episode_file: Path | EpisodeURL) -> str:
     path = Path(name)
+    if isinstance(episode_file, EpisodeURL):  # no folder beside a URL: a map by name
+        return name
     if not path.is_absolute() and (episode_file.parent / path).is_dir():
         return str(episode_file.parent / path)
     return name

@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from review_app.episode.mcap.storage import EpisodeURL, episode_location
 from review_app.errors import ReviewAppError
 from review_app.memory import memory_location
 
@@ -24,7 +25,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "after the file.",
     )
     p.add_argument(
-        "files", nargs="+", type=Path, metavar="FILE.mcap", help="episode files (or .log record files)"
+        "files",
+        nargs="+",
+        type=episode_location,
+        metavar="FILE.mcap",
+        help="episode files (or .log record files), or their URLs (s3://, memory://, file://: read through fsspec)",
     )
     p.add_argument(
         "--memory",
@@ -121,6 +126,11 @@ def run(args: argparse.Namespace) -> int:
 
     robot = load_robot(args.robot) if args.robot else None
     kitchen = load_kitchen(args.map) if args.map else None
+    remote_logs = [str(f) for f in args.files if isinstance(f, EpisodeURL) and f.suffix.lower() == ".log"]
+    if remote_logs:
+        raise ReviewAppError(
+            f"a .log record file is read from a folder, not a URL: {', '.join(remote_logs)} (copy it here first)"
+        )
     missing = [str(f) for f in args.files if not f.is_file()]
     if missing:
         raise ReviewAppError(

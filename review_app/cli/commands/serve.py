@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from review_app.cli.serving import add_server_arguments, serve_until_interrupted, url, wait
+from review_app.episode.mcap.storage import episode_location
 from review_app.errors import ReviewAppError
 from review_app.memory import memory_location
 
@@ -19,7 +19,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Open an episode in the 3D review app. Give an episode file, or a memory and an "
         "episode id from `review-app episodes`. Prints the URL and serves until Ctrl-C.",
     )
-    p.add_argument("episode_file", nargs="?", type=Path, help="episode file (.mcap)")
+    p.add_argument(
+        "episode_file",
+        nargs="?",
+        type=episode_location,
+        help="episode file (.mcap), or its URL (s3://, memory://, file://)",
+    )
     p.add_argument(
         "--memory",
         type=memory_location,

@@ -17,6 +17,7 @@ from review_app.errors import EpisodeFileError
 
 from .assembly import _assemble
 from .format import _MAGIC
+from .storage import EpisodeURL, is_url, open_binary
 from .units import _iso
 from .walker import _FileWalker, _Scan
 
@@ -26,8 +27,15 @@ if TYPE_CHECKING:
 __all__ = ["episode_summary", "read_episode", "read_episode_summary"]
 
 
-def _scan(path: str | Path, robot: Robot | None) -> tuple[_Scan, Episode]:
-    path = Path(path)
+def _scan(path: str | Path | EpisodeURL, robot: Robot | None) -> tuple[_Scan, Episode]:
+    if is_url(path):  # object storage (fsspec): read the file once
+        f, name, size = open_binary(path)
+        with f:
+            if size == 0:
+                raise EpisodeFileError(f"{name} is empty (0 bytes): not an MCAP episode file")
+            buf: Any = _Bytes(f.read())
+        return _walk(buf, name, size, robot)
+    path = Path(path)  # type: ignore[arg-type]
     name = path.name
     try:
         f = path.open("rb")
@@ -37,23 +45,26 @@ def _scan(path: str | Path, robot: Robot | None) -> tuple[_Scan, Episode]:
         size = os.fstat(f.fileno()).st_size
         if size == 0:
             raise EpisodeFileError(f"{name} is empty (0 bytes): not an MCAP episode file")
-        buf: Any
         try:
             buf = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
         except (OSError, ValueError):  # not mappable (a pipe, some network file systems)
             buf = _Bytes(f.read())
-        try:
-            head = bytes(buf[: len(_MAGIC)])
-            if head != _MAGIC:
-                if size < len(_MAGIC) and _MAGIC.startswith(head):
-                    raise EpisodeFileError(f"{name} is truncated inside its first 8 bytes: nothing to open")
-                raise EpisodeFileError(
-                    f"{name} is not an MCAP file (it does not start with the MCAP magic bytes)"
-                )
-            scan = _Scan(name=name, base_frame=robot.base_frame if robot is not None else None)
-            _FileWalker(buf, scan).walk()
-        finally:
-            buf.close()
+        return _walk(buf, name, size, robot)
+
+
+def _walk(buf: Any, name: str, size: int, robot: Robot | None) -> tuple[_Scan, Episode]:
+    try:
+        head = bytes(buf[: len(_MAGIC)])
+        if head != _MAGIC:
+            if size < len(_MAGIC) and _MAGIC.startswith(head):
+                raise EpisodeFileError(f"{name} is truncated inside its first 8 bytes: nothing to open")
+            raise EpisodeFileError(
+                f"{name} is not an MCAP file (it does not start with the MCAP magic bytes)"
+            )
+        scan = _Scan(name=name, base_frame=robot.base_frame if robot is not None else None)
+        _FileWalker(buf, scan).walk()
+    finally:
+        buf.close()
     return scan, _assemble(scan, robot)
 
 
@@ -64,7 +75,7 @@ class _Bytes(bytes):
         pass
 
 
-def read_episode(path: str | Path, *, robot: Robot | None = None) -> Episode:
+def read_episode(path: str | Path | EpisodeURL, *, robot: Robot | None = None) -> Episode:
     """Read an episode file (the native MCAP format, or a ROS 2 MCAP recording).
 
     Args:
@@ -85,18 +96,18 @@ def read_episode(path: str | Path, *, robot: Robot | None = None) -> Episode:
     return _scan(path, robot)[1]
 
 
-def episode_summary(path: str | Path) -> dict[str, Any]:
+def episode_summary(path: str | Path | EpisodeURL) -> dict[str, Any]:
     """What ``review-app info`` shows: metadata, duration, joints, channels, plan, warnings."""
     return read_episode_summary(path)[1]
 
 
-def read_episode_summary(path: str | Path) -> tuple[Episode, dict[str, Any]]:
+def read_episode_summary(path: str | Path | EpisodeURL) -> tuple[Episode, dict[str, Any]]:
     """The episode and its :func:`episode_summary`, from one read of the file."""
     scan, ep = _scan(path, None)
     return ep, _summary(path, scan, ep)
 
 
-def _summary(path: str | Path, scan: _Scan, ep: Episode) -> dict[str, Any]:
+def _summary(path: str | Path | EpisodeURL, scan: _Scan, ep: Episode) -> dict[str, Any]:
     t0 = ep.t_start
     n = ep.n_samples
     rate = (n - 1) / ep.duration_s if n > 1 and ep.duration_s > 0 else 0.0

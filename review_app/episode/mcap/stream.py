@@ -27,7 +27,7 @@ import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import IO, TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -49,6 +49,7 @@ from .format import (
     YAW_STEP_RAD,
 )
 from .recovery import _chunk_start
+from .storage import EpisodeURL, is_url, open_binary
 from .units import _unwrap_steps, _wrap_steps, _yaw_steps, ns_to_seconds
 from .walker import _FileWalker, _Scan
 
@@ -107,11 +108,13 @@ class EpisodeStream:
     ``chunks_decoded`` (how many chunk decodes were done so far).
     """
 
-    def __init__(self, path: Path, *, cache_chunks: int = CACHE_CHUNKS) -> None:
+    def __init__(self, path: Path | EpisodeURL, *, cache_chunks: int = CACHE_CHUNKS) -> None:
         if cache_chunks < 1:
             raise ValueError(f"cache_chunks must be at least 1, got {cache_chunks}")
         self.path = path
         self.name = path.name
+        self._file: IO[bytes] | None = None  # a URL (fsspec): read by seek and read (range requests)
+        self._file_lock = threading.Lock()
         self.cache_chunks = cache_chunks
         self.chunks_decoded = 0
         self.warnings: tuple[str, ...] = ()
@@ -120,23 +123,30 @@ class EpisodeStream:
         self._whole: _Samples | None = None  # a file without chunks, read whole
         self._turn_ns = np.zeros(0, dtype=np.int64)
         self._turns = np.zeros(0, dtype=np.int64)
-        try:
-            self._fd = os.open(path, os.O_RDONLY)
-        except OSError as exc:
-            raise EpisodeFileError(f"cannot open episode file {path}: {exc.strerror or exc}") from None
+        self._fd = -1
+        if isinstance(path, EpisodeURL):
+            self._file, _, self._url_size = open_binary(path)
+        else:
+            try:
+                self._fd = os.open(path, os.O_RDONLY)
+            except OSError as exc:
+                raise EpisodeFileError(f"cannot open episode file {path}: {exc.strerror or exc}") from None
         try:
             self._open()
         except BaseException:
-            os.close(self._fd)
-            self._fd = -1
+            self.close()
             raise
 
     # ------------------------------------------------------------------ open
     def _read(self, offset: int, size: int) -> bytes:
+        if self._file is not None:
+            with self._file_lock:
+                self._file.seek(offset)
+                return self._file.read(size)
         return os.pread(self._fd, size, offset)
 
     def _open(self) -> None:
-        size = os.fstat(self._fd).st_size
+        size = self._url_size if self._file is not None else os.fstat(self._fd).st_size
         self._size = size
         if size == 0:
             raise EpisodeFileError(f"{self.name} is empty (0 bytes): not an MCAP episode file")
@@ -440,6 +450,9 @@ class EpisodeStream:
             if self._fd >= 0:
                 os.close(self._fd)
                 self._fd = -1
+            if self._file is not None:
+                self._file.close()
+                self._file = None
             self._cache.clear()
 
     def __enter__(self) -> EpisodeStream:
@@ -454,11 +467,12 @@ class EpisodeStream:
             os.close(fd)
 
 
-def open_episode_stream(path: str | Path, *, cache_chunks: int = CACHE_CHUNKS) -> EpisodeStream:
+def open_episode_stream(path: str | Path | EpisodeURL, *, cache_chunks: int = CACHE_CHUNKS) -> EpisodeStream:
     """Open an episode file for random access by time (see :mod:`.stream`).
 
     Raises:
         EpisodeFileError: the file cannot be opened, is not MCAP, lacks the
             episode's channels or holds no joint state with a base pose.
     """
-    return EpisodeStream(Path(path), cache_chunks=cache_chunks)
+    location = EpisodeURL(str(path)) if is_url(path) else Path(path)  # type: ignore[arg-type]
+    return EpisodeStream(location, cache_chunks=cache_chunks)
