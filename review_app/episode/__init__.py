@@ -9,8 +9,10 @@ from .mcap import REQUIRED_TOPICS as REQUIRED_TOPICS
 from .mcap import TOPICS as TOPICS
 from .mcap import YAW_STEP_RAD as YAW_STEP_RAD
 from .mcap import EpisodeStream as EpisodeStream
+from .mcap import EpisodeURL as EpisodeURL
 from .mcap import EpisodeWindow as EpisodeWindow
 from .mcap import Frame as Frame
+from .mcap import episode_location as episode_location
 from .mcap import episode_summary as episode_summary
 from .mcap import ns_to_seconds as ns_to_seconds
 from .mcap import open_episode_stream as open_episode_stream
@@ -37,6 +39,8 @@ from .overview import write_overview as write_overview
 
 __all__ = [
     "BaseTarget",
+    "EpisodeURL",
+    "episode_location",
     "CausalEvent",
     "Episode",
     "EpisodeMeta",

@@ -14,6 +14,8 @@ from review_app.episode import (
     Episode,
     EpisodeOverview,
     EpisodeStream,
+    EpisodeURL,
+    episode_location,
     episode_overview,
     open_episode_stream,
     overview_path,
@@ -21,7 +23,6 @@ from review_app.episode import (
     read_overview,
     write_overview,
 )
-from review_app.episode.mcap.storage import EpisodeURL, episode_location
 from review_app.errors import EpisodeFileError, ReviewAppError, UnknownNameError
 from review_app.memory import Memory, ingest_episode, is_memory_url
 from review_app.robot import Robot, load_robot

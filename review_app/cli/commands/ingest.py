@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from review_app.episode.mcap.storage import EpisodeURL, episode_location
+from review_app.episode import EpisodeURL, episode_location
 from review_app.errors import ReviewAppError
 from review_app.memory import memory_location
 

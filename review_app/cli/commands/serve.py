@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from review_app.cli.serving import add_server_arguments, serve_until_interrupted, url, wait
-from review_app.episode.mcap.storage import episode_location
+from review_app.episode import episode_location
 from review_app.errors import ReviewAppError
 from review_app.memory import memory_location
 

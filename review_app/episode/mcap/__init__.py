@@ -60,6 +60,8 @@ from .format import YAW_STEP_RAD as YAW_STEP_RAD
 from .reader import episode_summary as episode_summary
 from .reader import read_episode as read_episode
 from .reader import read_episode_summary as read_episode_summary
+from .storage import EpisodeURL as EpisodeURL
+from .storage import episode_location as episode_location
 from .stream import EpisodeStream as EpisodeStream
 from .stream import EpisodeWindow as EpisodeWindow
 from .stream import Frame as Frame
@@ -70,6 +72,7 @@ from .writer import write_episode as write_episode
 
 __all__ = [
     "EpisodeStream",
+    "EpisodeURL",
     "EpisodeWindow",
     "FORMAT_VERSION",
     "Frame",
@@ -78,6 +81,7 @@ __all__ = [
     "REQUIRED_TOPICS",
     "TOPICS",
     "YAW_STEP_RAD",
+    "episode_location",
     "episode_summary",
     "ns_to_seconds",
     "open_episode_stream",
