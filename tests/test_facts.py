@@ -113,7 +113,8 @@ def test_did_anything_go_wrong(days) -> None:
     assert kinds == {"record", "causal"}
     fine = ask(memory, "Did anything go wrong yesterday?", at=AT)
     assert (
-        fine.text.startswith("No, nothing went wrong yesterday") and "all 11 of my steps succeeded" in fine.text
+        fine.text.startswith("No, nothing went wrong yesterday")
+        and "all 11 of my steps succeeded" in fine.text
     )
 
 
