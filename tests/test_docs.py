@@ -60,3 +60,26 @@ def test_the_readme_stands_on_its_own():
     for link in re.findall(r"\]\(([^)#]+)\)", README):
         if not link.startswith("http"):
             assert (ROOT / link).exists(), f"README links {link}, which is not in the repository"
+
+
+def test_the_readmes_sentences_are_what_the_demo_says(tmp_path):
+    """Every sentence the README quotes in its table of levels is said by narrating the bundled demo."""
+    from review_app.cli import main
+    from review_app.paths import demo_episode_path
+
+    rows = _table(README, "The three levels, on the demo")
+    quoted = [re.search(r'"(.+)"', row[2]).group(1) for row in rows]  # type: ignore[union-attr]
+    memory = tmp_path / "demo.sqlite"
+    assert main(["ingest", str(demo_episode_path()), "--memory", str(memory)]) == 0
+    said = []
+    for e in (1, 2, 3):
+        for a in (1, 2, 3):
+            for s in (1, 2, 3):
+                out = tmp_path / f"n{e}{a}{s}.txt"
+                argv = ["narrate", "--memory", str(memory), "--semantic", str(e)]
+                argv += ["--abstraction", str(a), "--specificity", str(s), "--out", str(out)]
+                assert main(argv) == 0
+                said.append(out.read_text())
+    text = "\n".join(said)
+    missing = [q for q in quoted if q not in text]
+    assert len(quoted) == 9 and not missing, f"the README quotes sentences the demo no longer says: {missing}"
