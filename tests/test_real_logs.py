@@ -71,6 +71,16 @@ def test_info_of_simulation_time_says_elapsed_never_1970(imported):
     assert "start       2012-10-02T11:10:10.200+00:00  (UTC)" in wall
 
 
+def test_info_json_of_simulation_time_has_no_dates(imported):
+    import json
+
+    sim = json.loads(_cli("info", str(imported["gazebo"]), "--json").stdout)
+    assert sim["wall_clock"] is False and sim["start_time_iso"] is None and sim["first_sample_iso"] is None
+    assert "1970" not in json.dumps(sim)
+    wall = json.loads(_cli("info", str(imported["pr2_jsk"]), "--json").stdout)
+    assert wall["wall_clock"] is True and wall["start_time_iso"] == "2012-10-02T11:10:10.200+00:00"
+
+
 # ------------------------------------------------------------------------------ meshes
 def test_info_says_which_meshes_stand_in_for_missing_ones(imported):
     text = _cli("info", str(imported["pr2_jsk"])).stdout

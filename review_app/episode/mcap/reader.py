@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from review_app.clock import has_wall_clock
 from review_app.episode.model import Episode
 from review_app.errors import EpisodeFileError
 
@@ -134,8 +135,12 @@ def _summary(path: str | Path | EpisodeURL, scan: _Scan, ep: Episode) -> dict[st
         "source": ep.meta.source,
         "timezone": ep.meta.timezone,
         "start_time": ep.meta.start_time,
-        "start_time_iso": _iso(ep.meta.start_time, ep.meta.timezone),
-        "first_sample_iso": _iso(t0, ep.meta.timezone),
+        # A log without a wall clock (simulation time: it starts before 2000) has no dates to show.
+        "wall_clock": has_wall_clock(ep.meta.start_time),
+        "start_time_iso": _iso(ep.meta.start_time, ep.meta.timezone)
+        if has_wall_clock(ep.meta.start_time)
+        else None,
+        "first_sample_iso": _iso(t0, ep.meta.timezone) if has_wall_clock(ep.meta.start_time) else None,
         "duration_s": ep.duration_s,
         "samples": n,
         "rate_hz": rate,
