@@ -7,39 +7,21 @@ each starts chromium. Screenshots go to tests/artifacts/app_real_logs/.
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from app_clients import CHROMIUM_ARGS, free_port
+from app_clients import free_port
+from test_app import TIMEOUT_MS, _open, _set_number, _wait_for, browser  # noqa: F401 - browser: a fixture
 
 from review_app.viewer import load_review, serve
 
 pytestmark = pytest.mark.browser
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 ARTIFACTS = Path(__file__).parent / "artifacts" / "app_real_logs"
 DATA = Path(__file__).resolve().parent / "data"
-TIMEOUT_MS = 120_000
-
-if not Path(CHROMIUM).exists():
-    pytest.skip(
-        "Debian chromium is not installed (make test installs it when run as root)", allow_module_level=True
-    )
-
-sync_api = pytest.importorskip("playwright.sync_api")
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield b
-        b.close()
 
 
 def _served(tmp_path: Path, bag: str, *extra: str):
@@ -64,35 +46,6 @@ def _served(tmp_path: Path, bag: str, *extra: str):
     return serve(inputs, host="127.0.0.1", port=free_port())
 
 
-def _open(browser, app):
-    before = set(app.sessions)
-    page = browser.new_page(viewport={"width": 1400, "height": 900})
-    page.set_default_timeout(TIMEOUT_MS)
-    page.goto(f"http://127.0.0.1:{app.server.get_port()}")
-    page.get_by_text("semantic E", exact=True).wait_for()
-    deadline = time.time() + 60
-    while time.time() < deadline and not (set(app.sessions) - before):
-        time.sleep(0.1)
-    (client_id,) = set(app.sessions) - before
-    return page, app.sessions[client_id]
-
-
-def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
-def _set_number(page, label: str, value: float) -> None:
-    row = page.locator("div.mantine-Flex-root", has=page.get_by_text(label, exact=True)).first
-    box = row.locator("input:not([type=hidden]):not([type=checkbox])").first
-    box.fill(str(value))
-    box.press("Enter")
-
-
 def _shot(page, name: str) -> np.ndarray:
     """Screenshot of the 3D view once it has settled (viser fades the scene in)."""
     from PIL import Image
@@ -112,7 +65,7 @@ def _shot(page, name: str) -> np.ndarray:
     return previous
 
 
-def test_the_panda_replays_its_own_urdf_on_an_open_floor(browser, tmp_path):
+def test_the_panda_replays_its_own_urdf_on_an_open_floor(browser, tmp_path):  # noqa: F811
     app = _served(tmp_path, "panda_sim_arm.bag")
     try:
         page, session = _open(browser, app)
@@ -137,7 +90,7 @@ def test_the_panda_replays_its_own_urdf_on_an_open_floor(browser, tmp_path):
         app.stop()
 
 
-def test_the_real_pr2_with_its_jsk_urdf_is_drawn_with_the_missing_mesh_said(browser, tmp_path):
+def test_the_real_pr2_with_its_jsk_urdf_is_drawn_with_the_missing_mesh_said(browser, tmp_path):  # noqa: F811
     app = _served(tmp_path, "pr2_pr1012_sensors.bag", "--robot", str(DATA / "pr1012_jsk.urdf"))
     try:
         page, session = _open(browser, app)
@@ -153,7 +106,7 @@ def test_the_real_pr2_with_its_jsk_urdf_is_drawn_with_the_missing_mesh_said(brow
         app.stop()
 
 
-def test_the_gazebo_pr2_is_posed_as_in_the_bag_in_elapsed_time(browser, tmp_path):
+def test_the_gazebo_pr2_is_posed_as_in_the_bag_in_elapsed_time(browser, tmp_path):  # noqa: F811
     app = _served(tmp_path, "rsp_pr2_joint_states_6s.bag")
     try:
         page, session = _open(browser, app)
