@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from .bookmarks import Bookmark as Bookmark
+from .bookmarks import UnknownBookmarkError as UnknownBookmarkError
+from .bookmarks import reviewer_name as reviewer_name
 from .grasps import UNKNOWN_OBJECT as UNKNOWN_OBJECT
 from .ingest import IngestReport as IngestReport
 from .ingest import PreparedEpisode as PreparedEpisode
@@ -45,6 +48,7 @@ from .validation import validate_for_ingest as validate_for_ingest
 __all__ = [
     "APPLICATION_ID",
     "ActionRecord",
+    "Bookmark",
     "EndEffectorRecord",
     "EpisodeCheck",
     "EpisodeInfo",
@@ -60,6 +64,7 @@ __all__ = [
     "SegmentParams",
     "StoredCausalEvent",
     "UNKNOWN_OBJECT",
+    "UnknownBookmarkError",
     "check_episode",
     "copy_memory",
     "format_record",
@@ -76,6 +81,7 @@ __all__ = [
     "read_log",
     "record_from_dict",
     "record_to_dict",
+    "reviewer_name",
     "robot_for",
     "segment_episode",
     "sort_records",

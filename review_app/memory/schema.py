@@ -26,7 +26,7 @@ __all__ = ["APPLICATION_ID", "SCHEMA_VERSION"]
 #: ``PRAGMA application_id`` of a review-app memory ("RAPM").
 APPLICATION_ID = 0x5241504D
 #: Current schema version (``PRAGMA user_version``).
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 5
 
 
 _SCHEMA_V1 = """
@@ -89,6 +89,20 @@ CREATE INDEX episodes_robot ON episodes(robot_id);
 # a grasp or release row the TCP's world position in p0..p2.
 _SCHEMA_V4 = """
 ALTER TABLE records ADD COLUMN path_m REAL
+"""
+
+# v5: reviewers' bookmarks: a named time span of an episode with a note, who made it and when
+# (wall time). Keyed by episode id without a foreign key: re-ingesting an episode (--replace)
+# keeps its bookmarks; removing the episode removes them (Memory.remove finds the column).
+SCHEMA_V5 = """
+CREATE TABLE IF NOT EXISTS bookmarks (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    episode_id TEXT NOT NULL,
+    t_from REAL NOT NULL, t_to REAL NOT NULL,
+    name TEXT NOT NULL, note TEXT NOT NULL, made_by TEXT NOT NULL,
+    made_at REAL NOT NULL, updated_at REAL NOT NULL
+);
+CREATE INDEX IF NOT EXISTS bookmarks_episode ON bookmarks(episode_id, t_from)
 """
 
 COLUMNS = (
@@ -268,12 +282,17 @@ def _migrate_to_4(conn: sqlite3.Connection) -> None:
         _run_script(conn, _SCHEMA_V4)
 
 
+def _migrate_to_5(conn: sqlite3.Connection) -> None:
+    _run_script(conn, SCHEMA_V5)
+
+
 #: version -> step that brings a memory from version - 1 to it.
 _MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {
     1: _migrate_to_1,
     2: _migrate_to_2,
     3: _migrate_to_3,
     4: _migrate_to_4,
+    5: _migrate_to_5,
 }
 
 
@@ -283,6 +302,7 @@ TABLES_OF_VERSION: dict[int, tuple[str, ...]] = {
     2: ("record_objects",),
     3: (),
     4: (),
+    5: ("bookmarks",),
 }
 
 

@@ -24,6 +24,7 @@ from review_app.clock import day_bounds
 from review_app.episode import CausalEvent, EpisodeMeta, ObjectState
 from review_app.errors import MemoryStoreError, QueryError, UnknownNameError
 
+from .bookmarks import BookmarkStore
 from .damage import damage_detail, damaged, guard_public_methods, is_damage, unusable
 from .postgres import PgConnection, is_memory_url, open_url
 from .records import RECORD_TYPES, ActionRecord, Record
@@ -93,8 +94,11 @@ def _quoted(name: str) -> str:
 
 # --------------------------------------------------------------------- memory
 @guard_public_methods
-class Memory:
-    """One memory file. Open with :meth:`open`; use as a context manager."""
+class Memory(BookmarkStore):
+    """One memory file. Open with :meth:`open`; use as a context manager.
+
+    Its reviewers' bookmarks: :class:`~review_app.memory.bookmarks.BookmarkStore`'s methods.
+    """
 
     def __init__(self, conn: sqlite3.Connection, path: Path, *, server: PgConnection | None = None) -> None:
         self._conn = conn

@@ -31,6 +31,7 @@ _TABLES: tuple[tuple[str, str, str], ...] = (
         "id, episode_id, t, name, x, y, z, facility, characteristic, held_by, kind",
         "id",
     ),
+    ("bookmarks", "id, episode_id, t_from, t_to, name, note, made_by, made_at, updated_at", "id"),
 )
 
 _CHUNK = 20_000
@@ -69,7 +70,7 @@ def copy_memory(
                     progress(table, done, total)
             copied[table] = done
         if target._server is not None:
-            target._server.advance_sequences(("records", "causal_events", "object_states"))
+            target._server.advance_sequences(("records", "causal_events", "object_states", "bookmarks"))
         conn.execute("COMMIT")
     except BaseException:
         if conn.in_transaction:
