@@ -142,6 +142,44 @@ def test_each_log_ingests_and_narrates_or_says_why_not(imported, tmp_path):
         assert bundled not in where.stderr
 
 
+def _panda_tcp_mm(episode_file: Path, k: int) -> np.ndarray:
+    """The Panda's hand TCP in the world at sample ``k``, in mm: Pinocchio on the URDF the import wrote."""
+    import pinocchio as pin
+
+    from review_app.episode import read_episode
+
+    ep = read_episode(episode_file)
+    model = pin.buildModelFromUrdf(str(episode_file.with_suffix(".urdf")), pin.JointModelPlanar())
+    q = pin.neutral(model)
+    x, y, yaw = ep.base_poses[k]
+    q[:4] = [x, y, np.cos(yaw), np.sin(yaw)]
+    for name, value in zip(ep.joint_names, ep.joint_positions[k], strict=True):
+        q[model.idx_qs[model.getJointId(name)]] = value
+    data = model.createData()
+    pin.forwardKinematics(model, data, q)
+    return pin.updateFramePlacement(model, data, model.getFrameId("panda_hand_tcp")).translation * 1000.0
+
+
+def test_the_panda_memory_holds_its_hand_moves_and_grasp_and_narrates_them(imported, tmp_path):
+    # The import keeps the hands of the log's URDF beside it, and the arm (moving the whole log,
+    # never still) is not taken for sensor noise
+    assert "[hands." in imported["panda"].with_suffix(".toml").read_text()
+    memory = tmp_path / "m.sqlite"
+    stored = _cli("ingest", str(imported["panda"]), "--memory", str(memory))
+    assert "(4 endEffector, 1 grasp, 1 platform)" in stored.stderr + stored.stdout
+    records = json.loads(_cli("records", "--memory", str(memory), "--format", "json").stdout)
+    hand = [r for r in records if r["type"] == "endEffector"]
+    assert {r["hand"] for r in hand} == {"right"}
+    assert hand[0]["t_start"] == pytest.approx(12.5 + 0.5) and hand[-1]["t_stop"] > 12.5 + 3.3
+    (grasp,) = [r for r in records if r["type"] == "grasp"]
+    assert grasp["hand"] == "right" and grasp["t_happen"] > 12.5 + 2.5  # the fingers close in the last second
+    out = _cli("narrate", "--memory", str(memory), "--semantic", "3", "--abstraction", "1").stdout
+    first = _panda_tcp_mm(imported["panda"], 0)
+    said = "I moved my right hand from ({:.0f}, {:.0f}, {:.0f}) mm to ".format(*first)
+    assert said in out, out
+    assert "with my right hand." in out and "1970" not in out
+
+
 def _no_map_episode(t0: float):
     sys.path.insert(0, str(Path(__file__).parent))
     from synthetic_episodes import EpisodeBuilder

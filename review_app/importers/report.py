@@ -65,3 +65,6 @@ class ImportResult:
     #: The URDF text of the log's ``/robot_description`` when the robot came from it ("" otherwise):
     #: ``review-app import`` writes it beside the episode, which names it as its robot.
     robot_description: str = ""
+    #: With ``robot_description``: the robot's ``.toml`` (name, base frame, hands) to write beside that URDF,
+    #: so whoever loads the URDF later (``ingest``, ``serve``) finds its hands ("" when it has none).
+    robot_config: str = ""

@@ -112,18 +112,27 @@ def _chi_ratio(dims: int) -> float:
     return _CHI_RATIO[min(max(dims, 1), len(_CHI_RATIO)) - 1]
 
 
-def _noise_floor(rate: np.ndarray, dims: int, factor: float) -> float:
+def _noise_floor(rate: np.ndarray, dims: int, factor: float, jitter: np.ndarray | None = None) -> float:
     """Rate below which ``rate`` is likely sensor noise, 0 for clean logs.
 
     Assumes the part is still at least 10% of the time: the 10th percentile
     of the rate is then noise, and noise stays below ``_chi_ratio`` times it
-    99.9% of the time; ``factor`` adds margin.
+    99.9% of the time; ``factor`` adds margin. ``jitter`` (the same rate from
+    second differences, over sqrt(3)) checks the assumption: white noise gives
+    both the same percentiles, a smooth motion almost no jitter. So a part
+    that moves all the time (a short log of one arm move, a base driving at a
+    constant speed) is not taken for noise: the 10th percentile counts at most
+    twice that of the jitter.
     """
     if rate.shape[0] < 20:
         return 0.0
-    sample = rate[:: max(1, rate.shape[0] // 50_000)]
+    stride = max(1, rate.shape[0] // 50_000)
+    sample = rate[::stride]
     k = sample.shape[0] // 10
     p10 = float(np.partition(sample, k)[k])
+    if jitter is not None and p10 > 0:
+        shaky = jitter[::stride]
+        p10 = min(p10, 2.0 * float(np.partition(shaky, k)[k]))
     return factor * _chi_ratio(dims) * p10 if p10 > 0 else 0.0
 
 
@@ -188,8 +197,13 @@ def find_motion(
     step = at_next - at_lo
     one = np.sqrt(np.einsum("ij,ij->i", step, step)) / np.maximum(t[lo_idx + 1] - t[lo_idx], 1e-12)
     dims = len(cols)
-    rest_fine = max(rest, _noise_floor(one, dims, noise_margin))
-    rest_coarse = max(rest, _noise_floor(coarse, dims, noise_margin))
+    # second differences at the same windows: sqrt(3) times the one-step noise, ~0 for a smooth motion
+    bend = values[np.minimum(lo_idx + 2, n - 1)[:, None], cols] - 2.0 * at_next + at_lo
+    shake = np.sqrt(np.einsum("ij,ij->i", bend, bend)) / math.sqrt(3.0)
+    jitter_one = shake / np.maximum(t[lo_idx + 1] - t[lo_idx], 1e-12)
+    jitter_coarse = shake / np.maximum(t[hi_idx] - t[lo_idx], 1e-12)
+    rest_fine = max(rest, _noise_floor(one, dims, noise_margin, jitter_one))
+    rest_coarse = max(rest, _noise_floor(coarse, dims, noise_margin, jitter_coarse))
     start = max(start, 1.5 * rest_coarse)
     ra, rb = true_runs(coarse > rest_coarse)
     if ra.size == 0:

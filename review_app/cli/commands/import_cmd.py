@@ -123,6 +123,10 @@ def run(args: argparse.Namespace) -> int:
         urdf.write_text(result.robot_description)
         episode = dataclasses.replace(episode, meta=dataclasses.replace(episode.meta, robot=urdf.name))
         print(f"robot: wrote the log's URDF to {urdf} (the episode names it as its robot)")
+        if result.robot_config:  # its hands, found by whoever loads the URDF
+            config = urdf.with_suffix(".toml")
+            config.write_text(result.robot_config)
+            print(f"robot: wrote its hands to {config}")
     write_episode(episode, out)
     lines = result.report.lines()
     if args.quiet:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -186,7 +187,26 @@ def import_rosbag(
         warnings=tuple(warnings),
     )
     description = robot.urdf_text if robot.urdf_path.name.endswith(".robot_description.urdf") else ""
-    return ImportResult(episode, report, robot_description=description)
+    config_text = _robot_config(robot) if description and robot.hands else ""
+    return ImportResult(episode, report, robot_description=description, robot_config=config_text)
+
+
+def _robot_config(robot: Robot) -> str:
+    """The ``.toml`` beside a URDF that gives ``robot`` its name, base frame and hands."""
+
+    def q(text: str) -> str:
+        return json.dumps(text)  # a JSON string is a TOML basic string
+
+    lines = [f"name = {q(robot.name)}", f"base_frame = {q(robot.base_frame)}"]
+    for hand, spec in robot.hands.items():
+        lines += [
+            "",
+            f"[hands.{q(hand)}]",
+            f"tcp_frame = {q(spec.tcp_frame)}",
+            f"gripper_joint = {q(spec.gripper_joint)}",
+            f"arm_base_frame = {q(spec.arm_base_frame)}",
+        ]
+    return "\n".join(lines) + "\n"
 
 
 def _gripper_actions(
