@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import io
 from pathlib import Path
 
@@ -201,3 +202,59 @@ def test_missing_log_file_and_bad_timezone(tmp_path: Path) -> None:
         read_log(tmp_path / "nope.log")
     with pytest.raises(DataFileError, match="unknown timezone 'Mars/Olympus'"):
         format_time(0.0, "Mars/Olympus")
+
+
+# ------------------------------------------------------------------ logs without a wall clock
+@given(records(), st.floats(0.0, 1.0e5), st.sampled_from(["UTC", NY]))
+def test_a_simulation_time_record_is_elapsed_time_and_round_trips(
+    record: Record, start: float, tz: str
+) -> None:
+    shift = start - 1.0e9  # the same record on a clock that started at 0 (Gazebo)
+    times = {f.name for f in dataclasses.fields(record)} & {"t_start", "t_stop", "t_happen"}
+    sim = dataclasses.replace(record, **{k: getattr(record, k) + shift for k in times})
+    line = format_record(sim, tz=tz, t_start=start)
+    assert "1970" not in line and "/70 " not in line and " elapsed +" in line
+    _close(sim, parse_record(line, tz=tz, t_start=start))
+    _close(sim, parse_record(line, tz=tz))  # the seconds alone give the time back
+
+
+def test_elapsed_time_tokens() -> None:
+    assert format_time(15.95, t_start=13.0) == "15.950 elapsed +0:00:02.950"
+    assert format_time(3725.25) == "3725.250 elapsed +1:02:05.250"  # no start given: since the clock's zero
+    assert format_time(1490757888.011, NY, t_start=1490757800.0) == "1490757888 03/28/17 23:24:48.011"
+    record = GraspRecord("grasp", "cup", 15.95, "right")
+    line = format_record(record, t_start=13.0)
+    assert line == "grasp cup right 15.950 elapsed +0:00:02.950"
+    assert parse_record(line, t_start=13.0) == record
+
+
+def test_write_and_read_a_simulation_time_log(tmp_path: Path) -> None:
+    recs: list[Record] = [
+        PlatformRecord((1.0, 2.0, 0.0), (1.74, 2.0, 0.48), 13.0, 15.7, episode_id="sim"),
+        GraspRecord("grasp", "cup", 15.95, "right", episode_id="sim"),
+    ]
+    path = tmp_path / "sim.log"
+    assert write_log(recs, path, t_start=13.0) == 2
+    text = path.read_text()
+    assert "13.000 elapsed +0:00:00.000 15.700 elapsed +0:00:02.700" in text and "1970" not in text
+    assert read_log(path, episode_id="sim", t_start=13.0) == recs
+
+
+@pytest.mark.parametrize(
+    ("line", "message"),
+    [
+        (
+            "grasp cup 15.950 elapsed +0:00:03.950",
+            "time 15.950 elapsed [+]0:00:03.950 disagrees with the episode's start at 13.000 s: "
+            "15.950 is [+]0:00:02.950 after it",
+        ),
+        (
+            "grasp cup 15.950 elapsed 0:00:02.950",
+            "bad time 15.950 elapsed '0:00:02.950': expected SECONDS elapsed",
+        ),
+        ("grasp cup soon elapsed +0:00:02.950", "bad time soon elapsed"),
+    ],
+)
+def test_bad_elapsed_times_say_what_is_wrong(line: str, message: str) -> None:
+    with pytest.raises(DataFileError, match=message):
+        read_log(io.StringIO(line + "\n"), t_start=13.0)

@@ -9,6 +9,7 @@ browser side is tests/test_app_real_logs.py.
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import subprocess
 import sys
@@ -178,6 +179,20 @@ def test_the_panda_memory_holds_its_hand_moves_and_grasp_and_narrates_them(impor
     said = "I moved my right hand from ({:.0f}, {:.0f}, {:.0f}) mm to ".format(*first)
     assert said in out, out
     assert "with my right hand." in out and "1970" not in out
+    # the paper's log format: elapsed time on a simulation clock, said once, and read back as it was
+    log = _cli("records", "--memory", str(memory), "--format", "log").stdout
+    assert "1970" not in log and "/70 " not in log
+    assert log.startswith(
+        "# episode panda_sim_arm: no wall clock (simulation time): times are elapsed since the start "
+        "(at 13.000 s on the log's clock)\n"
+    )
+    assert "grasp 'unknown object' right 15.950 elapsed +0:00:02.950" in log
+    from review_app.memory import read_log
+
+    back = read_log(io.StringIO(log), t_start=13.0)
+    assert [(r.type, r.t_start, r.t_stop) for r in back] == [
+        (r["type"], r.get("t_start", r.get("t_happen")), r.get("t_stop", r.get("t_happen"))) for r in records
+    ]
 
 
 def _no_map_episode(t0: float):

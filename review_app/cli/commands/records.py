@@ -7,7 +7,7 @@ import datetime as dt
 import json
 import sys
 
-from review_app.clock import memory_zone, parse_time_option, shown_time
+from review_app.clock import ELAPSED_NOTE, has_wall_clock, memory_zone, parse_time_option, shown_time
 from review_app.errors import QueryError
 from review_app.memory import RECORD_TYPES, Record, memory_location
 
@@ -87,8 +87,14 @@ def run(args: argparse.Namespace) -> int:
     if args.format == "json":
         print(json.dumps([record_to_dict(r) for r in records], indent=2))
     elif args.format == "log":
+        said: set[str] = set()
         for r in records:
-            print(format_record(r, tz=zone_of.get(r.episode_id, "UTC")))
+            e = episodes.get(r.episode_id)
+            start = e.t_start if e else None
+            if start is not None and not has_wall_clock(start) and r.episode_id not in said:
+                said.add(r.episode_id)  # a comment line: read_log skips it
+                print(f"# episode {r.episode_id}: {ELAPSED_NOTE} (at {start:.3f} s on the log's clock)")
+            print(format_record(r, tz=zone_of.get(r.episode_id, "UTC"), t_start=start))
     else:
         print(f"{'id':>7s} {'type':11s} {'start':23s} {'duration':>9s}  what")
         for r in records:
