@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import sqlite3
 import time
 from pathlib import Path
@@ -168,3 +169,124 @@ def test_memory_copy_keeps_bookmarks_and_their_ids(pg_server, tmp_path: Path) ->
         assert target.bookmarks() == marks[1:]
         new = target.add_bookmark("ep1", t_from=T0, t_to=T0 + 1, name="after the copy")
         assert new.id > marks[2].id  # the id sequence moved past the copied ones
+
+
+# ------------------------------------------------------------------ command line
+def test_the_command_line_adds_lists_edits_and_removes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from review_app.cli import main
+
+    path = tmp_path / "m.sqlite"
+    with Memory.open(path) as mem:
+        _store(mem)
+    m = str(path)
+    assert main(["bookmarks", "--memory", m]) == 0
+    assert capsys.readouterr().err == f"no bookmarks in the memory {m}\n"
+    # seconds from the episode's start, m:ss, or ISO on the episode's clock (New York); the only episode
+    assert (
+        main(
+            [
+                "bookmarks",
+                "add",
+                "--memory",
+                m,
+                "--from",
+                "4",
+                "--to",
+                "0:06.5",
+                "--name",
+                "grasp",
+                "--by",
+                "ada",
+            ]
+        )
+        == 0
+    )
+    assert (
+        capsys.readouterr().out == "bookmark 1 'grasp': episode ep1, 4.000 s to 6.500 s (2.500 s), by ada\n"
+    )
+    assert (
+        main(
+            [
+                "bookmarks",
+                "--memory",
+                m,
+                "add",
+                "--episode",
+                "ep1",
+                "--from",
+                "2017-03-28T23:24:58",
+                "--to",
+                "2017-03-28T23:25:00",
+                "--name",
+                "late",
+                "--note",
+                "look <here>",
+                "--by",
+                "bo",
+            ]
+        )  # fmt: skip
+        == 0
+    )
+    assert "bookmark 2 'late': episode ep1, 10.000 s to 12.000 s (2.000 s), by bo" in capsys.readouterr().out
+    assert main(["bookmarks", "--memory", m]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "  id  episode  start                      from s      to s  by   name: note",
+        "   1  ep1      2017-03-28 23:24:52.000     4.000     6.500  ada  grasp",
+        "   2  ep1      2017-03-28 23:24:58.000    10.000    12.000  bo   late: look <here>",
+    ]
+    assert main(["bookmarks", "edit", "1", "--memory", m, "--note", "slips", "--to", "7"]) == 0
+    assert main(["bookmarks", "rename", "2", "later", "--memory", m]) == 0
+    capsys.readouterr()
+    assert main(["bookmarks", "--memory", m, "--episode", "ep1", "--format", "json"]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    assert [(b["id"], b["name"], b["note"], b["from_s"], b["to_s"], b["by"]) for b in shown] == [
+        (1, "grasp", "slips", 4.0, 7.0, "ada"),
+        (2, "later", "look <here>", 10.0, 12.0, "bo"),
+    ]
+    assert main(["bookmarks", "remove", "1", "--memory", m]) == 0
+    assert (
+        capsys.readouterr().out == "removed bookmark 1 'grasp' (episode ep1, 4.000 s to 7.000 s (3.000 s))\n"
+    )
+    with Memory.open(path, create=False) as mem:
+        assert [b.name for b in mem.bookmarks()] == ["later"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["remove", "9"], "error: no bookmark 9 in the memory <m>; its bookmarks: 1 'one'"),
+        (
+            ["add", "--from", "20", "--to", "40", "--name", "x"],
+            "is outside episode 'ep1', which lasts 30.000 s",
+        ),
+        (["add", "--from", "soon", "--to", "4", "--name", "x"], "--from 'soon' is not a time: give seconds"),
+        (["add", "--from", "1", "--to", "4", "--name", " "], "the bookmark's name is empty"),
+        (
+            ["add", "--episode", "ep7", "--from", "1", "--to", "4", "--name", "x"],
+            "unknown episode 'ep7'; known episodes: ep1, ep2",
+        ),
+        (
+            ["add", "--from", "1", "--to", "4", "--name", "x"],
+            "holds 2 episodes: say which with --episode (ep1, ep2)",
+        ),
+        (["edit", "1"], "nothing to change: give a new name, note or span"),
+        (["--episode", "ep7"], "unknown episode 'ep7'; known episodes: ep1, ep2"),
+    ],
+)
+def test_the_command_line_refuses_with_a_message(
+    argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from review_app.cli import main
+
+    path = tmp_path / "m.sqlite"
+    with Memory.open(path) as mem:
+        _store(mem)
+        mem.add_bookmark("ep1", t_from=T0 + 1, t_to=T0 + 2, name="one")
+        if "holds 2 episodes" in message or "ep2" in message:
+            _store(mem, "ep2", T0 + 3600)
+    assert main(["bookmarks", *argv, "--memory", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("review-app bookmarks: error: ") and message.replace("<m>", str(path)) in err
+    assert "Traceback" not in err

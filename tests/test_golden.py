@@ -116,6 +116,12 @@ def _commands(scenario: str, case: Case) -> dict[str, list[str]]:
         ]  # fmt: skip
     commands[f"where_{case.where}"] = ["where", "--memory", memory, case.where]
     commands["ask_why"] = ["ask", "--memory", memory, "--at", ASK_AT, case.why]
+    if scenario == "pick_and_place":  # the bookmark list's format, on one scenario
+        commands["bookmarks_add"] = [
+            "bookmarks", "add", "--memory", memory, "--from", "1", "--to", "0:04.5",
+            "--name", "the first drive", "--note", "slow start", "--by", "golden",
+        ]  # fmt: skip
+        commands["bookmarks"] = ["bookmarks", "--memory", memory]
     return commands
 
 

@@ -34,6 +34,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "info": ("info", "show an episode file: robot, map, times, joints, channels, plan steps, warnings"),
     "ingest": ("ingest", "segment episode files into memory records and store them in an episodic memory"),
     "episodes": ("episodes", "list the episodes stored in an episodic memory, or remove one"),
+    "bookmarks": (
+        "bookmarks",
+        "list, add, edit or remove reviewers' bookmarks: named time spans of an episode, kept in the memory",
+    ),
     "records": ("records", "print the memory records of a day, a time window, an episode, objects or types"),
     "narrate": ("narrate", "narrate the robot's experience from the episodic memory at levels E, A, S"),
     "ask": ("ask", "ask the robot a question about its memory and print the answer with its provenance"),
