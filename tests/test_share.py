@@ -119,7 +119,7 @@ def test_mcap_narration_decodes_as_foxglove_events_and_logs_with_the_segments(mc
         assert event.start_time.ToNanoseconds() == _ns(seg.t_start)
         assert event.end_time.ToNanoseconds() == _ns(seg.t_stop)
         meta = {kv.key: kv.value for kv in event.metadata}
-        assert meta["text"] == seg.text and meta["levels"] == "E3 A2 S2"
+        assert meta["text"] == seg.text and meta["levels"] == "E3 A2 S2" and meta["kind"] == "segment"
         assert meta["record_ids"] == ",".join(str(i) for i in seg.record_ids)
         assert log.message == seg.text and log.level == Log.INFO and log.name == "narrator"
         assert log.timestamp.ToNanoseconds() == _ns(seg.t_start)
@@ -194,6 +194,40 @@ def test_mcap_draws_the_robot_kitchen_and_objects_in_the_3d_panel(mcap_file, dem
     carried = [e for _, u in topics["/objects"] for e in u.entities if e.id == "objects/vitaliscereal"]
     z = [e.cubes[0].pose.position.z for e in carried]
     assert len(carried) > 50 and max(z) - min(z) > 0.05  # it is lifted and carried
+
+
+def test_mcap_carries_each_bookmark_as_a_foxglove_event(tmp_path, capsys):
+    from review_app.memory import Memory
+
+    memory = tmp_path / "m.sqlite"
+    assert main(["ingest", "--quiet", "--memory", str(memory), str(DEMO)]) == 0
+    with Memory.open(memory, create=False) as mem:
+        (info,) = mem.episodes()
+        t0 = info.t_start
+        grasp = mem.add_bookmark(
+            info.episode_id, t_from=t0 + 5, t_to=t0 + 9.25, name="the grasp", note="slips <b>?", by="ada"
+        )
+        drive = mem.add_bookmark(info.episode_id, t_from=t0 + 1, t_to=t0 + 2, name="first drive", by="bo")
+    out = tmp_path / "marked.mcap"
+    assert main(["export", info.episode_id, "--memory", str(memory), "--rate", "5", "--out", str(out)]) == 0
+    assert "/bookmarks 2" in capsys.readouterr().out
+    events = _read_mcap(out)["/bookmarks"]
+    assert [log_time for log_time, _ in events] == [_ns(t0 + 1), _ns(t0 + 5)]  # in time order
+    for b, (_, event) in zip((drive, grasp), events, strict=True):
+        assert event.start_time.ToNanoseconds() == _ns(b.t_from)
+        assert event.end_time.ToNanoseconds() == _ns(b.t_to)
+        meta = {kv.key: kv.value for kv in event.metadata}
+        made = dt.datetime.fromtimestamp(b.made_at, dt.UTC).isoformat(timespec="seconds")
+        assert meta == {
+            "kind": "bookmark",
+            "name": b.name,
+            "note": b.note,
+            "by": b.by,
+            "made_at": made,
+            "bookmark_id": str(b.id),
+            "episode_id": info.episode_id,
+        }
+    assert {kv.key: kv.value for kv in events[1][1].metadata}["note"] == "slips <b>?"  # as written
 
 
 def test_export_without_narration_in_the_memory_warns_and_still_writes(tmp_path, capsys):

@@ -11,6 +11,7 @@ from .clip import render_clip as render_clip
 from .export_report import MAP_FRAME as MAP_FRAME
 from .export_report import ExportReport as ExportReport
 from .foxglove import FOXGLOVE_TOPICS as FOXGLOVE_TOPICS
+from .foxglove import bookmark_metadata as bookmark_metadata
 from .foxglove import segment_metadata as segment_metadata
 from .foxglove import write_foxglove_mcap as write_foxglove_mcap
 from .geometry import RobotGeometry as RobotGeometry
@@ -46,6 +47,7 @@ __all__ = [
     "ReplayRenderer",
     "RobotGeometry",
     "ShareInputs",
+    "bookmark_metadata",
     "clip_camera",
     "clip_cues",
     "clip_srt",

@@ -12,7 +12,9 @@ Channels (times are the episode's own clock, epoch nanoseconds):
   ``/objects``: the objects' boxes, updated when they move.
 * ``/narration``: ``foxglove.Log``, one line per narration segment at its start;
   ``/narration/segments``: ``foxglove.Event``, each segment's time span with its text,
-  levels, record ids, objects and hand as metadata.
+  levels, record ids, objects and hand as metadata (``kind`` ``segment``).
+* ``/bookmarks``: ``foxglove.Event``, each reviewer's bookmark of the episode (its span, with
+  ``kind`` ``bookmark``, name, note, who made it and when as metadata).
 
 The Foxglove messages use the official schemas (``foxglove-schemas-protobuf``),
 written as protobuf with their file descriptor sets, so any MCAP reader decodes them.
@@ -20,8 +22,9 @@ written as protobuf with their file descriptor sets, so any MCAP reader decodes 
 
 from __future__ import annotations
 
+import datetime as dt
 import heapq
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +46,7 @@ from google.protobuf.timestamp_pb2 import Timestamp
 from mcap.writer import CompressionType, Writer
 
 from review_app.episode import Episode
+from review_app.memory import Bookmark
 from review_app.narrate import Levels, Segment
 from review_app.robot import Robot
 from review_app.share.export_report import MAP_FRAME, ExportReport
@@ -66,7 +70,7 @@ from review_app.share.ros2 import (
 )
 from review_app.world import Kitchen
 
-__all__ = ["FOXGLOVE_TOPICS", "segment_metadata", "write_foxglove_mcap"]
+__all__ = ["FOXGLOVE_TOPICS", "bookmark_metadata", "segment_metadata", "write_foxglove_mcap"]
 
 #: Topic -> schema name of every channel the export writes.
 FOXGLOVE_TOPICS = {
@@ -78,6 +82,7 @@ FOXGLOVE_TOPICS = {
     "/objects": "foxglove.SceneUpdate",
     "/narration": "foxglove.Log",
     "/narration/segments": "foxglove.Event",
+    "/bookmarks": "foxglove.Event",
 }
 METADATA_NAME = "review_app.export"
 
@@ -125,6 +130,7 @@ def segment_metadata(segment: Segment, levels: Levels, episode_id: str) -> list[
     """The key-value metadata of a segment's ``foxglove.Event`` (keys unique)."""
     h = segment.highlight
     return [
+        ("kind", "segment"),
         ("text", segment.text),
         ("levels", levels_text(levels)),
         ("semantic", str(levels.semantic)),
@@ -134,6 +140,20 @@ def segment_metadata(segment: Segment, levels: Levels, episode_id: str) -> list[
         ("record_ids", ",".join(str(i) for i in segment.record_ids)),
         ("objects", ",".join(h.objects)),
         ("hand", h.hand or ""),
+    ]
+
+
+def bookmark_metadata(bookmark: Bookmark) -> list[tuple[str, str]]:
+    """The key-value metadata of a bookmark's ``foxglove.Event`` (keys unique)."""
+    made = dt.datetime.fromtimestamp(bookmark.made_at, dt.UTC).isoformat(timespec="seconds")
+    return [
+        ("kind", "bookmark"),
+        ("name", bookmark.name),
+        ("note", bookmark.note),
+        ("by", bookmark.by),
+        ("made_at", made),
+        ("bookmark_id", str(bookmark.id)),
+        ("episode_id", bookmark.episode_id),
     ]
 
 
@@ -152,11 +172,13 @@ def write_foxglove_mcap(
     rate_hz: float = 30.0,
     title: str = "",
     progress: Progress | None = None,
+    bookmarks: Sequence[Bookmark] = (),
 ) -> ExportReport:
     """Write ``episode`` with its narration ``segments`` as a Foxglove MCAP file at ``path``.
 
     Args:
         rate_hz: joint states and TF at most this often (0: every sample).
+        bookmarks: the reviewers' bookmarks of the episode, written as events on ``/bookmarks``.
         progress: called with (samples done, samples in all) as the samples are written.
     """
     motion = EpisodeMotion(episode, robot)
@@ -169,6 +191,7 @@ def write_foxglove_mcap(
         _sample_items(motion, idx, progress),
         _object_items(motion, kitchen, idx),
         iter(_narration_items(segments, levels, episode.meta.episode_id)),
+        iter(_bookmark_items(bookmarks)),
     ]
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("wb") as out:
@@ -356,4 +379,17 @@ def _narration_items(segments: list[Segment], levels: Levels, episode_id: str) -
         )
         items.append((start, 6, "/narration", log.SerializeToString()))
         items.append((start, 7, "/narration/segments", event.SerializeToString()))
+    return items
+
+
+def _bookmark_items(bookmarks: Sequence[Bookmark]) -> list[_Item]:
+    items: list[_Item] = []
+    for b in sorted(bookmarks, key=lambda b: (b.t_from, b.t_to, b.id)):
+        start, stop = _ns(b.t_from), _ns(b.t_to)
+        event = Event(
+            start_time=_stamp(start),
+            end_time=_stamp(stop),
+            metadata=[KeyValuePair(key=k, value=v) for k, v in bookmark_metadata(b)],
+        )
+        items.append((start, 8, "/bookmarks", event.SerializeToString()))
     return items

@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from review_app.cli.share_inputs import add_input_arguments, levels_of, load_inputs
 from review_app.errors import ReviewAppError
+
+if TYPE_CHECKING:
+    from review_app.share import ExportReport
 
 __all__ = ["EXPORT_FORMATS", "register", "run", "summary"]
 
@@ -22,7 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "foxglove: an MCAP file with /joint_states (sensor_msgs/JointState), /tf and /tf_static "
         "(tf2_msgs/TFMessage, every link from forward kinematics), the robot's meshes, the kitchen and the "
         "objects as foxglove.SceneUpdate, the narration as foxglove.Log (/narration) and each narration "
-        "segment as a foxglove.Event (/narration/segments). rerun: a recording with the URDF, each joint's "
+        "segment as a foxglove.Event (/narration/segments), and with --memory each reviewer's bookmark of the episode "
+        "as a foxglove.Event (/bookmarks; see review-app bookmarks). rerun: a recording with the URDF, each joint's "
         "transform over time, the base pose and path, the kitchen, the objects and the narration as text "
         "logs, on the timeline 'time'.",
     )
@@ -84,7 +91,11 @@ def run(args: argparse.Namespace) -> int:
             bar.reset(total=total)
         bar.update(done - bar.n)
 
-    write = write_foxglove_mcap if fmt == "foxglove" else write_rerun_recording
+    if fmt == "foxglove":
+        marks = inputs.memory.bookmarks(episode_id=inputs.episode_id)
+        write: Callable[..., ExportReport] = functools.partial(write_foxglove_mcap, bookmarks=marks)
+    else:
+        write = write_rerun_recording
     try:
         report = write(
             args.out,
