@@ -1,14 +1,25 @@
 """Asking the robot: answer latency, recognition accuracy, fact-guard rejections.
 
-Budgets (docs/architecture.md): a why-question answered by template under 20 ms; one
-rephrased by the default local model (SmolLM2-135M GGUF) under 2 s. The memory
-is the two-day fixture of :mod:`benchmarks.ask_days`. Recognition
-accuracy is measured on the held-out questions of ``data/questions``.
+Budgets (docs/architecture.md): a why-question answered by template under 20 ms inside
+the process, and under 300 ms as a whole ``review-app ask`` command (start, imports,
+answer, exit: what a user waits for); one rephrased by the default local model
+(SmolLM2-135M GGUF) under 2 s. The memory is the two-day fixture of
+:mod:`benchmarks.ask_days`. Recognition accuracy is measured on the held-out
+questions of ``data/questions``.
+
+The command is timed as an installed package runs it, with its bytecode cached (a
+private ``PYTHONPYCACHEPREFIX``, filled by one untimed run first), and also with
+``PYTHONDONTWRITEBYTECODE`` set, where Python compiles every module it imports on
+each start (``cli_*_nobytecode_ms``: what an editable checkout that never writes
+``__pycache__`` pays).
 """
 
 from __future__ import annotations
 
+import os
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -27,6 +38,12 @@ WHY_QUESTIONS = (
     "Why did you raise an alarm?",
     "Why did you move to the fridge?",
 )
+#: Asked as whole ``review-app ask`` commands: a why-question, a fact, a where-question.
+CLI_QUESTIONS = (
+    ("why", "Why did you stop following me?"),
+    ("fact", "How often did grasping fail today?"),
+    ("where", "Where is the milk now?"),
+)
 FACT_QUESTIONS = (
     "What did you do yesterday morning?",
     "When did you last grasp the green cup?",
@@ -34,6 +51,58 @@ FACT_QUESTIONS = (
     "How far did you move yesterday?",
     "Did anything go wrong today?",
 )
+
+
+def _cli_ms(memory: Path, question: str, at: float, *, runs: int, env: dict[str, str]) -> list[float]:
+    """Wall times (ms) of ``runs`` whole ``review-app ask`` processes, after one untimed run."""
+    command = [
+        sys.executable,
+        "-m",
+        "review_app.cli",
+        "ask",
+        "--memory",
+        str(memory),
+        question,
+        "--at",
+        str(at),
+    ]
+    times = []
+    for i in range(runs + 1):
+        t0 = time.perf_counter()
+        done = subprocess.run(command, env=env, capture_output=True, text=True, check=False)
+        elapsed = (time.perf_counter() - t0) * 1e3
+        if done.returncode != 0:
+            raise RuntimeError(f"review-app ask {question!r} failed: {done.stderr.strip()}")
+        if i:
+            times.append(elapsed)
+    return times
+
+
+def cli_figures(memory: Path, at: float, *, runs: int) -> dict[str, float | str]:
+    """Median wall time of whole ``review-app ask`` commands, beside the 300 ms budget."""
+    out: dict[str, float | str] = {}
+    with tempfile.TemporaryDirectory() as pyc:
+        cached = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        cached["PYTHONPYCACHEPREFIX"] = pyc
+        plain = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
+        plain.pop("PYTHONPYCACHEPREFIX", None)
+        bare = [sys.executable, "-c", "pass"]
+        start = []
+        for _ in range(runs):
+            t0 = time.perf_counter()
+            subprocess.run(bare, env=cached, check=True)
+            start.append((time.perf_counter() - t0) * 1e3)
+        out["cli_python_start_ms_median"] = statistics.median(start)
+        for kind, question in CLI_QUESTIONS:
+            times = _cli_ms(memory, question, at, runs=runs, env=cached)
+            out[f"cli_{kind}_answer_ms_median"] = statistics.median(times)
+            out[f"cli_{kind}_answer_ms_max"] = max(times)
+            out[f"cli_{kind}_answer_nobytecode_ms_median"] = statistics.median(
+                _cli_ms(memory, question, at, runs=runs, env=plain)
+            )
+    out["budget_cli_template_answer_ms"] = 300.0
+    out["cli_runs_per_question"] = float(runs)
+    return out
 
 
 class _Counting:
@@ -91,6 +160,7 @@ def run(*, quick: bool = False) -> dict[str, float | str]:
             ask(memory, q, at=at)
             fact_times.append(time.perf_counter() - t0)
         out["fact_answer_ms_median"] = statistics.median(fact_times) * 1e3
+        out.update(cli_figures(Path(tmp) / "memory.sqlite", at, runs=3 if quick else 9))
 
         if not llama_available():
             out["llm"] = "skipped: llama_cpp is not importable"

@@ -11,14 +11,16 @@ file also holds held-out questions on which :func:`evaluate` measures accuracy.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import pickle
+import re
 import tomllib
+from array import array
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-
-import numpy as np
+from typing import Any
 
 from review_app.errors import DataFileError, UnknownNameError
 from review_app.paths import data_dir
@@ -75,70 +77,124 @@ def load_examples(kind: str, *, path: Path | None = None) -> Examples:
     return Examples(path=path, train=tuple(train), eval=tuple(held))
 
 
+_WHITE_SPACES = re.compile(r"\s\s+")
+_WORD = re.compile(r"(?u)\b\w\w+\b")
+
+
+def char_grams(text: str, low: int = 2, high: int = 5) -> list[str]:
+    """Character n-grams inside words, each word padded with a space (sklearn's ``char_wb``)."""
+    grams = []
+    for w in _WHITE_SPACES.sub(" ", text.lower()).split():
+        w = f" {w} "
+        for n in range(low, high + 1):
+            if len(w) <= n:
+                grams.append(w)  # a short word counts once
+                break
+            grams += [w[i : i + n] for i in range(len(w) - n + 1)]
+    return grams
+
+
+def word_grams(text: str, low: int = 1, high: int = 2) -> list[str]:
+    """Word n-grams of words of two or more characters (sklearn's ``word`` analyzer)."""
+    words = _WORD.findall(text.lower())
+    return [" ".join(words[i : i + n]) for n in range(low, high + 1) for i in range(len(words) - n + 1)]
+
+
+#: The two feature blocks: (sklearn analyzer, n-gram range, the same analyzer here).
+_ANALYZERS = (("char_wb", (2, 5), char_grams), ("word", (1, 2), word_grams))
+
+
 class TextClassifier:
-    """TF-IDF (char 2-5 within words + word 1-2 grams) and logistic regression."""
+    """TF-IDF (char 2-5 within words + word 1-2 grams) and logistic regression.
+
+    scikit-learn fits it; answering a question needs only the fitted numbers, which
+    this class keeps as plain Python (vocabularies, idf, weights), so a classifier
+    loaded from the cache answers without importing scikit-learn or numpy (about
+    0.8 s of a command line's start). :meth:`predict_proba_reference` refits the
+    sklearn pipeline on demand to check the direct path against it.
+    """
 
     def __init__(self, examples: tuple[tuple[str, str], ...]) -> None:
+        self._examples = examples
+        self._pipe: Any = self._fit()
+        union, logreg = self._pipe.steps[0][1], self._pipe.steps[1][1]
+        self.labels: tuple[str, ...] = tuple(str(c) for c in logreg.classes_)
+        texts = [q for q, _ in examples]
+        self._blocks: list[tuple[str, dict[str, int], array[float]]] = []
+        for (_, vec), (name, _, analyze) in zip(union.transformer_list, _ANALYZERS, strict=True):
+            reference = vec.build_analyzer()
+            for text in texts:
+                if analyze(text) != reference(text):
+                    raise RuntimeError(f"the {name} n-grams of {text!r} differ from scikit-learn's")
+            vocab = {str(gram): int(j) for gram, j in vec.vocabulary_.items()}
+            self._blocks.append((name, vocab, array("d", vec.idf_.tolist())))
+        coef = logreg.coef_.tolist()
+        self._intercept = tuple(float(b) for b in logreg.intercept_)
+        if len(self.labels) == 2:  # one row for two classes: p(second) = sigmoid = softmax of (0, z)
+            coef = [[0.0] * len(coef[0]), coef[0]]
+            self._intercept = (0.0, self._intercept[0])
+        self._coef = [array("d", row) for row in coef]
+
+    def _fit(self) -> Any:
         from sklearn.feature_extraction.text import TfidfVectorizer
         from sklearn.linear_model import LogisticRegression
         from sklearn.pipeline import make_pipeline, make_union
 
-        texts = [q for q, _ in examples]
-        labels = [label for _, label in examples]
-        self._pipe = make_pipeline(
+        pipe = make_pipeline(
             make_union(
-                TfidfVectorizer(analyzer="char_wb", ngram_range=(2, 5), sublinear_tf=True, lowercase=True),
-                TfidfVectorizer(analyzer="word", ngram_range=(1, 2), sublinear_tf=True, lowercase=True),
+                *(
+                    TfidfVectorizer(analyzer=name, ngram_range=grams, sublinear_tf=True, lowercase=True)
+                    for name, grams, _ in _ANALYZERS
+                )
             ),
             LogisticRegression(C=20.0, max_iter=5000),
         )
-        self._pipe.fit(texts, labels)
-        self.labels: tuple[str, ...] = tuple(str(c) for c in self._pipe.classes_)
-        # A direct path for one question: sklearn's per-call validation costs ~10 ms,
-        # the arithmetic (analyzers, idf, l2 norm per block, linear scores, softmax) 0.2 ms.
-        union, logreg = self._pipe.steps[0][1], self._pipe.steps[1][1]
-        self._blocks = []
-        offset = 0
-        for _, vec in union.transformer_list:
-            vocab = vec.vocabulary_
-            self._blocks.append((vec.build_analyzer(), vocab, vec.idf_, offset))
-            offset += len(vocab)
-        self._coef = np.asarray(logreg.coef_, dtype=np.float64)
-        self._intercept = np.asarray(logreg.intercept_, dtype=np.float64)
+        pipe.fit([q for q, _ in self._examples], [label for _, label in self._examples])
+        return pipe
 
-    def probabilities(self, text: str) -> np.ndarray:
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k != "_pipe"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._pipe = None
+
+    def probabilities(self, text: str) -> tuple[float, ...]:
         """Class probabilities for one question, in the order of :attr:`labels`."""
-        scores = self._intercept.copy()
-        for analyze, vocab, idf, offset in self._blocks:
+        scores = list(self._intercept)
+        offset = 0
+        analyzers = {name: analyze for name, _, analyze in _ANALYZERS}
+        for name, vocab, idf in self._blocks:
             counts: dict[int, int] = {}
-            for gram in analyze(text):
+            for gram in analyzers[name](text):
                 j = vocab.get(gram)
                 if j is not None:
                     counts[j] = counts.get(j, 0) + 1
-            if not counts:
-                continue
-            cols = np.fromiter(counts, dtype=np.int64, count=len(counts))
-            vals = (1.0 + np.log(np.fromiter(counts.values(), dtype=np.float64, count=len(counts)))) * idf[
-                cols
-            ]
-            vals /= np.linalg.norm(vals)
-            scores += self._coef[:, offset + cols] @ vals
-        scores -= scores.max()
-        p = np.exp(scores)
-        return p / p.sum()
+            if counts:
+                vals = {j: (1.0 + math.log(c)) * idf[j] for j, c in counts.items()}
+                norm = math.sqrt(sum(v * v for v in vals.values()))
+                for k, row in enumerate(self._coef):
+                    scores[k] += sum(row[offset + j] * v for j, v in vals.items()) / norm
+            offset += len(vocab)
+        top = max(scores)
+        p = [math.exp(s - top) for s in scores]
+        total = sum(p)
+        return tuple(x / total for x in p)
 
     def predict(self, text: str) -> tuple[str, float]:
         """The most likely label and its probability."""
         proba = self.probabilities(text)
-        best = int(proba.argmax())
-        return self.labels[best], float(proba[best])
+        best = max(range(len(proba)), key=proba.__getitem__)
+        return self.labels[best], proba[best]
 
-    def predict_proba_reference(self, text: str) -> np.ndarray:
-        """sklearn's own probabilities (for checking the direct path)."""
-        return np.asarray(self._pipe.predict_proba([text])[0])
+    def predict_proba_reference(self, text: str) -> tuple[float, ...]:
+        """scikit-learn's own probabilities (for checking the direct path); refits after a cache load."""
+        if self._pipe is None:
+            self._pipe = self._fit()
+        return tuple(float(p) for p in self._pipe.predict_proba([text])[0])
 
     def predict_many(self, texts: list[str]) -> list[str]:
-        return [str(x) for x in self._pipe.predict(texts)]
+        return [self.predict(text)[0] for text in texts]
 
 
 def cache_dir() -> Path:
@@ -153,14 +209,12 @@ def cache_dir() -> Path:
 def _trained(kind: str, path: Path | None) -> TextClassifier:
     """Train from the data file, or load the classifier trained from these exact bytes before.
 
-    The cache key is a hash of the file, the sklearn version and this module, so
-    editing the questions retrains; an unreadable cache entry is retrained too.
+    The cache key is a hash of the file and this module, so editing the questions
+    retrains; an unreadable cache entry is retrained too. The entry holds only numbers
+    and names (no scikit-learn objects), so loading it imports nothing heavy.
     """
-    import sklearn
-
     examples = load_examples(kind, path=path)
     digest = hashlib.sha256(examples.path.read_bytes())
-    digest.update(sklearn.__version__.encode())
     digest.update(Path(__file__).read_bytes())
     cached = cache_dir() / f"{kind}-{digest.hexdigest()[:20]}.pickle"
     if cached.is_file():

@@ -5,18 +5,12 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
-from review_app.voice import (
-    STT_BIASES,
-    SpeakResult,
-    Transcript,
-    VoiceError,
-    listen,
-    speak,
-    transcribe,
-    transcribe_samples,
-)
+from review_app.voice import STT_BIASES
+
+if TYPE_CHECKING:
+    from review_app.voice import SpeakResult, Transcript
 
 __all__ = ["add_audio_arguments", "add_speak_argument", "question_from_args", "speak_from_args"]
 
@@ -48,6 +42,8 @@ def speak_from_args(
     out = getattr(args, "speak_out", None)
     if not (getattr(args, "speak", False) or out is not None):
         return None
+    from review_app.voice import speak
+
     result = speak(text, out=out, voice=getattr(args, "voice", None))
     print(result.message, file=stream or sys.stderr)
     return result
@@ -88,6 +84,8 @@ def question_from_args(args: argparse.Namespace, *, stream: TextIO | None = None
     listening = getattr(args, "listen", False)
     if audio is None and not listening:
         return None
+    from review_app.voice import VoiceError, listen, transcribe, transcribe_samples
+
     model = getattr(args, "whisper_model", None)
     engine = "whisper" if model is not None else "pocketsphinx"
     bias = getattr(args, "stt_bias", "grammar") or "grammar"

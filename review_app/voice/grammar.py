@@ -21,6 +21,7 @@ from review_app.paths import data_dir
 from .errors import VoiceError
 
 __all__ = [
+    "STT_BIASES",
     "QuestionSet",
     "build_jsgf",
     "load_question_set",
@@ -28,6 +29,9 @@ __all__ = [
     "normalize_words",
     "word_error_rate",
 ]
+
+#: How PocketSphinx is biased: the known questions' grammar, their n-gram model, or not at all.
+STT_BIASES = ("grammar", "lm", "none")
 
 
 def normalize_words(text: str) -> list[str]:

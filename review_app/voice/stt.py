@@ -29,6 +29,7 @@ from review_app.errors import ReviewAppError
 
 from .errors import VoiceError
 from .grammar import (
+    STT_BIASES,
     QuestionSet,
     _in_vocabulary,
     _template_key,
@@ -46,8 +47,6 @@ __all__ = ["STT_BIASES", "Transcript", "transcribe", "transcribe_samples"]
 
 
 _ENGINES = ("pocketsphinx", "whisper")
-#: How PocketSphinx is biased: the known questions' grammar, their n-gram model, or not at all.
-STT_BIASES = ("grammar", "lm", "none")
 
 
 @dataclass(frozen=True)
