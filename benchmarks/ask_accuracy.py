@@ -4,7 +4,8 @@ A four-day memory in two kitchens (generated days, failed grasps, a follow run) 
 written as MCAP files and ingested; every question's truth is computed from the MCAP files alone
 (tests/ask_truth/truth.py), never from the parser or the memory. ``--hours`` sets each day's work;
 ``--set heldout`` asks the held-out set (tests/ask_truth/heldout.toml, wording nobody tuned the
-parser for) instead of the tuned one.
+parser for) instead of the tuned one; ``--set blind`` the blind set (tests/ask_truth/blind.toml,
+written apart from the parser, every kind, its figure never fed back into the wording).
 """
 
 from __future__ import annotations

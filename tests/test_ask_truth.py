@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.ask_truth.blind import build_blind
 from tests.ask_truth.build import AT, TZ, build
 from tests.ask_truth.heldout import build_heldout
 from tests.ask_truth.questions import Expect, Question, build_questions, grade
@@ -105,7 +106,9 @@ def test_the_heldout_set_has_80_questions_of_every_kind_none_from_the_tuned_set(
 
 
 def test_evaluate_names_the_question_sets_for_an_unknown_one(tmp_path: Path) -> None:
-    with pytest.raises(ValueError, match="unknown question set 'held-out'; choose one of tuned, heldout"):
+    with pytest.raises(
+        ValueError, match="unknown question set 'held-out'; choose one of tuned, heldout, blind"
+    ):
         evaluate(tmp_path, question_set="held-out")
 
 
@@ -131,3 +134,40 @@ def test_ask_generalises_to_the_heldout_wording(heldout_result) -> None:
     summary, _ = heldout_result
     assert summary["correct"] >= 0.90, summary
     assert summary["confidently_wrong"] <= 0.02, summary
+
+
+# -- the blind set (blind.toml): written apart from the parser; the benchmark asks it, not this test ------
+def test_the_blind_set_has_250_questions_of_every_kind_none_from_the_other_sets(built) -> None:
+    _, _, truth = built
+    blind = build_blind(truth, AT, KITCHENS)
+    others = {
+        q.text.lower() for q in build_questions(truth, AT, KITCHENS) + build_heldout(truth, AT, KITCHENS)
+    }
+    assert len(blind) >= 250
+    kinds = Counter(q.kind for q in blind)
+    assert set(kinds) == KINDS | {"when"}, kinds
+    assert min(kinds.values()) >= 8, kinds
+    assert all("{" not in q.text and "}" not in q.text for q in blind), "an unfilled slot"
+    assert len({q.text for q in blind}) == len(blind), "a blind question repeats"
+    # Written apart, a plain question ("How long did you follow the therapist?") may coincide; few do.
+    same = [q.text for q in blind if q.text.lower() in others]
+    assert len(same) <= 0.05 * len(blind), same
+    # Yes/no truths both ways; "when" answers are clock spans inside the day; counts are counts.
+    assert {q.expect.yes for q in blind if q.kind == "yesno"} == {True, False}
+    spans = [q.expect.clock_s for q in blind if q.kind == "when"]
+    assert all(s is not None and 0 <= s[0] <= s[1] < 86400 for s in spans)
+    assert all(q.expect.number is not None for q in blind if q.kind == "count")
+
+
+def test_a_when_answer_must_state_a_clock_time_inside_the_action() -> None:
+    poured = Question("when", "When did you pour the milk on Monday?", AT, Expect(clock_s=(29212.7, 29216.5)))
+    assert grade(poured, "I poured the milk into the red cup at 8:07 on Monday.") == "correct"
+    assert grade(poured, "At 08:06:52 on 3 April.") == "correct"
+    assert grade(poured, "I poured it at 8:12 am.") == "wrong"
+    assert grade(poured, "I poured the milk on Monday.") == "wrong"
+    assert grade(poured, "I poured it at 8:07 pm.") == "wrong"
+    assert grade(poured, "I don't know when you mean.") == "refused"
+    late = Question("when", "When?", AT, Expect(clock_s=(60000.0, 60010.0)))  # 16:40
+    assert grade(late, "At 4:40 p.m.") == "correct"
+    assert grade(late, "At 16:40.") == "correct"
+    assert grade(late, "At 4:40.") == "wrong"

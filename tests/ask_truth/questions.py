@@ -44,6 +44,9 @@ class Expect:
     #: Bounded summary: at most this many characters, naming the day (any of ``day_names``).
     max_chars: int | None = None
     day_names: tuple[str, ...] = ()
+    #: A "when" answer: some clock time it states lies in [earliest, latest] (seconds after local
+    #: midnight), give or take a minute (an answer rounds to the minute).
+    clock_s: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -89,6 +92,24 @@ def _durations(text: str) -> list[float]:
     return out
 
 
+_CLOCK = re.compile(r"\b(\d{1,2}):(\d{2})(?::(\d{2}))?\s*(?:(a\.?m\.?|p\.?m\.?)(?![a-z]))?", re.I)
+
+
+def _clock_times(text: str) -> list[float]:
+    """Every clock time the text states ("8:03", "16:40:12", "4:40 pm"), in seconds after midnight."""
+    out: list[float] = []
+    for m in _CLOCK.finditer(text):
+        h, mi, sec = int(m.group(1)), int(m.group(2)), int(m.group(3) or 0)
+        half = (m.group(4) or "").lower().replace(".", "")
+        if half and not 1 <= h <= 12:
+            continue
+        if half:
+            h = h % 12 + (12 if half == "pm" else 0)
+        if h < 24 and mi < 60 and sec < 60:
+            out.append(h * 3600.0 + mi * 60 + sec)
+    return out
+
+
 def grade(question: Question, text: str, levels: Any = None) -> str:
     """``correct``, ``refused`` or ``wrong``."""
     e = question.expect
@@ -108,6 +129,9 @@ def grade(question: Question, text: str, levels: Any = None) -> str:
         ok = ok and got == e.levels
     if e.max_chars is not None:
         ok = ok and len(text) <= e.max_chars and any(_has(norm, d) for d in e.day_names)
+    if e.clock_s is not None:
+        lo, hi = e.clock_s
+        ok = ok and any(lo - 60.0 <= c <= hi + 60.0 for c in _clock_times(text))
     return "correct" if ok else "wrong"
 
 

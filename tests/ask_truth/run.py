@@ -6,14 +6,16 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from .blind import build_blind
 from .build import AT, TZ, build
 from .heldout import build_heldout
 from .questions import Question, build_questions, grade, tally
 from .truth import Truth
 
 KITCHENS = ("armar3", "loft")
-#: The question sets: the tuned one (questions.toml) and the held-out one (heldout.toml).
-SETS = {"tuned": build_questions, "heldout": build_heldout}
+#: The question sets: the tuned one (questions.toml), the held-out one (heldout.toml) and the blind
+#: one (blind.toml, written apart from the parser and never changed after seeing its answers).
+SETS = {"tuned": build_questions, "heldout": build_heldout, "blind": build_blind}
 
 
 def evaluate(
@@ -21,7 +23,7 @@ def evaluate(
 ) -> tuple[dict[str, Any], list[tuple[Question, str, str]]]:
     """Build the memory in ``directory``, ask the set, return (tally, [(question, outcome, answer)]).
 
-    ``question_set`` is ``tuned`` (questions.toml) or ``heldout`` (heldout.toml).
+    ``question_set`` is ``tuned`` (questions.toml), ``heldout`` (heldout.toml) or ``blind`` (blind.toml).
     """
     from review_app.ask import ask
     from review_app.memory import Memory
