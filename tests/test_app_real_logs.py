@@ -127,3 +127,37 @@ def test_the_gazebo_pr2_is_posed_as_in_the_bag_in_elapsed_time(browser, tmp_path
         page.close()
     finally:
         app.stop()
+
+
+def test_a_page_without_a_map_narrates_at_the_levels_its_sliders_set(tmp_path):
+    """The level sliders of a page for an import without a map change its narration (a headless tab)."""
+    from app_clients import HeadlessClient
+
+    app = _served(tmp_path, "panda_sim_arm.bag")
+    client = None
+    try:
+        before = set(app.sessions)
+        client = HeadlessClient(app.server.get_port())
+        _wait_for(lambda: set(app.sessions) - before, "the tab's session")
+        (cid,) = set(app.sessions) - before
+        session = app.sessions[cid]
+        told = {}
+        for levels in ((1, 2, 2), (2, 2, 2), (3, 1, 2), (3, 2, 2), (3, 3, 2), (3, 3, 1)):
+            session.set_levels(*levels)
+            assert session.narrated_query[3] == levels
+            told[levels] = " ".join(s.text for s in session.segments)
+        assert told[(1, 2, 2)] == "I moved my right hand. I picked up unknown object."  # the task level
+        assert "I moved. It took 2.7 seconds." in told[(2, 2, 2)]  # the plan level: a drive, no places
+        assert "I moved my right hand from (1307, 2000, 487) mm to (1625, 2140, 499) mm" in told[(3, 1, 2)]
+        assert told[(3, 2, 2)] == told[(3, 1, 2)]  # no landmarks: the nearest ones are the coordinates
+        assert "I moved my right hand leftwards and forwards for a total of 350 mm" in told[(3, 3, 2)]
+        assert "I moved forwards. I moved a total of 0.74 metres" in told[(3, 3, 2)]
+        assert "mm" not in told[(3, 3, 1)] and "It took 2.7 seconds." in told[(3, 3, 1)]  # S = 1: times only
+        assert len(set(told.values())) == len(told) - 1
+        for text in told.values():
+            for wrong in ("kitchen", "nearest to", " to .", "of the .", "1970"):
+                assert wrong not in text, (wrong, text)
+    finally:
+        if client is not None:
+            client.close()
+        app.stop()

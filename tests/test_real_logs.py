@@ -218,20 +218,30 @@ def test_without_a_map_narration_tells_coordinates_and_directions(tmp_path):
     write_episode(_no_map_episode(100.0), path)
     memory = tmp_path / "m.sqlite"
     _cli("ingest", str(path), "--memory", str(memory))
-    for levels in (("1", "2", "2"), ("2", "2", "3"), ("3", "3", "3")):
+    told = {}
+    for levels in (("1", "2", "2"), ("2", "2", "3"), ("3", "1", "3"), ("3", "2", "2"), ("3", "3", "3")):
         args = ["--semantic", levels[0], "--abstraction", levels[1], "--specificity", levels[2]]
         out = _cli("narrate", "--memory", str(memory), *args, "--format", "json").stdout
         texts = [s["text"] for s in json.loads(out)["segments"]]
         assert texts, levels
-        joined = " ".join(texts)
-        assert "I moved from (3.4 m, 6.5 m) to (4.4 m, 6.5 m)." in joined, joined
-        assert "I moved my right hand from (" in joined or "I moved my hand from (" in joined
-        for landmark in ("sideboard", "controltable", "stove", "sink", "vicinity"):
+        told[levels] = joined = " ".join(texts)
+        for landmark in ("sideboard", "controltable", "stove", "sink", "vicinity", "kitchen", " to ."):
             assert landmark not in joined, (levels, joined)
-        if levels[2] == "3":
-            assert "At the start I was facing east, at the end north." in joined
+    # each level as asked (no map: no places for plan steps, no landmarks, no regions)
+    assert told[("1", "2", "2")] == "I moved. I moved my right hand. I moved."
+    assert told[("2", "2", "3")].startswith("I moved. It took 2.96 seconds. I moved my right hand. It took")
+    for coordinates in (("3", "1", "3"), ("3", "2", "2")):  # A = 2 without landmarks: the coordinates
+        assert "I moved from (3.4 m, 6.5 m) to (4.4 m, 6.5 m)." in told[coordinates]
+        assert "I moved my right hand from (" in told[coordinates]
+    tendencies = told[("3", "3", "3")]
+    assert (
+        tendencies.startswith("I moved forwards. I moved a total of 1 metre") and "(3.4 m" not in tendencies
+    )
+    assert "I moved my right hand rightwards for a total of 112 mm" in tendencies
+    for facing in (("3", "1", "3"), ("3", "3", "3")):
+        assert "At the start I was facing east, at the end north." in told[facing]
     header = _cli("narrate", "--memory", str(memory)).stdout
-    assert "1970" not in header and "[00:00:01.000] I moved from" in header
+    assert "1970" not in header and "[00:00:01.000] I moved. It took 2.96 seconds." in header
     records = _cli("records", "--memory", str(memory), "--format", "table").stdout
     assert "1970" not in records and "+0:00:01.000 elapsed" in records
 

@@ -130,9 +130,10 @@ def narrate_records(
     """
     if not isinstance(levels, Levels):
         raise QueryError(f"levels must be a Levels(semantic, abstraction, specificity), got {levels!r}")
-    if kitchen.name == NO_MAP:
-        # No map, no places to tell plan steps or moves by: the primitives in coordinates and directions.
-        levels = Levels(3, 1, levels.specificity)
+    if kitchen.name == NO_MAP and levels.abstraction == 2:
+        # No map, no landmarks: the nearest landmarks (A = 2) are the coordinates (A = 1). The other
+        # levels stand: A = 3 tells moving tendencies (no regions), E <= 2 its steps (no places).
+        levels = Levels(levels.semantic, 1, levels.specificity)
     language = _language(lang, templates_dir)
     cfg = config or FusionConfig()
     objmap = ObjectMap(kitchen, object_states)

@@ -110,7 +110,7 @@ class Kitchen:
     scene_path: Path
     #: What the map folder's ``names.toml`` calls its things, per language (see :mod:`.names`).
     names: KitchenNames = field(default_factory=KitchenNames)
-    #: The kind of room (one of :data:`ROOMS`), from the scene's ``room`` field.
+    #: The kind of room (one of :data:`ROOMS`), from the scene's ``room`` field; "open_floor" for :func:`no_map`.
     room: str = "kitchen"
 
     @property
@@ -199,7 +199,14 @@ def no_map(floor: tuple[float, float, float, float] = (-2.0, -2.0, 2.0, 2.0)) ->
     """The kitchen of a log without a map: a floor (x_min, y_min, x_max, y_max) and nothing on it, so
     places are told by coordinates and directions, not landmarks."""
     return Kitchen(
-        name=NO_MAP, facilities={}, marks={}, objects={}, floor=floor, map_dir=Path(), scene_path=Path()
+        name=NO_MAP,
+        facilities={},
+        marks={},
+        objects={},
+        floor=floor,
+        map_dir=Path(),
+        scene_path=Path(),
+        room="open_floor",  # not a room: the narration names no regions of it (A = 3 tells tendencies)
     )
 
 
