@@ -551,7 +551,7 @@ def cause_words(cause: str) -> tuple[str, ...]:
         return tuple(w.lower() for w in re.findall(r"[A-Za-z]+", cause))
     owner, attr, value = m.groups()
     if owner == "Speech":  # a spoken command: "you told me to follow"
-        return ("command", "told", "asked", "said")
+        return ("command", "commanded", "told", "asked", "said")
     if attr == "task_abort":  # the aborted task itself
         return (value, value.removesuffix("ing"))
     return (attr, value) if value not in ("low", "true", "false") else (attr,)
