@@ -1,0 +1,242 @@
+// review_app's page bridge: what viser's widgets cannot send or do, between this page and the server.
+//
+// Loaded once per page by review_app/viewer/bridge.py. It talks to the server through one hidden
+// viser text input (label "review_app bridge"): each batch of events is written there as JSON
+// {"seq": n, "events": [...]}, which viser sends as an ordinary GUI update. The server talks back
+// through the data-state attribute (JSON) of the hidden #review-app-state element, which it rewrites.
+// Everything from the server is shown with textContent, never as HTML.
+(function () {
+  "use strict";
+  const BRIDGE_LABEL = "review_app bridge";
+  const FLUSH_MS = 80; // viser throttles GUI updates to 50 ms: one batch per flush, none lost.
+  let seq = 0;
+  let queue = [];
+  let state = {};
+  let lastStateText = "";
+  const handled = {}; // one-shot actions done: name -> seq
+  const attached = new WeakSet();
+  let lastPointer = { x: 0, y: 0 };
+
+  function stateElement() {
+    return document.getElementById("review-app-state");
+  }
+
+  function bridgeInput() {
+    for (const label of document.querySelectorAll("label")) {
+      if (label.textContent === BRIDGE_LABEL) {
+        const row = label.closest(".mantine-Flex-root") || label.parentElement.parentElement.parentElement;
+        const input = row && row.querySelector("input");
+        if (input) {
+          const box = row.parentElement;
+          if (box && box.style.display !== "none") box.style.display = "none";
+          return input;
+        }
+      }
+    }
+    return null;
+  }
+
+  function send(event) {
+    queue.push(event);
+  }
+
+  function flush() {
+    if (queue.length === 0) return;
+    const input = bridgeInput();
+    if (!input) return; // not drawn yet: keep the queue
+    seq += 1;
+    const text = JSON.stringify({ seq: seq, events: queue });
+    queue = [];
+    const setter = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
+    setter.call(input, text);
+    input.dispatchEvent(new Event("input", { bubbles: true }));
+  }
+
+  function editable(target) {
+    if (!target || !target.tagName) return false;
+    const tag = target.tagName.toLowerCase();
+    return tag === "input" || tag === "textarea" || tag === "select" || target.isContentEditable;
+  }
+
+  // ---------------------------------------------------------------- keyboard
+  window.addEventListener(
+    "keydown",
+    function (e) {
+      if (editable(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
+      const keys = state.keys || [];
+      if (keys.indexOf(e.key) < 0) return;
+      e.preventDefault();
+      e.stopPropagation();
+      send({ type: "key", key: e.key, shift: e.shiftKey });
+    },
+    true,
+  );
+
+  // ------------------------------------------------------------------- plots
+  function plotTitle(root) {
+    const title = root.querySelector(".u-title");
+    return title ? title.textContent : null;
+  }
+
+  function timeAt(spec, over, clientX) {
+    const rect = over.getBoundingClientRect();
+    const f = Math.min(Math.max((clientX - rect.left) / Math.max(rect.width, 1), 0), 1);
+    return spec.x0 + f * (spec.x1 - spec.x0);
+  }
+
+  function rowAt(over, clientY) {
+    const rect = over.getBoundingClientRect();
+    return Math.min(Math.max((clientY - rect.top) / Math.max(rect.height, 1), 0), 1);
+  }
+
+  function attachPlot(name, over) {
+    if (attached.has(over)) return;
+    attached.add(over);
+    let down = null;
+    let hoverSent = 0;
+    const spec = () => (state.plots || {})[name];
+    over.addEventListener("mousedown", function (e) {
+      if (e.button !== 0 || !spec()) return;
+      down = { x: e.clientX, t: timeAt(spec(), over, e.clientX) };
+    });
+    window.addEventListener("mouseup", function (e) {
+      if (!down || !spec()) return;
+      const t = timeAt(spec(), over, e.clientX);
+      if (Math.abs(e.clientX - down.x) < 4) {
+        send({ type: "click", plot: name, t: t, row: rowAt(over, e.clientY) });
+      } else {
+        send({ type: "drag", plot: name, t0: Math.min(down.t, t), t1: Math.max(down.t, t) });
+      }
+      down = null;
+    });
+    over.addEventListener(
+      "wheel",
+      function (e) {
+        if (!spec()) return;
+        e.preventDefault();
+        send({ type: "wheel", plot: name, t: timeAt(spec(), over, e.clientX), dy: e.deltaY });
+      },
+      { passive: false },
+    );
+    over.addEventListener("mousemove", function (e) {
+      lastPointer = { x: e.clientX, y: e.clientY };
+      const now = Date.now();
+      if (!spec() || now - hoverSent < 120) return;
+      hoverSent = now;
+      send({ type: "hover", plot: name, t: timeAt(spec(), over, e.clientX), row: rowAt(over, e.clientY) });
+    });
+    over.addEventListener("mouseleave", function () {
+      send({ type: "hover", plot: name, t: null, row: null });
+    });
+  }
+
+  function findPlots() {
+    const plots = state.plots || {};
+    for (const root of document.querySelectorAll(".uplot")) {
+      const title = plotTitle(root);
+      for (const name of Object.keys(plots)) {
+        if (plots[name].title === title) {
+          const over = root.querySelector(".u-over");
+          if (over) attachPlot(name, over);
+        }
+      }
+    }
+  }
+
+  // ----------------------------------------------------------------- tooltip
+  let tip = null;
+  function showTooltip(text) {
+    if (!tip) {
+      tip = document.createElement("div");
+      tip.id = "review-app-tooltip";
+      tip.style.cssText =
+        "position:fixed;z-index:1000;max-width:28em;padding:4px 8px;border-radius:4px;" +
+        "background:rgba(20,20,20,0.92);color:#fff;font:12px sans-serif;pointer-events:none;white-space:pre-wrap";
+      document.body.appendChild(tip);
+    }
+    if (!text) {
+      tip.style.display = "none";
+      return;
+    }
+    tip.textContent = text;
+    tip.style.display = "block";
+    tip.style.left = Math.min(lastPointer.x + 12, window.innerWidth - 300) + "px";
+    tip.style.top = Math.max(lastPointer.y - 40, 0) + "px";
+  }
+
+  // ------------------------------------------------------------------ overlay
+  let overlay = null;
+  function showOverlay(lines) {
+    if (!overlay) {
+      overlay = document.createElement("div");
+      overlay.id = "review-app-overlay";
+      overlay.style.cssText =
+        "position:fixed;z-index:1001;left:50%;top:20%;transform:translateX(-50%);padding:16px 24px;" +
+        "border-radius:8px;background:rgba(20,20,20,0.95);color:#fff;font:14px sans-serif;white-space:pre";
+      document.body.appendChild(overlay);
+    }
+    if (!lines || lines.length === 0) {
+      overlay.style.display = "none";
+      return;
+    }
+    overlay.textContent = lines.join("\n");
+    overlay.style.display = "block";
+  }
+
+  // ------------------------------------------------------------ server state
+  function once(name, action) {
+    const a = state[name];
+    if (!a || handled[name] === a.seq) return;
+    handled[name] = a.seq;
+    action(a);
+  }
+
+  function applyState() {
+    if (typeof state.url === "string" && state.url !== location.pathname + location.search + location.hash) {
+      history.replaceState(null, "", state.url);
+    }
+    showTooltip(state.tooltip || "");
+    showOverlay(state.overlay || null);
+    once("copy", function (a) {
+      const done = () => send({ type: "copied", seq: a.seq });
+      if (navigator.clipboard && window.isSecureContext) {
+        navigator.clipboard.writeText(a.text).then(done, done);
+      } else {
+        const area = document.createElement("textarea");
+        area.value = a.text;
+        document.body.appendChild(area);
+        area.select();
+        try {
+          document.execCommand("copy");
+        } catch (err) {}
+        area.remove();
+        done();
+      }
+    });
+    once("scroll", function (a) {
+      const el = document.getElementById(a.id);
+      if (el) el.scrollIntoView({ block: "nearest" });
+    });
+  }
+
+  function poll() {
+    const el = stateElement();
+    if (el) {
+      const text = el.getAttribute("data-state") || "{}";
+      if (text !== lastStateText) {
+        lastStateText = text;
+        try {
+          state = JSON.parse(text);
+        } catch (err) {
+          state = {};
+        }
+        applyState();
+      }
+    }
+    findPlots();
+    flush();
+  }
+
+  send({ type: "url", path: location.pathname, search: location.search, hash: location.hash });
+  window.setInterval(poll, FLUSH_MS);
+})();

@@ -1,0 +1,178 @@
+"""The page bridge: events viser's widgets do not send (keys, clicks and drags on a plot, the
+page's URL) and actions they cannot do (set the URL, copy text, show a tooltip or an
+overlay, scroll an element into view).
+
+viser 1.1 has no way to run JavaScript or to hear a key press, so each tab gets a small
+script (``assets/bridge.js``, served inside the page: no extra route, works offline) and two
+hidden widgets:
+
+- a text input labelled ``review_app bridge``: the script writes each batch of events there
+  as JSON ``{"seq": n, "events": [{"type": ...}, ...]}``; viser sends it like any other
+  update and :class:`PageBridge` hands each event to the handlers registered for its type;
+- an HTML element ``#review-app-state`` whose ``data-state`` attribute holds the state the
+  server wants the page in (JSON, escaped); the script polls it and applies it.
+
+Events (page -> server), each a dict with ``type``:
+
+``key``    ``key`` (a ``KeyboardEvent.key`` from the keys pushed in ``keys``), ``shift``
+``click``  ``plot`` (a name in ``plots``), ``t`` (x value under the pointer), ``row`` (0 top .. 1 bottom)
+``drag``   ``plot``, ``t0`` <= ``t1``
+``wheel``  ``plot``, ``t``, ``dy`` (positive: scrolled down)
+``hover``  ``plot``, ``t`` and ``row`` (both None when the pointer left)
+``url``    ``path``, ``search``, ``hash`` of the page, once when it loads
+``copied`` ``seq`` of the ``copy`` action done
+
+State (server -> page), keys of :meth:`PageBridge.push`:
+
+``keys``    the ``KeyboardEvent.key`` values the page should send (and not act on itself)
+``plots``   ``{name: {"title": uPlot title, "x0": .., "x1": ..}}``: the plots whose pointer events
+            to send, with the x range each shows (set the uPlot's x scale to that range, with
+            ``auto=False``, and drag zoom off, so the page's pixel-to-x mapping is exact)
+``url``     the path, query and fragment the address bar should show (``history.replaceState``)
+``tooltip`` text shown beside the pointer ("" hides it)
+``overlay`` lines shown in a box over the page (None hides it)
+``copy``    ``{"seq": n, "text": ..}``: copy the text to the clipboard (once per seq)
+``scroll``  ``{"seq": n, "id": element id}``: scroll that element into view (once per seq)
+
+The script shows every text with ``textContent``: nothing the server pushes becomes HTML.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import logging
+import math
+from collections.abc import Callable
+from importlib import resources
+from typing import Any
+
+import viser
+
+__all__ = ["BRIDGE_LABEL", "PageBridge"]
+
+BRIDGE_LABEL = "review_app bridge"
+#: The most a batch of events may hold (characters); a larger one is dropped.
+MAX_MESSAGE = 65_536
+EVENT_TYPES = ("key", "click", "drag", "wheel", "hover", "url", "copied")
+
+log = logging.getLogger(__name__)
+
+Handler = Callable[[dict[str, Any]], None]
+
+
+def _script() -> str:
+    return resources.files("review_app.viewer").joinpath("assets/bridge.js").read_text(encoding="utf-8")
+
+
+def _loader() -> str:
+    """HTML that runs the bridge script once in the page.
+
+    Markup inserted by React as ``innerHTML`` runs no ``<script>``; an image that fails
+    to load runs its ``onerror``, which starts the script kept as text beside it.
+    """
+    code = _script().replace("</", "<\\/")
+    start = (
+        "if(!window.__reviewAppBridge){window.__reviewAppBridge=1;"
+        "new Function(document.getElementById('review-app-bridge-js').textContent)();}"
+    )
+    return (
+        f'<img data-review-app-bridge alt="" style="display:none" src="data:," onerror="{html.escape(start)}">'
+        f'<script type="text/plain" id="review-app-bridge-js">{code}</script>'
+    )
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _valid(event: Any) -> bool:
+    """Whether an event from the page has the fields its type needs (anything else is dropped)."""
+    if not isinstance(event, dict) or event.get("type") not in EVENT_TYPES:
+        return False
+    kind = event["type"]
+    if kind == "key":
+        return isinstance(event.get("key"), str) and len(event["key"]) <= 32
+    if kind in ("click", "wheel"):
+        return isinstance(event.get("plot"), str) and _finite(event.get("t"))
+    if kind == "drag":
+        return isinstance(event.get("plot"), str) and _finite(event.get("t0")) and _finite(event.get("t1"))
+    if kind == "hover":
+        return isinstance(event.get("plot"), str) and (event.get("t") is None or _finite(event.get("t")))
+    if kind == "url":
+        return all(isinstance(event.get(k, ""), str) for k in ("path", "search", "hash"))
+    return True
+
+
+class PageBridge:
+    """One tab's bridge: register handlers with :meth:`on`, set the page's state with :meth:`push`."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        self._handlers: dict[str, list[Handler]] = {}
+        self._state: dict[str, Any] = {}
+        self._seq = 0
+        self._last_batch = 0
+        #: Events received, oldest first (the last 200), for tests and diagnosis.
+        self.received: list[dict[str, Any]] = []
+        self._input = gui.add_text(BRIDGE_LABEL, "", order=1e9)
+        self._input.on_update(lambda _: self._arrived(self._input.value))
+        self._state_html = gui.add_html(self._state_markup(), order=1e9 + 1)
+        gui.add_html(_loader(), order=1e9 + 2)
+
+    # ----------------------------------------------------------- page -> server
+    def on(self, kind: str, handler: Handler) -> None:
+        """Call ``handler(event)`` for each event of type ``kind`` from the page."""
+        if kind not in EVENT_TYPES:
+            raise ValueError(f"unknown bridge event type {kind!r}; valid: {', '.join(EVENT_TYPES)}")
+        self._handlers.setdefault(kind, []).append(handler)
+
+    def _arrived(self, text: str) -> None:
+        if not text or len(text) > MAX_MESSAGE:
+            return
+        try:
+            batch = json.loads(text)
+        except ValueError:
+            log.warning("page bridge: a message that is not JSON was dropped")
+            return
+        if not isinstance(batch, dict) or not isinstance(batch.get("seq"), int):
+            return
+        if batch["seq"] <= self._last_batch:
+            return  # a batch seen already
+        self._last_batch = batch["seq"]
+        for event in batch.get("events") or ():
+            if not _valid(event):
+                continue
+            self.received = [*self.received[-199:], event]
+            for handler in self._handlers.get(event["type"], ()):
+                handler(event)
+
+    # ----------------------------------------------------------- server -> page
+    def push(self, **state: Any) -> None:
+        """Merge ``state`` into what the page shows and send it (see the module's keys)."""
+        changed = False
+        for key, value in state.items():
+            if key in ("copy", "scroll"):
+                self._seq += 1
+                value = {**value, "seq": self._seq}
+            if self._state.get(key) != value:
+                self._state[key] = value
+                changed = True
+        if changed:
+            self._state_html.content = self._state_markup()
+
+    def copy(self, text: str) -> None:
+        """Copy ``text`` to the page's clipboard."""
+        self.push(copy={"text": text})
+
+    def scroll_into_view(self, element_id: str) -> None:
+        """Scroll the element with this id into view."""
+        self.push(scroll={"id": element_id})
+
+    @property
+    def state(self) -> dict[str, Any]:
+        """The state last pushed (a copy)."""
+        return dict(self._state)
+
+    def _state_markup(self) -> str:
+        payload = json.dumps(self._state, separators=(",", ":"), allow_nan=False)
+        return f'<div id="review-app-state" hidden data-state="{html.escape(payload, quote=True)}"></div>'
