@@ -649,3 +649,135 @@ def test_generated_days_keep_every_invariant(kitchen: str, seed: int, robot: Rob
             _CACHE.pop(key, None)
         else:
             _CACHE[key] = saved
+
+
+# --------------------------------------------------------------------------- one world across episodes
+
+
+def _last_states(ep: Episode) -> dict:
+    last: dict = {}
+    for s in ep.objects:  # in time order
+        last[s.name] = s
+    return last
+
+
+def _first_states(ep: Episode) -> dict:
+    first: dict = {}
+    for s in ep.objects:
+        first.setdefault(s.name, s)
+    return first
+
+
+@pytest.fixture(scope="module")
+def continued(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Episode, Episode]:
+    """Two generated days in armar3, the second simulated with --continue from a memory of the first."""
+    from review_app.cli import main
+    from review_app.episode import read_episode
+
+    tmp = tmp_path_factory.mktemp("continue")
+    memory, first, second = tmp / "m.sqlite", tmp / "d1.mcap", tmp / "d2.mcap"
+    assert main(["simulate", "day", "--hours", "0.05", "--out", str(first)]) == 0
+    assert main(["ingest", str(first), "--memory", str(memory)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "day",
+                "--hours",
+                "0.05",
+                "--seed",
+                "1",
+                "--continue",
+                str(memory),
+                "--out",
+                str(second),
+            ]
+        )
+        == 0
+    )
+    assert main(["ingest", str(second), "--memory", str(memory)]) == 0
+    return memory, read_episode(first), read_episode(second)
+
+
+def test_a_continued_episode_starts_in_the_world_the_memory_ends_in(continued) -> None:
+    _, first, second = continued
+    kitchen = kitchen_of(first)
+    end, start = _last_states(first), _first_states(second)
+    moved = [n for n, s in end.items() if s.facility != kitchen.objects[n].facility]
+    assert moved, "the first day moved nothing; pick another seed"
+    assert set(start) == set(kitchen.objects)
+    for name, s in start.items():
+        assert s.t == second.t[0]
+        assert (s.facility, s.held_by) == (end[name].facility, "")
+        assert s.position == pytest.approx(end[name].position, abs=1e-9), name
+    np.testing.assert_allclose(second.base_poses[0], first.base_poses[-1], atol=1e-6)
+    assert second.meta.start_time == math.ceil(first.t[-1] + 60.0)
+
+
+def test_a_continued_episode_keeps_the_simulator_invariants(continued, robot: Robot) -> None:
+    _, _, second = continued
+    key = ("day", 0)
+    saved = _CACHE.get(key)
+    _CACHE[key] = second
+    try:
+        test_base_never_enters_a_facility_footprint("day")
+        test_grasped_object_follows_tcp_within_1cm("day", robot)
+        test_grasps_and_releases_match_the_plan_and_the_gripper("day", robot)
+        test_base_targets_are_reached_in_straight_lines("day")
+    finally:
+        if saved is None:
+            _CACHE.pop(key, None)
+        else:
+            _CACHE[key] = saved
+
+
+def test_where_is_it_now_has_one_true_answer_across_continued_episodes(continued) -> None:
+    from review_app.ask import ask
+    from review_app.memory import Memory
+
+    path, first, second = continued
+    kitchen = kitchen_of(first)
+    end = _last_states(second)  # the truth: the last state in the last episode file
+    moved = sorted(
+        n for n in kitchen.objects if _last_states(first)[n].facility != kitchen.objects[n].facility
+    )
+    with Memory.open(path, create=False) as memory:
+        for name in moved:
+            a = ask(memory, f"Where is the {name} now?", at=float(second.t[-1]) + 600.0)
+            truth = end[name]
+            assert f"is on the {truth.facility} (as of" in a.text, (name, a.text)
+            assert f"last seen in episode {second.meta.episode_id}" in a.text, a.text
+
+
+def test_continue_refuses_another_kitchen_and_an_earlier_start(continued, capsys, tmp_path: Path) -> None:
+    from review_app.cli import main
+
+    path, first, _ = continued
+    out = tmp_path / "x.mcap"
+    assert main(["simulate", "loft_breakfast", "--continue", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "no episode in kitchen 'loft' to continue; its episodes are in armar3" in err
+    early = str(float(first.t[0]))
+    assert (
+        main(
+            [
+                "simulate",
+                "day",
+                "--hours",
+                "0.02",
+                "--continue",
+                str(path),
+                "--start-time",
+                early,
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert (
+        "is not after the end of memory" in err
+        and "a continued episode starts after the world it continues" in err
+    )
+    assert not out.exists()

@@ -393,6 +393,12 @@ def _is_problem(event: str) -> bool:
     )
 
 
+def _episode_at(memory: MemoryReader, t: float) -> str:
+    """The episode whose span holds ``t`` (the latest one, where two touch), or ""."""
+    spans = [e for e in memory.episodes() if e.t_start <= t <= e.t_stop]
+    return max(spans, key=lambda e: e.t_start).episode_id if spans else ""
+
+
 def where_from_memory(memory: MemoryReader, names: Sequence[str], *, at: float, tz: str) -> FactAnswer:
     """Where an object is at ``at`` by the memory: its last facility, and where I put it."""
     best = None
@@ -407,16 +413,17 @@ def where_from_memory(memory: MemoryReader, names: Sequence[str], *, at: float, 
             (),
             names[0] if names else "",
         )
-    prov = [
-        Provenance(
-            "object_state", 0, float(best.t), float(best.t), str(getattr(best, "episode_id", "")), best.name
-        )
-    ]
+    episode = _episode_at(memory, float(best.t))
+    prov = [Provenance("object_state", 0, float(best.t), float(best.t), episode, best.name)]
+    seen = f", last seen in episode {episode}" if episode else ""
     if best.held_by:
-        text = f"The {_said(best.name)} is in my {best.held_by} hand (since {_clock(best.t, tz, at)[3:]})."
+        text = (
+            f"The {_said(best.name)} is in my {best.held_by} hand (since {_clock(best.t, tz, at)[3:]}{seen})."
+        )
     else:
         text = (
-            f"The {_said(best.name)} is on the {_said(best.facility)} (as of {_clock(best.t, tz, at)[3:]})."
+            f"The {_said(best.name)} is on the {_said(best.facility)} "
+            f"(as of {_clock(best.t, tz, at)[3:]}{seen})."
         )
     releases = [r for r in _query(memory, t_from=None, t_to=at, types=["release"]) if r.object == best.name]
     if releases and not best.held_by:

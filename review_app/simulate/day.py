@@ -20,6 +20,7 @@ from review_app.world import Kitchen, load_kitchen, nearest_facility, read_toml
 from .body import GRIPPER_MAX_OPENING_M, _default_robot
 from .places import _place_slots
 from .scenario import Scenario, ScenarioError, StepSpec, _epoch, scenario_dir
+from .start import WorldStart
 
 __all__ = ["generate_day"]
 
@@ -41,6 +42,7 @@ def generate_day(
     config: dict[str, Any] | None = None,
     path: Path | None = None,
     robot: Robot | None = None,
+    start: WorldStart | None = None,
 ) -> Scenario:
     """A random but valid scenario of about ``hours`` of varied kitchen tasks.
 
@@ -48,7 +50,9 @@ def generate_day(
     with the weights of ``scenes/scenarios/day.toml``; the generator tracks
     where every object is, which hand holds what and which doors are open, so
     every step is valid. The simulator stops starting tasks once ``hours``
-    have passed and idles to the full length.
+    have passed and idles to the full length. With ``start`` the day begins in
+    that world: objects where it left them, the robot at the facility it stood
+    at (open doors are closed first).
     """
     if not hours > 0 or not math.isfinite(hours):
         raise ScenarioError(f"hours must be a positive number, got {hours!r}")
@@ -60,11 +64,13 @@ def generate_day(
     k = kitchen if isinstance(kitchen, Kitchen) else load_kitchen(kitchen)
     rng = np.random.default_rng([seed, 7919])
     gen = _DayGenerator(k, rng, cfg, _place_slots(k, robot or _default_robot()))
+    if start is not None:
+        gen.continue_from(start)
     target_s = hours * 3600.0
     # Over-generate: the executor stops at the first task boundary past target_s.
     while gen.estimate_s < target_s * 1.6 + 120:
         gen.task()
-    start = config.get("start") or gen.start
+    begin = gen.start if start is not None else config.get("start") or gen.start
     start_time = _epoch(config.get("start_time", 1490767200), str(path or "day"))
     return Scenario(
         name="day",
@@ -73,7 +79,7 @@ def generate_day(
         task=f"a day of kitchen work ({hours:g} h)",
         start_time=start_time,
         timezone=str(config.get("timezone", "UTC")),
-        start=str(start) if start in k.facilities else gen.start,
+        start=str(begin) if begin in k.facilities else gen.start,
         steps=tuple(gen.steps),
         duration_s=target_s,
         path=path,
@@ -110,6 +116,20 @@ class _DayGenerator:
         }
         self.graspable = sorted(width_ok)
         self.surfaces = sorted(f.name for f in kitchen.facilities.values() if not f.container)
+
+    def continue_from(self, start: WorldStart) -> None:
+        """Begin where ``start`` left the world: objects' facilities, the robot's place, doors closed."""
+        for name, (facility, _) in start.objects.items():
+            if name in self.where:
+                self.counts[self.where[name]] -= 1
+                self.where[name] = facility
+                self.counts[facility] += 1
+        if start.base_pose is not None:
+            x, y, _ = start.base_pose
+            self.start = self.at = nearest_facility(self.k, (x, y), threshold_m=math.inf)[0].name
+        for door in sorted(start.doors_open):
+            self._move(door)
+            self._add("close", 8.0, hand=self._hand(), location=door)
 
     def _add(self, action: str, seconds: float, **fields: str) -> None:
         self.steps.append(StepSpec(action, dict(fields), 0.0, self.group))

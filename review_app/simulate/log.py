@@ -77,9 +77,8 @@ def _object_states(run: _Run, t: np.ndarray, joints: np.ndarray, base: np.ndarra
     states: list[ObjectState] = []
     specs = run.kitchen.objects
     for name, spec in specs.items():
-        states.append(
-            ObjectState(float(t[0]), name, spec.position, spec.facility, spec.characteristic, "", spec.kind)
-        )
+        facility, position = run.start_objects[name]
+        states.append(ObjectState(float(t[0]), name, position, facility, spec.characteristic, "", spec.kind))
     n = t.size
     for c in run.contacts:
         t1 = n - 1 if c.t1 is None else c.t1

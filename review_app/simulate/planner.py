@@ -364,6 +364,28 @@ class BasePlanner:
                         return StandPose(facility=facility, pose=pose, approach=approach)
         raise NoPathError(f"kitchen {self.kitchen.name!r}: nowhere free to stand in front of {facility!r}")
 
+    def stand_at(self, facility: str, pose: tuple[float, float, float]) -> StandPose | None:
+        """The stand pose the base is in at ``pose``, if it stands docked at ``facility``.
+
+        Docked means facing the facility's front (within 3 degrees) with a free approach
+        point straight behind, as :meth:`stand_pose` gives; None when it is not (then the
+        base is somewhere on the floor).
+        """
+        f = self.kitchen.facility(facility)
+        normal = np.array([math.cos(f.front), math.sin(f.front)])
+        theta = math.atan2(-normal[1], -normal[0])
+        heading = math.remainder(float(pose[2]) - theta, math.tau)
+        if abs(heading) > math.radians(3.0) or self.base_overlaps(pose) or not self.base_in_floor(pose):
+            return None
+        xy = np.array(pose[:2], dtype=float)
+        docked = (float(pose[0]), float(pose[1]), float(pose[2]))
+        for back in (0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.3):
+            approach_xy = xy + normal * back
+            approach = (float(approach_xy[0]), float(approach_xy[1]))
+            if self.is_free(*approach) and self._dock_line_clear(approach, docked, facility):
+                return StandPose(facility=facility, pose=docked, approach=approach)
+        return None
+
     def _dock_line_clear(
         self, approach: tuple[float, float], pose: tuple[float, float, float], facility: str = ""
     ) -> bool:

@@ -50,9 +50,10 @@ from .day import generate_day
 from .log import _episode
 from .profiles import _DT
 from .scenario import Scenario, ScenarioError, _scenario_path, parse_scenario
+from .start import WorldStart
 from .state import _Run
 
-__all__ = ["simulate", "simulate_scenario"]
+__all__ = ["scenario_kitchen", "simulate", "simulate_scenario"]
 
 
 def _run_steps(run: _Run, progress: Callable[[float], None] | None) -> None:
@@ -94,15 +95,27 @@ def simulate_scenario(
     start_time: float | None = None,
     kitchen: Kitchen | None = None,
     progress: Callable[[float], None] | None = None,
+    start: WorldStart | None = None,
 ) -> Episode:
     """Execute a parsed :class:`Scenario`; see :func:`simulate`."""
     robot = robot or _default_robot()
     kitchen = kitchen or load_kitchen(scenario.kitchen)
-    run = _Run(scenario, robot, kitchen, seed)
+    if start is not None:
+        start_time = start.start_time(start_time)
+    run = _Run(scenario, robot, kitchen, seed, start)
     _run_steps(run, progress)
     t0 = scenario.start_time if start_time is None else float(start_time)
     episode_id = f"{scenario.name}-{kitchen.name}-seed{seed}-{int(round(t0))}"
     return _episode(run, t0, episode_id=episode_id, robot_ref=_robot_ref(robot))
+
+
+def scenario_kitchen(scenario: str | Path, *, kitchen: str | None = None) -> str:
+    """The name of the kitchen ``scenario`` runs in (``kitchen`` chooses a generated day's)."""
+    path = _scenario_path(scenario)
+    doc = read_toml(path)
+    if doc.get("generator") == "day":
+        return load_kitchen(kitchen or str(doc.get("kitchen", "armar3"))).name
+    return load_kitchen(parse_scenario(doc, name=path.stem, path=path).kitchen).name
 
 
 def simulate(
@@ -114,6 +127,7 @@ def simulate(
     hours: float | None = None,
     kitchen: str | None = None,
     progress: Callable[[float, float | None], None] | None = None,
+    start: WorldStart | None = None,
 ) -> Episode:
     """Simulate a scenario and return the episode it logs.
 
@@ -129,6 +143,9 @@ def simulate(
         kitchen: kitchen of a generated day (``day`` only; default the file's).
         progress: called after each step with the episode seconds simulated
             so far and the expected total (a generated day's length, else None).
+        start: the world to start from instead of the map's initial one (objects,
+            open doors, base pose), and the end of the episode it continues: the
+            run starts a minute after it unless ``start_time`` says when (after it).
     """
     path = _scenario_path(scenario)
     doc = read_toml(path)
@@ -139,10 +156,13 @@ def simulate(
             kitchen or str(doc.get("kitchen", "armar3")),
             config=doc,
             path=path,
+            start=start,
         )
         total = day.duration_s
         report = None if progress is None else (lambda done: progress(done, total))
-        return simulate_scenario(day, seed=seed, robot=robot, start_time=start_time, progress=report)
+        return simulate_scenario(
+            day, seed=seed, robot=robot, start_time=start_time, progress=report, start=start
+        )
     if hours is not None or kitchen is not None:
         raise ScenarioError(f"{path}: --hours and --kitchen apply only to generated scenarios such as 'day'")
     report = None if progress is None else (lambda done: progress(done, None))
@@ -152,4 +172,5 @@ def simulate(
         robot=robot,
         start_time=start_time,
         progress=report,
+        start=start,
     )

@@ -25,6 +25,7 @@ from .places import _REACH_M, _STANDOFF_DOOR, _STANDOFF_REACH, _free_place
 from .planner import NoPathError, StandPose
 from .profiles import _wrap
 from .scenario import Scenario, ScenarioError
+from .start import WorldStart
 
 __all__: list[str] = []
 
@@ -55,7 +56,9 @@ class _Contact:
 class _Run:
     """The state of one scenario's run; the actions change it, :attr:`motion` records the robot."""
 
-    def __init__(self, scenario: Scenario, robot: Robot, kitchen: Kitchen, seed: int) -> None:
+    def __init__(
+        self, scenario: Scenario, robot: Robot, kitchen: Kitchen, seed: int, start: WorldStart | None = None
+    ) -> None:
         self.scenario = scenario
         self.robot = robot
         self.kitchen = kitchen
@@ -76,6 +79,13 @@ class _Run:
             name: _Obj(name, np.array(spec.position, dtype=float), spec.facility)
             for name, spec in kitchen.objects.items()
         }
+        if start is not None:
+            self._continue(start)
+        #: Each object's facility and position when the run starts (its first object states).
+        self.start_objects: dict[str, tuple[str, tuple[float, float, float]]] = {
+            o.name: (o.facility, (float(o.position[0]), float(o.position[1]), float(o.position[2])))
+            for o in self.objects.values()
+        }
         self.failures = {f.step: f for f in scenario.failures}
         #: Each step's stand pose and put-down place, chosen once.
         self.stands: dict[int, StandPose] = {}
@@ -84,7 +94,17 @@ class _Run:
         self.step_index = -1
         # Where the run starts.
         self.stand: StandPose | None = None
-        if scenario.start_pose is not None:
+        if start is not None and start.base_pose is not None:
+            pose = np.array(start.base_pose, dtype=float)
+            facility = self.nearest_facility(float(pose[0]), float(pose[1]))
+            self.stand = self.planner.stand_at(facility, start.base_pose)
+            if self.stand is None and not self.planner.is_free(float(pose[0]), float(pose[1])):
+                raise ScenarioError(
+                    f"{self.where()}: the base pose ({pose[0]:.2f}, {pose[1]:.2f}) m that {start.source} "
+                    f"ends in is neither docked at {facility!r} nor clear of the facilities"
+                )
+            self.location = facility
+        elif scenario.start_pose is not None:
             x, y, theta = scenario.start_pose
             if not self.planner.is_free(x, y):
                 raise ScenarioError(
@@ -98,8 +118,24 @@ class _Run:
             self.stand = self.stand_pose(scenario.start, None, None, self.idle_standoff(scenario.start))
             pose = np.array(self.stand.pose)
             self.location = scenario.start
-        self.docked = scenario.start_pose is None
+        self.docked = self.stand is not None
         self.motion = _Motion(robot, self.shared, pose)
+
+    def _continue(self, start: WorldStart) -> None:
+        """Start from the world an earlier run left: objects where they were, its open doors."""
+        if start.kitchen != self.kitchen.name:
+            raise ScenarioError(
+                f"{self.where()}: runs in kitchen {self.kitchen.name!r} but {start.source or 'the world it continues'} "
+                f"is in {start.kitchen!r}; continue a memory of the same kitchen"
+            )
+        for name, (facility, position) in start.objects.items():
+            obj = self.object_named(name)
+            self.kitchen.facility(facility)
+            obj.facility, obj.position = facility, np.array(position, dtype=float)
+        for door in sorted(start.doors_open):
+            if not self.kitchen.facility(door).container:
+                raise ScenarioError(f"{self.where()}: {door!r} has no door to leave open")
+            self.doors_open.add(door)
 
     def where(self) -> str:
         """The scenario file (or name) and the step under way, for messages."""
