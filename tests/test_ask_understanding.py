@@ -303,3 +303,106 @@ def test_after_a_step_on_a_day_anchors_inside_that_day_and_does_not_crash(world)
     assert "error" not in text.lower() and "QueryError" not in text, text
     assert "2017-04-04" in text, text
     assert not re.search(r"2017-04-0[3567]", text), text
+
+
+# --- wording: leading day phrases, polite openers, synonyms from data, typing slips (issue 15) ----
+
+
+@pytest.mark.parametrize(
+    ("question", "kind"),
+    [
+        ("Wednesday, what happened immediately after you picked up the sponge?", "after"),
+        ("On the 4th: why did picking the red cup need another go?", "why_failure"),
+        ("Could you please tell me how Thursday went?", "describe"),
+        ("Would you take me through Tuesday?", "describe"),
+        ("Whcih place did you visit most on Monday?", "rank"),
+        ("how mayn times did you wipe the island on Thursday?", "count"),
+        ("hwo long did the stirring take on Thursday?", "duration"),
+        ("Monday - what did you kick off with?", "first"),
+        ("What did you wrap up with on Tuesday?", "last"),
+        ("What item did you hold more than any other object on Wednesday?", "rank"),
+        ("what's the tally of chores on Thursday?", "count"),
+        ("Thursday around 10:05, where about in the loft were you?", "where_robot"),
+        ("Recount Monday as precisely as you can", "narrate"),
+    ],
+)
+def test_the_kind_survives_other_wordings(world, question: str, kind: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == kind, (question, q)
+
+
+def test_a_clause_ending_in_a_modal_is_no_yes_no_question(world) -> None:
+    # "as you can", "you were in": the question is the request at its start, not a yes/no question
+    lexicon = memory_lexicon(world[0])
+    q = understand("Retell Tuesday with as many details as you can", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and q.kind == "narrate", q
+    q = understand("Recount Monday, only the rough region you were in", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and q.kind == "narrate", q
+
+
+def test_a_polite_request_to_go_through_a_day_gets_the_day_summary(world) -> None:
+    text = _ask(world, "Can you tell me how the day before yesterday went?")
+    assert text.startswith("On Tuesday"), text
+    assert "Wednesday" not in text and len(text) < 1500, text
+    text = _ask(world, "Would you fill me in on Monday?")
+    assert text.startswith("On Monday"), text
+
+
+def test_a_slip_in_a_question_word_is_read_as_that_word(world) -> None:
+    _, truth = world
+    monday = truth.days()[0]
+    sink = truth.visits(truth.window(monday), "sink")["sink"]
+    text = _ask(world, "hwo mayn times did you go to the sink on Monday?")
+    assert sink in _numbers(text), text
+    assert "don't" not in text
+
+
+def test_just_before_a_missed_grasp_anchors_on_the_missed_one(world) -> None:
+    _, truth = world
+    wednesday = truth.days()[2]
+    missed = truth.failures(truth.window(wednesday))[0]
+    before = truth.neighbour(missed, -1)
+    assert before is not None and missed.action == "grasp"
+    text = _ask(world, "Wednesday - what came immediately before you missed the red cup?")
+    assert before.place in text.replace(" ", ""), text
+    assert "failure" in text or "07:" in text or missed.obj in text.replace(" ", ""), text
+
+
+def test_the_step_before_without_just_is_one_step(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    wipes = [s for s in truth.actions(truth.window(thursday), "wipe") if s.place == "island"]
+    before = truth.neighbour(wipes[-1], -1)
+    assert before is not None
+    text = _ask(world, "What was the action before you wiped the island on Thursday?")
+    assert text.startswith("Just before that"), text
+    assert (before.obj or before.place) in text.replace(" ", ""), text
+
+
+def test_in_your_gripper_counts_grasps_of_that_object(world) -> None:
+    _, truth = world
+    wednesday = truth.days()[2]
+    grasps = truth.grasps(truth.window(wednesday))["sponge"]
+    text = _ask(world, "How many times was the sponge in your gripper on Wednesday?")
+    assert grasps in _numbers(text), text
+
+
+def test_fumbling_is_a_failed_grasp(world) -> None:
+    assert _ask(world, "Did you fumble anything on Monday?").startswith("Yes")
+    text = _ask(world, "Thursday: did you fumble something?")
+    assert text.startswith("No") and "searched" in text, text
+
+
+@pytest.mark.parametrize(
+    ("request_", "levels"),
+    [
+        ("Give me the gist of Monday, briefly", {"semantic": 1, "specificity": 1}),
+        ("Recount Tuesday loosely, no coordinates, just the rough areas", {"abstraction": 3}),
+        ("Narrate Thursday, every single movement, in xyz", {"semantic": 3, "abstraction": 1}),
+        ("Narrate Wednesday without details, in a nutshell", {"semantic": 1, "specificity": 1}),
+    ],
+)
+def test_level_words_choose_the_levels_and_a_refused_word_is_no_cue(world, request_, levels) -> None:
+    answer = ask(world[0], request_, at=AT)
+    lv = answer.levels
+    assert lv is not None and {k: getattr(lv, k) for k in levels} == levels, (request_, answer.text[-200:])

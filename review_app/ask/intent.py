@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 from .questions import Lexicon
 from .time_expressions import TimeWindow, resolve_time
+from .wording import question_start, reword
 
 __all__ = ["Mention", "MemoryQuery", "find_mentions", "understand"]
 
@@ -57,6 +58,8 @@ class MemoryQuery:
     window: TimeWindow | None
     #: For before/after: the named event's action, objects and places.
     event_action: str = ""
+    #: "failure" when the named event is a failed step ("before you missed the cup"), else "".
+    event_outcome: str = ""
     event_objects: tuple[tuple[str, ...], ...] = ()
     event_places: tuple[str, ...] = ()
     #: The activity a duration or yes/no question is about ("follow", "abort"), else "".
@@ -79,7 +82,8 @@ class MemoryQuery:
 
 
 def _words(text: str) -> list[str]:
-    return re.sub(r"[^\w\- ]+", " ", text.lower().replace("'s ", " ")).split()
+    words = re.sub(r"[^\w\- ]+", " ", text.lower().replace("'s ", " ")).split()
+    return [w for w in words if w.strip("-")]  # "Monday - how many": the dash is no word
 
 
 def _keys(lexicon: Lexicon) -> dict[str, tuple[str, tuple[str, ...]]]:
@@ -95,6 +99,18 @@ def _keys(lexicon: Lexicon) -> dict[str, tuple[str, tuple[str, ...]]]:
 
 
 _KEYS: dict[int, dict[str, tuple[str, tuple[str, ...]]]] = {}
+_PROTECTED: dict[int, frozenset[str]] = {}
+
+
+def _protected(lexicon: Lexicon) -> frozenset[str]:
+    """Words the lexicon knows (names, verbs): never read as a slip of a question word."""
+    out = _PROTECTED.get(id(lexicon))
+    if out is None:
+        phrases = (*lexicon.objects, *lexicon.places, *lexicon.verbs)
+        out = _PROTECTED.setdefault(id(lexicon), frozenset(w for p in phrases for w in p.split()))
+    return out
+
+
 _STOP = frozenset(
     "the a an my your you i me it this that of on at in to from with for and or did do was were "
     "is are be been any some what which where when how why".split()
@@ -161,7 +177,8 @@ def _unknown_names(text: str, mentions: list[Mention]) -> tuple[str, ...]:
 _NOT_NAMES = frozenset(
     "first last final next day morning afternoon evening night week moment time way most therapist "
     "following alarm path battery robot kitchen world same other previous whole end start beginning "
-    "thing things place spot object objects step steps task tasks action actions one ones".split()
+    "thing things place spot object objects step steps task tasks action actions one ones number count "
+    "total general big nearby exact precise area".split()
 )
 
 
@@ -173,9 +190,10 @@ _VISIT_WORDS = r"\b(visit\w*|trips?|go|went|gone|been|drive|drove|move[sd]?|trav
 _TASK_WORDS = r"\b(tasks?|jobs?|chores?|errands?|assignments?)\b"
 _FAIL_WORDS = r"\b(fail\w*|miss\w*|wrong|problems?|trouble|errors?|unsuccessful\w*|go wrong)\b"
 _LEVEL_CUES = (
-    r"\bsumm?ar(y|ies|i[sz]e\w*)\b|\boverview\b|\bstep by step\b|\bin (full |great |every )?detail\b|"
+    r"\boverview\b|\bstep by step\b|\bin (full |great |every |as much )?detail\b|"
     r"\bdetailed\b|\bprecise(ly)?\b|\bexact(ly)?\b|\brough(ly)?\b|\bcoordinates?\b|\bbrief(ly)?\b|"
-    r"\bin general\b|\bvaguely\b"
+    r"\bin general\b|\bvaguely\b|\bbig picture\b|\bgist\b|\bin a nutshell\b|\bkeep it short\b|"
+    r"\bblow by blow\b|\bblow-by-blow\b|\bmovements?\b|\bxyz\b|^(narrate|recount|retell)\b"
 )
 
 
@@ -228,7 +246,7 @@ def _event_clause(s: str) -> tuple[str, str] | None:
     return None
 
 
-def _kind(s: str, has_point: bool) -> tuple[str, str]:
+def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
     """(kind, cue) from the question's words, or ("", "") when no rule fits."""
 
     def hit(p: str) -> str:
@@ -236,7 +254,8 @@ def _kind(s: str, has_point: bool) -> tuple[str, str]:
         return m.group(0) if m else ""
 
     if (w := hit(r"^(why|how come|what (made|caused|led to))\b")) and re.search(
-        r"\b(fail\w*|miss\w*|second (try|attempt|go)|retr(y|ied|ies)|again|not work|didn t work)\b", s
+        r"\b(fail\w*|miss\w*|second (try|attempt|go|time)|retr(y|ied|ies)|again|twice|not work|didn t work)\b",
+        s,
     ):
         return "why_failure", w
     if w := hit(r"^(why|how come|what (made|caused|led)( to)?)\b|\bwhat for\b|\bfor what reason\b"):
@@ -244,15 +263,13 @@ def _kind(s: str, has_point: bool) -> tuple[str, str]:
     if w := hit(r"\bwhat did you \w+ (the )?[\w ]+ for\b"):
         return "why", w
     if w := hit(
-        r"\bwhere were you\b|\bwhich place were you\b|\bwhere was the robot\b|\bwhat place were you\b|\bwhere did you stand\b"
+        r"^where( \w+){0,4}? (were you|was the robot|did you stand|have you been)\b|"
+        r"^(which|what) (place|spot|location|part of the kitchen|area)( \w+){0,2}? were you\b|"
+        r"\bwhere were you\b|\bwhere was the robot\b"
     ):
         return "where_robot", w
-    # a yes/no question: its first question word is an auxiliary ("Tuesday: did you ...", not "what did you")
-    first = re.search(
-        r"\b(what|which|where|when|why|how|who|whom|whose|did|was|were|have|has|had|do|does|is|are|could|can)\b",
-        s,
-    )
-    yesno = bool(first and re.match(_YESNO, first.group(0)))
+    # a yes/no question starts with an auxiliary (the leading "Tuesday:" is gone), "what did you" does not
+    yesno = bool(re.match(_YESNO, s))
     if yesno and re.search(_GRASP_WORDS, s) and re.search(_FAIL_WORDS, s):
         return "yesno", "yes/no: " + hit(_FAIL_WORDS)
     if (
@@ -270,12 +287,16 @@ def _kind(s: str, has_point: bool) -> tuple[str, str]:
         r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b|\btotal time\b|\btime (did )?you spen[dt]\b"
     ):
         return "duration", w
-    if _event_clause(s) is not None and not re.search(r"\b(just|right|immediately|directly|next)\b", s):
+    # one step next to the event: "just before", "the step after", "next"
+    near = r"\b(just|right|immediately|directly|straight|next)\b|\b(the|a|one) (step|thing|action|move)\b"
+    if _event_clause(s) is not None and not re.search(near, s):
         return "", ""  # "what did you do after you grasped the cereal": the steps after it, the facts' what
     if (
         _event_clause(s) is not None
-        and re.search(r"\b(just|right|immediately|directly|next)\b", s)
-        and re.search(r"^(what|which|where|how|once|when|right|just|immediately|directly|after|before)\b", s)
+        and re.search(near, s)
+        and re.search(
+            r"^(what|which|where|how|once|when|right|just|immediately|directly|straight|after|before)\b", s
+        )
     ):
         relation = _event_clause(s)
         assert relation is not None
@@ -298,8 +319,9 @@ def _kind(s: str, has_point: bool) -> tuple[str, str]:
         return "narrate", w
     if w := hit(
         r"^describe\b|\bwhat did you do\b|\btell me about\b|\brundown\b|\bhow did (your|the) day go\b|"
-        r"\bhow was your day\b|\bwhat have you (done|been doing)\b|\bwhat happened\b(?! at)|\brecap\b"
-    ):
+        r"\bhow was your day\b|\bwhat have you (done|been doing)\b|\bwhat happened\b(?! at)|\brecap\b|"
+        r"^summ?ari[sz]e\b|\bsumm?ary of\b"
+    ) or (hit(r"^how (did |has |have |was )?(\w+ ){1,4}(go|went|gone)\b") if has_day else ""):
         if not has_point:
             return "describe", w
     return "", ""
@@ -329,15 +351,26 @@ def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
 
 
 def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> MemoryQuery | None:
-    """Read ``text`` as a :class:`MemoryQuery`, or None where no rule fits it."""
-    s = " ".join(_words(text))
-    window = resolve_time(text, at=at, tz=tz)
-    kind, cue = _kind(s, window is not None and window.point is not None)
+    """Read ``text`` as a :class:`MemoryQuery`, or None where no rule fits it.
+
+    The words are first put in the parser's vocabulary (:func:`~review_app.ask.wording.reword`:
+    contractions, typing slips of question words, synonyms from ``data/questions/wording.toml``);
+    the kind is read from where the question proper starts, after a leading time phrase or a
+    polite opener (:func:`~review_app.ask.wording.question_start`).
+    """
+    original = text
+    words = reword(_words(text), protected=_protected(lexicon))
+    text = " ".join(words)
+    s = text
+    window = resolve_time(original, at=at, tz=tz)
+    start = question_start(words, is_time=lambda p: resolve_time(p, at=at, tz=tz) is not None)
+    core = " ".join(words[start:])
+    kind, cue = _kind(core, window is not None and window.point is not None, window is not None)
     if not kind:
         return None
     mentions = find_mentions(text, lexicon)
     head_mentions, event_mentions = mentions, []
-    event_action = ""
+    event_action = event_outcome = ""
     if kind in ("before", "after"):
         clause = _event_clause(s)
         assert clause is not None
@@ -345,6 +378,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         event_mentions = [m for m in mentions if m.start >= offset]
         head_mentions = [m for m in mentions if m.start < offset]
         event_action = _action(clause[1], lexicon, find_mentions(clause[1], lexicon))
+        event_outcome = "failure" if re.search(_FAIL_WORDS, clause[1]) else ""
     action = _action(text, lexicon, mentions)
     if kind == "duration":
         action = next((a for w in s.split() if w.endswith("ing") and (a := _verb(w, lexicon))), action)
@@ -360,7 +394,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     if unknown and kind in ("where_object", "why_failure", "yesno", "count", "before", "after"):
         confidence = min(confidence, 0.3)
     return MemoryQuery(
-        text=text,
+        text=original,
         kind=kind,
         unit=_unit(s, kind, action, head_mentions),
         action=action,
@@ -368,6 +402,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         places=places,
         window=window,
         event_action=event_action,
+        event_outcome=event_outcome,
         event_objects=tuple(m.names for m in event_mentions if m.kind == "object"),
         event_places=tuple(dict.fromkeys(m.names[0] for m in event_mentions if m.kind == "place")),
         activity=activity,

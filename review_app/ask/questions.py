@@ -168,25 +168,33 @@ def narration_levels(text: str) -> LevelChoice:
     exact positions, 3 for rough descriptions, else 2. Specificity 1 for brief
     requests, 3 for detailed ones, else 2.
     """
-    s = text.lower()
+    # a level word said not to be wanted is no cue: "not the exact spot", "without coordinates"
+    s = _NEGATED_CUE.sub(" ", re.sub(r"[^\w ]+", " ", text.lower()))
     reasons: list[str] = []
 
     def hit(pattern: str) -> str | None:
         m = re.search(pattern, s)
         return m.group(0) if m else None
 
-    if w := hit(r"\bsumm?ari[sz]e\w*|\boverview\b|\bstory\b|\bmy day\b|\bsummary\b"):
+    if w := hit(
+        r"\bsumm?ari[sz]e\w*|\boverview\b|\bstory\b|\bmy day\b|\bsummary\b|\bbig picture\b|\bgist\b|"
+        r"\bin a nutshell\b|\bhigh level\b|\bmain points\b|\boutline\b"
+    ):
         semantic = 1
     elif w := hit(
-        r"\bhow (did )?you moved?\b|\bmov(ed|ing) your\b|\bmotions?\b|\bhand\b|\barm\b|\bbase\b|\bplatform\b|\bwhere you went\b|\bmoves\b"
+        r"\bhow (did )?you moved?\b|\bmov(ed|ing) your\b|\bmotions?\b|\bhand\b|\barm\b|\bbase\b|\bplatform\b|"
+        r"\bwhere you went\b|\bmoves\b|\bmovements?\b|\bblow by blow\b|\bevery (single )?move\b"
     ):
         semantic = 3
     else:
         w = hit(r"\bwhat (did|have) you (do|done)\b|\bsteps?\b|\bactions?\b|\bwhat you did\b")
         semantic = 2
-    reasons.append(f"'{w}' -> semantic level {semantic}" if w else "no cue -> semantic level 2 (actions)")
+    semantic_cue = w
+    reasons.append("")
 
-    if w := hit(r"\bcoordinates?\b|\bexact(ly)?\b|\bprecise(ly)?\b|\bin millimet\w+"):
+    if w := hit(
+        r"\bcoordinates?\b|\bexact(ly)?\b|\bprecise(ly)?\b|\bin (milli|centi)?met\w+|\bxyz\b|\bx y z\b|\bx and y\b"
+    ):
         abstraction = 1
     elif w := hit(r"\brough(ly)?\b|\bgeneral(ly)?\b|\bvaguely\b|\bdirections?\b"):
         abstraction = 3
@@ -194,16 +202,39 @@ def narration_levels(text: str) -> LevelChoice:
         abstraction = 2
     reasons.append(f"'{w}' -> abstraction {abstraction}" if w else "no cue -> abstraction 2 (places)")
 
-    if w := hit(r"\bbrief(ly)?\b|\bshort\b|\bquick(ly)?\b|\bsumm?ar\w+|\boverview\b"):
+    if w := hit(
+        r"\bbrief(ly)?\b|\bshort\b|\bquick(ly)?\b|\bsumm?ar\w+|\boverview\b|\bin a nutshell\b|\bgist\b|"
+        r"\bconcise(ly)?\b|\bsuccinct(ly)?\b"
+    ):
         specificity = 1
     elif w := hit(
-        r"\bin detail\b|\bdetail(s|ed)?\b|\beverything\b|\bstep by step\b|\bprecise(ly)?\b|\bexact(ly)?\b"
+        r"\bin detail\b|\bdetail(s|ed)?\b|\beverything\b|\bstep by step\b|\bprecise(ly)?\b|\bexact(ly)?\b|"
+        r"\bblow by blow\b|\bevery single\b"
     ):
         specificity = 3
     else:
         specificity = 2
     reasons.append(f"'{w}' -> specificity {specificity}" if w else "no cue -> specificity 2")
+    if semantic_cue is None and abstraction == 1 and specificity == 3:
+        # "in full detail, with coordinates": positions in full detail are the movements themselves
+        semantic = 3
+        reasons[0] = "coordinates in full detail -> semantic level 3 (movements)"
+    else:
+        reasons[0] = (
+            f"'{semantic_cue}' -> semantic level {semantic}"
+            if semantic_cue
+            else "no cue -> semantic level 2 (actions)"
+        )
     return LevelChoice(semantic, abstraction, specificity, tuple(reasons))
+
+
+#: A level word after "not", "no", "without" ... ("not the exact spot"): the asker does not want it.
+_NEGATED_CUE = re.compile(
+    r"\b(?:not|no|without|nor|never|don t need|don t want|rather than|instead of)"
+    r"(?: (?:the|any|an?|too|so|very|in|with|all|those|that|much))* "
+    r"(?:exact\w*|precise\w*|coordinates?|detail\w*|rough\w*|brief\w*|short|summar\w*|overview|"
+    r"steps?|actions?|motions?|movements?|millimet\w+)\b"
+)
 
 
 # ---------------------------------------------------------------------------

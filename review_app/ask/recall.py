@@ -333,6 +333,8 @@ def _event_steps(q: MemoryQuery, ctx: _Ctx) -> list[ActionRecord]:
     for r in _steps(ctx, lo, hi):
         if q.event_action and r.name != q.event_action:
             continue
+        if q.event_outcome == "failure" and r.outcome == "success":
+            continue  # "before you missed the cup": the failed grasp, not the one that held
         values = set(r.parameters)
         # every object mention must be one of the step's parameters (the cup *and* the bowl it was poured into)
         if any(not values & set(m) for m in q.event_objects):

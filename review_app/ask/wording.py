@@ -1,0 +1,198 @@
+"""A question's words in the parser's own vocabulary: :func:`reword` and :func:`question_start`.
+
+People say the same thing many ways ("walk me through Monday", "what's the count of jobs",
+"waht was your first action", "Tuesday, what came next ..."). Before the parser
+(:mod:`review_app.ask.intent`) picks a kind, the words are rewritten from the data file
+``data/questions/wording.toml``: contractions spelt out, a word one typing slip from exactly
+one of the parser's question words read as that word, and synonyms replaced by the words the
+grammar reads. :func:`question_start` finds where the question proper begins, after a leading
+time phrase, fillers or a polite opener ("can you tell me ...").
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from review_app.errors import DataFileError
+from review_app.paths import data_dir
+
+__all__ = ["Wording", "load_wording", "question_start", "reword", "slip_of"]
+
+
+@dataclass(frozen=True)
+class Wording:
+    """The word lists of ``data/questions/wording.toml``."""
+
+    #: Phrase (a tuple of words) -> its replacement words; contractions first, then synonyms.
+    contractions: Mapping[tuple[str, ...], tuple[str, ...]]
+    synonyms: Mapping[tuple[str, ...], tuple[str, ...]]
+    openers: tuple[tuple[str, ...], ...]
+    request_verbs: tuple[tuple[str, ...], ...]
+    starts: frozenset[str]
+    fillers: frozenset[str]
+    vocabulary: frozenset[str]
+    keep: frozenset[str]
+    path: Path | None = None
+
+
+def load_wording(path: Path | None = None) -> Wording:
+    """Read ``data/questions/wording.toml`` (or ``path``), checking every section's shape."""
+    return _wording(path or data_dir("data") / "questions" / "wording.toml")
+
+
+@lru_cache(maxsize=4)
+def _wording(path: Path) -> Wording:
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError as exc:
+        raise DataFileError(f"{path}: question wording file not found") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise DataFileError(f"{path}: not valid TOML: {exc}") from exc
+
+    def table(name: str) -> dict[tuple[str, ...], tuple[str, ...]]:
+        value = doc.get(name, {})
+        if not isinstance(value, dict):
+            raise DataFileError(f'{path}: [{name}] must be a table of "phrase" = "words"')
+        out = {}
+        for phrase, words in value.items():
+            if not isinstance(words, str) or not phrase.split():
+                raise DataFileError(f"{path}: [{name}] {phrase!r} = {words!r}: both must be words (a string)")
+            out[tuple(phrase.lower().split())] = tuple(words.lower().split())
+        return out
+
+    def strings(section: str, key: str) -> list[str]:
+        part = doc.get(section, {})
+        value = part.get(key, []) if isinstance(part, dict) else None
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise DataFileError(f"{path}: [{section}] {key} must be a list of strings")
+        return [v.lower() for v in value]
+
+    for section in ("contractions", "synonyms", "requests", "vocabulary"):
+        if section not in doc:
+            raise DataFileError(
+                f"{path}: needs a [{section}] section (it has {', '.join(sorted(doc)) or 'nothing'})"
+            )
+    return Wording(
+        contractions=table("contractions"),
+        synonyms=table("synonyms"),
+        openers=tuple(
+            tuple(p.split()) for p in sorted(strings("requests", "openers"), key=len, reverse=True)
+        ),
+        request_verbs=tuple(tuple(p.split()) for p in strings("requests", "verbs")),
+        starts=frozenset(strings("requests", "starts")),
+        fillers=frozenset(strings("requests", "fillers")),
+        vocabulary=frozenset(strings("vocabulary", "words")),
+        keep=frozenset(strings("vocabulary", "keep")),
+        path=path,
+    )
+
+
+def _replace(words: list[str], table: Mapping[tuple[str, ...], tuple[str, ...]]) -> list[str]:
+    """``words`` with every phrase of ``table`` replaced, longest phrase first, left to right."""
+    if not table:
+        return words
+    longest = max(len(k) for k in table)
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        for n in range(min(longest, len(words) - i), 0, -1):
+            new = table.get(tuple(words[i : i + n]))
+            if new is not None:
+                out.extend(new)
+                i += n
+                break
+        else:
+            out.append(words[i])
+            i += 1
+    return out
+
+
+def _one_slip(typed: str, word: str) -> bool:
+    """Whether ``typed`` is ``word`` with two neighbouring letters swapped, or (``word`` of five
+    letters or more) one letter left out, or (``word`` of four or more) one letter doubled or added."""
+    if typed == word:
+        return False
+    if len(typed) == len(word):
+        diff = [i for i, (a, b) in enumerate(zip(typed, word, strict=True)) if a != b]
+        return (
+            len(diff) == 2
+            and diff[1] == diff[0] + 1
+            and typed[diff[0]] == word[diff[1]]
+            and typed[diff[1]] == word[diff[0]]
+        )
+    if len(typed) == len(word) - 1 and len(word) >= 5:
+        return any(word[:i] + word[i + 1 :] == typed for i in range(len(word)))
+    if len(typed) == len(word) + 1 and len(word) >= 4:
+        return any(typed[:i] + typed[i + 1 :] == word for i in range(len(typed)))
+    return False
+
+
+def slip_of(typed: str, vocabulary: Iterable[str]) -> str | None:
+    """The one word of ``vocabulary`` that ``typed`` is a typing slip of, else None (none, or several)."""
+    hits = [w for w in vocabulary if _one_slip(typed, w)]
+    return hits[0] if len(hits) == 1 else None
+
+
+def reword(
+    words: Sequence[str], *, protected: frozenset[str] = frozenset(), wording: Wording | None = None
+) -> list[str]:
+    """``words`` (lower case, no punctuation) in the parser's vocabulary.
+
+    Contractions are spelt out, a word that is no known word (``protected``: the kitchens' names,
+    the domain's verbs, time words) but one slip from exactly one question word becomes that word
+    ("waht" -> "what", "mnay" -> "many"), then the synonyms are replaced.
+    """
+    w = wording or load_wording()
+    out = _replace(list(words), w.contractions)
+    known = w.vocabulary | protected | w.keep
+    fixed = []
+    for word in out:
+        if word in known or len(word) < 3 or not word.isalpha():
+            fixed.append(word)
+        else:
+            fixed.append(slip_of(word, w.vocabulary) or word)
+    return _replace(fixed, w.synonyms)
+
+
+def question_start(
+    words: Sequence[str], *, is_time: Callable[[str], bool], wording: Wording | None = None
+) -> int:
+    """The index of the word the question proper starts at.
+
+    Leading fillers ("so", "ok"), a polite opener before a request ("can you tell me how ...":
+    at "how") and a leading time phrase before a question word ("Tuesday, what ...", "on Apr 6
+    where ...") are skipped; without any, 0.
+    """
+    w = wording or load_wording()
+    i = 0
+    for _ in range(4):
+        start = i
+        while i < len(words) and words[i] in w.fillers:
+            i += 1
+        for opener in w.openers:
+            n = len(opener)
+            if tuple(words[i : i + n]) == opener and i + n < len(words):
+                nxt = words[i + n]
+                if nxt in w.starts or any(tuple(words[i + n : i + n + len(v)]) == v for v in w.request_verbs):
+                    i += n
+                    break
+        for verb in w.request_verbs:
+            n = len(verb)
+            if tuple(words[i : i + n]) == verb and i + n < len(words) and words[i + n] in _WH:
+                i += n
+                break
+        if i < len(words) and words[i] not in w.starts:
+            for j in range(i + 1, min(len(words), i + 9)):
+                if words[j] in w.starts and is_time(" ".join(words[i:j])):
+                    i = j
+                    break
+        if i == start:
+            break
+    return i if i < len(words) else 0
+
+
+_WH = frozenset("what where when which why how who whom whose".split())
