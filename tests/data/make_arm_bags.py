@@ -51,12 +51,44 @@ bool reached_goal
 actionlib_msgs/GoalStatus status
 control_msgs/GripperCommandFeedback feedback
 """,
+    "control_msgs/msg/GripperCommand": """float64 position
+float64 max_effort
+""",
+    "control_msgs/msg/GripperCommandGoal": """control_msgs/GripperCommand command
+""",
+    "control_msgs/msg/GripperCommandActionGoal": """Header header
+actionlib_msgs/GoalID goal_id
+control_msgs/GripperCommandGoal goal
+""",
+    "control_msgs/msg/GripperCommandResult": """float64 position
+float64 effort
+bool stalled
+bool reached_goal
+""",
+    "control_msgs/msg/GripperCommandActionResult": """Header header
+actionlib_msgs/GoalStatus status
+control_msgs/GripperCommandResult result
+""",
+}
+
+#: The ROS 2 names of the GripperCommand action's goal and result (control_msgs/action/GripperCommand).
+CONTROL_MSGS_ROS2 = {
+    "control_msgs/msg/GripperCommand": CONTROL_MSGS["control_msgs/msg/GripperCommand"],
+    "control_msgs/action/GripperCommand_Goal": "control_msgs/GripperCommand command\n",
+    "control_msgs/action/GripperCommand_Result": CONTROL_MSGS["control_msgs/msg/GripperCommandResult"],
 }
 
 
 def _store():
     store = get_typestore(Stores.ROS1_NOETIC)
     for name, text in CONTROL_MSGS.items():
+        store.register(get_types_from_msg(text, name))
+    return store
+
+
+def _store_ros2():
+    store = get_typestore(Stores.LATEST)
+    for name, text in CONTROL_MSGS_ROS2.items():
         store.register(get_types_from_msg(text, name))
     return store
 
@@ -242,6 +274,126 @@ def ur5_bag(path: Path) -> None:
             )
         )
     _write(path, store, msgs)
+
+
+#: The gripper of :func:`gripper_command_bags`: asked to close at 1.0 s, asked to open at 2.2 s (3 s log).
+GRIPPER_CLOSE_S, GRIPPER_CLOSED_M, GRIPPER_OPEN_S, GRIPPER_OPEN_M = 1.0, 0.01, 2.2, 0.04
+#: ... and the opening its first result says it reached at 1.6 s (the fingers stopped on an object).
+GRIPPER_REACHED_S, GRIPPER_REACHED_M = 1.6, 0.015
+
+
+def _panda_joint_states(store, t0: float, *, ros1: bool) -> list[tuple[str, str, float, object]]:
+    """3 s of /joint_states at 20 Hz for the Panda's arm joints only (no finger joint: the gripper is elsewhere)."""
+    t = store.types
+    start = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    out: list[tuple[str, str, float, object]] = []
+    for k in range(61):
+        ts = t0 + k * 0.05
+        header = (
+            _header(store, ts, "", k)
+            if ros1
+            else t["std_msgs/msg/Header"](stamp=_time(store, ts), frame_id="")
+        )
+        q = start + 0.2 * math.sin(k / 60 * math.pi)
+        js = t["sensor_msgs/msg/JointState"](
+            header=header, name=PANDA_JOINTS, position=q, velocity=np.zeros(0), effort=np.zeros(0)
+        )
+        out.append(("/joint_states", "sensor_msgs/msg/JointState", ts, js))
+    return out
+
+
+def gripper_command_bags(folder: Path) -> dict[str, Path]:
+    """Two small logs of a Panda whose gripper state is only in control_msgs/GripperCommand (no gripper joint,
+    no feedback), one with ROS 1 names, one with ROS 2 names (wall clock, 3 s each):
+
+    * ``ros1``: a ROS 1 bag, ``/franka_gripper/gripper_action/goal`` (control_msgs/GripperCommandActionGoal)
+      closing, its ``result`` (GripperCommandActionResult) at the opening reached, a second goal opening.
+    * ``ros2``: a ROS 2 bag (mcap), ``/gripper_controller/gripper_cmd/goal``
+      (control_msgs/action/GripperCommand_Goal) closing, ``.../result`` (control_msgs/action/GripperCommand_Result),
+      then a ``/gripper_controller/command`` (control_msgs/msg/GripperCommand) opening.
+    """
+    from rosbags.rosbag2 import StoragePlugin
+    from rosbags.rosbag2 import Writer as Writer2
+
+    t0 = 1_700_000_100.0
+    out = {}
+    store = _store()
+    t = store.types
+    msgs = _panda_joint_states(store, t0, ros1=True)
+    for at, width in ((GRIPPER_CLOSE_S, GRIPPER_CLOSED_M), (GRIPPER_OPEN_S, GRIPPER_OPEN_M)):
+        goal = t["control_msgs/msg/GripperCommandActionGoal"](
+            header=_header(store, t0 + at),
+            goal_id=t["actionlib_msgs/msg/GoalID"](stamp=_time(store, t0 + at), id=f"goal-{at}"),
+            goal=t["control_msgs/msg/GripperCommandGoal"](
+                command=t["control_msgs/msg/GripperCommand"](position=width, max_effort=20.0)
+            ),
+        )
+        msgs.append(
+            (
+                "/franka_gripper/gripper_action/goal",
+                "control_msgs/msg/GripperCommandActionGoal",
+                t0 + at,
+                goal,
+            )
+        )
+    result = t["control_msgs/msg/GripperCommandActionResult"](
+        header=_header(store, t0 + GRIPPER_REACHED_S),
+        status=_status(store, t0 + GRIPPER_REACHED_S, 3),
+        result=t["control_msgs/msg/GripperCommandResult"](
+            position=GRIPPER_REACHED_M, effort=20.0, stalled=True, reached_goal=False
+        ),
+    )
+    msgs.append(
+        (
+            "/franka_gripper/gripper_action/result",
+            "control_msgs/msg/GripperCommandActionResult",
+            t0 + GRIPPER_REACHED_S,
+            result,
+        )
+    )
+    out["ros1"] = folder / "panda_gripper_goals.bag"
+    _write(out["ros1"], store, msgs)
+
+    store2 = _store_ros2()
+    t2 = store2.types
+    msgs = _panda_joint_states(store2, t0, ros1=False)
+    cmd = t2["control_msgs/msg/GripperCommand"]
+    msgs.append(
+        (
+            "/gripper_controller/gripper_cmd/goal",
+            "control_msgs/action/GripperCommand_Goal",
+            t0 + GRIPPER_CLOSE_S,
+            t2["control_msgs/action/GripperCommand_Goal"](
+                command=cmd(position=GRIPPER_CLOSED_M, max_effort=20.0)
+            ),
+        )
+    )
+    msgs.append(
+        (
+            "/gripper_controller/gripper_cmd/result",
+            "control_msgs/action/GripperCommand_Result",
+            t0 + GRIPPER_REACHED_S,
+            t2["control_msgs/action/GripperCommand_Result"](
+                position=GRIPPER_REACHED_M, effort=20.0, stalled=True, reached_goal=False
+            ),
+        )
+    )
+    msgs.append(
+        (
+            "/gripper_controller/command",
+            "control_msgs/msg/GripperCommand",
+            t0 + GRIPPER_OPEN_S,
+            cmd(position=GRIPPER_OPEN_M, max_effort=20.0),
+        )
+    )
+    out["ros2"] = folder / "panda_gripper_goals_ros2"
+    with Writer2(out["ros2"], version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        conns = {}
+        for topic, typ, ts, msg in sorted(msgs, key=lambda m: m[2]):
+            if topic not in conns:
+                conns[topic] = writer.add_connection(topic, typ, typestore=store2)
+            writer.write(conns[topic], int(round(ts * 1e9)), store2.serialize_cdr(msg, typ))
+    return out
 
 
 if __name__ == "__main__":

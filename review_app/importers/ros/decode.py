@@ -139,6 +139,10 @@ class _Collected:
     amcl_frames: Counter[str] = field(default_factory=Counter)
     #: hand -> (stamp s, opening m) from GripperCommand feedback
     gripper: dict[str, list[tuple[float, float]]] = field(default_factory=lambda: defaultdict(list))
+    #: hand -> (stamp s, opening m) of each GripperCommand goal or command (the opening asked for)
+    gripper_goals: dict[str, list[tuple[float, float]]] = field(default_factory=lambda: defaultdict(list))
+    #: hand -> (stamp s, opening m) of each GripperCommand result (the opening reached)
+    gripper_results: dict[str, list[tuple[float, float]]] = field(default_factory=lambda: defaultdict(list))
     #: FollowJointTrajectory results: (stamp s, error code, error string)
     results: list[tuple[float, int, str]] = field(default_factory=list)
     #: The URDF text of a /robot_description topic ("" for none).
@@ -216,6 +220,8 @@ def _collect(source: _Source, plan: TopicPlan, *, progress: bool) -> _Collected:
     decoders: dict[int, Callable[[bytes], Any] | None] = {}
     pressure_topics = plan.pressure_topics
     gripper_topics = {tp: hand for hand, tp in plan.gripper_topics.items()}
+    goal_topics = {tp: hand for hand, tps in plan.gripper_command_topics.items() for tp in tps}
+    result_topics = {tp: hand for hand, tps in plan.gripper_result_topics.items() for tp in tps}
     wanted = plan.wanted_topics
     bar = None
     if progress:
@@ -265,6 +271,16 @@ def _collect(source: _Source, plan: TopicPlan, *, progress: bool) -> _Collected:
         elif topic in gripper_topics:
             fb = msg.feedback
             out.gripper[gripper_topics[topic]].append(((_stamp_ns(msg) or t_ns) * 1e-9, float(fb.position)))
+        elif topic in goal_topics:  # ROS 1 action goal, ROS 2 goal, or the command message itself
+            goal = getattr(msg, "goal", msg)
+            command = getattr(goal, "command", goal)
+            stamp = _stamp_ns(msg) or t_ns
+            out.gripper_goals[goal_topics[topic]].append((stamp * 1e-9, float(command.position)))
+        elif topic in result_topics:
+            result = getattr(msg, "result", msg)
+            out.gripper_results[result_topics[topic]].append(
+                ((_stamp_ns(msg) or t_ns) * 1e-9, float(result.position))
+            )
         elif topic in plan.result_topics:
             result = msg.result
             out.results.append(

@@ -35,6 +35,17 @@ GRIPPER_TYPES = (
     "control_msgs/msg/GripperCommandActionFeedback",
     "control_msgs/action/GripperCommand_FeedbackMessage",
 )
+#: ``control_msgs/GripperCommand`` goals and commands (the opening asked for), ROS 1 and ROS 2 names.
+GRIPPER_COMMAND_TYPES = (
+    "control_msgs/msg/GripperCommandActionGoal",
+    "control_msgs/action/GripperCommand_Goal",
+    "control_msgs/msg/GripperCommand",
+)
+#: ``control_msgs/GripperCommand`` results (the opening reached), ROS 1 and ROS 2 names.
+GRIPPER_RESULT_TYPES = (
+    "control_msgs/msg/GripperCommandActionResult",
+    "control_msgs/action/GripperCommand_Result",
+)
 RESULT_TYPES = (
     "control_msgs/msg/FollowJointTrajectoryActionResult",
     "control_msgs/action/FollowJointTrajectory_GetResult_Response",
@@ -54,6 +65,9 @@ class TopicPlan:
     amcl_topic: str = ""
     #: hand -> GripperCommand feedback topic
     gripper_topics: dict[str, str] = field(default_factory=dict)
+    #: hand -> GripperCommand goal/command topics and result topics (used where there is no feedback)
+    gripper_command_topics: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    gripper_result_topics: dict[str, tuple[str, ...]] = field(default_factory=dict)
     pressure_topics: dict[str, str] = field(default_factory=dict)
     result_topics: tuple[str, ...] = ()
     description_topic: str = ""
@@ -64,6 +78,8 @@ class TopicPlan:
         topics = {self.joint_topic, *self.tf_topics, *self.result_topics}
         topics.update(t for t in (self.odometry_topic, self.amcl_topic, self.description_topic) if t)
         topics.update(self.gripper_topics.values())
+        for found in (*self.gripper_command_topics.values(), *self.gripper_result_topics.values()):
+            topics.update(found)
         topics.update(self.pressure_topics)
         return topics
 
@@ -86,6 +102,43 @@ def _matches(wanted: str, topic: str) -> int:
     if t.endswith("/" + w):
         return 1
     return 0
+
+
+#: The last names of an action's topics (ROS 1 ``goal``, ROS 2 ``_action/feedback``), and of a command topic.
+_ACTION_PARTS = ("goal", "result", "feedback", "status", "cancel", "_action", "command")
+
+
+def _action_of(topic: str) -> str:
+    """The action (or controller) a gripper topic belongs to: its name without the action's own parts."""
+    parts = _bare(topic).split("/")
+    while len(parts) > 1 and parts[-1] in _ACTION_PARTS:
+        parts.pop()
+    return "/".join(parts)
+
+
+def _of_hand(hand: str, action_topic: str, topic: str) -> bool:
+    """Whether a gripper topic is ``hand``'s: under its configured action, else named after the hand
+    (``right`` anywhere, or a name part starting ``r_`` as the PR2's ``r_gripper_controller``)."""
+    if action_topic:
+        return bool(_matches(action_topic, topic) or _matches(_action_of(action_topic), _action_of(topic)))
+    parts = _bare(topic).split("/")
+    return hand in topic or (bool(hand) and any(p.startswith(hand[0] + "_") for p in parts))
+
+
+def _gripper_sources(
+    config: TopicConfig, topics: dict[str, tuple[str, int]], types: tuple[str, ...]
+) -> dict[str, tuple[str, ...]]:
+    """hand -> the topics of ``types`` that are its gripper's; the robot's one gripper ("") when no hand
+    claims them and they are all under one controller (the first part of their names)."""
+    found = sorted(tp for tp, (ty, _) in topics.items() if ty in types)
+    out: dict[str, tuple[str, ...]] = {}
+    for g in config.grippers:
+        mine = tuple(tp for tp in found if _of_hand(g.hand, g.action_topic, tp))
+        if mine:
+            out[g.hand] = mine
+    if not out and found and len({_bare(tp).split("/")[0] for tp in found}) == 1:
+        out[""] = tuple(found)
+    return out
 
 
 def config_name(config: TopicConfig) -> str:
@@ -169,6 +222,8 @@ def discover(connections: dict[int, _Conn], config: TopicConfig, *, source: Path
                 break
     if len(gripper_candidates) == 1 and not gripper_topics:
         gripper_topics[""] = gripper_candidates[0]  # the robot's one gripper
+    gripper_commands = _gripper_sources(config, topics, GRIPPER_COMMAND_TYPES)
+    gripper_results = _gripper_sources(config, topics, GRIPPER_RESULT_TYPES)
     pressure_topics = {}
     for g in config.grippers:
         if g.pressure_topic:
@@ -188,6 +243,8 @@ def discover(connections: dict[int, _Conn], config: TopicConfig, *, source: Path
         odometry_topic=odometry_topic,
         amcl_topic=amcl_topic,
         gripper_topics=gripper_topics,
+        gripper_command_topics=gripper_commands,
+        gripper_result_topics=gripper_results,
         pressure_topics=pressure_topics,
         result_topics=result_topics,
         description_topic=description,

@@ -237,3 +237,58 @@ def _gripper_actions(
         columns[spec.gripper_joint] = np.clip(opening_m, lo, hi)
         derived.append(spec.gripper_joint)
         notes.append(f"{spec.name} gripper: {spec.gripper_joint} from the GripperCommand feedback on {topic}")
+    for hand, goals in sorted(col.gripper_goals.items()):
+        spec = robot.hands.get(hand) or (next(iter(robot.hands.values())) if len(robot.hands) == 1 else None)
+        topics = ", ".join(plan.gripper_command_topics[hand])
+        if spec is None:
+            notes.append(
+                f"gripper: {topics} ({len(goals)} GripperCommand goals) is not tied to a hand: the robot "
+                f"{robot.name} names no hands (give its .toml with [hands.*])"
+            )
+            continue
+        if spec.gripper_joint in columns:
+            notes.append(
+                f"{spec.name} gripper: from {spec.gripper_joint}; the GripperCommand goals on {topics} not needed"
+            )
+            continue
+        lo, hi = robot.joint_limits(spec.gripper_joint)
+        results = col.gripper_results.get(hand, [])
+        columns[spec.gripper_joint] = np.clip(_commanded_opening(t, goals, results, open_m=hi), lo, hi)
+        derived.append(spec.gripper_joint)
+        reached = (
+            f"; where a result on {', '.join(plan.gripper_result_topics[hand])} follows, the fingers move "
+            "from the goal to the opening it reached"
+            if results
+            else ""
+        )
+        notes.append(
+            f"{spec.name} gripper: {spec.gripper_joint} from {len(goals)} GripperCommand goals on {topics} "
+            f"(the opening asked for, taken as reached when asked{reached}; open before the first goal)"
+        )
+
+
+def _commanded_opening(
+    t: np.ndarray, goals: list[tuple[float, float]], results: list[tuple[float, float]], *, open_m: float
+) -> np.ndarray:
+    """The gripper opening on clock ``t`` from its goals (stamp, opening) and results (stamp, opening reached).
+
+    Open (``open_m``) before the first goal; each goal's opening from its stamp on, or, where a result
+    comes before the next goal, a straight move from the opening before the goal to the result's.
+    """
+    goals, results = sorted(goals), sorted(results)
+    knots_t: list[float] = [-np.inf]
+    knots_v: list[float] = [open_m]
+    for k, (stamp, asked) in enumerate(goals):
+        until = goals[k + 1][0] if k + 1 < len(goals) else np.inf
+        done = [r for r in results if stamp < r[0] < until]
+        knots_t.append(stamp)
+        knots_v.append(knots_v[-1])  # where the fingers were when asked
+        if done:
+            knots_t.append(done[0][0])
+            knots_v.append(done[0][1])
+        else:
+            knots_t.append(np.nextafter(stamp, np.inf))
+            knots_v.append(asked)
+    knot_t = np.asarray(knots_t[1:], dtype=float)
+    knot_v = np.asarray(knots_v[1:], dtype=float)
+    return np.interp(t, knot_t, knot_v, left=open_m)
