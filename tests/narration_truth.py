@@ -203,8 +203,10 @@ class Truth:
 
     # ------------------------------------------------------------------ map
     def nearest_facility(self, xy: Sequence[float]) -> tuple[str, float]:
-        best = min((math.dist(xy, f.position[:2]), n) for n, f in self.kitchen.facilities.items())
-        return best[1], best[0]
+        dists = [(math.dist(xy, f.position[:2]), n) for n, f in self.kitchen.facilities.items()]
+        best = min(d for d, _ in dists)
+        # equally near (ALFRED's sink and faucet share one point): the first listed, as the map's rule says
+        return next(n for d, n in dists if d <= best + 1e-9), best
 
     def nearest_mark_or_object(self, p: Sequence[float], t: float) -> tuple[str, float]:
         cands = [(math.dist(p, m.position), n) for n, m in self.kitchen.marks.items()]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import re
 import subprocess
 import sys
 from datetime import UTC, datetime
@@ -575,3 +576,43 @@ def test_a_thing_used_as_object_and_appliance_has_one_name(robot, tmp_path):
     joined = " ".join(texts)
     assert "I picked up the laptop" in joined and "I switched off the laptop" in joined, joined
     assert "laptop2" not in joined and "second laptop" not in joined, joined
+
+
+#: Real ALFRED trajectories of the three state-change task types (tests/data/README.md), the sentence
+#: each is told in at E = 1, and the German verb it starts with.
+REAL_STATE_CHANGES = [
+    (
+        # "warm up plate in microwave": the plate from one counter, heated, put on another
+        "pick_heat_then_place_in_recep-Plate-None-CounterTop-28.traj_data.json",
+        "I heated the plate in the microwave and put it on the second counter.",
+        "Ich erhitzte den Teller in der Mikrowelle",
+    ),
+    (
+        # "Put a chilled egg on the counter.": the egg from the dining table, chilled in the fridge
+        "pick_cool_then_place_in_recep-Egg-None-CounterTop-19.traj_data.json",
+        "I chilled the egg in the fridge and put it on the counter.",
+        "Ich kühlte das Ei im Kühlschrank",
+    ),
+    (
+        # "Put a clean spoon on the counter.": into the sink, the faucet on and off, to another counter
+        "pick_clean_then_place_in_recep-Spoon-None-CounterTop-8.traj_data.json",
+        "I washed the spoon in the sink and put it on the second counter.",
+        "Ich spülte den Löffel in der Spüle",
+    ),
+]
+
+
+@pytest.mark.parametrize(("name", "sentence", "german"), REAL_STATE_CHANGES, ids=["heat", "cool", "clean"])
+def test_real_heat_cool_and_clean_episodes_are_one_sentence_that_says_the_change(
+    robot, tmp_path, name, sentence, german
+):
+    # the issue's case on real trajectories: 7-13 sentences ("I opened the microwave.", "I put down the
+    # plate on the microwave.", ..., "I carried out switch-on.") where a person writes one
+    src = Path(__file__).resolve().parent / "data" / "alfred" / name
+    assert src.is_file(), f"test data file {src} is missing (see tests/data/README.md)"
+    doc = json.loads(src.read_text())
+    assert doc["task_type"] == name.split("-")[0]  # the file is the task type it is named for
+    assert _task_sentences(robot, tmp_path, doc) == [sentence]
+    (told,) = _task_sentences(robot, tmp_path, doc, lang="de")
+    assert told.startswith(german), told
+    assert not re.search(r"\b(microwave|fridge|sink|plate|egg|spoon|counter)\b", told), told
