@@ -100,3 +100,91 @@ def test_cached_classifier_answers_as_scikit_learn_does() -> None:
         reference = cached.predict_proba_reference(q)  # refits scikit-learn's pipeline
         assert cached.probabilities(q) == pytest.approx(reference, abs=1e-12)
         assert cached.predict(q)[0] == fresh.predict(q)[0]
+
+
+# --------------------------------------------------------------------------- the app and the voice
+
+#: Questions asked in the app's ask box and aloud (Piper's voice, heard by PocketSphinx), with
+#: what PocketSphinx hears ("where is" may be heard contracted). "What did you do?" is left out:
+#: it is heard as "what did you did".
+SPOKEN = (
+    ("Why did you stop following me?", "why did you stop following me"),
+    ("Why did you start following me?", "why did you start following me"),
+    ("Why was the path unsafe?", "why was the path unsafe"),
+    ("Why did you raise an alarm?", "why did you raise an alarm"),
+    ("Why did you open the fridge?", "why did you open the fridge"),
+    ("Why did you grasp the milk?", "why did you grasp the milk"),
+    ("Where is the red cup?", "where is the red cup"),
+    ("Where did you put the milk?", "where did you put the milk"),
+    ("When did you last grasp the red cup?", "when did you last grasp the red cup"),
+    ("How often did grasping fail?", "how often did grasping fail"),
+    ("Did anything go wrong?", "did anything go wrong"),
+)
+
+
+@pytest.fixture(scope="module")
+def scenarios_memory(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """The CORTEX follow run, breakfast and the missed grasp, simulated and ingested into one memory."""
+    from review_app.cli import main
+
+    tmp = tmp_path_factory.mktemp("scenarios")
+    memory = tmp / "m.sqlite"
+    for name, start in (("cortex_follow", None), ("table_setting", 1490780000), ("failed_grasp", 1490790000)):
+        out = tmp / f"{name}.mcap"
+        argv = ["simulate", name, "--out", str(out)] + ([] if start is None else ["--start-time", str(start)])
+        assert main(argv) == 0
+        assert main(["ingest", str(out), "--memory", str(memory)]) == 0
+    return memory, "table_setting-armar3-seed0-1490780000"
+
+
+def _app_answers(memory: Path, episode_id: str, questions: list[str]) -> list[str]:
+    """Each question typed into the ask box of one tab of the app serving ``episode_id``."""
+    import time
+
+    from app_clients import HeadlessClient, free_port
+
+    from review_app.viewer import load_review, md, serve
+
+    inputs = load_review(episode_file=None, memory_path=memory, episode_id=episode_id)
+    running = serve(inputs, host="127.0.0.1", port=free_port())
+    client = None
+    try:
+        client = HeadlessClient(running.server.get_port())
+        deadline = time.monotonic() + 120.0
+        while not running.sessions:
+            assert time.monotonic() < deadline, "the tab's session was never built"
+            time.sleep(0.02)
+        (session,) = running.sessions.values()
+        texts = []
+        for q in questions:
+            session.ask(q)
+            assert session.last_answer is not None
+            assert md(session.last_answer.text) in session.panels.ask.answer.content  # what the tab shows
+            texts.append(session.last_answer.text)
+        return texts
+    finally:
+        if client is not None:
+            client.close()
+        running.stop()
+
+
+@pytest.mark.slow
+def test_the_app_and_a_spoken_question_give_the_same_answer(
+    scenarios_memory: tuple[Path, str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from review_app import voice
+    from review_app.cli import main
+
+    memory, episode_id = scenarios_memory
+    in_app = _app_answers(memory, episode_id, [q for q, _ in SPOKEN])
+    capsys.readouterr()  # the app's banner
+    for (question, said), app_text in zip(SPOKEN, in_app, strict=True):
+        samples, rate = voice.synthesize(question)
+        wav = voice.write_wav(tmp_path / "question.wav", samples, rate)
+        assert main(["ask", "--memory", str(memory), "--audio", str(wav), "--format", "json"]) == 0
+        out = capsys.readouterr()
+        answer = json.loads(out.out)
+        assert answer["heard"]["text"].replace("where's", "where is") == said, question
+        assert answer["text"] == app_text, question
+        assert main(["ask", "--memory", str(memory), question, "--format", "json"]) == 0
+        assert json.loads(capsys.readouterr().out)["text"] == app_text, question  # typed on the command line
