@@ -188,3 +188,53 @@ def test_the_app_and_a_spoken_question_give_the_same_answer(
         assert answer["text"] == app_text, question
         assert main(["ask", "--memory", str(memory), question, "--format", "json"]) == 0
         assert json.loads(capsys.readouterr().out)["text"] == app_text, question  # typed on the command line
+
+
+# --------------------------------------------------------------------------- ranking places by time
+
+
+def _seconds_at_places(path: Path) -> dict[str, float]:
+    """Seconds the robot stood at each place in one episode file: from arriving to leaving again."""
+    from review_app.episode import read_episode
+
+    ep = read_episode(path)
+    moves = [s for s in ep.plan if s.name == "move" and s.outcome == "success"]
+    spent: dict[str, float] = {}
+    if moves:  # where it stood before its first move
+        spent[moves[0].parameters[1]] = moves[0].t_start - float(ep.t[0])
+    for i, move in enumerate(moves):
+        leave = moves[i + 1].t_start if i + 1 < len(moves) else float(ep.t[-1])
+        place = move.parameters[-1]
+        spent[place] = spent.get(place, 0.0) + leave - move.t_stop
+    return spent
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="'where did you spend most time' is ranked by visits (review_app/ask/recall.py _rank, "
+    "intent.py's rank unit: H3a's files); remove this mark when it ranks by time",
+)
+def test_where_the_robot_spent_most_time_is_ranked_by_time_there(scenarios_memory: tuple[Path, str]) -> None:
+    from collections import Counter
+
+    from review_app.ask import ask
+    from review_app.memory import Memory
+
+    memory_path, _ = scenarios_memory
+    spent: Counter[str] = Counter()
+    visits: Counter[str] = Counter()
+    for name in ("cortex_follow", "table_setting", "failed_grasp"):
+        path = memory_path.parent / f"{name}.mcap"
+        spent.update(_seconds_at_places(path))
+    with Memory.open(memory_path, create=False) as memory:
+        for step in memory.plan_steps():
+            if step.name == "move" and step.outcome == "success":
+                visits[step.parameter("to") or ""] += 1
+        longest = spent.most_common(1)[0][0]
+        assert longest not in {p for p, n in visits.items() if n == max(visits.values())}, (
+            "the test needs a place where the robot stayed longest that it did not visit most often"
+        )
+        for question in ("Where did you spend most of your time?", "Where did you spend the most time?"):
+            text = ask(memory, question).text
+            first_place = min((text.find(p), p) for p in spent if p in text)[1]
+            assert first_place == longest, (question, text, spent.most_common(3))
