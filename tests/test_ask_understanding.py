@@ -406,3 +406,97 @@ def test_level_words_choose_the_levels_and_a_refused_word_is_no_cue(world, reque
     answer = ask(world[0], request_, at=AT)
     lv = answer.levels
     assert lv is not None and {k: getattr(lv, k) for k in levels} == levels, (request_, answer.text[-200:])
+
+
+# --- clock times in words, "when", "did all go well", more ways to ask where and what next -------
+
+
+@pytest.mark.parametrize(
+    ("phrase", "clock"),
+    [
+        ("what was going on at ten past nine on Tuesday", "2017-04-04 09:10"),
+        ("twenty to ten on Monday", "2017-04-03 09:40"),
+        ("at nine thirty on Weds", "2017-04-05 09:30"),
+        ("around twenty-five past eight on Thursday", "2017-04-06 08:25"),
+        ("at nine o'clock on Tuesday", "2017-04-04 09:00"),
+    ],
+)
+def test_clock_times_in_words_name_their_minute(phrase: str, clock: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and w.point is not None and clock in w.label, (phrase, w)
+    w = resolve_time("after midday on Tuesday", at=AT, tz=TZ)
+    assert w is not None and "2017-04-04 12:00-24:00" in w.label, w
+
+
+def test_a_clock_time_question_in_other_words_gives_the_step_then(world) -> None:
+    _, truth = world
+    t = truth.local(truth.days()[1], 9, 10)
+    step = truth.step_at(t) or min(truth.steps, key=lambda s: abs(s.t_start - t))
+    text = _ask(world, "Which action was in progress at ten past nine on Tuesday?")
+    assert "09:1" in text or "09:0" in text, text
+    assert (step.obj or step.place) in text.replace(" ", ""), text
+    assert "went wrong" not in text
+
+
+def test_when_questions_give_the_clock_times_of_the_matching_steps(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    tuesday = truth.days()[1]
+    opens = [s for s in truth.actions(truth.window(tuesday), "open") if s.place == "fridge"]
+    text = _ask(world, "At what time was the fridge opened on Tuesday?")
+    first = datetime.fromtimestamp(opens[0].t_start, truth.zone).strftime("%H:%M:%S")
+    assert f"{len(opens)} times" in text and first in text, text
+    thursday = truth.days()[3]
+    arrivals = [
+        s for s in truth.in_window(truth.window(thursday)) if s.action == "move" and s.place == "cooker"
+    ]
+    last = datetime.fromtimestamp(arrivals[-1].t_start, truth.zone).strftime("%H:%M:%S")
+    text = _ask(world, "When did you last head over to the cooker on Thursday?")
+    assert text.startswith(f"At {last}"), text
+    work = truth.in_window(truth.window(truth.days()[0]))
+    text = _ask(world, "When did you begin working on Monday?")
+    assert datetime.fromtimestamp(work[0].t_start, truth.zone).strftime("%H:%M:%S") in text, text
+
+
+def test_asking_whether_all_went_well_turns_the_yes_round(world) -> None:
+    # Monday has a missed grasp, Thursday nothing wrong.
+    text = _ask(world, "Did it all go smoothly on Monday?")
+    assert text.startswith("No") and "went wrong" in text, text
+    text = _ask(world, "Was Thursday problem-free?")
+    assert text.startswith("Yes, nothing went wrong"), text
+    text = _ask(world, "Any glitches on Monday?")
+    assert text.startswith("Yes, 1 thing went wrong"), text
+
+
+@pytest.mark.parametrize(
+    "question",
+    [
+        "At which spot were you at 10:10 on Thursday?",
+        "Which facility was the robot near at 10:10 on Thursday?",
+        "Where did the robot wait at 10:10 on Thursday?",
+    ],
+)
+def test_where_the_robot_was_in_other_words(world, question: str) -> None:
+    _, truth = world
+    t = truth.local(truth.days()[3], 10, 10)
+    step = truth.step_at(t)
+    text = _ask(world, question)
+    assert text.startswith("At 10:10 on Thursday"), text
+    assert step is None or step.place in text.replace(" ", "") or "way from" in text, text
+
+
+def test_an_event_named_by_a_noun_anchors_the_step_before_or_after(world) -> None:
+    _, truth = world
+    monday = truth.days()[0]
+    missed = truth.failures(truth.window(monday))[0]
+    before = truth.neighbour(missed, -1)
+    assert before is not None
+    text = _ask(world, "What preceded the unsuccessful grasp on Monday?")
+    assert text.startswith("Just before that") and before.place in text.replace(" ", ""), text
+    thursday = truth.days()[3]
+    grasp = [s for s in truth.actions(truth.window(thursday), "grasp") if s.obj == "cloth"][0]
+    after = truth.neighbour(grasp, 1)
+    assert after is not None
+    text = _ask(world, "On Thursday, which step came after your grasp of the cloth?")
+    assert text.startswith("Right after that") and (after.obj or after.place) in text.replace(" ", ""), text

@@ -259,6 +259,21 @@ def ask(
         parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
         parsed = replace(parsed, kind="where", event="where", objects=query.objects)
         return _answer_where(parsed, ctx, (f"query where_object ('{query.cue}')",))
+    if query is not None and query.kind == "at_time":  # the step at a clock time: the facts' what
+        parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        parsed = replace(parsed, kind="fact", event="fact.what")
+        at_time = answer_fact(memory, parsed, at=at, tz=tz)
+        return Answer(
+            at_time.text,
+            at_time.raw,
+            parsed.event,
+            parsed.role,
+            "fact",
+            at_time.provenance,
+            None,
+            "template",
+            (f"query at_time ('{query.cue}')", f"asked at {clock_text(at, tz)} {tz}"),
+        )
     if query is not None and query.kind not in ("why", "narrate"):
         answered = _answer_query(query, ctx, role)
         if answered is not None:
@@ -345,7 +360,12 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
     if missing:
         text = f"I don't know which object you mean; I know {_known_objects(ctx)}."
         return Answer(text, "", "unknown", shown_role, "unknown", (), None, "template", notes)
-    fact = answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    if query.kind == "when":
+        from .when import answer_when
+
+        fact = answer_when(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    else:
+        fact = answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     if fact is None:
         return None
     return Answer(

@@ -56,9 +56,11 @@ def normalize_time_words(text: str) -> str:
 
     Short and misspelt weekday names become the weekday ("Thu", "thrusday"
     -> "thursday"), "8.01 am" becomes "8:01 am", "quarter to 8" "7:45",
-    "half past 9" "9:30", and "N days back" "N days ago".
+    "half past 9" "9:30", and "N days back" "N days ago". Clock times in
+    words are digits: "ten past nine" "9:10", "twenty to ten" "9:40", "at
+    nine thirty" "at 9:30", "nine o'clock" "9 o clock"; "midday" is noon.
     """
-    s = text.lower()
+    s = _clock_words(re.sub(r"(?<=[a-z])-(?=[a-z])", " ", text.lower().replace("o'clock", "o clock")))
     s = re.sub(r"\b(\d{1,2})\.(\d{2}) ?(am|pm|a m|p m|in the|o clock)\b", r"\1:\2 \3", s)
     s = re.sub(r"\b(a\.m|p\.m)\.?", lambda m: m.group(1).replace(".", ""), s)
 
@@ -83,6 +85,57 @@ def normalize_time_words(text: str) -> str:
         lambda m: f"{m.group(1)} {m.group(2)}urday" if m.group(2) == "sat" else f"{m.group(1)} sunday",
         s,
     )
+
+
+def _word_number(word: str) -> int | None:
+    """1..59 from digits or English number words ("nine", "twenty five"), else None."""
+    if word.isdigit():
+        return int(word)
+    value = load_number_words("en").value(word)
+    if value is None and " " in word:
+        tens, _, ones = word.partition(" ")
+        t, o = load_number_words("en").value(tens), load_number_words("en").value(ones)
+        value = t + o if t is not None and o is not None and t % 10 == 0 and t >= 20 and 0 < o < 10 else None
+    return value if value is not None and 0 <= value < 60 else None
+
+
+def _clock_words(s: str) -> str:
+    """Clock times said in words, as digits ("ten past nine" -> "at 9:10")."""
+    numbers = load_number_words("en")
+    word = "|".join(sorted((w for n, w in numbers.words.items() if 0 < n < 60), key=len, reverse=True))
+    num = rf"(?:(?:twenty|thirty|forty|fifty) (?:one|two|three|four|five|six|seven|eight|nine)|{word}|\d{{1,2}})"
+    hour = r"(?:one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|\d{1,2})"
+
+    def past_to(m: re.Match[str]) -> str:
+        said = m.group(1)
+        minute = {"quarter": 15, "a quarter": 15, "half": 30}.get(said, _word_number(said) or 0)
+        h = _word_number(m.group(3))
+        if h is None or h > 23 or not 0 < minute < 60:
+            return m.group(0)
+        if m.group(2) == "to":
+            h, minute = (h - 1) % 24, 60 - minute
+        return f"at {h}:{minute:02d}"
+
+    s = re.sub(
+        rf"(?:\b(?:at|about|around) )?\b(a quarter|quarter|half|{num})(?: minutes?)? (past|after|to) ({hour})\b(?! (?:days?|hours?|minutes?|times?|steps?|tasks?)\b)",
+        past_to,
+        s,
+    )
+
+    def hour_minute(m: re.Match[str]) -> str:
+        h, minute = _word_number(m.group(2)), _word_number(m.group(3).replace("oh ", ""))
+        if h is None or minute is None or h > 23:
+            return m.group(0)
+        return f"{m.group(1)} {h}:{minute:02d}"
+
+    s = re.sub(rf"\b(at|about|around) ({hour}) ((?:oh )?{num})\b(?= |$)", hour_minute, s)
+    s = re.sub(
+        rf"\b(at|about|around) ({hour})(?= (?:o clock|am|pm|a m|p m|in the (?:morning|afternoon|evening))\b)",
+        lambda m: f"{m.group(1)} {_word_number(m.group(2))}",
+        s,
+    )
+    s = re.sub(rf"\b({hour}) o clock\b", lambda m: f"{_word_number(m.group(1))} o clock", s)
+    return re.sub(r"\bmidday\b|\bmid day\b", "noon", re.sub(r"\blunchtime\b|\blunch time\b", "lunch", s))
 
 
 def _dateparser_day(phrase: str, now: datetime, tz: str) -> datetime | None:
@@ -253,6 +306,7 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     m = (
         re.search(r" (?:at|about|around) (\d{1,2}):(\d{2})(?: ?(am|pm))? ", s)
         or re.search(r" at (\d{1,2}) ?(am|pm) ", s)
+        or re.search(r" (?:at|about|around) (\d{1,2}) o clock(?: (am|pm))? ", s)
         or re.search(
             r" (?:at |about |around )?(\d{1,2})(?: o clock)? (?=in the (?:morning|afternoon|evening) )", s
         )
