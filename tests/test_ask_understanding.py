@@ -500,3 +500,67 @@ def test_an_event_named_by_a_noun_anchors_the_step_before_or_after(world) -> Non
     assert after is not None
     text = _ask(world, "On Thursday, which step came after your grasp of the cloth?")
     assert text.startswith("Right after that") and (after.obj or after.place) in text.replace(" ", ""), text
+
+
+# --- time at a place or holding a thing, where the robot was when it did something, slips -------
+
+
+def test_time_at_a_place_runs_from_each_arrival_to_the_next_move(world) -> None:
+    _, truth = world
+    tuesday = truth.days()[1]
+    steps = truth.in_window(truth.window(tuesday))
+    total = 0.0
+    for i, s in enumerate(steps):
+        if s.action == "move" and s.place == "sink":
+            leave = next((x for x in steps[i + 1 :] if x.action == "move" and x.episode == s.episode), None)
+            rest = [x for x in steps[i + 1 :] if x.episode == s.episode]
+            end = leave.t_start if leave else max([s.t_stop, *(x.t_stop for x in rest)])
+            total += end - s.t_stop
+    text = _ask(world, "How long did you stay by the sink on Tuesday?")
+    m, sec = divmod(round(total), 60)
+    assert f"{m} min {sec} s" in text or f"{m} min" in text, (text, total)
+    assert "visits" in text
+
+
+def test_time_holding_a_thing_and_where_you_were_when_you_did_something(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    text = _ask(world, "For how long was the spoon held on Thursday?")
+    assert text.startswith("I held the spoon for"), text
+    grasps = [s for s in truth.actions(truth.window(thursday), "grasp") if s.obj == "teapot"]
+    places = {s.place for s in grasps}
+    text = _ask(world, "Where were you as you picked up the teapot on Thursday?")
+    assert all(p in text.replace(" ", "") for p in places) and f"{len(grasps)} times" in text, text
+
+
+@pytest.mark.parametrize(
+    ("question", "kind"),
+    [
+        ("wat did u do on tuesday", "describe"),
+        ("hw often did you go to the sink on Monday", "count"),
+        ("how meny chores on Thursday", "count"),
+        ("what happened rigth after you opened the fridge on Tuesday", "after"),
+        ("Why did the first try at the red cup go wrong on Wednesday?", "why_failure"),
+        ("Why didn't grabbing the red cup work on Monday?", "why_failure"),
+        ("Explain the missed grasp on Monday", "why_failure"),
+        ("pls summarise Thursday", "describe"),
+    ],
+)
+def test_more_slips_and_ways_to_ask_keep_the_kind(world, question: str, kind: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == kind, (question, q)
+
+
+def test_a_place_after_the_first_is_a_noun_not_the_verb_place(world) -> None:
+    q = understand(
+        "Which was the first place you drove to on Wednesday?", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ
+    )
+    assert q is not None and q.kind == "first" and q.action == "move", q
+    _, truth = world
+    first_move = next(s for s in truth.in_window(truth.window(truth.days()[2])) if s.action == "move")
+    assert first_move.place in _ask(world, "Which was the first place you drove to on Wednesday?")
+
+
+def test_why_a_grasp_failed_on_a_day_needs_no_object_name(world) -> None:
+    text = _ask(world, "What caused the unsuccessful grasp on Wednesday?")
+    assert "missed" in text and "Wednesday" in text, text

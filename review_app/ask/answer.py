@@ -353,7 +353,12 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         *((f"time: {query.window.label}",) if query.window else ()),
     )
     shown_role = role if role != "auto" else "unknown"
-    missing = query.kind in _NEEDS_OBJECT and not query.objects
+    # "why did the grasp fail on Monday" names no object but its day: that day's failed step
+    missing = (
+        query.kind in _NEEDS_OBJECT
+        and not query.objects
+        and not (query.kind == "why_failure" and query.window)
+    )
     if query.unknown and (query.confidence < MIN_QUERY_CONFIDENCE or missing):
         text = _unknown_name_text(query, ctx)
         return Answer(text, "", "unknown", shown_role, "unknown", (), None, "template", notes)
@@ -364,6 +369,20 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         from .when import answer_when
 
         fact = answer_when(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    elif query.kind == "duration":  # at a place, holding a thing, else the recall's durations
+        from .spans import time_at_place, time_holding
+
+        fact = (
+            time_at_place(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+        )
+    elif query.kind == "where_robot" and (query.window is None or query.window.point is None):
+        from .spans import where_when
+
+        fact = where_when(ctx.memory, query, at=ctx.at, tz=ctx.tz) or answer_query(
+            ctx.memory, query, at=ctx.at, tz=ctx.tz
+        )
     else:
         fact = answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     if fact is None:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from .questions import Lexicon
 from .time_expressions import TimeWindow, normalize_time_words, resolve_time
-from .wording import question_start, reword
+from .wording import load_wording, question_start, reword
 
 __all__ = ["Mention", "MemoryQuery", "find_mentions", "understand"]
 
@@ -215,11 +215,21 @@ _LEVEL_CUES = (
 )
 
 
+#: Words after which a verb's form is a noun ("the place", "your shift").
+_DETERMINERS = frozenset(
+    "the a an this that which what first last final most every each your my favourite same other".split()
+)
+
+
 def _action(text: str, lexicon: Lexicon, mentions: list[Mention]) -> str:
     """The first domain action the words name, outside the names ("place setting" is no verb)."""
     words = _words(text)
     named = {j for m in mentions for j in range(m.start, m.end)}
-    rest = " ".join(w if j not in named else "_" for j, w in enumerate(words))
+    nouns = load_wording().noun_senses
+    rest = " ".join(
+        "_" if j in named or (w in nouns and j and words[j - 1] in _DETERMINERS) else w
+        for j, w in enumerate(words)
+    )  # "the first place you went to": a noun, not the verb place
     rest = re.sub(
         r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b",
         "_",
@@ -290,8 +300,10 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         m = re.search(p, s)
         return m.group(0) if m else ""
 
-    if (w := hit(r"^(why|how come|what (made|caused|led to))\b")) and re.search(
-        r"\b(fail\w*|miss\w*|second (try|attempt|go|time)|retr(y|ied|ies)|again|twice|not work|didn t work)\b",
+    if (w := hit(r"^(why|how come|what (made|caused|led to)|explain)\b")) and re.search(
+        r"\b(fail\w*|miss\w*|second (try|attempt|go|time)|retr(y|ied|ies)|again|twice|not work|didn t work|"
+        r"go wrong|went wrong|unsuccessful\w*)\b|\b(didn t|did not|wasn t|was not|couldn t|could not) .*\b(work|"
+        r"succeed\w*|hold|manage)\b",
         s,
     ):
         return "why_failure", w
@@ -435,9 +447,10 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     mentions = find_mentions(text, lexicon)
     head_mentions, event_mentions = mentions, []
     event_action = event_outcome = ""
-    if kind in ("before", "after"):
-        clause = _event_clause(s)
-        assert clause is not None
+    clause = _event_clause(s) if kind in ("before", "after") else None
+    if kind == "where_robot" and (m := re.search(r"\b(when|while|as) (?:you|i|the robot) (.+)$", s)):
+        clause = (m.group(1), m.group(2))  # "where were you when you grasped the teapot"
+    if clause is not None:
         offset = len(s[: s.rfind(clause[1])].split()) if clause[1] in s else 0
         event_mentions = [m for m in mentions if m.start >= offset]
         head_mentions = [m for m in mentions if m.start < offset]

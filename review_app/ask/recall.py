@@ -248,7 +248,7 @@ def _duration_of(q: MemoryQuery, ctx: _Ctx) -> FactAnswer | None:
         return _activity_span(q, ctx, "following", lo, hi)
     steps = _steps(ctx, lo, hi)
     if q.action and q.action != "move" or (q.action == "move" and "driving" in (q.words or q.text.lower())):
-        hits = [r for r in steps if r.name == q.action and _involves(r, q.object_names)]
+        hits = [r for r in steps if r.name == q.action and _involves(r, (*q.object_names, *q.places))]
         if not steps:
             return _fact(f"I don't know: I find no such action{_span(q) or ' before now'}.")
         if not hits:

@@ -36,6 +36,10 @@ class Wording:
     fillers: frozenset[str]
     vocabulary: frozenset[str]
     keep: frozenset[str]
+    #: Question words a slip may also misspell by one vowel ("meny" -> "many").
+    vowel_slips: frozenset[str] = frozenset()
+    #: Verb forms that are nouns after "the", "your", "first" ... ("the first place").
+    noun_senses: frozenset[str] = frozenset()
     path: Path | None = None
 
 
@@ -87,6 +91,8 @@ def _wording(path: Path) -> Wording:
         fillers=frozenset(strings("requests", "fillers")),
         vocabulary=frozenset(strings("vocabulary", "words")),
         keep=frozenset(strings("vocabulary", "keep")),
+        vowel_slips=frozenset(strings("vocabulary", "vowel_slips")),
+        noun_senses=frozenset(strings("vocabulary", "noun_senses")),
         path=path,
     )
 
@@ -131,10 +137,19 @@ def _one_slip(typed: str, word: str) -> bool:
     return False
 
 
-def slip_of(typed: str, vocabulary: Iterable[str]) -> str | None:
-    """The one word of ``vocabulary`` that ``typed`` is a typing slip of, else None (none, or several)."""
-    hits = [w for w in vocabulary if _one_slip(typed, w)]
-    return hits[0] if len(hits) == 1 else None
+def _vowel_slip(typed: str, word: str) -> bool:
+    """Whether ``typed`` is ``word`` (four letters or more) with one vowel written as another."""
+    if len(typed) != len(word) or len(word) < 4:
+        return False
+    diff = [(a, b) for a, b in zip(typed, word, strict=True) if a != b]
+    return len(diff) == 1 and diff[0][0] in "aeiou" and diff[0][1] in "aeiou"
+
+
+def slip_of(typed: str, vocabulary: Iterable[str], vowel_slips: Iterable[str] = ()) -> str | None:
+    """The one word of ``vocabulary`` that ``typed`` is a typing slip of, else None (none, or several);
+    a word of ``vowel_slips`` may also have one vowel written as another."""
+    hits = {w for w in vocabulary if _one_slip(typed, w)} | {w for w in vowel_slips if _vowel_slip(typed, w)}
+    return hits.pop() if len(hits) == 1 else None
 
 
 def reword(
@@ -154,7 +169,7 @@ def reword(
         if word in known or len(word) < 3 or not word.isalpha():
             fixed.append(word)
         else:
-            fixed.append(slip_of(word, w.vocabulary) or word)
+            fixed.append(slip_of(word, w.vocabulary, w.vowel_slips) or word)
     return _replace(fixed, w.synonyms)
 
 
