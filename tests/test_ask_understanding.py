@@ -564,3 +564,41 @@ def test_a_place_after_the_first_is_a_noun_not_the_verb_place(world) -> None:
 def test_why_a_grasp_failed_on_a_day_needs_no_object_name(world) -> None:
     text = _ask(world, "What caused the unsuccessful grasp on Wednesday?")
     assert "missed" in text and "Wednesday" in text, text
+
+
+@pytest.mark.parametrize(
+    ("phrase", "label"),
+    [
+        ("what did you do on the third of April", "2017-04-03 00:00-24:00"),
+        ("tasks on April the fifth", "2017-04-05 00:00-24:00"),
+        ("anything on the fourth?", "2017-04-04 00:00-24:00"),
+        ("between 9 and 10 on Tuesday", "2017-04-04 09:00-10:00"),
+        ("from 2 to 3 pm on Wednesday", "2017-04-05 14:00-15:00"),
+        ("where were you at 9.15 on Tuesday", "2017-04-04 09:15"),
+        ("at lunchtime on Monday", "2017-04-03 12:00"),
+    ],
+)
+def test_days_in_ordinal_words_hour_ranges_and_dotted_clocks(phrase: str, label: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and label in w.label, (phrase, w)
+    # an ordinal that counts attempts is no day
+    assert resolve_time("why did the second try at the cup work", at=AT, tz=TZ) is None
+
+
+@pytest.mark.parametrize(
+    ("question", "kind", "unit"),
+    [
+        ("How did things go on the 4th?", "describe", ""),
+        ("What did you accomplish on Tuesday?", "describe", ""),
+        ("On the third of April, how many jobs got done?", "count", "task"),
+        ("How many journeys to the sink on Monday?", "count", "visit"),
+        ("How many times did you navigate to the stove on Wednesday?", "count", "visit"),
+        ("What was your most frequent destination on Thursday?", "rank", "place"),
+        ("How much of Monday did you spend working?", "duration", ""),
+        ("How did you close out Wednesday?", "last", ""),
+        ("What is the current location of the jam?", "where_object", ""),
+    ],
+)
+def test_further_wordings_keep_kind_and_unit(world, question: str, kind: str, unit: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and (q.kind, q.unit) == (kind, unit), (question, q)

@@ -185,7 +185,8 @@ _NOT_NAMES = frozenset(
     "thing things place spot object objects step steps task tasks action actions one ones number count "
     "total general big nearby exact precise area jobs job chores chore errands trips trip visits visit "
     "times grasps grasp items item stuff work day days shift failed missed unsuccessful successful second "
-    "very only".split()
+    "very only first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth "
+    "destination location".split()
 )
 
 
@@ -195,7 +196,7 @@ _YESNO = r"^(did|was|were|have|has|had|do|does|is|are|could|can)\b"
 _GRASP_WORDS = r"\b(grasp\w*|grab\w*|pick\w*|picked|grip\w*|hold\w*|held|handle\w*|lift\w*)\b"
 _VISIT_WORDS = (
     r"\b(visit\w*|trips?|go|went|gone|been|drive|drove|move[sd]?|travel\w*|arriv\w*|head\w*|"
-    r"stop(ped|s)? (at|by)|come|came|reach\w*|return\w*|got to|get to)\b"
+    r"stop(ped|s)? (at|by)|come|came|reach\w*|return\w*|got to|get to|navigat\w*|journeys?)\b"
 )
 _TASK_WORDS = r"\b(tasks?|jobs?|chores?|errands?|assignments?)\b"
 _FAIL_WORDS = r"\b(fail\w*|miss\w*|wrong|problems?|trouble|errors?|unsuccessful\w*|go wrong)\b"
@@ -334,7 +335,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         )
     ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|fail\w*)\b"))):
         return "failure", w
-    if w := hit(r"\bhow many (seconds|minutes|hours)\b"):
+    if w := hit(r"\bhow many (seconds|minutes|hours)\b|\bhow much\b.*\bspen[dt]\b"):
         return "duration", w
     if w := hit(r"\bhow (many|often)\b|\bnumber of\b|\bhow much\b(?! time)|^(count|total|tally)\b"):
         return "count", w
@@ -383,7 +384,8 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         r"^summ?ari[sz]e\b|\bsumm?ary of\b|\bwhat you did\b|\bwhat were you (up to|doing)\b"
     ) or (
         hit(
-            rf"^how (did |has |have |was )?({_DAY_WORD} ){{1,5}}(go|went|gone|turn(ed)? out)\b|"
+            rf"^how (did |has |have |was )?({_DAY_WORD} |things |it |everything |stuff |work ){{1,5}}"
+            r"(go|went|gone|turn(ed)? out)\b|"
             rf"^how (was|were)( {_DAY_WORD}){{1,5}}$|^what (was|were)( {_DAY_WORD}){{1,5}} like$|"
             rf"^what did( {_DAY_WORD}){{1,5}} look like$"
         )
@@ -397,7 +399,9 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
 
 def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
     if kind == "rank":
-        if re.search(r"^where\b|\b(place|spot|location|facility|where)\b|" + _VISIT_WORDS, s):
+        if re.search(
+            r"^where\b|\b(place|spot|location|facility|where|destination|station)s?\b|" + _VISIT_WORDS, s
+        ):
             return "place"
         return "object"
     if kind not in ("count", "yesno"):
@@ -407,7 +411,7 @@ def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
     if re.search(r"\b(steps?|actions?)\b", s):
         return "step"
     places = [m for m in mentions if m.kind == "place"]
-    if places and re.search(r"\b(visits?|trips?)\b", s):
+    if places and re.search(r"\b(visits?|trips?|journeys?)\b", s):
         return "visit"  # "how many visits did the island get": the noun says it, whatever the verb
     if (
         places

@@ -109,6 +109,9 @@ def _clock_words(s: str) -> str:
     def past_to(m: re.Match[str]) -> str:
         said = m.group(1)
         minute = {"quarter": 15, "a quarter": 15, "half": 30}.get(said, _word_number(said) or 0)
+        before = m.string[: m.start()].split()[-1:]
+        if before in (["from"], ["between"]) or (said.isdigit() and minute not in (5, 10, 15, 20, 25)):
+            return m.group(0)  # "from 2 to 3 pm", "2 to 3": hours, not a clock time
         h = _word_number(m.group(3))
         if h is None or h > 23 or not 0 < minute < 60:
             return m.group(0)
@@ -135,7 +138,48 @@ def _clock_words(s: str) -> str:
         s,
     )
     s = re.sub(rf"\b({hour}) o clock\b", lambda m: f"{_word_number(m.group(1))} o clock", s)
-    return re.sub(r"\bmidday\b|\bmid day\b", "noon", re.sub(r"\blunchtime\b|\blunch time\b", "lunch", s))
+    s = re.sub(r"\b(at|about|around) (\d{1,2})(?:\.|h)(\d{2})\b", r"\1 \2:\3", s)  # "at 9.15", "at 09h15"
+    s = re.sub(r"\bmidday\b|\bmid day\b", "noon", re.sub(r"\blunchtime\b|\blunch time\b", "lunch", s))
+    s = re.sub(r"\b(at|around|about) lunch\b", r"\1 noon", s)
+    return _ordinal_days(s)
+
+
+_ORDINAL_WORDS = (
+    "first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth thirteenth "
+    "fourteenth fifteenth sixteenth seventeenth eighteenth nineteenth twentieth"
+).split()
+
+
+def _ordinal_days(s: str) -> str:
+    """A day of the month in words as digits where a day is meant: "the fifth of April", "April the
+    fifth", "on the third" (not "the first thing", "the second try")."""
+    ordinal = "|".join(_ORDINAL_WORDS + ["thirtieth"])
+
+    def number(word: str) -> str:
+        tens = {"twenty": 20, "thirty": 30}
+        parts = word.split()
+        n = tens.get(parts[0], 0) + (
+            _ORDINAL_WORDS.index(parts[-1]) + 1 if parts[-1] in _ORDINAL_WORDS else 0
+        )
+        if parts[-1] == "twentieth":
+            n = 20
+        if parts[-1] == "thirtieth":
+            n = 30
+        suffix = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
+        return f"{n}{suffix}"
+
+    day = rf"((?:twenty |thirty )?(?:{ordinal}))"
+    s = re.sub(
+        rf"\b(the )?{day} of ({_MONTHS})\b",
+        lambda m: f"{m.group(1) or ''}{number(m.group(2))} of {m.group(3)}",
+        s,
+    )
+    s = re.sub(rf"\b({_MONTHS}) (the )?{day}\b", lambda m: f"{m.group(1)} {number(m.group(3))}", s)
+    return re.sub(
+        rf"\b(on|since|by) the {day}\b(?! (?:time|try|attempt|go|step|task|thing|one|grasp|visit|trip)s?\b)",
+        lambda m: f"{m.group(1)} the {number(m.group(2))}",
+        s,
+    )
 
 
 def _dateparser_day(phrase: str, now: datetime, tz: str) -> datetime | None:
@@ -334,7 +378,19 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
 
     # A part of the day.
     part: tuple[int, int] | None = None
-    if " before noon " in s or " before lunch " in s:
+    hours = re.search(r" (?:between|from) (\d{1,2}) ?(am|pm)? (?:and|to|till|until) (\d{1,2}) ?(am|pm)? ", s)
+    if hours and point is None:  # "between 9 and 10": those hours
+        h0, h1 = int(hours.group(1)), int(hours.group(3))
+        h0 += 12 if hours.group(2) == "pm" and h0 < 12 else 0
+        h1 += 12 if (hours.group(4) or hours.group(2)) == "pm" and h1 < 12 else 0
+        if hours.group(2) is None and hours.group(4) == "pm" and h0 + 12 < h1:
+            h0 += 12  # "from 2 to 3 pm": both in the afternoon
+        if 0 <= h0 < h1 <= 24:
+            part = (h0, h1)
+            words.append(hours.group(0).strip())
+    if part is not None:
+        pass
+    elif " before noon " in s or " before lunch " in s:
         part = (0, 12)
         words.append("before noon")
     elif " after noon " in s or " after lunch " in s:
