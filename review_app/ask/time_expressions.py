@@ -378,16 +378,16 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
 
     # A part of the day.
     part: tuple[int, int] | None = None
-    hours = re.search(r" (?:between|from) (\d{1,2}) ?(am|pm)? (?:and|to|till|until) (\d{1,2}) ?(am|pm)? ", s)
-    if hours and point is None:  # "between 9 and 10": those hours
-        h0, h1 = int(hours.group(1)), int(hours.group(3))
-        h0 += 12 if hours.group(2) == "pm" and h0 < 12 else 0
-        h1 += 12 if (hours.group(4) or hours.group(2)) == "pm" and h1 < 12 else 0
-        if hours.group(2) is None and hours.group(4) == "pm" and h0 + 12 < h1:
+    span = re.search(r" (?:between|from) (\d{1,2}) ?(am|pm)? (?:and|to|till|until) (\d{1,2}) ?(am|pm)? ", s)
+    if span and point is None:  # "between 9 and 10": those hours
+        h0, h1 = int(span.group(1)), int(span.group(3))
+        h0 += 12 if span.group(2) == "pm" and h0 < 12 else 0
+        h1 += 12 if (span.group(4) or span.group(2)) == "pm" and h1 < 12 else 0
+        if span.group(2) is None and span.group(4) == "pm" and h0 + 12 < h1:
             h0 += 12  # "from 2 to 3 pm": both in the afternoon
         if 0 <= h0 < h1 <= 24:
             part = (h0, h1)
-            words.append(hours.group(0).strip())
+            words.append(span.group(0).strip())
     if part is not None:
         pass
     elif " before noon " in s or " before lunch " in s:
