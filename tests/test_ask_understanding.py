@@ -602,3 +602,41 @@ def test_days_in_ordinal_words_hour_ranges_and_dotted_clocks(phrase: str, label:
 def test_further_wordings_keep_kind_and_unit(world, question: str, kind: str, unit: str) -> None:
     q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
     assert q is not None and (q.kind, q.unit) == (kind, unit), (question, q)
+
+
+def test_yes_no_about_following_searches_the_causal_log(world) -> None:
+    _, truth = world
+    from datetime import datetime
+
+    t0 = truth.event_times("Robot.task = following")[0]
+    text = _ask(world, "Were you following somebody on Tuesday?")
+    assert text.startswith("Yes") and datetime.fromtimestamp(t0, truth.zone).strftime("%H:%M:%S") in text, (
+        text
+    )
+    text = _ask(world, "Did you follow anyone on Thursday?")
+    assert text.startswith("No: I searched"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "kind"),
+    [
+        ("Why did the red cup slip out on Wednesday?", "why_failure"),
+        ("How come it took you two attempts to get the red cup on Monday?", "why_failure"),
+        ("Has something gone wrong today?", "failure"),
+        ("Did anything not work on Tuesday?", "failure"),
+        ("Do you recall where you left the sponge?", "where_object"),
+    ],
+)
+def test_slips_attempts_and_remembering_where(world, question: str, kind: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == kind, (question, q)
+
+
+def test_an_ing_form_of_a_verb_ending_in_r_is_that_action(world) -> None:
+    assert _ask(world, "Did you do any stirring on Monday?").startswith("No: I searched")
+    assert _ask(world, "Did you do any stirring on Thursday?").startswith("Yes: I stirred")
+
+
+def test_a_reason_asked_in_other_words_is_a_why_question(world) -> None:
+    text = _ask(world, "For what reason did you wipe the island on Thursday?")
+    assert text.startswith("I wiped the island"), text

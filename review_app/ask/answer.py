@@ -279,6 +279,11 @@ def ask(
         if answered is not None:
             return answered
     parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+    if query is not None and query.kind == "why" and parsed.kind != "why" and query.words:
+        # "for what reason did you wipe the island": the classifier reads the parser's words ("why ...")
+        reworded = parse_question(query.words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        if reworded.kind == "why":
+            parsed = replace(reworded, text=question, window=parsed.window)
     if query is not None and query.kind == "narrate":
         parsed = replace(parsed, kind="narrate", event="narrate")
     notes = [
@@ -377,6 +382,10 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
         )
+    elif query.kind == "yesno" and query.activity == "following":
+        from .spans import followed
+
+        fact = followed(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     elif query.kind == "where_robot" and (query.window is None or query.window.point is None):
         from .spans import where_when
 

@@ -333,7 +333,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
             r"\b(any|the|what|which) (failures?|problems?|errors?|issues?|mistakes?|hiccups?|glitches?|mishaps?|"
             r"troubles?|faults?)\b"
         )
-    ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|fail\w*)\b"))):
+    ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|gone wrong|fail\w*)\b"))):
         return "failure", w
     if w := hit(r"\bhow many (seconds|minutes|hours)\b|\bhow much\b.*\bspen[dt]\b"):
         return "duration", w
@@ -359,7 +359,8 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         assert relation is not None
         return relation[0], relation[0]
     if w := hit(
-        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b|\bwhere the \w[\w ]* (is|are)\b"
+        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b|\bwhere the \w[\w ]* (is|are)\b|"
+        r"\bwhere (you|i) (put|left|placed|set|dropped|stored|kept)\b"
     ):
         return "where_object", w
     if yesno:

@@ -3,7 +3,7 @@
 Answers to a :class:`~review_app.ask.intent.MemoryQuery` computed from the memory alone: a stay
 at a place runs from an arrival (a move that reached it) to the next move of that episode; a hold
 from a grasp that held the object to the step that put it down; "where were you when you grasped
-the teapot" is the place of the matching steps.
+the teapot" is the place of the matching steps; "did you follow anyone" searches the causal log.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from .recall import (
     _steps,
 )
 
-__all__ = ["time_at_place", "time_holding", "where_when"]
+__all__ = ["followed", "time_at_place", "time_holding", "where_when"]
 
 
 def _episode_steps(memory: MemoryReader, r: ActionRecord) -> list[ActionRecord]:
@@ -131,4 +131,23 @@ def where_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> F
     return _fact(
         f"At {where}: {_say(first)} {len(hits)} times{_span(q)}, first at {_clock(t, ctx)} on {_day(t, ctx)}.",
         hits,
+    )
+
+
+def followed(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Did you follow anyone on Tuesday?": yes with when the following began, no after searching the log."""
+    if q.kind != "yesno" or q.activity != "following":
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    events = [e for e in memory.causal_events() if lo <= float(e.t) < hi]
+    starts = [e for e in events if str(e.event) == "Robot.task = following"]
+    if not starts:
+        return _fact(
+            f"No: I searched my causal log{_span(q) or ''} ({len(events)} events) and did not follow anyone."
+        )
+    t = float(starts[0].t)
+    more = f", and {len(starts) - 1} more time{'s' if len(starts) != 2 else ''}" if len(starts) > 1 else ""
+    return FactAnswer(
+        f"Yes: I started following at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(starts[0].event), ()
     )

@@ -120,8 +120,8 @@ def _replace(words: list[str], table: Mapping[tuple[str, ...], tuple[str, ...]])
 def _one_slip(typed: str, word: str) -> bool:
     """Whether ``typed`` is ``word`` with two neighbouring letters swapped, or (``word`` of five
     letters or more) one letter left out, or (``word`` of four or more) one letter doubled or added."""
-    if typed == word:
-        return False
+    if typed == word or typed in (word + "s", word + "es", word + "ed", word + "d"):
+        return False  # "attempts" is the plural of "attempt", no slip
     if len(typed) == len(word):
         diff = [i for i, (a, b) in enumerate(zip(typed, word, strict=True)) if a != b]
         return (
