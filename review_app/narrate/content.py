@@ -463,7 +463,9 @@ def _action_items(
             held[s.params.get("hand", "")] = s.params["object"]
         elif s.name == "put-down" and s.outcome == "success":
             held.pop(s.params.get("hand", ""), None)
-        obj = s.params.get("object", "")
+        param = s.params.get
+        obj = param("object", "")
+        location = param("location", "")
         inst = (objects.state_at(obj, s.t_start) or objects.initial(obj)) if obj else None
         values = {
             **level_slots,
@@ -471,17 +473,17 @@ def _action_items(
             "duration_s": s.t_stop - s.t_start,
             "action": s.name,
             "params": dict(s.params),
-            "agent": s.params.get("agent", ""),
-            "hand": s.params.get("hand", ""),
+            "agent": param("agent", ""),
+            "hand": param("hand", ""),
             "object": obj,
-            "location": s.params.get("location", ""),
-            "target": s.params.get("target", ""),
-            "from_place": s.params.get("from", ""),
-            "to_place": s.params.get("to", ""),
+            "location": location,
+            "target": param("target", ""),
+            "from_place": param("from", ""),
+            "to_place": param("to", ""),
             "outcome": s.outcome,
             "carrying": carrying,
             "characteristic": inst.characteristic if inst else "",
-            "location_container": bool(containers.get(s.params.get("location", ""), False)),
+            "location_container": bool(containers.get(location, False)),
         }
         rel = rels.get(s.name)
         if rel is None:

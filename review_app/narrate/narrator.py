@@ -112,15 +112,7 @@ def _render(items: Sequence[_Item], lang: _Language, kitchen: Kitchen) -> list[S
             text = lang.render(it.template, slots, values)
             if not text:
                 continue
-            segments.append(
-                Segment(
-                    text=text,
-                    t_start=float(it.t_start),
-                    t_stop=float(it.t_stop),
-                    record_ids=tuple(it.ids),
-                    highlight=it.highlight(),
-                )
-            )
+            segments.append(Segment(text, float(it.t_start), float(it.t_stop), tuple(it.ids), it.highlight()))
     return segments
 
 
