@@ -640,3 +640,25 @@ def test_an_ing_form_of_a_verb_ending_in_r_is_that_action(world) -> None:
 def test_a_reason_asked_in_other_words_is_a_why_question(world) -> None:
     text = _ask(world, "For what reason did you wipe the island on Thursday?")
     assert text.startswith("I wiped the island"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "action"),
+    [
+        ("how many times did you grabed the cloth on thursday", "grasp"),
+        ("when did you opend the fridge on tuesday", "open"),
+        ("did you wipped the island on thursday", "wipe"),
+    ],
+)
+def test_a_slip_in_a_verb_is_read_as_that_verb(world, question: str, action: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.action == action, (question, q)
+    q = understand("did you pick up teh red cup on monday", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.object_names == ("redcup",), q
+
+
+def test_a_busy_morning_is_summed_up_not_listed_step_by_step(world) -> None:
+    text = _ask(world, "What did you get up to this morning?")
+    assert text.startswith("On Thursday") and len(text) < 1500, text
+    text = _ask(world, "What have you been up to?")
+    assert "On Monday" in text and "On Thursday" in text and len(text) < 3000, text

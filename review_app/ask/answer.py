@@ -253,8 +253,8 @@ def ask(
             (f"asked at {clock_text(at, tz)} {tz}", f"time: not understood ({unclear!r})"),
         )
     query = understand(question, lexicon=ctx.lexicon, at=at, tz=tz)
-    if query is not None and query.kind == "describe" and _part_of_a_day(query):
-        query = None  # a morning, an hour: the steps themselves, listed (facts' what)
+    if query is not None and query.kind == "describe" and _part_of_a_day(query, memory):
+        query = None  # an hour, a short morning: the steps themselves, listed (facts' what)
     if query is not None and query.kind == "where_object" and query.objects:
         parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
         parsed = replace(parsed, kind="where", event="where", objects=query.objects)
@@ -409,9 +409,15 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
     )
 
 
-def _part_of_a_day(query: MemoryQuery) -> bool:
+#: A part of a day with more steps than this is described as a summary, not listed step by step.
+MAX_LISTED_STEPS = 12
+
+
+def _part_of_a_day(query: MemoryQuery, memory: MemoryReader) -> bool:
     w = query.window
-    return w is not None and w.t_to - w.t_from < 20 * 3600
+    if w is None or w.t_to - w.t_from >= 20 * 3600:
+        return False
+    return len(memory.query(types=["action"], t_from=w.t_from, t_to=w.t_to)) <= MAX_LISTED_STEPS
 
 
 def _known_objects(ctx: _Context) -> str:

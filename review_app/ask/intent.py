@@ -434,7 +434,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     polite opener (:func:`~review_app.ask.wording.question_start`).
     """
     original = text
-    words = reword(_words(text), protected=_protected(lexicon))
+    words = reword(_words(text), protected=_protected(lexicon), verbs=frozenset(lexicon.verbs))
     text = " ".join(words)
     s = text
     window = resolve_time(original, at=at, tz=tz)

@@ -153,23 +153,29 @@ def slip_of(typed: str, vocabulary: Iterable[str], vowel_slips: Iterable[str] = 
 
 
 def reword(
-    words: Sequence[str], *, protected: frozenset[str] = frozenset(), wording: Wording | None = None
+    words: Sequence[str],
+    *,
+    protected: frozenset[str] = frozenset(),
+    verbs: frozenset[str] = frozenset(),
+    wording: Wording | None = None,
 ) -> list[str]:
     """``words`` (lower case, no punctuation) in the parser's vocabulary.
 
     Contractions are spelt out, a word that is no known word (``protected``: the kitchens' names,
-    the domain's verbs, time words) but one slip from exactly one question word becomes that word
-    ("waht" -> "what", "mnay" -> "many"), then the synonyms are replaced.
+    time words) but one slip from exactly one question word or one of the domain's ``verbs``
+    becomes that word ("waht" -> "what", "mnay" -> "many", "grabed" -> "grabbed"), then the
+    synonyms are replaced.
     """
     w = wording or load_wording()
     out = _replace(list(words), w.contractions)
-    known = w.vocabulary | protected | w.keep
+    targets = w.vocabulary | {v for v in verbs if v.isalpha()}
+    known = targets | protected | w.keep
     fixed = []
     for word in out:
         if word in known or len(word) < 3 or not word.isalpha():
             fixed.append(word)
         else:
-            fixed.append(slip_of(word, w.vocabulary, w.vowel_slips) or word)
+            fixed.append(slip_of(word, targets, w.vowel_slips) or word)
     return _replace(fixed, w.synonyms)
 
 
