@@ -662,3 +662,25 @@ def test_a_busy_morning_is_summed_up_not_listed_step_by_step(world) -> None:
     assert text.startswith("On Thursday") and len(text) < 1500, text
     text = _ask(world, "What have you been up to?")
     assert "On Monday" in text and "On Thursday" in text and len(text) < 3000, text
+
+
+def test_when_and_whether_an_alarm_went_off_come_from_the_causal_log(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    alarm = next(t for e in ("Robot.task = alarm",) for t in truth.event_times(e))
+    said = datetime.fromtimestamp(alarm, truth.zone).strftime("%H:%M:%S")
+    text = _ask(world, "At what time did the alarm sound?")
+    assert text.startswith(f"At {said} on Tuesday"), text
+    assert _ask(world, "Did the alarm go off on Tuesday?").startswith("Yes: I raised an alarm")
+    assert _ask(world, "Was there an alarm on Thursday?").startswith("No: I searched")
+
+
+def test_when_were_you_at_a_place_is_its_arrivals(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    arrivals = [
+        s for s in truth.in_window(truth.window(thursday)) if s.action == "move" and s.place == "island"
+    ]
+    text = _ask(world, "When were you by the island on Thursday?")
+    assert f"{len(arrivals)} times" in text, text

@@ -382,7 +382,7 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
         )
-    elif query.kind == "yesno" and query.activity == "following":
+    elif query.kind == "yesno" and query.activity in ("following", "alarm"):
         from .spans import followed
 
         fact = followed(ctx.memory, query, at=ctx.at, tz=ctx.tz)

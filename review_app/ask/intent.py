@@ -469,6 +469,8 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         activity = "following"
     elif re.search(r"\babort\w*|\bcancel\w*|\bg(a|i)ve up\b|\babandon\w*", s):
         activity = "abort"
+    elif re.search(r"\balarm\w*\b", s):
+        activity = "alarm"
     objects = tuple(m.names for m in head_mentions if m.kind == "object")
     places = tuple(dict.fromkeys(m.names[0] for m in head_mentions if m.kind == "place"))
     confidence = min([1.0, *(m.score for m in mentions)])

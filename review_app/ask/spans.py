@@ -3,7 +3,8 @@
 Answers to a :class:`~review_app.ask.intent.MemoryQuery` computed from the memory alone: a stay
 at a place runs from an arrival (a move that reached it) to the next move of that episode; a hold
 from a grasp that held the object to the step that put it down; "where were you when you grasped
-the teapot" is the place of the matching steps; "did you follow anyone" searches the causal log.
+the teapot" is the place of the matching steps; "did you follow anyone", "did an alarm go off" search
+the causal log.
 """
 
 from __future__ import annotations
@@ -135,19 +136,22 @@ def where_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> F
 
 
 def followed(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
-    """ "Did you follow anyone on Tuesday?": yes with when the following began, no after searching the log."""
-    if q.kind != "yesno" or q.activity != "following":
+    """ "Did you follow anyone / raise an alarm on Tuesday?": yes with when, no after searching the log."""
+    if q.kind != "yesno" or q.activity not in ("following", "alarm"):
         return None
     ctx = _Ctx(memory, at, tz)
     lo, hi = _bounds(q, ctx)
     events = [e for e in memory.causal_events() if lo <= float(e.t) < hi]
-    starts = [e for e in events if str(e.event) == "Robot.task = following"]
+    if q.activity == "alarm":
+        starts = [e for e in events if "alarm" in str(e.event).lower()]
+        did, never = "raised an alarm", "raise an alarm"
+    else:
+        starts = [e for e in events if str(e.event) == "Robot.task = following"]
+        did, never = "started following", "follow anyone"
     if not starts:
         return _fact(
-            f"No: I searched my causal log{_span(q) or ''} ({len(events)} events) and did not follow anyone."
+            f"No: I searched my causal log{_span(q) or ''} ({len(events)} events) and did not {never}."
         )
     t = float(starts[0].t)
     more = f", and {len(starts) - 1} more time{'s' if len(starts) != 2 else ''}" if len(starts) > 1 else ""
-    return FactAnswer(
-        f"Yes: I started following at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(starts[0].event), ()
-    )
+    return FactAnswer(f"Yes: I {did} at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(starts[0].event), ())

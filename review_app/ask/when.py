@@ -43,6 +43,15 @@ def answer_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
     words = q.words or q.text.lower()
     if q.activity == "following":
         return _activity_span(q, ctx, "following", lo, hi)
+    if q.activity == "alarm":  # "when did the alarm go off": the causal log's alarms
+        alarms = [
+            e for e in memory.causal_events() if lo <= float(e.t) < hi and "alarm" in str(e.event).lower()
+        ]
+        if not alarms:
+            return _fact(f"I raised no alarm{_span(q) or ' before now'}: my causal log has none.")
+        t = float(alarms[0].t)
+        more = f" ({len(alarms)} alarm events in all)" if len(alarms) > 1 else ""
+        return _fact(f"At {_clock(t, ctx)} on {_day(t, ctx)} I raised an alarm{more}.")
     steps = _steps(ctx, lo, hi)
     names, places = q.object_names, set(q.places)
     order = (
@@ -63,7 +72,10 @@ def answer_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
             verb = "started" if order == "first" else "finished"
             return _fact(f"I {verb} at {_clock(t, ctx)} on {_day(t, ctx)}: {_say(r)}.", [r])
         return None
-    visit = places and q.action in ("", "move") and bool(re.search(_VISIT, words))
+    # "when did you go to the sink", "when were you at the cooker": the arrivals there
+    visit = places and q.action in ("", "move") and (bool(re.search(_VISIT, words)) or not names)
+    if q.action == "move" and not (names or places):
+        return None  # "when did you go": no step named
     if re.search(r"\b(see|saw|seen|notic\w*|spot\w*|observ\w*)\b", words) or (
         order and (q.action not in ("", "move") or names) and not visit
     ):
