@@ -17,6 +17,7 @@ each start (``cli_*_nobytecode_ms``: what an editable checkout that never writes
 from __future__ import annotations
 
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -53,29 +54,29 @@ FACT_QUESTIONS = (
 )
 
 
-def _cli_ms(memory: Path, question: str, at: float, *, runs: int, env: dict[str, str]) -> list[float]:
-    """Wall times (ms) of ``runs`` whole ``review-app ask`` processes, after one untimed run."""
-    command = [
-        sys.executable,
-        "-m",
-        "review_app.cli",
-        "ask",
-        "--memory",
-        str(memory),
-        question,
-        "--at",
-        str(at),
-    ]
-    times = []
+def _cli_ms(
+    memory: Path, question: str, at: float, *, runs: int, env: dict[str, str]
+) -> tuple[list[float], list[float]]:
+    """Wall and CPU times (ms) of ``runs`` whole ``review-app ask`` processes, after one untimed run.
+
+    The CPU time (user + system of the process) shows what the command costs when other
+    work shares the machine's cores and stretches the wall time.
+    """
+    command = [sys.executable, "-m", "review_app.cli", "ask", "--memory", str(memory), question]
+    command += ["--at", str(at)]
+    wall, cpu = [], []
     for i in range(runs + 1):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         done = subprocess.run(command, env=env, capture_output=True, text=True, check=False)
         elapsed = (time.perf_counter() - t0) * 1e3
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
         if done.returncode != 0:
             raise RuntimeError(f"review-app ask {question!r} failed: {done.stderr.strip()}")
         if i:
-            times.append(elapsed)
-    return times
+            wall.append(elapsed)
+            cpu.append((after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime) * 1e3)
+    return wall, cpu
 
 
 def cli_figures(memory: Path, at: float, *, runs: int) -> dict[str, float | str]:
@@ -93,13 +94,15 @@ def cli_figures(memory: Path, at: float, *, runs: int) -> dict[str, float | str]
             subprocess.run(bare, env=cached, check=True)
             start.append((time.perf_counter() - t0) * 1e3)
         out["cli_python_start_ms_median"] = statistics.median(start)
+        out["cli_load_average_1min"] = os.getloadavg()[0]
         for kind, question in CLI_QUESTIONS:
-            times = _cli_ms(memory, question, at, runs=runs, env=cached)
-            out[f"cli_{kind}_answer_ms_median"] = statistics.median(times)
-            out[f"cli_{kind}_answer_ms_max"] = max(times)
-            out[f"cli_{kind}_answer_nobytecode_ms_median"] = statistics.median(
-                _cli_ms(memory, question, at, runs=runs, env=plain)
-            )
+            wall, cpu = _cli_ms(memory, question, at, runs=runs, env=cached)
+            out[f"cli_{kind}_answer_ms_median"] = statistics.median(wall)
+            out[f"cli_{kind}_answer_ms_max"] = max(wall)
+            out[f"cli_{kind}_answer_cpu_ms_median"] = statistics.median(cpu)
+            wall, cpu = _cli_ms(memory, question, at, runs=runs, env=plain)
+            out[f"cli_{kind}_answer_nobytecode_ms_median"] = statistics.median(wall)
+            out[f"cli_{kind}_answer_nobytecode_cpu_ms_median"] = statistics.median(cpu)
     out["budget_cli_template_answer_ms"] = 300.0
     out["cli_runs_per_question"] = float(runs)
     return out

@@ -2,8 +2,12 @@
 
 * **Speed**: messages per second of ``import_rosbag`` on the real PR2 bag
   (decoding, alignment, base pose, joint mapping) against reading and
-  decoding the same topics with ``rosbags`` alone, the limit, as a ratio from
-  one run (best of a few repeats each).
+  decoding the topics the import read with ``rosbags`` alone, the limit. The
+  two run interleaved, in turns (ABBA), ``repeats`` pairs; the figure is the
+  median of the pairs' ratios in CPU time (what another process on the same
+  cores does to one run it does to its pair: CPU time is what is left of
+  that), with the median in wall time, the best-of ratio and the spread
+  beside it. Then the same for the Gazebo PR2 bag.
 * **Coverage**: for each ALFRED sample, each plan step and each of the three
   annotators' step sentences, the objects, receptacles and turns the sentence
   names (found with the word lists in ``data/alfred.toml``) and the share of
@@ -14,16 +18,20 @@
 
 from __future__ import annotations
 
+import math
 import re
+import statistics
 import tempfile
 import time
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 from review_app.paths import data_dir, realdata_dir
 from review_app.world import read_toml
 
-__all__ = ["REAL_BAG", "ALFRED_DIR", "coverage", "run"]
+__all__ = ["REAL_BAG", "ALFRED_DIR", "coverage", "run", "side_by_side"]
 
 REAL_BAG = realdata_dir() / "pr2_pr1012_sensors.bag"
 ALFRED_DIR = realdata_dir() / "alfred"
@@ -34,10 +42,10 @@ _TURN_ANN = re.compile(
 _TURN_NARR = re.compile(r"\b(?:turn|turned|rotated|rotate)\b[^.]*?\b(left|right|around)\b")
 
 
-def _rosbags_alone(path: Path, topics: set[str], *, stock_types: bool = False) -> tuple[int, float]:
+def _rosbags_alone(path: Path, topics: set[str], *, stock_types: bool = False) -> int:
+    """Read and decode ``topics`` of ``path`` with rosbags alone; the number of messages."""
     from rosbags.highlevel import AnyReader
 
-    t0 = time.perf_counter()
     n = 0
     if stock_types:  # old definitions AnyReader refuses: rosbags' ROS 1 reader and the standard types
         from rosbags.rosbag1 import Reader
@@ -49,42 +57,98 @@ def _rosbags_alone(path: Path, topics: set[str], *, stock_types: bool = False) -
             for conn, _, raw in bag.messages(connections=conns):
                 store.deserialize_ros1(raw, conn.msgtype)
                 n += 1
-        return n, time.perf_counter() - t0
+        return n
     with AnyReader([path]) as reader:
         conns = [c for c in reader.connections if c.topic in topics]
         for conn, _, raw in reader.messages(connections=conns):
             reader.deserialize(raw, conn.msgtype)
             n += 1
-    return n, time.perf_counter() - t0
+    return n
+
+
+def _timed(fn: Callable[[], int], times: int = 1) -> tuple[int, float, float]:
+    """``fn()`` run ``times`` times: the sum of its results, the wall seconds and the CPU seconds (this process)."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    n = sum(fn() for _ in range(times))
+    return n, time.perf_counter() - w0, time.process_time() - c0
+
+
+#: The least CPU seconds of one timed run (a small log's import is run several times in one).
+MIN_RUN_S = 0.3
+
+
+def side_by_side(ours: Callable[[], int], alone: Callable[[], int], *, repeats: int) -> dict[str, float]:
+    """Interleaved runs of the import (``ours``) and rosbags alone (``alone``), each returning its message
+    count: messages per second of each and their ratio (import / alone), per pair, in turns ABBA.
+
+    ``ratio`` is the median of the pairs' CPU-time ratios; ``ratio_wall`` the median in wall time;
+    ``ratio_best`` the ratio of the fastest run of each (wall); ``ratio_min``/``ratio_max`` the spread (CPU).
+    """
+    # warm (type stores, imports, the file in the page cache); a run of a small log is repeated
+    # to last about MIN_RUN_S, so the timer's and the scheduler's jitter are a small part of it
+    slowest = max(_timed(ours)[2], _timed(alone)[2])
+    times = max(1, math.ceil(MIN_RUN_S / max(slowest, 1e-3)))
+    pairs: list[tuple[tuple[int, float, float], tuple[int, float, float]]] = []
+    for k in range(repeats):
+        if k % 2 == 0:
+            a = _timed(alone, times)
+            o = _timed(ours, times)
+        else:
+            o = _timed(ours, times)
+            a = _timed(alone, times)
+        pairs.append((o, a))
+    cpu = [(o[0] / o[2]) / (a[0] / a[2]) for o, a in pairs]
+    wall = [(o[0] / o[1]) / (a[0] / a[1]) for o, a in pairs]
+    best_o = min(pairs, key=lambda p: p[0][1])[0]
+    best_a = min(pairs, key=lambda p: p[1][1])[1]
+    return {
+        "ratio": statistics.median(cpu),
+        "ratio_wall": statistics.median(wall),
+        "ratio_best": (best_o[0] / best_o[1]) / (best_a[0] / best_a[1]),
+        "ratio_min": min(cpu),
+        "ratio_max": max(cpu),
+        "import_msgs_per_s": statistics.median(o[0] / o[2] for o, _ in pairs),
+        "rosbags_alone_msgs_per_s": statistics.median(a[0] / a[2] for _, a in pairs),
+        "import_cpu_s": statistics.median(o[2] / times for o, _ in pairs),
+        "messages": float(pairs[0][0][0] // times),
+        "repeats": float(repeats),
+    }
 
 
 #: Logs of other robots and sources (issue 17), each against rosbags reading the topics the import read.
 OTHER_BAGS = ("rsp_pr2_joint_states_6s.bag",)
 
 
+def _messages_imported(bag: Path, robot: Any) -> int:
+    from review_app.importers import import_rosbag
+
+    return import_rosbag(bag, robot=robot).report.messages_read
+
+
 def _other_robot_speeds(repeats: int) -> dict[str, float | str]:
     """Import vs rosbags alone on the Gazebo PR2 bag (``joint_states``, old definitions; rosbags' AnyReader cannot open the Panda bag)."""
     from review_app.importers import import_rosbag
+    from review_app.robot import load_robot
 
+    robot = load_robot()  # loaded once, as for the real PR2 bag: the figure is the log's reading
     out: dict[str, float | str] = {}
     for name in OTHER_BAGS:
         bag = realdata_dir() / name
         if not bag.is_file():
             continue
         key = name.split(".")[0]
-        ours, alone = [], []
-        n_ours = n_alone = 0
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            result = import_rosbag(bag)
-            ours.append(time.perf_counter() - t0)
-            n_ours = result.report.messages_read
-            n_alone, dt = _rosbags_alone(
-                bag, {tp for tp, _, _ in result.report.topics_used}, stock_types=True
-            )
-            alone.append(dt)
-        out[f"{key}_import_to_rosbags_ratio"] = (n_ours / min(ours)) / (n_alone / min(alone))
-        out[f"{key}_import_s"] = min(ours)
+        used = {tp for tp, _, _ in import_rosbag(bag, robot=robot).report.topics_used}
+        fig = side_by_side(
+            partial(_messages_imported, bag, robot),
+            partial(_rosbags_alone, bag, used, stock_types=True),
+            repeats=repeats,
+        )
+        out[f"{key}_import_to_rosbags_ratio"] = fig["ratio"]
+        out[f"{key}_import_to_rosbags_ratio_wall"] = fig["ratio_wall"]
+        out[f"{key}_import_to_rosbags_ratio_best"] = fig["ratio_best"]
+        out[f"{key}_import_to_rosbags_ratio_min"] = fig["ratio_min"]
+        out[f"{key}_import_to_rosbags_ratio_max"] = fig["ratio_max"]
+        out[f"{key}_import_cpu_s"] = fig["import_cpu_s"]
     return out
 
 
@@ -94,30 +158,30 @@ def _speed(quick: bool) -> dict[str, float | str]:
 
     robot = load_robot()
     config = load_topic_config()
+    repeats = 3 if quick else 9
     with tempfile.TemporaryDirectory() as tmp:
         bag = REAL_BAG
         what = "real PR2 bag pr2_pr1012_sensors.bag"
         if not bag.is_file():  # a synthetic bag stands in
             bag = _synthetic_bag(Path(tmp) / "pick.bag")
             what = "synthetic PR2 pick bag"
-        repeats = 1 if quick else 3
-        ours, alone = [], []
-        n_ours = n_alone = 0
-        for _ in range(repeats):
-            n_alone, dt = _rosbags_alone(bag, config.wanted_topics)
-            alone.append(dt)
-            t0 = time.perf_counter()
-            result = import_rosbag(bag, robot=robot, topics=config)
-            ours.append(time.perf_counter() - t0)
-            n_ours = result.report.messages_read
-    ours_rate = n_ours / min(ours)
-    alone_rate = n_alone / min(alone)
+        used = {tp for tp, _, _ in import_rosbag(bag, robot=robot, topics=config).report.topics_used}
+        fig = side_by_side(
+            lambda: import_rosbag(bag, robot=robot, topics=config).report.messages_read,
+            lambda: _rosbags_alone(bag, used),
+            repeats=repeats,
+        )
     return {
-        "import_msgs_per_s": ours_rate,
-        "rosbags_alone_msgs_per_s": alone_rate,
-        "import_to_rosbags_ratio": ours_rate / alone_rate,
-        "import_messages": float(n_ours),
-        "import_s": min(ours),
+        "import_msgs_per_s": fig["import_msgs_per_s"],
+        "rosbags_alone_msgs_per_s": fig["rosbags_alone_msgs_per_s"],
+        "import_to_rosbags_ratio": fig["ratio"],
+        "import_to_rosbags_ratio_wall": fig["ratio_wall"],
+        "import_to_rosbags_ratio_best": fig["ratio_best"],
+        "import_to_rosbags_ratio_min": fig["ratio_min"],
+        "import_to_rosbags_ratio_max": fig["ratio_max"],
+        "import_repeats": fig["repeats"],
+        "import_messages": fig["messages"],
+        "import_cpu_s": fig["import_cpu_s"],
         "import_source": what,
         **_other_robot_speeds(repeats),
     }

@@ -273,7 +273,10 @@ class TemplateSandbox(ImmutableSandboxedEnvironment):
         token = _ACTIVE.set(_Render(limits, time.monotonic() + limits.render_time_s))
         gen: Iterator[str] | None = None
         try:
-            gen = template.root_render_func(template.new_context(dict(values)))
+            # (new_context copies the values into the context's own dict, with the globals)
+            gen = template.root_render_func(
+                template.new_context(values if type(values) is dict else dict(values))
+            )
             parts: list[str] = []
             append = parts.append
             total = 0

@@ -406,3 +406,281 @@ def test_level_words_choose_the_levels_and_a_refused_word_is_no_cue(world, reque
     answer = ask(world[0], request_, at=AT)
     lv = answer.levels
     assert lv is not None and {k: getattr(lv, k) for k in levels} == levels, (request_, answer.text[-200:])
+
+
+# --- clock times in words, "when", "did all go well", more ways to ask where and what next -------
+
+
+@pytest.mark.parametrize(
+    ("phrase", "clock"),
+    [
+        ("what was going on at ten past nine on Tuesday", "2017-04-04 09:10"),
+        ("twenty to ten on Monday", "2017-04-03 09:40"),
+        ("at nine thirty on Weds", "2017-04-05 09:30"),
+        ("around twenty-five past eight on Thursday", "2017-04-06 08:25"),
+        ("at nine o'clock on Tuesday", "2017-04-04 09:00"),
+    ],
+)
+def test_clock_times_in_words_name_their_minute(phrase: str, clock: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and w.point is not None and clock in w.label, (phrase, w)
+    w = resolve_time("after midday on Tuesday", at=AT, tz=TZ)
+    assert w is not None and "2017-04-04 12:00-24:00" in w.label, w
+
+
+def test_a_clock_time_question_in_other_words_gives_the_step_then(world) -> None:
+    _, truth = world
+    t = truth.local(truth.days()[1], 9, 10)
+    step = truth.step_at(t) or min(truth.steps, key=lambda s: abs(s.t_start - t))
+    text = _ask(world, "Which action was in progress at ten past nine on Tuesday?")
+    assert "09:1" in text or "09:0" in text, text
+    assert (step.obj or step.place) in text.replace(" ", ""), text
+    assert "went wrong" not in text
+
+
+def test_when_questions_give_the_clock_times_of_the_matching_steps(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    tuesday = truth.days()[1]
+    opens = [s for s in truth.actions(truth.window(tuesday), "open") if s.place == "fridge"]
+    text = _ask(world, "At what time was the fridge opened on Tuesday?")
+    first = datetime.fromtimestamp(opens[0].t_start, truth.zone).strftime("%H:%M:%S")
+    assert f"{len(opens)} times" in text and first in text, text
+    thursday = truth.days()[3]
+    arrivals = [
+        s for s in truth.in_window(truth.window(thursday)) if s.action == "move" and s.place == "cooker"
+    ]
+    last = datetime.fromtimestamp(arrivals[-1].t_start, truth.zone).strftime("%H:%M:%S")
+    text = _ask(world, "When did you last head over to the cooker on Thursday?")
+    assert text.startswith(f"At {last}"), text
+    work = truth.in_window(truth.window(truth.days()[0]))
+    text = _ask(world, "When did you begin working on Monday?")
+    assert datetime.fromtimestamp(work[0].t_start, truth.zone).strftime("%H:%M:%S") in text, text
+
+
+def test_asking_whether_all_went_well_turns_the_yes_round(world) -> None:
+    # Monday has a missed grasp, Thursday nothing wrong.
+    text = _ask(world, "Did it all go smoothly on Monday?")
+    assert text.startswith("No") and "went wrong" in text, text
+    text = _ask(world, "Was Thursday problem-free?")
+    assert text.startswith("Yes, nothing went wrong"), text
+    text = _ask(world, "Any glitches on Monday?")
+    assert text.startswith("Yes, 1 thing went wrong"), text
+
+
+@pytest.mark.parametrize(
+    "question",
+    [
+        "At which spot were you at 10:10 on Thursday?",
+        "Which facility was the robot near at 10:10 on Thursday?",
+        "Where did the robot wait at 10:10 on Thursday?",
+    ],
+)
+def test_where_the_robot_was_in_other_words(world, question: str) -> None:
+    _, truth = world
+    t = truth.local(truth.days()[3], 10, 10)
+    step = truth.step_at(t)
+    text = _ask(world, question)
+    assert text.startswith("At 10:10 on Thursday"), text
+    assert step is None or step.place in text.replace(" ", "") or "way from" in text, text
+
+
+def test_an_event_named_by_a_noun_anchors_the_step_before_or_after(world) -> None:
+    _, truth = world
+    monday = truth.days()[0]
+    missed = truth.failures(truth.window(monday))[0]
+    before = truth.neighbour(missed, -1)
+    assert before is not None
+    text = _ask(world, "What preceded the unsuccessful grasp on Monday?")
+    assert text.startswith("Just before that") and before.place in text.replace(" ", ""), text
+    thursday = truth.days()[3]
+    grasp = [s for s in truth.actions(truth.window(thursday), "grasp") if s.obj == "cloth"][0]
+    after = truth.neighbour(grasp, 1)
+    assert after is not None
+    text = _ask(world, "On Thursday, which step came after your grasp of the cloth?")
+    assert text.startswith("Right after that") and (after.obj or after.place) in text.replace(" ", ""), text
+
+
+# --- time at a place or holding a thing, where the robot was when it did something, slips -------
+
+
+def test_time_at_a_place_runs_from_each_arrival_to_the_next_move(world) -> None:
+    _, truth = world
+    tuesday = truth.days()[1]
+    steps = truth.in_window(truth.window(tuesday))
+    total = 0.0
+    for i, s in enumerate(steps):
+        if s.action == "move" and s.place == "sink":
+            leave = next((x for x in steps[i + 1 :] if x.action == "move" and x.episode == s.episode), None)
+            rest = [x for x in steps[i + 1 :] if x.episode == s.episode]
+            end = leave.t_start if leave else max([s.t_stop, *(x.t_stop for x in rest)])
+            total += end - s.t_stop
+    text = _ask(world, "How long did you stay by the sink on Tuesday?")
+    m, sec = divmod(round(total), 60)
+    assert f"{m} min {sec} s" in text or f"{m} min" in text, (text, total)
+    assert "visits" in text
+
+
+def test_time_holding_a_thing_and_where_you_were_when_you_did_something(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    text = _ask(world, "For how long was the spoon held on Thursday?")
+    assert text.startswith("I held the spoon for"), text
+    grasps = [s for s in truth.actions(truth.window(thursday), "grasp") if s.obj == "teapot"]
+    places = {s.place for s in grasps}
+    text = _ask(world, "Where were you as you picked up the teapot on Thursday?")
+    assert all(p in text.replace(" ", "") for p in places) and f"{len(grasps)} times" in text, text
+
+
+@pytest.mark.parametrize(
+    ("question", "kind"),
+    [
+        ("wat did u do on tuesday", "describe"),
+        ("hw often did you go to the sink on Monday", "count"),
+        ("how meny chores on Thursday", "count"),
+        ("what happened rigth after you opened the fridge on Tuesday", "after"),
+        ("Why did the first try at the red cup go wrong on Wednesday?", "why_failure"),
+        ("Why didn't grabbing the red cup work on Monday?", "why_failure"),
+        ("Explain the missed grasp on Monday", "why_failure"),
+        ("pls summarise Thursday", "describe"),
+    ],
+)
+def test_more_slips_and_ways_to_ask_keep_the_kind(world, question: str, kind: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == kind, (question, q)
+
+
+def test_a_place_after_the_first_is_a_noun_not_the_verb_place(world) -> None:
+    q = understand(
+        "Which was the first place you drove to on Wednesday?", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ
+    )
+    assert q is not None and q.kind == "first" and q.action == "move", q
+    _, truth = world
+    first_move = next(s for s in truth.in_window(truth.window(truth.days()[2])) if s.action == "move")
+    assert first_move.place in _ask(world, "Which was the first place you drove to on Wednesday?")
+
+
+def test_why_a_grasp_failed_on_a_day_needs_no_object_name(world) -> None:
+    text = _ask(world, "What caused the unsuccessful grasp on Wednesday?")
+    assert "missed" in text and "Wednesday" in text, text
+
+
+@pytest.mark.parametrize(
+    ("phrase", "label"),
+    [
+        ("what did you do on the third of April", "2017-04-03 00:00-24:00"),
+        ("tasks on April the fifth", "2017-04-05 00:00-24:00"),
+        ("anything on the fourth?", "2017-04-04 00:00-24:00"),
+        ("between 9 and 10 on Tuesday", "2017-04-04 09:00-10:00"),
+        ("from 2 to 3 pm on Wednesday", "2017-04-05 14:00-15:00"),
+        ("where were you at 9.15 on Tuesday", "2017-04-04 09:15"),
+        ("at lunchtime on Monday", "2017-04-03 12:00"),
+    ],
+)
+def test_days_in_ordinal_words_hour_ranges_and_dotted_clocks(phrase: str, label: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and label in w.label, (phrase, w)
+    # an ordinal that counts attempts is no day
+    assert resolve_time("why did the second try at the cup work", at=AT, tz=TZ) is None
+
+
+@pytest.mark.parametrize(
+    ("question", "kind", "unit"),
+    [
+        ("How did things go on the 4th?", "describe", ""),
+        ("What did you accomplish on Tuesday?", "describe", ""),
+        ("On the third of April, how many jobs got done?", "count", "task"),
+        ("How many journeys to the sink on Monday?", "count", "visit"),
+        ("How many times did you navigate to the stove on Wednesday?", "count", "visit"),
+        ("What was your most frequent destination on Thursday?", "rank", "place"),
+        ("How much of Monday did you spend working?", "duration", ""),
+        ("How did you close out Wednesday?", "last", ""),
+        ("What is the current location of the jam?", "where_object", ""),
+    ],
+)
+def test_further_wordings_keep_kind_and_unit(world, question: str, kind: str, unit: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and (q.kind, q.unit) == (kind, unit), (question, q)
+
+
+def test_yes_no_about_following_searches_the_causal_log(world) -> None:
+    _, truth = world
+    from datetime import datetime
+
+    t0 = truth.event_times("Robot.task = following")[0]
+    text = _ask(world, "Were you following somebody on Tuesday?")
+    assert text.startswith("Yes") and datetime.fromtimestamp(t0, truth.zone).strftime("%H:%M:%S") in text, (
+        text
+    )
+    text = _ask(world, "Did you follow anyone on Thursday?")
+    assert text.startswith("No: I searched"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "kind"),
+    [
+        ("Why did the red cup slip out on Wednesday?", "why_failure"),
+        ("How come it took you two attempts to get the red cup on Monday?", "why_failure"),
+        ("Has something gone wrong today?", "failure"),
+        ("Did anything not work on Tuesday?", "failure"),
+        ("Do you recall where you left the sponge?", "where_object"),
+    ],
+)
+def test_slips_attempts_and_remembering_where(world, question: str, kind: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == kind, (question, q)
+
+
+def test_an_ing_form_of_a_verb_ending_in_r_is_that_action(world) -> None:
+    assert _ask(world, "Did you do any stirring on Monday?").startswith("No: I searched")
+    assert _ask(world, "Did you do any stirring on Thursday?").startswith("Yes: I stirred")
+
+
+def test_a_reason_asked_in_other_words_is_a_why_question(world) -> None:
+    text = _ask(world, "For what reason did you wipe the island on Thursday?")
+    assert text.startswith("I wiped the island"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "action"),
+    [
+        ("how many times did you grabed the cloth on thursday", "grasp"),
+        ("when did you opend the fridge on tuesday", "open"),
+        ("did you wipped the island on thursday", "wipe"),
+    ],
+)
+def test_a_slip_in_a_verb_is_read_as_that_verb(world, question: str, action: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.action == action, (question, q)
+    q = understand("did you pick up teh red cup on monday", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.object_names == ("redcup",), q
+
+
+def test_a_busy_morning_is_summed_up_not_listed_step_by_step(world) -> None:
+    text = _ask(world, "What did you get up to this morning?")
+    assert text.startswith("On Thursday") and len(text) < 1500, text
+    text = _ask(world, "What have you been up to?")
+    assert "On Monday" in text and "On Thursday" in text and len(text) < 3000, text
+
+
+def test_when_and_whether_an_alarm_went_off_come_from_the_causal_log(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    alarm = next(t for e in ("Robot.task = alarm",) for t in truth.event_times(e))
+    said = datetime.fromtimestamp(alarm, truth.zone).strftime("%H:%M:%S")
+    text = _ask(world, "At what time did the alarm sound?")
+    assert text.startswith(f"At {said} on Tuesday"), text
+    assert _ask(world, "Did the alarm go off on Tuesday?").startswith("Yes: I raised an alarm")
+    assert _ask(world, "Was there an alarm on Thursday?").startswith("No: I searched")
+
+
+def test_when_were_you_at_a_place_is_its_arrivals(world) -> None:
+    _, truth = world
+    thursday = truth.days()[3]
+    arrivals = [
+        s for s in truth.in_window(truth.window(thursday)) if s.action == "move" and s.place == "island"
+    ]
+    text = _ask(world, "When were you by the island on Thursday?")
+    assert f"{len(arrivals)} times" in text, text

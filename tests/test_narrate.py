@@ -517,6 +517,27 @@ def test_narrate_query_matches_narrate_records(memory: Memory) -> None:
         assert all(set(s.record_ids) <= {r.id for r in stored} for s in got)
 
 
+def test_narrate_query_leaves_the_garbage_collector_as_it_found_it(memory: Memory) -> None:
+    # narrate_query pauses the cyclic collector while it runs (speed); afterwards it is as it was,
+    # after a narration, after a refused query, and when the caller had it off
+    import gc
+
+    records, _ = story()
+    q = NarrationQuery(Levels(2, 2, 2), t_from=records[0].t_start, t_to=records[0].t_start + 60)
+    assert gc.isenabled()
+    assert narrate_query(memory, q)
+    assert gc.isenabled()
+    with pytest.raises(UnknownNameError, match="unknown object 'unicorn'"):
+        narrate_query(memory, NarrationQuery(Levels(2, 2, 2), objects=("unicorn",)))
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        assert narrate_query(memory, q)
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+
+
 def test_narrate_query_by_episode_day_and_object(memory: Memory) -> None:
     import datetime as dt
 

@@ -937,3 +937,35 @@ def test_gripper_state_from_gripper_command_goals_and_results(names, tmp_path):
     (release,) = [r for r in records if r.type == "release"]
     assert grasp.hand == release.hand == "right"
     assert 1.5 <= grasp.t_happen - ep.t[0] <= 1.65 and 2.15 <= release.t_happen - ep.t[0] <= 2.3
+
+
+def test_tf_of_the_robots_links_in_any_order_leaves_the_base_pose_as_it_was(robot, tmp_path):
+    """The import keeps no rows for the edges below the base frame (the robot's own links, most of a real
+    /tf); in whatever order they and the base's chain arrive, the base pose is the chain's."""
+    store = ros1_store()
+    T = store.types
+
+    def edge(parent: str, child: str, ts: float, z: float):
+        return T["geometry_msgs/msg/TransformStamped"](
+            header=_header(store, ts, parent, True),
+            child_frame_id=child,
+            transform=T["geometry_msgs/msg/Transform"](
+                translation=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=z),
+                rotation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+            ),
+        )
+
+    msgs = []
+    for topic, typ, ts, msg in _messages(store, ros1=True):
+        if topic == "/tf":
+            base, chain_map = msg.transforms
+            links = [
+                edge("torso_lift_link", "head_pan_link", ts, 0.7),  # before the edge that puts it below
+                edge("base_link", "torso_lift_link", ts, 0.5),
+                edge("base_footprint", "base_link", ts, 0.05),
+            ]
+            msg = T["tf2_msgs/msg/TFMessage"](transforms=[*links, chain_map, base])  # map -> odom first
+        msgs.append((topic, typ, ts, msg))
+    result = import_rosbag(write_ros1_bag(tmp_path / "links.bag", msgs), robot=robot)
+    assert_pick(result, robot)
+    assert result.report.base_source.startswith("/tf chain map -> odom_combined -> base_footprint")

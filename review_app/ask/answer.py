@@ -253,17 +253,37 @@ def ask(
             (f"asked at {clock_text(at, tz)} {tz}", f"time: not understood ({unclear!r})"),
         )
     query = understand(question, lexicon=ctx.lexicon, at=at, tz=tz)
-    if query is not None and query.kind == "describe" and _part_of_a_day(query):
-        query = None  # a morning, an hour: the steps themselves, listed (facts' what)
+    if query is not None and query.kind == "describe" and _part_of_a_day(query, memory):
+        query = None  # an hour, a short morning: the steps themselves, listed (facts' what)
     if query is not None and query.kind == "where_object" and query.objects:
         parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
         parsed = replace(parsed, kind="where", event="where", objects=query.objects)
         return _answer_where(parsed, ctx, (f"query where_object ('{query.cue}')",))
+    if query is not None and query.kind == "at_time":  # the step at a clock time: the facts' what
+        parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        parsed = replace(parsed, kind="fact", event="fact.what")
+        at_time = answer_fact(memory, parsed, at=at, tz=tz)
+        return Answer(
+            at_time.text,
+            at_time.raw,
+            parsed.event,
+            parsed.role,
+            "fact",
+            at_time.provenance,
+            None,
+            "template",
+            (f"query at_time ('{query.cue}')", f"asked at {clock_text(at, tz)} {tz}"),
+        )
     if query is not None and query.kind not in ("why", "narrate"):
         answered = _answer_query(query, ctx, role)
         if answered is not None:
             return answered
     parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+    if query is not None and query.kind == "why" and parsed.kind != "why" and query.words:
+        # "for what reason did you wipe the island": the classifier reads the parser's words ("why ...")
+        reworded = parse_question(query.words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        if reworded.kind == "why":
+            parsed = replace(reworded, text=question, window=parsed.window)
     if query is not None and query.kind == "narrate":
         parsed = replace(parsed, kind="narrate", event="narrate")
     notes = [
@@ -338,14 +358,42 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         *((f"time: {query.window.label}",) if query.window else ()),
     )
     shown_role = role if role != "auto" else "unknown"
-    missing = query.kind in _NEEDS_OBJECT and not query.objects
+    # "why did the grasp fail on Monday" names no object but its day: that day's failed step
+    missing = (
+        query.kind in _NEEDS_OBJECT
+        and not query.objects
+        and not (query.kind == "why_failure" and query.window)
+    )
     if query.unknown and (query.confidence < MIN_QUERY_CONFIDENCE or missing):
         text = _unknown_name_text(query, ctx)
         return Answer(text, "", "unknown", shown_role, "unknown", (), None, "template", notes)
     if missing:
         text = f"I don't know which object you mean; I know {_known_objects(ctx)}."
         return Answer(text, "", "unknown", shown_role, "unknown", (), None, "template", notes)
-    fact = answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    if query.kind == "when":
+        from .when import answer_when
+
+        fact = answer_when(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    elif query.kind == "duration":  # at a place, holding a thing, else the recall's durations
+        from .spans import time_at_place, time_holding
+
+        fact = (
+            time_at_place(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+        )
+    elif query.kind == "yesno" and query.activity in ("following", "alarm"):
+        from .spans import followed
+
+        fact = followed(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+    elif query.kind == "where_robot" and (query.window is None or query.window.point is None):
+        from .spans import where_when
+
+        fact = where_when(ctx.memory, query, at=ctx.at, tz=ctx.tz) or answer_query(
+            ctx.memory, query, at=ctx.at, tz=ctx.tz
+        )
+    else:
+        fact = answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     if fact is None:
         return None
     return Answer(
@@ -361,9 +409,15 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
     )
 
 
-def _part_of_a_day(query: MemoryQuery) -> bool:
+#: A part of a day with more steps than this is described as a summary, not listed step by step.
+MAX_LISTED_STEPS = 12
+
+
+def _part_of_a_day(query: MemoryQuery, memory: MemoryReader) -> bool:
     w = query.window
-    return w is not None and w.t_to - w.t_from < 20 * 3600
+    if w is None or w.t_to - w.t_from >= 20 * 3600:
+        return False
+    return len(memory.query(types=["action"], t_from=w.t_from, t_to=w.t_to)) <= MAX_LISTED_STEPS
 
 
 def _known_objects(ctx: _Context) -> str:

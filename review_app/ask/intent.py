@@ -18,15 +18,15 @@ import re
 from dataclasses import dataclass
 
 from .questions import Lexicon
-from .time_expressions import TimeWindow, resolve_time
-from .wording import question_start, reword
+from .time_expressions import TimeWindow, normalize_time_words, resolve_time
+from .wording import load_wording, question_start, reword
 
 __all__ = ["Mention", "MemoryQuery", "find_mentions", "understand"]
 
 #: Kinds a :class:`MemoryQuery` can have.
 KINDS = (
     "describe", "first", "last", "where_object", "where_robot", "count", "rank", "duration",
-    "before", "after", "failure", "why_failure", "yesno", "narrate",
+    "before", "after", "failure", "why_failure", "yesno", "narrate", "at_time",
 )  # fmt: skip
 
 
@@ -72,6 +72,10 @@ class MemoryQuery:
     unknown: tuple[str, ...] = ()
     #: The words that chose the kind.
     cue: str = ""
+    #: The question's words as the parser read them (lower case, synonyms and slips replaced).
+    words: str = ""
+    #: "ok" when a failure question asks whether all went well ("did everything go smoothly?"), else "".
+    polarity: str = ""
 
     @property
     def object_names(self) -> tuple[str, ...]:
@@ -82,7 +86,8 @@ class MemoryQuery:
 
 
 def _words(text: str) -> list[str]:
-    words = re.sub(r"[^\w\- ]+", " ", text.lower().replace("'s ", " ")).split()
+    text = re.sub(r"\b(where|what|who|how|when|it|that|there|here)['’]s\b", r"\1 is", text.lower())
+    words = re.sub(r"[^\w\- ]+", " ", text.replace("'s ", " ")).split()
     return [w for w in words if w.strip("-")]  # "Monday - how many": the dash is no word
 
 
@@ -178,22 +183,42 @@ _NOT_NAMES = frozenset(
     "first last final next day morning afternoon evening night week moment time way most therapist "
     "following alarm path battery robot kitchen world same other previous whole end start beginning "
     "thing things place spot object objects step steps task tasks action actions one ones number count "
-    "total general big nearby exact precise area".split()
+    "total general big nearby exact precise area jobs job chores chore errands trips trip visits visit "
+    "times grasps grasp items item stuff work day days shift failed missed unsuccessful successful second "
+    "very only first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth "
+    "destination location".split()
 )
 
 
 # --------------------------------------------------------------------------- kinds
 
 _YESNO = r"^(did|was|were|have|has|had|do|does|is|are|could|can)\b"
-_GRASP_WORDS = r"\b(grasp\w*|grab\w*|pick\w*|picked|grip\w*|hold\w*|held|handle\w*)\b"
-_VISIT_WORDS = r"\b(visit\w*|trips?|go|went|gone|been|drive|drove|move[sd]?|travel\w*|arriv\w*)\b"
+_GRASP_WORDS = r"\b(grasp\w*|grab\w*|pick\w*|picked|grip\w*|hold\w*|held|handle\w*|lift\w*)\b"
+_VISIT_WORDS = (
+    r"\b(visit\w*|trips?|go|went|gone|been|drive|drove|move[sd]?|travel\w*|arriv\w*|head\w*|"
+    r"stop(ped|s)? (at|by)|come|came|reach\w*|return\w*|got to|get to|navigat\w*|journeys?)\b"
+)
 _TASK_WORDS = r"\b(tasks?|jobs?|chores?|errands?|assignments?)\b"
 _FAIL_WORDS = r"\b(fail\w*|miss\w*|wrong|problems?|trouble|errors?|unsuccessful\w*|go wrong)\b"
+#: A question whether all went well: a failure question whose "yes" means nothing went wrong.
+_ALL_WELL = (
+    r"\b(did|has|have) (everything|it all|all|things|your work|the work|the day)( \w+)? (go|gone|went|run|work) "
+    r"(ok|okay|well|smoothly|fine|alright|all right|right|to plan|as planned|according to plan|without (a )?hitch)\b|"
+    r"\b(trouble|problem|error|issue|failure|hassle)[ -]free\b|\bflawless\w*\b|\bwithout (any )?(problems?|issues?|"
+    r"errors?|failures?|trouble|hiccups?|mistakes?)\b|\bwas (everything|it all|all) (ok|okay|fine|alright|good)\b"
+)
 _LEVEL_CUES = (
     r"\boverview\b|\bstep by step\b|\bin (full |great |every |as much )?detail\b|"
     r"\bdetailed\b|\bprecise(ly)?\b|\bexact(ly)?\b|\brough(ly)?\b|\bcoordinates?\b|\bbrief(ly)?\b|"
     r"\bin general\b|\bvaguely\b|\bbig picture\b|\bgist\b|\bin a nutshell\b|\bkeep it short\b|"
-    r"\bblow by blow\b|\bblow-by-blow\b|\bmovements?\b|\bxyz\b|^(narrate|recount|retell)\b"
+    r"\bblow by blow\b|\bblow-by-blow\b|\bmovements?\b|\bxyz\b|^(narrate|recount|retell)\b|"
+    r"\bshort\b|\bconcise(ly)?\b|\bsuccinct(ly)?\b"
+)
+
+
+#: Words after which a verb's form is a noun ("the place", "your shift").
+_DETERMINERS = frozenset(
+    "the a an this that which what first last final most every each your my favourite same other".split()
 )
 
 
@@ -201,7 +226,11 @@ def _action(text: str, lexicon: Lexicon, mentions: list[Mention]) -> str:
     """The first domain action the words name, outside the names ("place setting" is no verb)."""
     words = _words(text)
     named = {j for m in mentions for j in range(m.start, m.end)}
-    rest = " ".join(w if j not in named else "_" for j, w in enumerate(words))
+    nouns = load_wording().noun_senses
+    rest = " ".join(
+        "_" if j in named or (w in nouns and j and words[j - 1] in _DETERMINERS) else w
+        for j, w in enumerate(words)
+    )  # "the first place you went to": a noun, not the verb place
     rest = re.sub(
         r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b",
         "_",
@@ -233,6 +262,9 @@ def _event_clause(s: str) -> tuple[str, str] | None:
         r"\bonce you had (.+?),? what (?:did you do|came) next\b",
         r"\bwhen you had (.+?),? what did you do next\b",
         r"\b(before|after) (grasping|picking|putting|pouring|wiping|stirring|opening|closing|moving)\b(.*)$",
+        # an event named by a noun: "after your grasp of the cloth", "before the failed grasp"
+        r"\b(?:just |right |immediately |directly |straight )?(before|after) (?:your|my|the) "
+        r"(?!(?:day|days|morning|afternoon|evening|night|noon|lunch|start|beginning|end|week|\w+day)\b|\d)(.+)$",
     )
     for k, p in enumerate(patterns):
         if m := re.search(p, s):
@@ -246,6 +278,22 @@ def _event_clause(s: str) -> tuple[str, str] | None:
     return None
 
 
+#: A word of a day phrase ("your", "the day before yesterday", "Tuesday", "the 4th of April").
+_DAY_WORD = (
+    r"(?:on|the|your|my|this|that|day|days|before|after|yesterday|today|tonight|morning|afternoon|"
+    r"evening|night|week|ago|back|last|\w+day|\d+\w*|jan\w*|feb\w*|mar\w*|apr\w*|may|jun\w*|jul\w*|"
+    r"aug\w*|sep\w*|oct\w*|nov\w*|dec\w*|mon|tues?|weds?|thu\w*|fri|sat|sun|two|three|four|five|"
+    r"six|seven|start|beginning|of|at|in|earlier|so far)"
+)
+
+
+#: A word of a day or clock phrase: a leading one ("On Thursday around 10 01 am, where ...") is skipped.
+_TIME_TOKEN = (
+    rf"(?:{_DAY_WORD}|am|pm|noon|midnight|lunch|around|about|o|clock|quarter|half|past|to|a|an|and|"
+    r"later|so|far|ago|hours?|minutes?|[\d:\-]+|one|eight|nine|ten|eleven|twelve|twenty|thirty|forty|fifty)"
+)
+
+
 def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
     """(kind, cue) from the question's words, or ("", "") when no rule fits."""
 
@@ -253,8 +301,10 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         m = re.search(p, s)
         return m.group(0) if m else ""
 
-    if (w := hit(r"^(why|how come|what (made|caused|led to))\b")) and re.search(
-        r"\b(fail\w*|miss\w*|second (try|attempt|go|time)|retr(y|ied|ies)|again|twice|not work|didn t work)\b",
+    if (w := hit(r"^(why|how come|what (made|caused|led to)|explain)\b")) and re.search(
+        r"\b(fail\w*|miss\w*|second (try|attempt|go|time)|retr(y|ied|ies)|again|twice|not work|didn t work|"
+        r"go wrong|went wrong|unsuccessful\w*)\b|\b(didn t|did not|wasn t|was not|couldn t|could not) .*\b(work|"
+        r"succeed\w*|hold|manage)\b",
         s,
     ):
         return "why_failure", w
@@ -264,7 +314,10 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         return "why", w
     if w := hit(
         r"^where( \w+){0,4}? (were you|was the robot|did you stand|have you been)\b|"
-        r"^(which|what) (place|spot|location|part of the kitchen|area)( \w+){0,2}? were you\b|"
+        r"^(at |in |near |by )?(which|what) (place|spot|location|facility|part of the kitchen|area|station)"
+        r"( \w+){0,2}? (were you|was the robot)\b|"
+        r"^where (was|were) (your|the robot s|the) (base|platform|robot)\b|"
+        r"^where did (you|the robot) (stand|stay|wait|park|be)\b|"
         r"\bwhere were you\b|\bwhere was the robot\b"
     ):
         return "where_robot", w
@@ -272,56 +325,74 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
     yesno = bool(re.match(_YESNO, s))
     if yesno and re.search(_GRASP_WORDS, s) and re.search(_FAIL_WORDS, s):
         return "yesno", "yes/no: " + hit(_FAIL_WORDS)
+    if w := hit(_ALL_WELL):
+        return "failure", w
     if (
         w := hit(
-            r"\bwhat went wrong\b|\bwhich problems?\b|\bany (failures?|problems?|errors?)\b|\bwhat (failed|problems?)\b"
+            r"\bwhat went wrong\b|\bwhich problems?\b|\bwhat (failed|problems?)\b|"
+            r"\b(any|the|what|which) (failures?|problems?|errors?|issues?|mistakes?|hiccups?|glitches?|mishaps?|"
+            r"troubles?|faults?)\b"
         )
-    ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|fail\w*)\b"))):
+    ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|gone wrong|fail\w*)\b"))):
         return "failure", w
-    if w := hit(r"\bhow (many|often)\b|\bnumber of\b|\bhow much\b(?! time)"):
+    if w := hit(r"\bhow many (seconds|minutes|hours)\b|\bhow much\b.*\bspen[dt]\b"):
+        return "duration", w
+    if w := hit(r"\bhow (many|often)\b|\bnumber of\b|\bhow much\b(?! time)|^(count|total|tally)\b"):
         return "count", w
-    if w := hit(r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)"):
-        if re.search(r"^(which|what|where)\b|\b(which|what) \w+ did you\b", s):
+    if w := hit(r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)|\btop\b"):
+        if re.search(r"^(which|what|where|most|top)\b|\b(which|what) \w+ did you\b", s):
             return "rank", w
     if w := hit(
-        r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b|\btotal time\b|\btime (did )?you spen[dt]\b"
+        r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b|\btotal( \w+)? time\b|"
+        r"\btime (did )?you spen[dt]\b|\b\w+ing time\b"
     ):
         return "duration", w
-    # one step next to the event: "just before", "the step after", "next"
+    # the step next to the event: "just before", "the step after", "what came after you ..."; "what did
+    # you do after you grasped the cereal" without "just" or "next": the steps after it, the facts' what
     near = r"\b(just|right|immediately|directly|straight|next)\b|\b(the|a|one) (step|thing|action|move)\b"
-    if _event_clause(s) is not None and not re.search(near, s):
-        return "", ""  # "what did you do after you grasped the cereal": the steps after it, the facts' what
-    if (
-        _event_clause(s) is not None
-        and re.search(near, s)
-        and re.search(
-            r"^(what|which|where|how|once|when|right|just|immediately|directly|straight|after|before)\b", s
-        )
+    if _event_clause(s) is not None and not re.search(near, s) and re.search(r"\bwhat did you do\b", s):
+        return "", ""
+    if _event_clause(s) is not None and re.search(
+        r"^(what|which|where|how|once|when|right|just|immediately|directly|straight|after|before)\b", s
     ):
         relation = _event_clause(s)
         assert relation is not None
         return relation[0], relation[0]
     if w := hit(
-        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b|\bwhere the \w[\w ]* (is|are)\b"
+        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b|\bwhere the \w[\w ]* (is|are)\b|"
+        r"\bwhere (you|i) (put|left|placed|set|dropped|stored|kept)\b"
     ):
         return "where_object", w
     if yesno:
         return "yesno", "yes/no"
     if re.match(r"when\b", s):
-        return "", ""  # "when did you first grasp the cup": a time, the facts' when
-    if w := hit(r"\bfirst\b|\bearliest\b|\bhow did you (start|begin)\b|\bto (start|begin) with\b"):
+        return "when", "when"
+    if w := hit(
+        r"\bfirst\b|\bearliest\b|\bhow did (you|(\w+ ){1,4}?)(start|begin)\b|\bto (start|begin) with\b"
+    ):
         return "first", w
     if w := hit(
-        r"\blast\b(?! (night|week|hour|minute|day|few))|\bfinal\b|\blatest\b|\bhow did you (end|finish)\b"
+        r"\blast\b(?! (night|week|hour|minute|day|few))|\bfinal\b|\blatest\b|\bhow did (you|(\w+ ){1,4}?)(end|finish)\b"
     ):
         return "last", w
     if w := hit(_LEVEL_CUES):
         return "narrate", w
+    if has_point and (w := hit(r"^(what|which)\b")) and not re.search(r"\b(where|why)\b", s):
+        return "at_time", w  # "what was going on at 10:15": the step at that time
     if w := hit(
         r"^describe\b|\bwhat did you do\b|\btell me about\b|\brundown\b|\bhow did (your|the) day go\b|"
         r"\bhow was your day\b|\bwhat have you (done|been doing)\b|\bwhat happened\b(?! at)|\brecap\b|"
-        r"^summ?ari[sz]e\b|\bsumm?ary of\b"
-    ) or (hit(r"^how (did |has |have |was )?(\w+ ){1,4}(go|went|gone)\b") if has_day else ""):
+        r"^summ?ari[sz]e\b|\bsumm?ary of\b|\bwhat you did\b|\bwhat were you (up to|doing)\b"
+    ) or (
+        hit(
+            rf"^how (did |has |have |was )?({_DAY_WORD} |things |it |everything |stuff |work ){{1,5}}"
+            r"(go|went|gone|turn(ed)? out)\b|"
+            rf"^how (was|were)( {_DAY_WORD}){{1,5}}$|^what (was|were)( {_DAY_WORD}){{1,5}} like$|"
+            rf"^what did( {_DAY_WORD}){{1,5}} look like$"
+        )
+        if has_day
+        else ""
+    ):
         if not has_point:
             return "describe", w
     return "", ""
@@ -329,7 +400,9 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
 
 def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
     if kind == "rank":
-        if re.search(r"^where\b|\b(place|spot|location|facility|where)\b|" + _VISIT_WORDS, s):
+        if re.search(
+            r"^where\b|\b(place|spot|location|facility|where|destination|station)s?\b|" + _VISIT_WORDS, s
+        ):
             return "place"
         return "object"
     if kind not in ("count", "yesno"):
@@ -339,6 +412,8 @@ def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
     if re.search(r"\b(steps?|actions?)\b", s):
         return "step"
     places = [m for m in mentions if m.kind == "place"]
+    if places and re.search(r"\b(visits?|trips?|journeys?)\b", s):
+        return "visit"  # "how many visits did the island get": the noun says it, whatever the verb
     if (
         places
         and (re.search(_VISIT_WORDS, s) or re.search(r"\bwere you (at|in|by)\b", s))
@@ -359,11 +434,17 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     polite opener (:func:`~review_app.ask.wording.question_start`).
     """
     original = text
-    words = reword(_words(text), protected=_protected(lexicon))
+    words = reword(_words(text), protected=_protected(lexicon), verbs=frozenset(lexicon.verbs))
     text = " ".join(words)
     s = text
     window = resolve_time(original, at=at, tz=tz)
-    start = question_start(words, is_time=lambda p: resolve_time(p, at=at, tz=tz) is not None)
+    start = question_start(
+        words,
+        is_time=lambda p: (
+            bool(re.fullmatch(rf"(?:{_TIME_TOKEN} ?)+", normalize_time_words(p)))
+            and resolve_time(p, at=at, tz=tz) is not None
+        ),
+    )
     core = " ".join(words[start:])
     kind, cue = _kind(core, window is not None and window.point is not None, window is not None)
     if not kind:
@@ -371,9 +452,10 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     mentions = find_mentions(text, lexicon)
     head_mentions, event_mentions = mentions, []
     event_action = event_outcome = ""
-    if kind in ("before", "after"):
-        clause = _event_clause(s)
-        assert clause is not None
+    clause = _event_clause(s) if kind in ("before", "after") else None
+    if kind == "where_robot" and (m := re.search(r"\b(when|while|as) (?:you|i|the robot) (.+)$", s)):
+        clause = (m.group(1), m.group(2))  # "where were you when you grasped the teapot"
+    if clause is not None:
         offset = len(s[: s.rfind(clause[1])].split()) if clause[1] in s else 0
         event_mentions = [m for m in mentions if m.start >= offset]
         head_mentions = [m for m in mentions if m.start < offset]
@@ -387,6 +469,8 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         activity = "following"
     elif re.search(r"\babort\w*|\bcancel\w*|\bg(a|i)ve up\b|\babandon\w*", s):
         activity = "abort"
+    elif re.search(r"\balarm\w*\b", s):
+        activity = "alarm"
     objects = tuple(m.names for m in head_mentions if m.kind == "object")
     places = tuple(dict.fromkeys(m.names[0] for m in head_mentions if m.kind == "place"))
     confidence = min([1.0, *(m.score for m in mentions)])
@@ -410,4 +494,6 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         confidence=confidence,
         unknown=unknown,
         cue=cue,
+        words=text,
+        polarity="ok" if kind == "failure" and re.search(_ALL_WELL, s) else "",
     )

@@ -105,7 +105,7 @@ class Lexicon:
                 if " " not in v and "-" not in v and not v.endswith(("ed", "ing")):
                     stem = v[:-1] if v.endswith("e") and len(v) > 3 else v
                     verb[stem + "ing"] = action
-                    if re.search(r"[^aeiou][aeiou][ptgb]$", v):
+                    if re.search(r"[^aeiou][aeiou][ptgbrnm]$", v):  # "stirring", "grabbing"
                         verb[v + v[-1] + "ing"] = action
         verb.update(
             {"pick up": "grasp", "picked up": "grasp", "put down": "put-down", "set down": "put-down"}

@@ -167,7 +167,7 @@ def _count(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
         n = len(arrivals)
         return _fact(f"I went to the {_said(place)} {n} time{'s' if n != 1 else ''}{_span(q)}.", arrivals)
     names = q.object_names
-    if q.outcome == "failure" or re.search(r"\bsucce\w*", q.text.lower()):
+    if q.outcome == "failure" or re.search(r"\bsucce\w*", (q.words or q.text.lower())):
         action = q.action or ("grasp" if q.unit == "grasp" else "")
         recs = [r for r in steps if (not action or r.name == action) and _involves(r, names)]
         failed = sum(r.outcome != "success" for r in recs)
@@ -242,13 +242,13 @@ def _first_last(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
 
 def _duration_of(q: MemoryQuery, ctx: _Ctx) -> FactAnswer | None:
     lo, hi = _bounds(q, ctx)
-    if re.search(r"\b(on )?average\b|\busually\b|\btypically\b|\bmean\b", q.text.lower()):
+    if re.search(r"\b(on )?average\b|\busually\b|\btypically\b|\bmean\b", (q.words or q.text.lower())):
         return None  # an average per step: the facts' how long
     if q.activity == "following":
         return _activity_span(q, ctx, "following", lo, hi)
     steps = _steps(ctx, lo, hi)
-    if q.action and q.action != "move" or (q.action == "move" and "driving" in q.text.lower()):
-        hits = [r for r in steps if r.name == q.action and _involves(r, q.object_names)]
+    if q.action and q.action != "move" or (q.action == "move" and "driving" in (q.words or q.text.lower())):
+        hits = [r for r in steps if r.name == q.action and _involves(r, (*q.object_names, *q.places))]
         if not steps:
             return _fact(f"I don't know: I find no such action{_span(q) or ' before now'}.")
         if not hits:
@@ -265,7 +265,7 @@ def _duration_of(q: MemoryQuery, ctx: _Ctx) -> FactAnswer | None:
             f"{q.action.replace('-', ' ')} step{'s' if len(hits) != 1 else ''}{_span(q)}.",
             hits,
         )
-    if re.search(r"\bfirst\b.*\blast\b|\bbusy\b|\bwork(ed|ing)?\b|\bday\b", q.text.lower()):
+    if re.search(r"\bfirst\b.*\blast\b|\bbusy\b|\bwork(ed|ing)?\b|\bday\b", (q.words or q.text.lower())):
         if not steps:
             return _nothing(q, ctx)
         t0, t1 = float(steps[0].t_start), max(float(r.t_stop) for r in steps)
@@ -369,7 +369,7 @@ def _sequence(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
         else ""
     )
     return _fact(
-        f"{lead} that ({said} at {_clock(float(anchor.t_start), ctx)}{several}), at "
+        f"{lead} that ({said} at {_clock(float(anchor.t_start), ctx)} on {_day(float(anchor.t_start), ctx)}{several}), at "
         f"{_clock(float(other.t_start), ctx)}: {_say(other)}.",
         [anchor, other],
     )
@@ -476,7 +476,8 @@ def _failures(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
     if not bad and not loose:
         if not steps:
             return _fact(f"I don't know: my memory has no actions{_span(q) or ' before now'}.")
-        return _fact(f"No, nothing went wrong{_span(q)}: all {len(steps)} of my steps succeeded.", steps)
+        ok = "Yes" if q.polarity == "ok" else "No"  # "did everything go well?": yes, nothing went wrong
+        return _fact(f"{ok}, nothing went wrong{_span(q)}: all {len(steps)} of my steps succeeded.", steps)
     timed = [
         (
             float(r.t_start),
@@ -490,7 +491,8 @@ def _failures(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
     ]
     parts = [text for _, text in sorted(timed)]
     n = len(parts)
-    text = f"Yes, {n} thing{'s' if n != 1 else ''} went wrong{_span(q)}: " + "; ".join(parts) + "."
+    text = f"{'No' if q.polarity == 'ok' else 'Yes'}, {n} thing{'s' if n != 1 else ''} went wrong{_span(q)}: "
+    text += "; ".join(parts) + "."
     causal = tuple(
         Provenance(
             "causal", int(getattr(e, "id", 0) or 0), float(e.t), float(e.t), str(e.episode_id), str(e.event)

@@ -56,9 +56,11 @@ def normalize_time_words(text: str) -> str:
 
     Short and misspelt weekday names become the weekday ("Thu", "thrusday"
     -> "thursday"), "8.01 am" becomes "8:01 am", "quarter to 8" "7:45",
-    "half past 9" "9:30", and "N days back" "N days ago".
+    "half past 9" "9:30", and "N days back" "N days ago". Clock times in
+    words are digits: "ten past nine" "9:10", "twenty to ten" "9:40", "at
+    nine thirty" "at 9:30", "nine o'clock" "9 o clock"; "midday" is noon.
     """
-    s = text.lower()
+    s = _clock_words(re.sub(r"(?<=[a-z])-(?=[a-z])", " ", text.lower().replace("o'clock", "o clock")))
     s = re.sub(r"\b(\d{1,2})\.(\d{2}) ?(am|pm|a m|p m|in the|o clock)\b", r"\1:\2 \3", s)
     s = re.sub(r"\b(a\.m|p\.m)\.?", lambda m: m.group(1).replace(".", ""), s)
 
@@ -81,6 +83,101 @@ def normalize_time_words(text: str) -> str:
     return re.sub(
         r"\b(on|last|this|since|by) (sat|sun)\b",
         lambda m: f"{m.group(1)} {m.group(2)}urday" if m.group(2) == "sat" else f"{m.group(1)} sunday",
+        s,
+    )
+
+
+def _word_number(word: str) -> int | None:
+    """1..59 from digits or English number words ("nine", "twenty five"), else None."""
+    if word.isdigit():
+        return int(word)
+    value = load_number_words("en").value(word)
+    if value is None and " " in word:
+        tens, _, ones = word.partition(" ")
+        t, o = load_number_words("en").value(tens), load_number_words("en").value(ones)
+        value = t + o if t is not None and o is not None and t % 10 == 0 and t >= 20 and 0 < o < 10 else None
+    return value if value is not None and 0 <= value < 60 else None
+
+
+def _clock_words(s: str) -> str:
+    """Clock times said in words, as digits ("ten past nine" -> "at 9:10")."""
+    numbers = load_number_words("en")
+    word = "|".join(sorted((w for n, w in numbers.words.items() if 0 < n < 60), key=len, reverse=True))
+    num = rf"(?:(?:twenty|thirty|forty|fifty) (?:one|two|three|four|five|six|seven|eight|nine)|{word}|\d{{1,2}})"
+    hour = r"(?:one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|\d{1,2})"
+
+    def past_to(m: re.Match[str]) -> str:
+        said = m.group(1)
+        minute = {"quarter": 15, "a quarter": 15, "half": 30}.get(said, _word_number(said) or 0)
+        before = m.string[: m.start()].split()[-1:]
+        if before in (["from"], ["between"]) or (said.isdigit() and minute not in (5, 10, 15, 20, 25)):
+            return m.group(0)  # "from 2 to 3 pm", "2 to 3": hours, not a clock time
+        h = _word_number(m.group(3))
+        if h is None or h > 23 or not 0 < minute < 60:
+            return m.group(0)
+        if m.group(2) == "to":
+            h, minute = (h - 1) % 24, 60 - minute
+        return f"at {h}:{minute:02d}"
+
+    s = re.sub(
+        rf"(?:\b(?:at|about|around) )?\b(a quarter|quarter|half|{num})(?: minutes?)? (past|after|to) ({hour})\b(?! (?:days?|hours?|minutes?|times?|steps?|tasks?)\b)",
+        past_to,
+        s,
+    )
+
+    def hour_minute(m: re.Match[str]) -> str:
+        h, minute = _word_number(m.group(2)), _word_number(m.group(3).replace("oh ", ""))
+        if h is None or minute is None or h > 23:
+            return m.group(0)
+        return f"{m.group(1)} {h}:{minute:02d}"
+
+    s = re.sub(rf"\b(at|about|around) ({hour}) ((?:oh )?{num})\b(?= |$)", hour_minute, s)
+    s = re.sub(
+        rf"\b(at|about|around) ({hour})(?= (?:o clock|am|pm|a m|p m|in the (?:morning|afternoon|evening))\b)",
+        lambda m: f"{m.group(1)} {_word_number(m.group(2))}",
+        s,
+    )
+    s = re.sub(rf"\b({hour}) o clock\b", lambda m: f"{_word_number(m.group(1))} o clock", s)
+    s = re.sub(r"\b(at|about|around) (\d{1,2})(?:\.|h)(\d{2})\b", r"\1 \2:\3", s)  # "at 9.15", "at 09h15"
+    s = re.sub(r"\bmidday\b|\bmid day\b", "noon", re.sub(r"\blunchtime\b|\blunch time\b", "lunch", s))
+    s = re.sub(r"\b(at|around|about) lunch\b", r"\1 noon", s)
+    return _ordinal_days(s)
+
+
+_ORDINAL_WORDS = (
+    "first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth thirteenth "
+    "fourteenth fifteenth sixteenth seventeenth eighteenth nineteenth twentieth"
+).split()
+
+
+def _ordinal_days(s: str) -> str:
+    """A day of the month in words as digits where a day is meant: "the fifth of April", "April the
+    fifth", "on the third" (not "the first thing", "the second try")."""
+    ordinal = "|".join(_ORDINAL_WORDS + ["thirtieth"])
+
+    def number(word: str) -> str:
+        tens = {"twenty": 20, "thirty": 30}
+        parts = word.split()
+        n = tens.get(parts[0], 0) + (
+            _ORDINAL_WORDS.index(parts[-1]) + 1 if parts[-1] in _ORDINAL_WORDS else 0
+        )
+        if parts[-1] == "twentieth":
+            n = 20
+        if parts[-1] == "thirtieth":
+            n = 30
+        suffix = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
+        return f"{n}{suffix}"
+
+    day = rf"((?:twenty |thirty )?(?:{ordinal}))"
+    s = re.sub(
+        rf"\b(the )?{day} of ({_MONTHS})\b",
+        lambda m: f"{m.group(1) or ''}{number(m.group(2))} of {m.group(3)}",
+        s,
+    )
+    s = re.sub(rf"\b({_MONTHS}) (the )?{day}\b", lambda m: f"{m.group(1)} {number(m.group(3))}", s)
+    return re.sub(
+        rf"\b(on|since|by) the {day}\b(?! (?:time|try|attempt|go|step|task|thing|one|grasp|visit|trip)s?\b)",
+        lambda m: f"{m.group(1)} the {number(m.group(2))}",
         s,
     )
 
@@ -253,6 +350,7 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
     m = (
         re.search(r" (?:at|about|around) (\d{1,2}):(\d{2})(?: ?(am|pm))? ", s)
         or re.search(r" at (\d{1,2}) ?(am|pm) ", s)
+        or re.search(r" (?:at|about|around) (\d{1,2}) o clock(?: (am|pm))? ", s)
         or re.search(
             r" (?:at |about |around )?(\d{1,2})(?: o clock)? (?=in the (?:morning|afternoon|evening) )", s
         )
@@ -280,7 +378,19 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
 
     # A part of the day.
     part: tuple[int, int] | None = None
-    if " before noon " in s or " before lunch " in s:
+    span = re.search(r" (?:between|from) (\d{1,2}) ?(am|pm)? (?:and|to|till|until) (\d{1,2}) ?(am|pm)? ", s)
+    if span and point is None:  # "between 9 and 10": those hours
+        h0, h1 = int(span.group(1)), int(span.group(3))
+        h0 += 12 if span.group(2) == "pm" and h0 < 12 else 0
+        h1 += 12 if (span.group(4) or span.group(2)) == "pm" and h1 < 12 else 0
+        if span.group(2) is None and span.group(4) == "pm" and h0 + 12 < h1:
+            h0 += 12  # "from 2 to 3 pm": both in the afternoon
+        if 0 <= h0 < h1 <= 24:
+            part = (h0, h1)
+            words.append(span.group(0).strip())
+    if part is not None:
+        pass
+    elif " before noon " in s or " before lunch " in s:
         part = (0, 12)
         words.append("before noon")
     elif " after noon " in s or " after lunch " in s:

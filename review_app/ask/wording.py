@@ -36,6 +36,10 @@ class Wording:
     fillers: frozenset[str]
     vocabulary: frozenset[str]
     keep: frozenset[str]
+    #: Question words a slip may also misspell by one vowel ("meny" -> "many").
+    vowel_slips: frozenset[str] = frozenset()
+    #: Verb forms that are nouns after "the", "your", "first" ... ("the first place").
+    noun_senses: frozenset[str] = frozenset()
     path: Path | None = None
 
 
@@ -87,6 +91,8 @@ def _wording(path: Path) -> Wording:
         fillers=frozenset(strings("requests", "fillers")),
         vocabulary=frozenset(strings("vocabulary", "words")),
         keep=frozenset(strings("vocabulary", "keep")),
+        vowel_slips=frozenset(strings("vocabulary", "vowel_slips")),
+        noun_senses=frozenset(strings("vocabulary", "noun_senses")),
         path=path,
     )
 
@@ -114,8 +120,8 @@ def _replace(words: list[str], table: Mapping[tuple[str, ...], tuple[str, ...]])
 def _one_slip(typed: str, word: str) -> bool:
     """Whether ``typed`` is ``word`` with two neighbouring letters swapped, or (``word`` of five
     letters or more) one letter left out, or (``word`` of four or more) one letter doubled or added."""
-    if typed == word:
-        return False
+    if typed == word or typed in (word + "s", word + "es", word + "ed", word + "d"):
+        return False  # "attempts" is the plural of "attempt", no slip
     if len(typed) == len(word):
         diff = [i for i, (a, b) in enumerate(zip(typed, word, strict=True)) if a != b]
         return (
@@ -131,30 +137,45 @@ def _one_slip(typed: str, word: str) -> bool:
     return False
 
 
-def slip_of(typed: str, vocabulary: Iterable[str]) -> str | None:
-    """The one word of ``vocabulary`` that ``typed`` is a typing slip of, else None (none, or several)."""
-    hits = [w for w in vocabulary if _one_slip(typed, w)]
-    return hits[0] if len(hits) == 1 else None
+def _vowel_slip(typed: str, word: str) -> bool:
+    """Whether ``typed`` is ``word`` (four letters or more) with one vowel written as another."""
+    if len(typed) != len(word) or len(word) < 4:
+        return False
+    diff = [(a, b) for a, b in zip(typed, word, strict=True) if a != b]
+    return len(diff) == 1 and diff[0][0] in "aeiou" and diff[0][1] in "aeiou"
+
+
+def slip_of(typed: str, vocabulary: Iterable[str], vowel_slips: Iterable[str] = ()) -> str | None:
+    """The one word of ``vocabulary`` that ``typed`` is a typing slip of, else None (none, or several);
+    a word of ``vowel_slips`` may also have one vowel written as another."""
+    hits = {w for w in vocabulary if _one_slip(typed, w)} | {w for w in vowel_slips if _vowel_slip(typed, w)}
+    return hits.pop() if len(hits) == 1 else None
 
 
 def reword(
-    words: Sequence[str], *, protected: frozenset[str] = frozenset(), wording: Wording | None = None
+    words: Sequence[str],
+    *,
+    protected: frozenset[str] = frozenset(),
+    verbs: frozenset[str] = frozenset(),
+    wording: Wording | None = None,
 ) -> list[str]:
     """``words`` (lower case, no punctuation) in the parser's vocabulary.
 
     Contractions are spelt out, a word that is no known word (``protected``: the kitchens' names,
-    the domain's verbs, time words) but one slip from exactly one question word becomes that word
-    ("waht" -> "what", "mnay" -> "many"), then the synonyms are replaced.
+    time words) but one slip from exactly one question word or one of the domain's ``verbs``
+    becomes that word ("waht" -> "what", "mnay" -> "many", "grabed" -> "grabbed"), then the
+    synonyms are replaced.
     """
     w = wording or load_wording()
     out = _replace(list(words), w.contractions)
-    known = w.vocabulary | protected | w.keep
+    targets = w.vocabulary | {v for v in verbs if v.isalpha()}
+    known = targets | protected | w.keep
     fixed = []
     for word in out:
         if word in known or len(word) < 3 or not word.isalpha():
             fixed.append(word)
         else:
-            fixed.append(slip_of(word, w.vocabulary) or word)
+            fixed.append(slip_of(word, targets, w.vowel_slips) or word)
     return _replace(fixed, w.synonyms)
 
 

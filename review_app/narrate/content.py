@@ -410,27 +410,62 @@ def _step_highlight(step: _Step, objects: set[str]) -> tuple[Any, Any, Any, tupl
     )
 
 
+class _Holding:
+    """The objects a hand holds at a time, as the objects map says (``ObjectMap.at(t)``, those with
+    ``held_by``), in the map's order: one bisect per object ever held, not a copy of the whole map.
+
+    Args:
+        kitchen: the kitchen (its dynamic objects are the map's first instance, held by nothing).
+        states: the logged object states the map was made from.
+    """
+
+    def __init__(self, kitchen: Kitchen, states: Sequence[Any]) -> None:
+        per_name: dict[str, list[tuple[float, bool]]] = {}
+        for st in states:
+            per_name.setdefault(st.name, []).append((float(st.t), bool(st.held_by)))
+        first = kitchen.objects
+        self._held: list[tuple[str, list[float], list[bool], bool]] = []
+        for name in [*(n for n in first if n in per_name), *(n for n in per_name if n not in first)]:
+            timeline = sorted(per_name[name], key=lambda it: it[0])  # stable, as the map sorts
+            if any(held for _, held in timeline):
+                before = False if name in first else timeline[0][1]  # before any state: the first instance
+                self._held.append((name, [t for t, _ in timeline], [h for _, h in timeline], before))
+
+    def at(self, t: float) -> list[str]:
+        out = []
+        for name, times, held, before in self._held:
+            i = bisect.bisect_right(times, t) - 1
+            if held[i] if i >= 0 else before:
+                out.append(name)
+        return out
+
+
 def _action_items(
-    steps: Sequence[_Step], levels: Levels, objects: ObjectMap, lang: _Language, kitchen: Kitchen
+    steps: Sequence[_Step],
+    levels: Levels,
+    objects: ObjectMap,
+    lang: _Language,
+    kitchen: Kitchen,
+    holding: _Holding,
 ) -> list[_Item]:
     known = set(objects.names)
     containers = {name: f.container for name, f in kitchen.facilities.items()}
     level_slots = _levels_slots(levels)
+    slots = _ACTION_SLOTS | {"carrying"}
     rels: dict[str, str] = {}
     items = []
     held: dict[str, str] = {}  # hand -> object, from the grasps and put-downs told so far
     for s in steps:
         carrying: tuple[str, ...] = ()
         if s.name == "move":  # what a hand held on the way: the grasps told, and the objects map
-            on_the_way = objects.at((s.t_start + s.t_stop) / 2)
-            carrying = tuple(
-                dict.fromkeys([*held.values(), *(n for n, o in on_the_way.items() if o.held_by)])
-            )
+            carrying = tuple(dict.fromkeys([*held.values(), *holding.at((s.t_start + s.t_stop) / 2)]))
         elif s.name == "grasp" and s.outcome == "success" and s.params.get("object"):
             held[s.params.get("hand", "")] = s.params["object"]
         elif s.name == "put-down" and s.outcome == "success":
             held.pop(s.params.get("hand", ""), None)
-        obj = s.params.get("object", "")
+        param = s.params.get
+        obj = param("object", "")
+        location = param("location", "")
         inst = (objects.state_at(obj, s.t_start) or objects.initial(obj)) if obj else None
         values = {
             **level_slots,
@@ -438,17 +473,17 @@ def _action_items(
             "duration_s": s.t_stop - s.t_start,
             "action": s.name,
             "params": dict(s.params),
-            "agent": s.params.get("agent", ""),
-            "hand": s.params.get("hand", ""),
+            "agent": param("agent", ""),
+            "hand": param("hand", ""),
             "object": obj,
-            "location": s.params.get("location", ""),
-            "target": s.params.get("target", ""),
-            "from_place": s.params.get("from", ""),
-            "to_place": s.params.get("to", ""),
+            "location": location,
+            "target": param("target", ""),
+            "from_place": param("from", ""),
+            "to_place": param("to", ""),
             "outcome": s.outcome,
             "carrying": carrying,
             "characteristic": inst.characteristic if inst else "",
-            "location_container": bool(containers.get(s.params.get("location", ""), False)),
+            "location_container": bool(containers.get(location, False)),
         }
         rel = rels.get(s.name)
         if rel is None:
@@ -458,6 +493,6 @@ def _action_items(
             rels[s.name] = rel
         base, hand, tcp, objs = _step_highlight(s, known)
         it = _Item("action", rel, values, s.t_start, s.t_stop, list(s.ids), base, hand, tcp, objs)
-        it.slots = _ACTION_SLOTS | {"carrying"}
+        it.slots = slots
         items.append(it)
     return items

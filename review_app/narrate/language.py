@@ -47,15 +47,23 @@ _KITCHEN_NAMES: ContextVar[KitchenNames | None] = ContextVar("review_app_kitchen
 _CONTAINERS: ContextVar[frozenset[str]] = ContextVar("review_app_containers", default=frozenset())
 
 
+#: What ``name(x, case)`` gave, by (language, x, case), while :func:`kitchen_names` is in force.
+_NAMES_SAID: ContextVar[dict[tuple[Any, str, str], str] | None] = ContextVar(
+    "review_app_names_said", default=None
+)
+
+
 @contextmanager
 def kitchen_names(names: KitchenNames, *, containers: frozenset[str] = frozenset()) -> Iterator[None]:
     """While in force, ``name(x)`` in a template shows ``x`` as the kitchen's own names say, where they do,
     and ``is_container(x)`` says whether ``x`` is one of ``containers``."""
     token = _KITCHEN_NAMES.set(names)
     token_c = _CONTAINERS.set(containers)
+    token_s = _NAMES_SAID.set({})
     try:
         yield
     finally:
+        _NAMES_SAID.reset(token_s)
         _CONTAINERS.reset(token_c)
         _KITCHEN_NAMES.reset(token)
 
@@ -278,6 +286,8 @@ class _Language:
             self.folder, helpers=helpers, trim_blocks=True, lstrip_blocks=True, auto_reload=False
         )
         self._templates: dict[str, jinja2.Template] = {}
+        #: The names each template reads (None: it may read any, through an include left to run time).
+        self._uses: dict[str, tuple[str, ...] | None] = {}
         self._exists: dict[str, bool] = {}
 
     # -- words and numbers
@@ -319,14 +329,20 @@ class _Language:
         return [self.word(k) for k in keys]
 
     def name(self, key: str, case: str = "") -> str:
+        said = _NAMES_SAID.get()
+        if said is not None:  # names said before in this narration, by this language
+            hit = said.get((self, key, case))
+            if hit is not None:
+                return hit
         own = _KITCHEN_NAMES.get()
         shown = own.shown(key, self.lang, case) if own is not None else None
-        if shown is not None:
-            return shown
-        hit = self._name_cache.get((key, case))
-        if hit is None:
-            hit = self._name_cache[(key, case)] = self._name(key, case)
-        return hit
+        if shown is None:
+            shown = self._name_cache.get((key, case))
+            if shown is None:
+                shown = self._name_cache[(key, case)] = self._name(key, case)
+        if said is not None:
+            said[(self, key, case)] = shown
+        return shown
 
     def _derived(self, key: str, case: str, depth: int = 0) -> str | None:
         """A name built from a listed one ([derived_names]): "counter2" -> "die Arbeitsfläche 2",
@@ -464,13 +480,19 @@ class _Language:
         tpl = self._templates.get(rel)
         if tpl is None:
             source, lines = self._source(rel, slots)
-            tpl = self.env.compile_source(source, origin=lambda n: lines[min(max(n, 1), len(lines)) - 1])
+            origin = lambda n: lines[min(max(n, 1), len(lines)) - 1]  # noqa: E731
+            tpl = self.env.compile_source(source, origin=origin)
             tpl.globals = dict(tpl.globals)  # a plain dict: each render copies it
+            self._uses[rel] = _names_used(self.env, source, origin)
             self._templates[rel] = tpl
         return tpl
 
     def render(self, rel: str, slots: frozenset[str], values: Mapping[str, Any]) -> str:
-        text = self.env.render_template(self.template(rel, slots), values)
+        template = self.template(rel, slots)
+        uses = self._uses.get(rel)
+        if uses is not None:  # only the slots the template reads: a smaller context to build
+            values = {k: values[k] for k in uses if k in values}
+        text = self.env.render_template(template, values)
         text = " ".join(text.split())
         if self.contractions is not None:
             pattern, words = self.contractions
@@ -487,6 +509,22 @@ class _Language:
         if hit is None:
             hit = self._exists[rel] = self.env.is_template(rel)
         return hit
+
+
+def _names_used(
+    env: TemplateSandbox, source: str, origin: Callable[[int], tuple[str, int]]
+) -> tuple[str, ...] | None:
+    """Every name the (inlined) template ``source`` reads (a superset of what it reads from its context:
+    its own variables too), or None when a template it includes, imports or extends at run time
+    could read any."""
+    tree = env.parse_source(source, origin=origin)
+    if any(True for _ in tree.find_all(_RUN_TIME_TEMPLATES)):
+        return None
+    return tuple(sorted({n.name for n in tree.find_all(jinja_nodes.Name) if n.ctx == "load"}))
+
+
+#: Statements that bring in another template at run time (literal includes are inlined at load time).
+_RUN_TIME_TEMPLATES = (jinja_nodes.Include, jinja_nodes.Import, jinja_nodes.FromImport, jinja_nodes.Extends)
 
 
 def _contractions(table: Any, lang_path: Path) -> tuple[re.Pattern[str], dict[str, str]] | None:

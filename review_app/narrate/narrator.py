@@ -19,8 +19,11 @@ rendering through one language's templates (:mod:`.language`) into
 
 from __future__ import annotations
 
+import gc
+import threading
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +33,15 @@ from review_app.world import NO_MAP, Kitchen, ObjectMap, load_kitchen, no_map
 
 from . import language as _languages
 from .aggregate import _aggregate
-from .content import _action_items, _action_steps, _derived_steps, _ground_moves, _Item, _primitive_items
+from .content import (
+    _action_items,
+    _action_steps,
+    _derived_steps,
+    _ground_moves,
+    _Holding,
+    _Item,
+    _primitive_items,
+)
 from .fusion import FusionConfig
 from .idle import idle_items
 from .language import _SLOTS_BY_FOLDER, _Language, _language, _tree_stamp, kitchen_names
@@ -89,22 +100,19 @@ def _story_filter(records: Sequence[Record], names: set[str]) -> list[Record]:
 def _render(items: Sequence[_Item], lang: _Language, kitchen: Kitchen) -> list[Segment]:
     segments = []
     containers = frozenset(n for n, f in kitchen.facilities.items() if f.container)
-    for it in items:
-        slots = (it.slots or _SLOTS_BY_FOLDER[it.folder]) | {"room"}
-        values = {**it.values, "room": kitchen.room}  # the kind of room, from the scene
-        with kitchen_names(kitchen.names, containers=containers):  # the kitchen's own names win
+    with_room: dict[frozenset[str], frozenset[str]] = {}
+    room = kitchen.room
+    with kitchen_names(kitchen.names, containers=containers):  # the kitchen's own names win
+        for it in items:
+            declared = it.slots or _SLOTS_BY_FOLDER[it.folder]
+            slots = with_room.get(declared)
+            if slots is None:
+                slots = with_room[declared] = declared | {"room"}
+            values = {**it.values, "room": room}  # the kind of room, from the scene
             text = lang.render(it.template, slots, values)
-        if not text:
-            continue
-        segments.append(
-            Segment(
-                text=text,
-                t_start=float(it.t_start),
-                t_stop=float(it.t_stop),
-                record_ids=tuple(it.ids),
-                highlight=it.highlight(),
-            )
-        )
+            if not text:
+                continue
+            segments.append(Segment(text, float(it.t_start), float(it.t_stop), tuple(it.ids), it.highlight()))
     return segments
 
 
@@ -136,7 +144,8 @@ def narrate_records(
         levels = Levels(levels.semantic, 1, levels.specificity)
     language = _language(lang, templates_dir)
     cfg = config or FusionConfig()
-    objmap = ObjectMap(kitchen, object_states)
+    states = list(object_states or ())
+    objmap = ObjectMap(kitchen, states)
     names = set(objects)
     if names:
         known = set(objmap.names) | {r.object for r in records if isinstance(r, GraspRecord)}
@@ -154,7 +163,8 @@ def narrate_records(
     if actions:
         _ground_moves(steps, primitives, kitchen)
     if levels.semantic >= 2:
-        return _render(_action_items(steps, levels, objmap, language, kitchen), language, kitchen)
+        holding = _Holding(kitchen, states)
+        return _render(_action_items(steps, levels, objmap, language, kitchen, holding), language, kitchen)
     items = _task_items(steps, levels, objmap, language, _rules(rules_path))
     if names:
         items = [it for it in items if names & set(it.objects)]
@@ -162,6 +172,36 @@ def narrate_records(
 
 
 # ---------------------------------------------------------------------------- Algorithm 1 over the memory
+
+_PAUSE_LOCK = threading.Lock()
+_pauses = 0  # narrations under way with the collector paused (threads)
+_resume = False  # whether the collector was on when the first of them began
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while a narration runs (as ``timeit`` does).
+
+    A busy day makes some 300,000 small objects that live until the narration
+    returns (records, steps, slot values, segments) and no reference cycles;
+    with the collector on, their number sets off about ten full collections of
+    the whole heap, a third of the time. Reference counting still frees
+    everything at once; the collector resumes, as it was, when the last
+    narration under way returns (other threads' narrations included).
+    """
+    global _pauses, _resume
+    with _PAUSE_LOCK:
+        if _pauses == 0:
+            _resume = gc.isenabled()
+            gc.disable()
+        _pauses += 1
+    try:
+        yield
+    finally:
+        with _PAUSE_LOCK:
+            _pauses -= 1
+            if _pauses == 0 and _resume:
+                gc.enable()
 
 
 def narrate_query(
@@ -181,6 +221,18 @@ def narrate_query(
     the object in it, raises :class:`QueryError`;
     an unknown object raises :class:`UnknownNameError` listing the known ones.
     """
+    with _collector_paused():
+        return _narrate_query(memory, query, lang=lang, templates_dir=templates_dir, maps_dir=maps_dir)
+
+
+def _narrate_query(
+    memory: MemoryReader,
+    query: NarrationQuery,
+    *,
+    lang: str,
+    templates_dir: Path | None,
+    maps_dir: Path | None,
+) -> list[Segment]:
     levels = query.levels
     if not isinstance(levels, Levels):
         raise QueryError(f"levels must be a Levels(semantic, abstraction, specificity), got {levels!r}")

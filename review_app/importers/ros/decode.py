@@ -8,7 +8,7 @@ standard ROS type of that name (:class:`_Types`).
 
 from __future__ import annotations
 
-from collections import Counter, defaultdict
+from collections import Counter, OrderedDict, defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -22,19 +22,19 @@ from .topics import _frame
 __all__: list[str] = []
 
 
+#: Type stores already built, by (encoding, type, definition format, definition): a log of the same
+#: types (the same robot's next log) reuses the store and the deserializers rosbags compiled into it.
+_STORES: OrderedDict[tuple[str, str, str, str], tuple[Any, str, str]] = OrderedDict()
+_STORES_KEPT = 64
+
+
 class _Types:
-    """Type stores built from the definitions the log carries, lazily per type."""
+    """Type stores built from the definitions the log carries, lazily per type (one store per type and
+    definition, kept for later imports: see :data:`_STORES`)."""
 
     def __init__(self) -> None:
-        from rosbags.typesys import Stores, get_typestore
-
-        self._stores = {
-            "ros1": get_typestore(Stores.EMPTY),
-            "cdr": get_typestore(Stores.EMPTY),
-        }
-        self._stock = {"ros1": Stores.ROS1_NOETIC, "cdr": Stores.LATEST}
-        self._stock_stores: dict[str, Any] = {}
         self._ready: dict[tuple[str, str], str] = {}  # (encoding, type) -> "" ok / error text
+        self._store_of: dict[tuple[str, str], Any] = {}
         self.from_log: set[str] = set()
         self.from_stock: set[str] = set()
 
@@ -43,65 +43,77 @@ class _Types:
         key = (conn.encoding, conn.msgtype)
         if key in self._ready:
             return self._ready[key]
-        from rosbags.typesys import get_types_from_idl, get_types_from_msg, get_typestore
-
-        if conn.encoding not in self._stores:
-            err = f"message encoding {conn.encoding!r} is not ROS (ros1 or cdr)"
-            self._ready[key] = err
-            return err
-        store = self._stores[conn.encoding]
-        if conn.encoding not in self._stock_stores:
-            self._stock_stores[conn.encoding] = get_typestore(self._stock[conn.encoding])
-        stock = self._stock_stores[conn.encoding]
-        typs: dict[str, Any] = {}
-        err = ""
-        try:
-            if conn.defformat == "msg" and conn.msgdef.strip():
-                typs.update(get_types_from_msg(conn.msgdef, conn.msgtype))
-                self.from_log.add(conn.msgtype)
-            elif conn.defformat == "idl" and conn.msgdef.strip():
-                sep = "=" * 80 + "\n"
-                parts = conn.msgdef.split(sep)[1:] if conn.msgdef.startswith(sep + "IDL: ") else [conn.msgdef]
-                for part in parts:
-                    typs.update(
-                        get_types_from_idl(part.split("\n", 1)[1] if part.startswith("IDL: ") else part)
-                    )
-                self.from_log.add(conn.msgtype)
-        except Exception as exc:  # the typesys parser raises its own error types
-            err = f"its stored definition of {conn.msgtype} does not parse ({exc})"
-        if not typs:
-            if conn.msgtype in stock.fielddefs:
-                self.from_stock.add(conn.msgtype)
-            elif not err:
-                err = f"the log stores no definition of {conn.msgtype} and it is not a standard ROS type"
-        if err and conn.msgtype not in stock.fielddefs:
-            self._ready[key] = err
-            return err
-        # Types the definition refers to but does not define (std_msgs/Header when an
-        # old bag defines only roslib/Header) come from the standard store.
-        if not typs and conn.msgtype in stock.fielddefs:
-            typs[conn.msgtype] = stock.fielddefs[conn.msgtype]
-        todo = [ref for fields in list(typs.values()) for ref in _type_refs(fields)]
-        while todo:
-            ref = todo.pop()
-            if ref in typs or ref in store.fielddefs or ref not in stock.fielddefs:
-                continue
-            typs[ref] = stock.fielddefs[ref]
-            todo.extend(_type_refs(typs[ref]))
-        new = {k: v for k, v in typs.items() if k not in store.fielddefs}
-        try:
-            store.register(new)
-            store.get_msgdef(conn.msgtype)
-        except Exception as exc:  # conflicting or incomplete definitions
-            err = f"cannot register {conn.msgtype} ({exc})"
+        built = (conn.encoding, conn.msgtype, conn.defformat, conn.msgdef)
+        if built in _STORES:
+            _STORES.move_to_end(built)
+            store, err, origin = _STORES[built]
+        else:
+            store, err, origin = _STORES[built] = _build_store(conn)
+            while len(_STORES) > _STORES_KEPT:
+                _STORES.popitem(last=False)
+        if origin == "log":
+            self.from_log.add(conn.msgtype)
+        elif origin == "stock":
+            self.from_stock.add(conn.msgtype)
+        self._store_of[key] = store
         self._ready[key] = err
         return err
 
     def decoder(self, conn: _Conn) -> Callable[[bytes], Any]:
-        store = self._stores[conn.encoding]
+        store = self._store_of[(conn.encoding, conn.msgtype)]
         if conn.encoding == "ros1":
             return lambda raw: store.deserialize_ros1(raw, conn.msgtype)
         return lambda raw: store.deserialize_cdr(raw, conn.msgtype)
+
+
+def _build_store(conn: _Conn) -> tuple[Any, str, str]:
+    """A type store that decodes ``conn``'s type: (store, "" or why it cannot, "log"/"stock"/"" where
+    the definition came from). The log's stored definition first; types it refers to but does not
+    define (std_msgs/Header when an old bag defines only roslib/Header), or a type it does not define at
+    all, from the standard ROS store of its encoding."""
+    from rosbags.typesys import Stores, get_types_from_idl, get_types_from_msg, get_typestore
+
+    if conn.encoding not in ("ros1", "cdr"):
+        return None, f"message encoding {conn.encoding!r} is not ROS (ros1 or cdr)", ""
+    store = get_typestore(Stores.EMPTY)
+    stock = get_typestore(Stores.ROS1_NOETIC if conn.encoding == "ros1" else Stores.LATEST)
+    typs: dict[str, Any] = {}
+    err = origin = ""
+    try:
+        if conn.defformat == "msg" and conn.msgdef.strip():
+            typs.update(get_types_from_msg(conn.msgdef, conn.msgtype))
+            origin = "log"
+        elif conn.defformat == "idl" and conn.msgdef.strip():
+            sep = "=" * 80 + "\n"
+            parts = conn.msgdef.split(sep)[1:] if conn.msgdef.startswith(sep + "IDL: ") else [conn.msgdef]
+            for part in parts:
+                typs.update(get_types_from_idl(part.split("\n", 1)[1] if part.startswith("IDL: ") else part))
+            origin = "log"
+    except Exception as exc:  # the typesys parser raises its own error types
+        err = f"its stored definition of {conn.msgtype} does not parse ({exc})"
+        origin = ""
+    if not typs:
+        if conn.msgtype in stock.fielddefs:
+            origin = "stock"
+        elif not err:
+            err = f"the log stores no definition of {conn.msgtype} and it is not a standard ROS type"
+    if err and conn.msgtype not in stock.fielddefs:
+        return store, err, origin
+    if not typs and conn.msgtype in stock.fielddefs:
+        typs[conn.msgtype] = stock.fielddefs[conn.msgtype]
+    todo = [ref for fields in list(typs.values()) for ref in _type_refs(fields)]
+    while todo:
+        ref = todo.pop()
+        if ref in typs or ref not in stock.fielddefs:
+            continue
+        typs[ref] = stock.fielddefs[ref]
+        todo.extend(_type_refs(typs[ref]))
+    try:
+        store.register(typs)
+        store.get_msgdef(conn.msgtype)
+    except Exception as exc:  # conflicting or incomplete definitions
+        err = f"cannot register {conn.msgtype} ({exc})"
+    return store, err, origin
 
 
 def _type_refs(node: Any) -> list[str]:
@@ -129,6 +141,8 @@ class _Collected:
     js_receive_order: list[int] = field(default_factory=list)
     js_zero_stamps: int = 0
     js_bad_length: int = 0
+    #: (parent, child) -> (stamp s, x, y, z, qx, qy, qz, qw) rows; not the edges below the base frame
+    #: (the robot's own links: no base pose goes through them)
     tf_edges: dict[tuple[str, str], list[tuple[float, ...]]] = field(
         default_factory=lambda: defaultdict(list)
     )
@@ -214,7 +228,58 @@ def _trajectory_samples(out: _Collected) -> None:
             out.js_receive_order.append(stamp)
 
 
-def _collect(source: _Source, plan: TopicPlan, *, progress: bool) -> _Collected:
+class _TfEdges:
+    """Sorts /tf edges as they come: those below the base frame (its links, from robot_state_publisher:
+    most of a real log's transforms) are skipped, for no base pose goes through them; the rest keep rows."""
+
+    def __init__(self, out: _Collected, base_frame: str) -> None:
+        self.out = out
+        #: The base frame and the frames below it.
+        self.below = {base_frame}
+        #: (frame_id, child_frame_id) as logged -> the edge, or None for an edge below the base frame
+        self.seen: dict[tuple[str, str], tuple[str, str] | None] = {}
+        self.children: dict[str, list[tuple[str, tuple[str, str]]]] = defaultdict(list)
+
+    def _new(self, logged: tuple[str, str]) -> tuple[str, str] | None:
+        edge = (_frame(logged[0]), _frame(logged[1]))
+        self.children[edge[0]].append((edge[1], logged))
+        if edge[0] not in self.below:
+            self.seen[logged] = edge
+            return edge
+        todo = [edge[1]]  # the child and, through the edges seen so far, what is below it
+        while todo:
+            frame = todo.pop()
+            if frame in self.below:
+                continue
+            self.below.add(frame)
+            for child, their in self.children.get(frame, ()):
+                if self.seen.get(their) is not None:
+                    self.out.tf_edges.pop((frame, child), None)
+                    self.seen[their] = None
+                todo.append(child)
+        self.seen[logged] = None
+        return None
+
+    def add(self, msg: Any, t_ns: int, *, static: bool) -> None:
+        """One /tf message's transforms onto their edges (the hot loop of a real log: ~15 per message)."""
+        seen, tf_edges = self.seen, self.out.tf_edges
+        for tr in getattr(msg, "transforms", ()):
+            logged = (tr.header.frame_id, tr.child_frame_id)
+            edge = seen[logged] if logged in seen else self._new(logged)
+            if edge is None:
+                continue
+            stamp = tr.header.stamp
+            try:
+                ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+            except AttributeError:  # another time layout
+                ns = _stamp_ns(tr)
+            tl, rot = tr.transform.translation, tr.transform.rotation
+            tf_edges[edge].append(((ns or t_ns) * 1e-9, tl.x, tl.y, tl.z, rot.x, rot.y, rot.z, rot.w))
+            if static:
+                self.out.tf_static.add(edge)
+
+
+def _collect(source: _Source, plan: TopicPlan, *, progress: bool, base_frame: str = "") -> _Collected:
     out = _Collected()
     types = _Types()
     decoders: dict[int, Callable[[bytes], Any] | None] = {}
@@ -223,6 +288,7 @@ def _collect(source: _Source, plan: TopicPlan, *, progress: bool) -> _Collected:
     goal_topics = {tp: hand for hand, tps in plan.gripper_command_topics.items() for tp in tps}
     result_topics = {tp: hand for hand, tps in plan.gripper_result_topics.items() for tp in tps}
     wanted = plan.wanted_topics
+    tf = _TfEdges(out, base_frame)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -252,13 +318,7 @@ def _collect(source: _Source, plan: TopicPlan, *, progress: bool) -> _Collected:
         if topic == plan.joint_topic:
             _joints(out, msg, t_ns)
         elif topic in plan.tf_topics:
-            for tr in getattr(msg, "transforms", ()):
-                edge = (_frame(tr.header.frame_id), _frame(tr.child_frame_id))
-                stamp = _stamp_ns(tr) or t_ns
-                tl, rot = tr.transform.translation, tr.transform.rotation
-                out.tf_edges[edge].append((stamp * 1e-9, tl.x, tl.y, tl.z, rot.x, rot.y, rot.z, rot.w))
-                if topic.endswith("tf_static"):
-                    out.tf_static.add(edge)
+            tf.add(msg, t_ns, static=topic.endswith("tf_static"))
         elif topic == plan.odometry_topic or topic == plan.amcl_topic:
             pose = msg.pose.pose if hasattr(msg.pose, "pose") else msg.pose
             stamp = _stamp_ns(msg) or t_ns

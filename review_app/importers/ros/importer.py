@@ -58,7 +58,7 @@ def import_rosbag(
     except EpisodeFileError:
         src.close()
         raise
-    col = _collect(src, plan, progress=progress)
+    col = _collect(src, plan, progress=progress, base_frame=config.base_frame)
     warnings: list[str] = list(src.warnings)
     notes: list[str] = list(plan.notes)
     if robot is None and col.robot_description:

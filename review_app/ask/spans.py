@@ -1,0 +1,157 @@
+"""How long the robot was at a place or held a thing, and where it was when it did something.
+
+Answers to a :class:`~review_app.ask.intent.MemoryQuery` computed from the memory alone: a stay
+at a place runs from an arrival (a move that reached it) to the next move of that episode; a hold
+from a grasp that held the object to the step that put it down; "where were you when you grasped
+the teapot" is the place of the matching steps; "did you follow anyone", "did an alarm go off" search
+the causal log.
+"""
+
+from __future__ import annotations
+
+import re
+
+from review_app.memory import ActionRecord, MemoryReader
+
+from .facts import FactAnswer
+from .intent import MemoryQuery
+from .plan import _said
+from .recall import (
+    _bounds,
+    _clock,
+    _Ctx,
+    _day,
+    _duration,
+    _event_steps,
+    _fact,
+    _place_of,
+    _say,
+    _span,
+    _steps,
+)
+
+__all__ = ["followed", "time_at_place", "time_holding", "where_when"]
+
+
+def _episode_steps(memory: MemoryReader, r: ActionRecord) -> list[ActionRecord]:
+    same = (x for x in memory.query(types=["action"], episode_id=r.episode_id) if isinstance(x, ActionRecord))
+    return sorted(same, key=lambda x: float(x.t_start))
+
+
+def time_at_place(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "How long were you at the sink": from each arrival there to the next move; None if no place."""
+    if not q.places or q.action not in ("", "move") or q.objects:
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    place = q.places[0]
+    arrivals = [
+        r
+        for r in _steps(ctx, lo, hi)
+        if r.name == "move" and r.outcome == "success" and r.parameter("to") == place
+    ]
+    if not arrivals:
+        return _fact(
+            f"I was not at the {_said(place)}{_span(q) or ' before now'}: I searched my memory and found no arrival there."
+        )
+    total = 0.0
+    for r in arrivals:
+        later = [x for x in _episode_steps(memory, r) if float(x.t_start) >= float(r.t_stop)]
+        leave = next((x for x in later if x.name == "move"), None)
+        end = (
+            float(leave.t_start)
+            if leave is not None
+            else max([float(r.t_stop), *(float(x.t_stop) for x in later)])
+        )
+        total += max(0.0, min(end, hi) - float(r.t_stop))
+    n = len(arrivals)
+    return _fact(
+        f"I spent {_duration(total)} at the {_said(place)}{_span(q)}, over {n} visit{'s' if n != 1 else ''} "
+        f"(from each arrival to my next move).",
+        arrivals,
+    )
+
+
+def time_holding(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "How long did you hold the cloth": from each grasp that held it to the step that let it go."""
+    words = q.words or q.text.lower()
+    names = set(q.object_names)
+    if not names or not re.search(r"\b(held|hold\w*|carr\w*|in (your|my) (hand|gripper|grip)s?)\b", words):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    grasps = [
+        r
+        for r in _steps(ctx, lo, hi)
+        if r.name == "grasp" and r.outcome == "success" and names & set(r.parameters)
+    ]
+    if not grasps:
+        return _fact(
+            f"I did not hold the {' or '.join(_said(n) for n in sorted(names))}{_span(q) or ' before now'}: I searched my memory."
+        )
+    total = 0.0
+    for g in grasps:
+        later = [x for x in _episode_steps(memory, g) if float(x.t_start) >= float(g.t_stop)]
+        release = next(
+            (x for x in later if x.name in ("put-down", "grasp") and names & set(x.parameters)), None
+        )
+        end = (
+            float(release.t_stop)
+            if release is not None
+            else max([float(g.t_stop), *(float(x.t_stop) for x in later)])
+        )
+        total += max(0.0, min(end, hi) - float(g.t_stop))
+    n = len(grasps)
+    said = _said(str(grasps[0].parameter("object") or sorted(names)[0]))
+    return _fact(
+        f"I held the {said} for {_duration(total)} in all{_span(q)}, over {n} grasp{'s' if n != 1 else ''} "
+        f"(from each grasp to putting it down).",
+        grasps,
+    )
+
+
+def where_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Where were you when you grasped the teapot": the place of the matching steps; None if none named."""
+    if not (q.event_action or q.event_objects or q.event_places):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    hits = _event_steps(q, ctx)
+    if not hits:
+        return _fact(
+            f"I don't know which step you mean: I find none{_span(q) or ' before now'} that matches {q.text.strip()!r}."
+        )
+    places = list(dict.fromkeys(_place_of(r) for r in hits if _place_of(r)))
+    first = hits[0]
+    t = float(first.t_start)
+    if len(hits) == 1:
+        return _fact(
+            f"I was at the {_said(places[0]) if places else 'same place'} when {_say(first)} at {_clock(t, ctx)} on {_day(t, ctx)}.",
+            hits,
+        )
+    where = " and ".join(f"the {_said(p)}" for p in places)
+    return _fact(
+        f"At {where}: {_say(first)} {len(hits)} times{_span(q)}, first at {_clock(t, ctx)} on {_day(t, ctx)}.",
+        hits,
+    )
+
+
+def followed(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Did you follow anyone / raise an alarm on Tuesday?": yes with when, no after searching the log."""
+    if q.kind != "yesno" or q.activity not in ("following", "alarm"):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    events = [e for e in memory.causal_events() if lo <= float(e.t) < hi]
+    if q.activity == "alarm":
+        starts = [e for e in events if "alarm" in str(e.event).lower()]
+        did, never = "raised an alarm", "raise an alarm"
+    else:
+        starts = [e for e in events if str(e.event) == "Robot.task = following"]
+        did, never = "started following", "follow anyone"
+    if not starts:
+        return _fact(
+            f"No: I searched my causal log{_span(q) or ''} ({len(events)} events) and did not {never}."
+        )
+    t = float(starts[0].t)
+    more = f", and {len(starts) - 1} more time{'s' if len(starts) != 2 else ''}" if len(starts) > 1 else ""
+    return FactAnswer(f"Yes: I {did} at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(starts[0].event), ())
