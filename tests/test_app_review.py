@@ -23,6 +23,7 @@ from review_app.paths import demo_episode_path
 from review_app.viewer import load_review, serve
 from review_app.viewer.narrated import PAGE_LINES
 from review_app.viewer.plots import plot_series
+from review_app.viewer.timeline_lanes import CLUSTER_PX
 
 pytestmark = pytest.mark.browser
 
@@ -330,7 +331,7 @@ def test_controls_tell_the_truth_about_levels_objects_and_the_time_box(browser, 
     page.close()
 
 
-def test_the_timeline_lanes_hold_every_item_and_zoom_by_dragging(browser, demo):
+def test_the_timeline_lanes_hold_every_item_and_a_drag_selects(browser, demo):
     page, session = _open(browser, demo)
     r = session.replay
 
@@ -341,28 +342,34 @@ def test_the_timeline_lanes_hold_every_item_and_zoom_by_dragging(browser, demo):
                 .find(tp => tp.chart.series[1].label === 'plan steps');
               if (!tp) return null;
               const u = tp.chart;
-              return {x: [u.scales.x.min, u.scales.x.max], data: u.data.map(a => Array.from(a))};
+              return {x: [u.scales.x.min, u.scales.x.max], width: u.over.getBoundingClientRect().width,
+                      data: u.data.map(a => Array.from(a, v => v ?? NaN))};
             }"""
         )
 
     _wait_for(lambda: lanes() is not None, "the lanes chart")
 
-    def items(lane: int) -> list[float]:
+    def drawn(lane: int) -> list[float]:
         data = lanes()["data"]
         return sorted(t for t, v in zip(data[0], data[lane + 1], strict=True) if v == v)
 
+    def all_drawn(lane: int, times: list[float]) -> bool:
+        """Each item is a point or in a cluster drawn within a few px of it (at its first item)."""
+        shown = lanes()
+        px = (shown["x"][1] - shown["x"][0]) / shown["width"]
+        points = drawn(lane)
+        return all(min(abs(p - t) for t in times) < 1e-6 for p in points) and all(
+            any(0 <= t - p <= 2 * CLUSTER_PX * px for p in points) for t in times
+        )
+
     steps = sorted(m.t for m in r.timeline_marks() if m.kind == "action")
     grasps = sorted(m.t for m in r.timeline_marks() if m.kind in ("grasp", "release"))
-    assert items(0) == pytest.approx(steps) and items(2) == pytest.approx(grasps) and grasps
-    _wait_for(
-        lambda: items(1) == pytest.approx([s.t_start for s in session.segments]), "the narration lane at E=3"
-    )
+    assert grasps and all_drawn(0, steps) and all_drawn(2, grasps)
+    _wait_for(lambda: all_drawn(1, [s.t_start for s in session.segments]), "the narration lane at E=3")
     _set_number(page, "semantic E", 1)
     _wait_for(lambda: session.narrated_query[3][0] == 1, "E=1")
-    _wait_for(
-        lambda: items(1) == pytest.approx([s.t_start for s in session.segments]), "the narration lane at E=1"
-    )
-    # dragging across a fifth of the lanes zooms the time axis to about that fifth
+    _wait_for(lambda: all_drawn(1, [s.t_start for s in session.segments]), "the narration lane at E=1")
+    # dragging across a fifth of the lanes selects that fifth; the window stays (tests/test_app_timeline.py)
     over = page.locator(".u-over").first
     box = over.bounding_box()
     y = box["y"] + box["height"] / 2
@@ -370,10 +377,14 @@ def test_the_timeline_lanes_hold_every_item_and_zoom_by_dragging(browser, demo):
     page.mouse.down()
     page.mouse.move(box["x"] + box["width"] * 0.6, y, steps=5)
     page.mouse.up()
-    _wait_for(lambda: lanes()["x"][1] - lanes()["x"][0] < 0.35 * (r.t_stop - r.t_start), "the zoomed lanes")
-    # a double click shows the whole episode again
-    over.dblclick()
-    _wait_for(lambda: lanes()["x"][1] - lanes()["x"][0] > 0.95 * (r.t_stop - r.t_start), "the whole episode")
+    _wait_for(lambda: session.timeline.selection is not None, "the selection")
+    t0, t1 = session.timeline.selection
+    duration = r.t_stop - r.t_start
+    assert t0 == pytest.approx(r.t_start + 0.4 * duration, abs=0.02 * duration)
+    assert t1 == pytest.approx(r.t_start + 0.6 * duration, abs=0.02 * duration)
+    assert lanes()["x"] == pytest.approx([r.t_start, r.t_stop])
+    page.get_by_role("button", name="Clear selection").click()
+    _wait_for(lambda: session.timeline.selection is None, "the selection cleared")
     page.close()
 
 

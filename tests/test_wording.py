@@ -49,3 +49,22 @@ def test_a_time_that_cannot_be_read_or_lies_outside_says_what_is_accepted():
         ReviewAppError, match=r"'12:00' is outside the episode, which runs from 23:24:43 to 23:25:16"
     ):
         parse_time("12:00", **kw)
+
+
+def test_a_log_without_a_wall_clock_reads_h_mm_ss_as_time_into_it_and_says_so():
+    from review_app.errors import ReviewAppError
+    from review_app.viewer.wording import parse_time
+
+    kw = {"t_start": 13.0, "t_stop": 13.0 + 95.0, "timezone": "UTC"}  # simulation seconds
+    assert parse_time("1:05", **kw) == 13.0 + 65.0
+    assert parse_time("0:01:05.5", **kw) == 13.0 + 65.5
+    assert parse_time("+1:05", **kw) == 13.0 + 65.0
+    with pytest.raises(
+        ReviewAppError,
+        match=r"'0:05:00' is outside the episode, which runs from \+0:00:00 to \+0:01:35 \(simulation",
+    ):
+        parse_time("0:05:00", **kw)
+    with pytest.raises(
+        ReviewAppError, match=r"cannot read 'noon' as a time: .* or h:mm:ss into it, between \+0:00:00"
+    ):
+        parse_time("noon", **kw)

@@ -6,10 +6,10 @@ them to what they do. The texts and the plot data are plain functions of the rep
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import viser
 import viser.uplot
 
@@ -17,6 +17,8 @@ from review_app.clock import has_wall_clock, shown_time
 from review_app.viewer.markup import md
 from review_app.viewer.plots import Lanes, PlotSeries, plot_series
 from review_app.viewer.replay import Replay
+from review_app.viewer.timeline import TimelineControls, add_timeline_controls
+from review_app.viewer.timeline_lanes import OVERLAYS
 
 __all__ = [
     "ASK_STYLES",
@@ -85,9 +87,12 @@ class Panels:
     # Plots, export
     plot: viser.GuiUplotHandle
     plot_data: PlotSeries
-    #: The timeline's lanes (plan steps, narration, grasps, causal events) above the plot.
+    #: The timeline's lanes (plan steps, narration, grasps, causal events) above the plot,
+    #: drawn by :class:`~review_app.viewer.timeline.Timeline` in its window.
     lanes: viser.GuiUplotHandle
     lanes_data: Lanes
+    #: The timeline window's controls and the Selection row, above the lanes.
+    timeline: TimelineControls
     format_dropdown: viser.GuiDropdownHandle[Any]
     export_button: viser.GuiButtonHandle
     ask: AskPanel
@@ -108,7 +113,11 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         step_buttons = gui.add_button_group("step", ("◀ step back", "step forward ▶"))
         event_steps = gui.add_button_group("event", ("◀ previous event", "next event ▶"))
         go_to = gui.add_text(
-            "go to", "", hint="seconds into the episode (12.5), +h:mm:ss into it, or a clock time HH:MM[:SS]"
+            "go to",
+            "",
+            hint="seconds into the episode (12.5), +h:mm:ss into it, or a clock time HH:MM[:SS]"
+            if has_wall_clock(r.t_start)
+            else "seconds into the episode (12.5) or h:mm:ss into it (simulation time, no wall clock)",
         )
         go_button = gui.add_button("Go to this time", icon=viser.Icon.CLOCK)
         speed_dropdown = gui.add_dropdown("speed", PLAY_SPEEDS, initial_value="1x")
@@ -165,15 +174,8 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
     narration_panel.set_width(NARRATION_WIDTH)
     plots_panel = gui.add_panel()
     with plots_panel.add_tab("Plots", viser.Icon.CHART_LINE):
-        lanes_data = Lanes.of(r)
-        lanes = gui.add_uplot(
-            lanes_data.data(np.zeros(0), r.t_start, r.t_stop),
-            series=lanes_data.uplot_series(),
-            scales=lanes_data.uplot_scales(),
-            axes=(viser.uplot.Axis(), viser.uplot.Axis(scale="lane", show=False)),
-            cursor={"sync": {"key": "review-timeline"}},
-            height=120,
-        )
+        lanes_data = dataclasses.replace(Lanes.of(r), overlays=len(OVERLAYS))
+        timeline, lanes = add_timeline_controls(gui, r, lanes_data)
         plot_data = plot_series(r)
         plot = gui.add_uplot(
             plot_data.data(r.t_start),
@@ -212,6 +214,7 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         plot_data=plot_data,
         lanes=lanes,
         lanes_data=lanes_data,
+        timeline=timeline,
         format_dropdown=format_dropdown,
         export_button=export_button,
         ask=ask,

@@ -10,7 +10,6 @@ scale that sits below the plot (-1) except for one vertical stroke at the playhe
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -129,11 +128,8 @@ LANES = (
     ("narration", (), "#202020"),
     ("grasps / releases", ("grasp", "release"), "#e03030"),
     ("causal events", ("causal",), "#c06000"),
-    ("bookmarks", (), "#9020c0"),
 )
 _NARRATION_LANE = 1
-#: Reviewers' bookmarks: each a bar over its span (a line through every x inside it), not points.
-_BOOKMARK_LANE = 4
 
 
 @dataclass(frozen=True)
@@ -148,6 +144,8 @@ class Lanes:
     marks_lane: np.ndarray
     #: Whether the times are wall-clock time (a time axis); else a log's own seconds.
     wall_clock: bool = True
+    #: Rows of NaN :meth:`data` adds after the lanes, for series drawn over them (the timeline's playhead).
+    overlays: int = 0
 
     @classmethod
     def of(cls, replay: Replay) -> Lanes:
@@ -161,14 +159,7 @@ class Lanes:
 
     def uplot_series(self) -> tuple[viser.uplot.Series, ...]:
         out = [viser.uplot.Series(label="clock" if self.wall_clock else "simulation s")]
-        for k, (label, _, colour) in enumerate(LANES):
-            if k == _BOOKMARK_LANE:
-                out.append(
-                    viser.uplot.Series(
-                        label=label, stroke=colour, width=6, points={"show": False}, scale="lane"
-                    )
-                )
-                continue
+        for label, _, colour in LANES:
             out.append(
                 viser.uplot.Series(
                     label=label,
@@ -185,21 +176,11 @@ class Lanes:
             "lane": viser.uplot.Scale(auto=False, range=(-0.5, len(LANES) - 0.5)),
         }
 
-    def data(
-        self,
-        segment_starts: np.ndarray,
-        t_start: float,
-        t_stop: float,
-        bookmarks: Sequence[tuple[float, float]] = (),
-    ) -> tuple[np.ndarray, ...]:
-        """x (the episode's ends and every item's time, sorted) and each lane's row (NaN off its items).
-
-        ``bookmarks`` are (from, to) spans: their lane has a value at every x inside one.
-        """
-        ends = np.array([t for span in bookmarks for t in span], dtype=float)
-        times = np.concatenate([[t_start, t_stop], self.marks_t, segment_starts, ends])
+    def data(self, segment_starts: np.ndarray, t_start: float, t_stop: float) -> tuple[np.ndarray, ...]:
+        """x (the episode's ends and every item's time, sorted) and each lane's row (NaN off its items)."""
+        times = np.concatenate([[t_start, t_stop], self.marks_t, segment_starts])
         lanes = np.concatenate(
-            [[-1, -1], self.marks_lane, np.full(len(segment_starts), _NARRATION_LANE), np.full(ends.size, -1)]
+            [[-1, -1], self.marks_lane, np.full(len(segment_starts), _NARRATION_LANE)]
         ).astype(int)
         order = np.argsort(times, kind="stable")
         times, lanes = times[order], lanes[order]
@@ -207,8 +188,6 @@ class Lanes:
         for k in range(len(LANES)):
             row = np.full(times.shape, np.nan)
             row[lanes == k] = len(LANES) - 1 - k  # the first lane on top
-            if k == _BOOKMARK_LANE:
-                for t0, t1 in bookmarks:
-                    row[(times >= t0) & (times <= t1)] = len(LANES) - 1 - k
             rows.append(row)
+        rows += [np.full(times.shape, np.nan) for _ in range(self.overlays)]
         return (times, *rows)

@@ -17,8 +17,8 @@ import numpy as np
 import viser
 
 from review_app.errors import ReviewAppError
-from review_app.viewer.bookmarks import BookmarksPanel, attach_bookmarks, lanes_data
 from review_app.viewer.bridge import PageBridge
+from review_app.viewer.keys import KeyMap, session_keys
 from review_app.viewer.markup import html_text, md
 from review_app.viewer.narrated import CHOOSE, MAX_OPTIONS, NOTHING_NARRATED, Narrated
 from review_app.viewer.narration_bridge import NarrationSource
@@ -32,6 +32,7 @@ from review_app.viewer.panels import (
 from review_app.viewer.playback import REFRESH_S, PendingSeeks
 from review_app.viewer.replay import Replay
 from review_app.viewer.scene import TabScene
+from review_app.viewer.timeline import Timeline
 from review_app.viewer.wording import in_clock_times, parse_time
 from review_app.world import Kitchen
 
@@ -111,8 +112,6 @@ class Session:
         self._event_times = np.sort([m.t for m in self.replay.timeline_marks()])
         #: Server-side seconds from each seek request's arrival to its poses queued (recent ones).
         self.seek_latencies_s: deque[float] = deque(maxlen=10_000)
-        #: The Bookmarks folder (None when the app keeps no bookmarks).
-        self.bookmarks: BookmarksPanel | None = None
         # Building takes a while on a long day; stop early if the tab has already left.
         for stage in (self._build_scene, self._build_gui, self.renarrate):
             if self.app.departed(client.client_id):
@@ -128,8 +127,6 @@ class Session:
         viser's client; the app collects the cycles they form soon after.
         """
         self.closed = True
-        if self.bookmarks is not None:
-            self.bookmarks.close()
         self._seeks.close()
         self.playing = False
         self._speech_request = ""
@@ -160,7 +157,6 @@ class Session:
         for handle in (p.range_slider, p.object_dropdown, p.e_slider, p.a_slider, p.s_slider):
             handle.on_update(lambda _: self._query_changed())
         p.export_button.on_click(lambda _: self.export(p.format_dropdown.value))
-        self.bookmarks = attach_bookmarks(self)
         p.segment_dropdown.on_update(lambda _: self._on_segment_dropdown())
         p.find_text.on_update(lambda _: self.find(p.find_text.value))
         p.segment_steps.on_click(
@@ -169,11 +165,13 @@ class Session:
         #: Keys, pointer events on the plots, the page's URL (see :mod:`review_app.viewer.bridge`).
         self.bridge = PageBridge(self.client.gui)
         self.bridge.on("key", self._key_pressed)
-        self.bridge.push(keys=[" "])
+        #: The lanes chart's window, its clicks, hovers and drags (review_app/viewer/timeline.py).
+        self.timeline = Timeline(self, p.timeline)
+        #: The keyboard shortcuts and their help overlay (review_app/viewer/keys.py).
+        self.keys: KeyMap = session_keys(self)
 
     def _key_pressed(self, event: dict) -> None:
-        if event["key"] == " ":
-            self.toggle_play()
+        self.keys.pressed(event)
 
     # -------------------------------------------------------------- timeline
     async def _slider_moved(self, _event) -> None:
@@ -241,6 +239,7 @@ class Session:
         self._refresh_due = False
         self._last_refresh = now
         self.panels.plot.data = self.panels.plot_data.data(self.t)
+        self.timeline.show(self.t)  # the lanes' playhead; the window follows it
         self._mark_current()
 
     def refresh_pending(self) -> None:
@@ -344,7 +343,8 @@ class Session:
             self.current = None
             self._status = status
             self._apply_find(p.find_text.value)
-            p.lanes.data = lanes_data(self)  # the narration's segments and the bookmarks
+            p.lanes.data = p.lanes_data.data(narrated.starts, self.replay.t_start, self.replay.t_stop)
+            self.timeline.redraw()  # the lanes in the timeline's window
             self._show_highlight(None)
             self._mark_current(force=True)
         self.narrated_query = (t_from, t_to, objects, levels)
