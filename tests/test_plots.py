@@ -42,3 +42,15 @@ def test_lanes_put_each_item_in_its_row_and_nothing_else_there():
     assert x[~np.isnan(rows[1])].tolist() == [11.0, 13.0]  # the narration's segment starts
     assert x[~np.isnan(rows[2])].tolist() == [12.0]
     assert np.isnan(rows[3]).all()
+
+
+def test_the_bookmarks_lane_is_a_bar_over_each_span():
+    lanes = Lanes(marks_t=np.array([10.0, 12.0]), marks_lane=np.array([0, 2]))
+    x, *rows = lanes.data(np.array([11.0]), 0.0, 20.0, bookmarks=[(9.0, 11.5), (15.0, 16.0)])
+    assert x.tolist() == [0.0, 9.0, 10.0, 11.0, 11.5, 12.0, 15.0, 16.0, 20.0]
+    marks = rows[LANES.index(("bookmarks", (), "#9020c0"))]
+    assert x[~np.isnan(marks)].tolist() == [9.0, 10.0, 11.0, 11.5, 15.0, 16.0]  # every x inside a span
+    assert set(marks[~np.isnan(marks)]) == {0}  # the bottom lane
+    assert x[~np.isnan(rows[0])].tolist() == [10.0]  # the other lanes keep only their items
+    series = lanes.uplot_series()
+    assert series[-1]["label"] == "bookmarks" and series[-1]["points"] == {"show": False}

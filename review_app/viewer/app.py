@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import viser
 
 from review_app.errors import ReviewAppError
+from review_app.viewer.bookmarks import BookmarkHub
 from review_app.viewer.markup import md
 from review_app.viewer.narrated import Narrated
 from review_app.viewer.narration_bridge import NarrationSource
@@ -71,8 +72,12 @@ def start_app(
     host: str = "127.0.0.1",
     port: int = 8080,
     warnings: tuple[str, ...] = (),
+    bookmarks: BookmarkHub | None = None,
 ) -> ReviewApp:
-    """Check the port, start a viser server and the review app on it; ``warnings`` are shown on the page."""
+    """Check the port, start a viser server and the review app on it; ``warnings`` are shown on the page.
+
+    ``bookmarks``: the episode's bookmarks in its memory (each tab then has a Bookmarks folder).
+    """
     check_port(host, port)
     server = viser.ViserServer(host=host, port=port, verbose=False)
     app = ReviewApp(
@@ -83,6 +88,7 @@ def start_app(
         title=title,
         timezone=timezone,
         warnings=warnings,
+        bookmarks=bookmarks,
     )
     app.start()
     return app
@@ -122,6 +128,8 @@ class ReviewApp:
     timezone: str = "UTC"
     #: What the page says above every tab's panels (meshes stood in for, no map, hands not computed).
     warnings: tuple[str, ...] = ()
+    #: The episode's bookmarks, shared by every tab (None: the page shows no Bookmarks folder).
+    bookmarks: BookmarkHub | None = None
     sessions: dict[int, Session] = field(default_factory=dict)
     _stop: threading.Event = field(default_factory=threading.Event)
     _sessions_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
@@ -152,10 +160,14 @@ class ReviewApp:
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
         threading.Thread(target=self._playback_loop, name="review-app-playback", daemon=True).start()
+        if self.bookmarks is not None:
+            self.bookmarks.start()  # looks for bookmarks other processes add or remove
         _give_back_freed_memory()  # what loading and ingesting the episode used and let go
 
     def stop(self) -> None:
         self._stop.set()
+        if self.bookmarks is not None:
+            self.bookmarks.stop()
         for session in list(self.sessions.values()):
             session.close()
         self.sessions.clear()

@@ -27,6 +27,7 @@ from review_app.errors import EpisodeFileError, ReviewAppError, UnknownNameError
 from review_app.memory import Memory, ingest_episode, is_memory_url
 from review_app.robot import Robot, load_robot
 from review_app.viewer.app import ReviewApp, start_app
+from review_app.viewer.bookmarks import BookmarkHub
 from review_app.viewer.narration_bridge import narration_source
 from review_app.viewer.replay import Replay
 from review_app.viewer.robot_drawing import robot_meshes
@@ -227,4 +228,16 @@ def serve(inputs: ReviewInputs, *, host: str, port: int) -> ReviewApp:
         host=host,
         port=port,
         warnings=inputs.warnings,
+        bookmarks=BookmarkHub(inputs.memory, inputs.episode_id, load_episode=lambda: _whole_episode(inputs)),
     )
+
+
+def _whole_episode(inputs: ReviewInputs) -> Episode:
+    """The episode read whole (a clip draws from its samples): the one in memory, else its file again."""
+    if inputs.episode is not None:
+        return inputs.episode
+    info = {e.episode_id: e for e in inputs.memory.episodes()}.get(inputs.episode_id)
+    location = episode_location(info.source_path) if info is not None and info.source_path else None
+    if location is None:
+        raise ReviewAppError(f"the memory names no file of episode {inputs.episode_id!r} to clip from")
+    return read_episode(location)

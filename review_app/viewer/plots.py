@@ -10,6 +10,7 @@ scale that sits below the plot (-1) except for one vertical stroke at the playhe
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -128,8 +129,11 @@ LANES = (
     ("narration", (), "#202020"),
     ("grasps / releases", ("grasp", "release"), "#e03030"),
     ("causal events", ("causal",), "#c06000"),
+    ("bookmarks", (), "#9020c0"),
 )
 _NARRATION_LANE = 1
+#: Reviewers' bookmarks: each a bar over its span (a line through every x inside it), not points.
+_BOOKMARK_LANE = 4
 
 
 @dataclass(frozen=True)
@@ -159,7 +163,14 @@ class Lanes:
 
     def uplot_series(self) -> tuple[viser.uplot.Series, ...]:
         out = [viser.uplot.Series(label="clock" if self.wall_clock else "simulation s")]
-        for label, _, colour in LANES:
+        for k, (label, _, colour) in enumerate(LANES):
+            if k == _BOOKMARK_LANE:
+                out.append(
+                    viser.uplot.Series(
+                        label=label, stroke=colour, width=6, points={"show": False}, scale="lane"
+                    )
+                )
+                continue
             out.append(
                 viser.uplot.Series(
                     label=label,
@@ -176,11 +187,21 @@ class Lanes:
             "lane": viser.uplot.Scale(auto=False, range=(-0.5, len(LANES) - 0.5)),
         }
 
-    def data(self, segment_starts: np.ndarray, t_start: float, t_stop: float) -> tuple[np.ndarray, ...]:
-        """x (the episode's ends and every item's time, sorted) and each lane's row (NaN off its items)."""
-        times = np.concatenate([[t_start, t_stop], self.marks_t, segment_starts])
+    def data(
+        self,
+        segment_starts: np.ndarray,
+        t_start: float,
+        t_stop: float,
+        bookmarks: Sequence[tuple[float, float]] = (),
+    ) -> tuple[np.ndarray, ...]:
+        """x (the episode's ends and every item's time, sorted) and each lane's row (NaN off its items).
+
+        ``bookmarks`` are (from, to) spans: their lane has a value at every x inside one.
+        """
+        ends = np.array([t for span in bookmarks for t in span], dtype=float)
+        times = np.concatenate([[t_start, t_stop], self.marks_t, segment_starts, ends])
         lanes = np.concatenate(
-            [[-1, -1], self.marks_lane, np.full(len(segment_starts), _NARRATION_LANE)]
+            [[-1, -1], self.marks_lane, np.full(len(segment_starts), _NARRATION_LANE), np.full(ends.size, -1)]
         ).astype(int)
         order = np.argsort(times, kind="stable")
         times, lanes = times[order], lanes[order]
@@ -188,6 +209,9 @@ class Lanes:
         for k in range(len(LANES)):
             row = np.full(times.shape, np.nan)
             row[lanes == k] = len(LANES) - 1 - k  # the first lane on top
+            if k == _BOOKMARK_LANE:
+                for t0, t1 in bookmarks:
+                    row[(times >= t0) & (times <= t1)] = len(LANES) - 1 - k
             rows.append(row)
         rows += [np.full(times.shape, np.nan) for _ in range(self.overlays)]
         return (times, *rows)

@@ -17,6 +17,7 @@ import numpy as np
 import viser
 
 from review_app.errors import ReviewAppError
+from review_app.viewer.bookmarks import BookmarksPanel, attach_bookmarks, lanes_data
 from review_app.viewer.bridge import PageBridge
 from review_app.viewer.keys import KeyMap, session_keys
 from review_app.viewer.markup import html_text, md
@@ -112,6 +113,8 @@ class Session:
         self._event_times = np.sort([m.t for m in self.replay.timeline_marks()])
         #: Server-side seconds from each seek request's arrival to its poses queued (recent ones).
         self.seek_latencies_s: deque[float] = deque(maxlen=10_000)
+        #: The Bookmarks folder (None when the app keeps no bookmarks).
+        self.bookmarks: BookmarksPanel | None = None
         # Building takes a while on a long day; stop early if the tab has already left.
         for stage in (self._build_scene, self._build_gui, self.renarrate):
             if self.app.departed(client.client_id):
@@ -127,6 +130,8 @@ class Session:
         viser's client; the app collects the cycles they form soon after.
         """
         self.closed = True
+        if self.bookmarks is not None:
+            self.bookmarks.close()
         self._seeks.close()
         self.playing = False
         self._speech_request = ""
@@ -157,6 +162,7 @@ class Session:
         for handle in (p.range_slider, p.object_dropdown, p.e_slider, p.a_slider, p.s_slider):
             handle.on_update(lambda _: self._query_changed())
         p.export_button.on_click(lambda _: self.export(p.format_dropdown.value))
+        self.bookmarks = attach_bookmarks(self)
         p.segment_dropdown.on_update(lambda _: self._on_segment_dropdown())
         p.find_text.on_update(lambda _: self.find(p.find_text.value))
         p.segment_steps.on_click(
@@ -343,7 +349,7 @@ class Session:
             self.current = None
             self._status = status
             self._apply_find(p.find_text.value)
-            p.lanes.data = p.lanes_data.data(narrated.starts, self.replay.t_start, self.replay.t_stop)
+            p.lanes.data = lanes_data(self)  # the narration's segments and the bookmarks
             self.timeline.redraw()  # the lanes in the timeline's window
             self._show_highlight(None)
             self._mark_current(force=True)
