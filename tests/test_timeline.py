@@ -218,3 +218,24 @@ def test_every_shortcut_does_what_the_help_says(tab):
     assert not s.playing
     assert len(LANES) >= 4
     assert CHART_PX > 0
+
+
+def test_bookmarks_are_bars_in_the_window_and_hover_names_them(tab):
+    s, r = tab, tab.replay
+    hub = s.app.bookmarks
+    for b in hub.memory.bookmarks():
+        hub.memory.remove_bookmark(b.id)
+    hub.refresh()
+    lane = [label for label, _, _ in LANES].index("bookmarks")
+    s.timeline.set_window(s.timeline.window.spanning(r.t_start + 10.0, r.t_start + 20.0))
+    made = hub.add(t_from=r.t_start + 5.0, t_to=r.t_start + 12.0, name="the long reach", note="", by="ada")
+    try:
+        x, *rows = s.panels.lanes.data
+        bar = np.asarray(x)[~np.isnan(np.asarray(rows[lane], dtype=float))]
+        assert bar.min() == r.t_start + 10.0 and bar.max() == r.t_start + 12.0  # cut to the window
+        s.timeline.hovered(
+            {"type": "hover", "plot": "lanes", "t": r.t_start + 11.0, "row": (lane + 0.5) / len(LANES)}
+        )
+        assert "bookmark: the long reach" in s.bridge.state["tooltip"]
+    finally:
+        hub.remove(made.id)

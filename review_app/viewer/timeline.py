@@ -222,6 +222,13 @@ class Timeline:
         b.on("hover", self.hovered)
         b.on("drag", self.dragged)
         b.on("wheel", self.wheeled)
+        panel = getattr(session, "bookmarks", None)
+        if panel is not None:  # told after the Bookmarks folder (subscribed first), so its marks are new
+            panel.hub.subscribe(self.bookmarks_changed)
+        self.redraw()
+
+    def bookmarks_changed(self, _marks: object) -> None:
+        """The app's bookmarks changed: draw their bars in the window."""
         self.redraw()
 
     # ------------------------------------------------------------------ window
