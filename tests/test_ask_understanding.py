@@ -684,3 +684,33 @@ def test_when_were_you_at_a_place_is_its_arrivals(world) -> None:
     ]
     text = _ask(world, "When were you by the island on Thursday?")
     assert f"{len(arrivals)} times" in text, text
+
+
+def test_the_robot_in_the_third_person_anchors_before_and_after(world) -> None:
+    q = understand(
+        "What did the robot do right after it picked up the cloth on Thursday?",
+        lexicon=memory_lexicon(world[0]),
+        at=AT,
+        tz=TZ,
+    )
+    assert q is not None and (q.kind, q.event_action) == ("after", "grasp"), q
+
+
+def test_first_and_last_at_a_place_or_of_a_kind_of_step(world) -> None:
+    _, truth = world
+    tuesday = truth.in_window(truth.window(truth.days()[1]))
+    at_sink = [s for s in tuesday if s.place == "sink"]
+    text = _ask(world, "What was the final thing you did at the sink on Tuesday?")
+    assert at_sink[-1].action.replace("-", " ")[:4] in text.replace("-", " ") or "sink" in text, text
+    moves = [s for s in tuesday if s.action == "move"]
+    text = _ask(world, "Where was your last stop on Tuesday?")
+    assert text.startswith("The last thing") and moves[-1].place in text.replace(" ", ""), text
+    monday = truth.in_window(truth.window(truth.days()[0]))
+    grasps = [s for s in monday if s.action == "grasp"]
+    text = _ask(world, "What was the last object you handled on Monday?")
+    assert "grasped" in text and grasps[-1].obj in text.replace(" ", ""), text
+
+
+def test_what_you_did_when_something_happened_is_no_day_summary(world) -> None:
+    text = _ask(world, "What were you doing when the alarm went off?")
+    assert not text.startswith("On Monday"), text

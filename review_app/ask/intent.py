@@ -255,12 +255,12 @@ def _verb(word: str, lexicon: Lexicon) -> str:
 def _event_clause(s: str) -> tuple[str, str] | None:
     """("before"|"after", the words naming the event) of a sequence question."""
     patterns = (
-        r"\b(?:just|right|immediately|directly)? ?(before|after) (?:you|i|the robot) (.+)$",
-        r"\b(?:came|happened|was) (?:just |right |immediately |directly )?(before|after) (?:you )?(.+)$",
-        r"\bnext (?:step|thing|action) (after) (?:you )?(.+)$",
-        r"\b(after) (?:you (?:had )?)?(.+?),? what did you do(?: next)?\b",
-        r"\bonce you had (.+?),? what (?:did you do|came) next\b",
-        r"\bwhen you had (.+?),? what did you do next\b",
+        r"\b(?:just|right|immediately|directly)? ?(before|after) (?:you|i|it|the robot) (.+)$",
+        r"\b(?:came|happened|was) (?:just |right |immediately |directly )?(before|after) (?:you |it |the robot )?(.+)$",
+        r"\bnext (?:step|thing|action) (after) (?:you |it |the robot )?(.+)$",
+        r"\b(after) (?:(?:you|it|the robot) (?:had )?)?(.+?),? what did you do(?: next)?\b",
+        r"\bonce (?:you|it|the robot) had (.+?),? what (?:did you do|came) next\b",
+        r"\bwhen (?:you|it|the robot) had (.+?),? what did you do next\b",
         r"\b(before|after) (grasping|picking|putting|pouring|wiping|stirring|opening|closing|moving)\b(.*)$",
         # an event named by a noun: "after your grasp of the cloth", "before the failed grasp"
         r"\b(?:just |right |immediately |directly |straight )?(before|after) (?:your|my|the) "
@@ -359,7 +359,8 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         assert relation is not None
         return relation[0], relation[0]
     if w := hit(
-        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b|\bwhere the \w[\w ]* (is|are)\b|"
+        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b(?! (you|your|my|i)\b)|"
+        r"\bwhere the \w[\w ]* (is|are)\b|"
         r"\bwhere (you|i) (put|left|placed|set|dropped|stored|kept)\b"
     ):
         return "where_object", w
@@ -379,11 +380,14 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         return "narrate", w
     if has_point and (w := hit(r"^(what|which)\b")) and not re.search(r"\b(where|why)\b", s):
         return "at_time", w  # "what was going on at 10:15": the step at that time
-    if w := hit(
+    described = hit(
         r"^describe\b|\bwhat did you do\b|\btell me about\b|\brundown\b|\bhow did (your|the) day go\b|"
         r"\bhow was your day\b|\bwhat have you (done|been doing)\b|\bwhat happened\b(?! at)|\brecap\b|"
         r"^summ?ari[sz]e\b|\bsumm?ary of\b|\bwhat you did\b|\bwhat were you (up to|doing)\b"
-    ) or (
+    )
+    if re.search(r"\b(when|while) (you|i|it|the)\b", s):
+        described = ""  # "what were you doing when the alarm went off": a moment, no day summary
+    day_went = (
         hit(
             rf"^how (did |has |have |was )?({_DAY_WORD} |things |it |everything |stuff |work ){{1,5}}"
             r"(go|went|gone|turn(ed)? out)\b|"
@@ -392,7 +396,8 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         )
         if has_day
         else ""
-    ):
+    )
+    if w := described or day_went:
         if not has_point:
             return "describe", w
     return "", ""
@@ -462,6 +467,12 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         event_action = _action(clause[1], lexicon, find_mentions(clause[1], lexicon))
         event_outcome = "failure" if re.search(_FAIL_WORDS, clause[1]) else ""
     action = _action(text, lexicon, mentions)
+    if kind in ("first", "last") and not action:
+        # "which place did you visit first", "your last stop": a move; "the last object you handled": a grasp
+        if re.search(r"\b(place|spot|location|where|stop|destination)s?\b|" + _VISIT_WORDS, s):
+            action = "move"
+        elif re.search(_GRASP_WORDS, s):
+            action = "grasp"
     if kind == "duration":
         action = next((a for w in s.split() if w.endswith("ing") and (a := _verb(w, lexicon))), action)
     activity = ""

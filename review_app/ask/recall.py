@@ -114,8 +114,7 @@ def _duration(seconds: float) -> str:
     """1 h 5 min 3 s; 42.5 s."""
     if seconds < 60:
         return f"{seconds:.1f} s"
-    total = round(seconds)
-    h, rest = divmod(total, 3600)
+    h, rest = divmod(round(seconds), 3600)
     m, s = divmod(rest, 60)
     parts = [f"{h} h" if h else "", f"{m} min" if m else "", f"{s} s" if s else ""]
     return " ".join(p for p in parts if p)
@@ -231,7 +230,9 @@ def _first_last(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
     steps = [
         r
         for r in _steps(ctx, lo, hi)
-        if _involves(r, q.object_names) and (not q.action or r.name == q.action)
+        if _involves(r, q.object_names)
+        and (not q.action or r.name == q.action)
+        and (not q.places or _place_of(r) in q.places)
     ]
     if not steps:
         return _nothing(q, ctx)
