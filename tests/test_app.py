@@ -219,7 +219,7 @@ def test_choosing_a_segment_seeks_and_highlights(browser, app):
         lambda: abs(float(_field(page, "time (s)").input_value() or "nan") - expected) < 0.02,
         "the page's timeline at the segment's start",
     )
-    assert session.scene.hl_base.visible, "a base move is drawn bold"
+    assert session.scene.highlights.base.visible, "a base move is drawn bold"
     _robot_shot(page, "04_segment_2_highlighted")
     page.get_by_role("button", name="next segment ▶").click()
     _wait_for(lambda: session.chosen == 2, "the next segment chosen")
@@ -343,9 +343,11 @@ def test_the_speak_toggle_sends_the_segment_as_audio_to_the_page(browser, app):
     _wait_for(lambda: session.panels.speak_checkbox.value, "speak on")
     _choose(page, "segment", session._narrated.labels[1])
     _wait_for(lambda: session.segments[1].text in session.spoken, "the segment spoken")
-    audio = page.locator("audio").first
-    audio.wait_for(state="attached")
-    assert audio.get_attribute("data-text") == session.segments[1].text
+    audio = page.locator("#review-app-speech-audio")  # the page's one player (tests/test_app_speech.py)
+    _wait_for(
+        lambda: audio.get_attribute("data-text") == session.segments[1].text,
+        "the segment in the page's player",
+    )
     src = audio.get_attribute("src")
     assert src.startswith("data:audio/wav;base64,")
     with wave.open(io.BytesIO(base64.b64decode(src.split(",", 1)[1]))) as wav:

@@ -120,3 +120,29 @@ def test_the_script_is_started_from_text_not_from_a_script_tag(bridge):
     code = loader.split('id="review-app-bridge-js">', 1)[1].rsplit("</script>", 1)[0]
     assert "</" not in code  # nothing in the script can end its element early
     assert "textContent" in code and "innerHTML" not in code
+
+
+def test_speech_events_are_checked_and_speech_state_has_an_element_of_its_own(bridge):
+    gui, b = bridge
+    spoken, actions = [], []
+    b.on("spoken", spoken.append)
+    b.on("speech", actions.append)
+    events = [
+        {"type": "spoken", "id": 2, "ok": True},
+        {"type": "spoken", "id": "2"},  # not a number: dropped
+        {"type": "spoken", "id": True},
+        {"type": "speech", "action": "stop"},
+        {"type": "speech", "action": "launch"},  # not an action the player has
+    ]
+    _page_sends(gui, json.dumps({"seq": 1, "events": events}))
+    assert spoken == [{"type": "spoken", "id": 2, "ok": True}]
+    assert actions == [{"type": "speech", "action": "stop"}]
+    b.push(tooltip="hello")
+    shared_before = gui.htmls[0].content
+    b.push(speech={"items": [{"id": 1, "text": "I moved.", "src": "data:audio/wav;base64,AAAA"}], "stop": 0})
+    assert gui.htmls[0].content == shared_before  # the sound is not sent again with the other state
+    assert "speech" not in _state(gui)
+    (attr,) = re.findall(r'data-state="([^"]*)"', gui.htmls[2].content)
+    assert 'id="review-app-state-speech"' in gui.htmls[2].content
+    assert json.loads(html.unescape(attr))["speech"]["items"][0]["text"] == "I moved."
+    assert b.state["speech"]["stop"] == 0

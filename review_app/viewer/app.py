@@ -143,6 +143,14 @@ class ReviewApp:
         # Shadows cost the browser most of its frame time in software rendering; the
         # kitchen reads fine without them.
         self.server.scene.configure_default_lights(cast_shadow=False)
+        # The image-based light (viser's default HDRI) costs a software-rendered frame three to
+        # four times as much as the direct lights (0.9 s against 0.25 s on a loaded 2-core
+        # machine), and every frame holds up the page's other updates: a hemisphere light
+        # stands in for it.
+        self.server.scene.configure_environment_map(None)
+        self.server.scene.add_light_hemisphere(
+            "/lights/sky", sky_color=(255, 255, 255), ground_color=(150, 140, 130), intensity=1.4
+        )
         draw_kitchen(self.server.scene, self.kitchen)
         x0, y0, x1, y1 = self.kitchen.floor
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2

@@ -21,6 +21,8 @@ Events (page -> server), each a dict with ``type``:
 ``hover``  ``plot``, ``t`` and ``row`` (both None when the pointer left)
 ``url``    ``path``, ``search``, ``hash`` of the page, once when it loads
 ``copied`` ``seq`` of the ``copy`` action done
+``spoken`` ``id`` of a ``speech`` item the page has finished reading, ``ok`` (False: it could not play)
+``speech`` ``action``: ``"stop"`` (the player's stop button)
 
 State (server -> page), keys of :meth:`PageBridge.push`:
 
@@ -33,6 +35,12 @@ State (server -> page), keys of :meth:`PageBridge.push`:
 ``overlay`` lines shown in a box over the page (None hides it)
 ``copy``    ``{"seq": n, "text": ..}``: copy the text to the clipboard (once per seq)
 ``scroll``  ``{"seq": n, "id": element id}``: scroll that element into view (once per seq)
+``speech``  ``{"items": [{"id", "text", "src"}], "reading": [texts], "waiting": bool, "stop": n}``:
+            the sentences to read, in order (``src`` a ``data:audio/wav`` URL), played one after
+            another by one ``<audio>`` in a visible player; a new ``stop`` stops it at once
+            (:mod:`review_app.viewer.speech`). Kept in an element of its own
+            (``#review-app-state-speech``), so that the sound is not sent again with every
+            other change of state.
 
 The script shows every text with ``textContent``: nothing the server pushes becomes HTML.
 """
@@ -54,7 +62,9 @@ __all__ = ["BRIDGE_LABEL", "PageBridge"]
 BRIDGE_LABEL = "review_app bridge"
 #: The most a batch of events may hold (characters); a larger one is dropped.
 MAX_MESSAGE = 65_536
-EVENT_TYPES = ("key", "click", "drag", "wheel", "hover", "url", "copied")
+EVENT_TYPES = ("key", "click", "drag", "wheel", "hover", "url", "copied", "spoken", "speech")
+#: State keys kept in an element of their own (large and seldom changed).
+SEPARATE_KEYS = ("speech",)
 
 log = logging.getLogger(__name__)
 
@@ -101,6 +111,10 @@ def _valid(event: Any) -> bool:
         return isinstance(event.get("plot"), str) and (event.get("t") is None or _finite(event.get("t")))
     if kind == "url":
         return all(isinstance(event.get(k, ""), str) for k in ("path", "search", "hash"))
+    if kind == "spoken":
+        return isinstance(event.get("id"), int) and not isinstance(event["id"], bool)
+    if kind == "speech":
+        return event.get("action") in ("stop",)
     return True
 
 
@@ -118,6 +132,10 @@ class PageBridge:
         self._input.on_update(lambda _: self._arrived(self._input.value))
         self._state_html = gui.add_html(self._state_markup(), order=1e9 + 1)
         gui.add_html(_loader(), order=1e9 + 2)
+        self._separate_html = {
+            key: gui.add_html(self._state_markup(key), order=1e9 + 3 + k)
+            for k, key in enumerate(SEPARATE_KEYS)
+        }
 
     # ----------------------------------------------------------- page -> server
     def on(self, kind: str, handler: Handler) -> None:
@@ -149,16 +167,19 @@ class PageBridge:
     # ----------------------------------------------------------- server -> page
     def push(self, **state: Any) -> None:
         """Merge ``state`` into what the page shows and send it (see the module's keys)."""
-        changed = False
+        changed = set()
         for key, value in state.items():
             if key in ("copy", "scroll"):
                 self._seq += 1
                 value = {**value, "seq": self._seq}
             if self._state.get(key) != value:
                 self._state[key] = value
-                changed = True
-        if changed:
-            self._state_html.content = self._state_markup()
+                changed.add(key if key in SEPARATE_KEYS else "")
+        for key in changed:
+            if key:
+                self._separate_html[key].content = self._state_markup(key)
+            else:
+                self._state_html.content = self._state_markup()
 
     def copy(self, text: str) -> None:
         """Copy ``text`` to the page's clipboard."""
@@ -173,6 +194,13 @@ class PageBridge:
         """The state last pushed (a copy)."""
         return dict(self._state)
 
-    def _state_markup(self) -> str:
-        payload = json.dumps(self._state, separators=(",", ":"), allow_nan=False)
-        return f'<div id="review-app-state" hidden data-state="{html.escape(payload, quote=True)}"></div>'
+    def _state_markup(self, key: str = "") -> str:
+        """The hidden element holding the state (``key``: the one separate key it holds)."""
+        if key:
+            payload = json.dumps({key: self._state.get(key)}, separators=(",", ":"), allow_nan=False)
+            element = f"review-app-state-{key}"
+        else:
+            shared = {k: v for k, v in self._state.items() if k not in SEPARATE_KEYS}
+            payload = json.dumps(shared, separators=(",", ":"), allow_nan=False)
+            element = "review-app-state"
+        return f'<div id="{element}" hidden data-state="{html.escape(payload, quote=True)}"></div>'

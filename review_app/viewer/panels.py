@@ -81,6 +81,9 @@ class Panels:
     find_text: viser.GuiTextHandle
     segment_dropdown: viser.GuiDropdownHandle[Any]
     segment_steps: viser.GuiButtonGroupHandle
+    #: Move the camera to the highlighted segment; keep the camera on the base.
+    frame_button: viser.GuiButtonHandle
+    follow_checkbox: viser.GuiCheckboxHandle
     speak_checkbox: viser.GuiCheckboxHandle
     narration_md: viser.GuiMarkdownHandle
     audio: viser.GuiHtmlHandle
@@ -163,6 +166,14 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         find_text = gui.add_text("find", "", hint="show only the segments whose text holds these words")
         segment_dropdown = gui.add_dropdown("segment", (NO_SEGMENTS,), initial_value=NO_SEGMENTS)
         segment_steps = gui.add_button_group("go to", ("◀ previous segment", "next segment ▶"))
+        frame_button = gui.add_button(
+            "frame this segment",
+            icon=viser.Icon.FOCUS_CENTERED,
+            hint="move the camera to see the lit-up path",
+        )
+        follow_checkbox = gui.add_checkbox(
+            "follow the robot", False, hint="keep the camera on the robot's base as it moves"
+        )
         speak_checkbox = gui.add_checkbox(
             "speak",
             False,
@@ -207,6 +218,8 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         find_text=find_text,
         segment_dropdown=segment_dropdown,
         segment_steps=segment_steps,
+        frame_button=frame_button,
+        follow_checkbox=follow_checkbox,
         speak_checkbox=speak_checkbox,
         narration_md=narration_md,
         audio=audio,

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import viser
 
+from review_app.viewer.highlights import SegmentHighlight
 from review_app.viewer.replay import Replay
 from review_app.viewer.robot_drawing import RobotDrawing
 from review_app.world import NO_MAP, Kitchen, no_map
@@ -120,10 +121,8 @@ class TabScene:
     replay: Replay
     robot: RobotDrawing
     objects: dict[str, viser.BoxHandle]
-    object_marks: dict[str, viser.IcosphereHandle]
-    #: The highlighted base path span (bold) and TCP span.
-    hl_base: viser.LineSegmentsHandle
-    hl_tcp: viser.LineSegmentsHandle
+    #: The chosen or current segment's highlight (:mod:`review_app.viewer.highlights`).
+    highlights: SegmentHighlight
     _object_positions_sent: dict[str, np.ndarray] = field(default_factory=dict)
 
     @classmethod
@@ -135,30 +134,8 @@ class TabScene:
             size = spec.size if spec else (0.08, 0.08, 0.1)
             color = rgb(spec.color) if spec else (200, 200, 200)
             objects[name] = scene.add_box(f"/objects/{name}", color=color, dimensions=size)
-        object_marks = {
-            name: scene.add_icosphere(
-                f"/highlight/objects/{name}", radius=0.12, color=(255, 200, 0), opacity=0.35, visible=False
-            )
-            for name in replay.object_names
-        }
-        empty = np.zeros((1, 2, 3))
-        hl_base = scene.add_line_segments(
-            "/highlight/base",
-            empty,
-            colors=(30, 60, 230),
-            thickness=7.0,
-            thickness_units="screen",
-            visible=False,
-        )
-        hl_tcp = scene.add_line_segments(
-            "/highlight/tcp",
-            empty,
-            colors=(230, 40, 40),
-            thickness=5.0,
-            thickness_units="screen",
-            visible=False,
-        )
-        return cls(replay, robot, objects, object_marks, hl_base, hl_tcp)
+        sizes = {name: objects[name].dimensions for name in objects}
+        return cls(replay, robot, objects, SegmentHighlight(scene, replay, sizes))
 
     def show(self, t: float) -> None:
         """The robot and the objects at ``t``: only the poses that changed are sent."""
@@ -170,28 +147,8 @@ class TabScene:
                 self._object_positions_sent[name] = position
 
     def highlight(self, hl, t: float) -> None:
-        """Draw a narrate.Highlight (base span bold, TCP span, objects marked where they are at ``t``), or clear."""
-        for mark in self.object_marks.values():
-            mark.visible = False
-        self.hl_base.visible = False
-        self.hl_tcp.visible = False
-        if hl is None:
-            return
-        if hl.base_span is not None:
-            pts = self.replay.base_span(*hl.base_span)
-            if len(pts) >= 2:
-                self.hl_base.points = np.stack([pts[:-1], pts[1:]], axis=1)
-                self.hl_base.visible = True
-        if hl.tcp_span is not None and hl.hand in self.replay.tcp_paths:
-            pts = self.replay.tcp_span(hl.hand, *hl.tcp_span)
-            if len(pts) >= 2:
-                self.hl_tcp.points = np.stack([pts[:-1], pts[1:]], axis=1)
-                self.hl_tcp.visible = True
-        positions = self.replay.object_positions(t)
-        for name in hl.objects:
-            if name in self.object_marks:
-                self.object_marks[name].position = positions[name]
-                self.object_marks[name].visible = True
+        """Draw a narrate.Highlight (base span, TCP trail, objects outlined and labelled), or clear it."""
+        self.highlights.draw(hl, t)
 
     def forget(self) -> None:
         """Let go of what only this tab holds (the tab has gone)."""

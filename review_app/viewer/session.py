@@ -19,6 +19,7 @@ import viser
 from review_app.errors import ReviewAppError
 from review_app.viewer.bookmarks import BookmarksPanel, attach_bookmarks, lanes_data
 from review_app.viewer.bridge import PageBridge
+from review_app.viewer.highlights import CameraMover
 from review_app.viewer.keys import KeyMap, session_keys
 from review_app.viewer.markup import html_text, md
 from review_app.viewer.narrated import CHOOSE, MAX_OPTIONS, NOTHING_NARRATED, Narrated
@@ -33,11 +34,15 @@ from review_app.viewer.panels import (
 from review_app.viewer.playback import REFRESH_S, PendingSeeks
 from review_app.viewer.replay import Replay
 from review_app.viewer.scene import TabScene
+from review_app.viewer.speech import SpeechQueue
 from review_app.viewer.timeline import Timeline
 from review_app.viewer.wording import in_clock_times, parse_time
 from review_app.world import Kitchen
 
 __all__ = ["Session", "SessionHost"]
+
+#: Seconds between a re-narration's GUI batch and its highlight's batch.
+HIGHLIGHT_AFTER_S = 0.04
 
 
 def _level(value: float) -> int:
@@ -89,9 +94,13 @@ class Session:
         self.last_narrate_s = 0.0
         #: The last answer of the ask box (an ask.Answer).
         self.last_answer = None
-        #: Texts sent to this page as speech, oldest first.
+        #: Texts said in this page (queued to its reader, review_app/viewer/speech.py), oldest first.
         self.spoken: list[str] = []
-        self._speech_request = ""
+        #: Camera moves (frame this segment, follow the robot); a re-narration's highlight,
+        #: drawn just after its GUI updates so that they need not wait for a 3D frame.
+        self.camera = CameraMover()
+        self._highlight_later = False
+        self._highlight_due = False
         self._slider_sent = 0.0
         self._segment_options: tuple[str, ...] = (NO_SEGMENTS,)
         #: The segment each dropdown option stands for.
@@ -134,7 +143,8 @@ class Session:
             self.bookmarks.close()
         self._seeks.close()
         self.playing = False
-        self._speech_request = ""
+        if hasattr(self, "speech"):
+            self.speech.close()
         with self._lock:
             self._narrated = NOTHING_NARRATED
             self.segments = ()
@@ -171,6 +181,11 @@ class Session:
         #: Keys, pointer events on the plots, the page's URL (see :mod:`review_app.viewer.bridge`).
         self.bridge = PageBridge(self.client.gui)
         self.bridge.on("key", self._key_pressed)
+        #: Sentences read whole, in order, by the page's player (review_app/viewer/speech.py).
+        self.speech = SpeechQueue(self.bridge, on_error=lambda m: setattr(p.audio, "content", html_text(m)))
+        p.speak_checkbox.on_update(lambda _: None if p.speak_checkbox.value else self.speech.stop())
+        p.frame_button.on_click(lambda _: self.frame_segment())
+        p.follow_checkbox.on_update(lambda _: self.camera.let_go())
         #: The lanes chart's window, its clicks, hovers and drags (review_app/viewer/timeline.py).
         self.timeline = Timeline(self, p.timeline)
         #: The keyboard shortcuts and their help overlay (review_app/viewer/keys.py).
@@ -229,6 +244,8 @@ class Session:
         with self.client.atomic():
             self.scene.show(self.t)
             self.frames_drawn += 1
+            if self.panels.follow_checkbox.value:
+                self.camera.follow(self.client.camera, self.replay.frame_at(self.t)[1])
             if not from_slider or abs(self.t - t) > 1e-9:  # a typed time past the ends shows clamped
                 self._slider_sent = round(self.t - r.t_start, 2)
                 self.panels.time_slider.value = self._slider_sent  # type: ignore[misc]  # viser's handles do set values at run time
@@ -255,6 +272,8 @@ class Session:
                 self._refresh()
 
     def advance(self, dt: float) -> None:
+        if self.speech.holding():
+            return  # playback waits for the reader (the page's player says so)
         r = self.replay
         t = self.t + dt * self.speed
         if t >= r.t_stop:
@@ -351,8 +370,12 @@ class Session:
             self._apply_find(p.find_text.value)
             p.lanes.data = lanes_data(self)  # the narration's segments and the bookmarks
             self.timeline.redraw()  # the lanes in the timeline's window
-            self._show_highlight(None)
-            self._mark_current(force=True)
+            self._highlight_later = True
+            try:
+                self._mark_current(force=True)
+            finally:
+                self._highlight_later = False
+        self._draw_highlight_soon()
         self.narrated_query = (t_from, t_to, objects, levels)
         self.last_narrate_s = time.perf_counter() - started
 
@@ -437,27 +460,48 @@ class Session:
             self._show_highlight(current)
 
     def _show_highlight(self, index: int | None) -> None:
-        self.scene.highlight(None if index is None else self.segments[index].highlight, self.t)
+        hl = None if index is None else self.segments[index].highlight
+        if self._highlight_later:
+            self._highlight_due = hl != self.scene.highlights.shown
+        else:
+            self.scene.highlight(hl, self.t)
+
+    def _draw_highlight_soon(self) -> None:
+        """The highlight a re-narration changed, in a batch of its own a moment after the GUI's.
+
+        A batch with any 3D change waits in the browser for the next frame (hundreds of ms
+        with software rendering); the narration's own batch is then shown at once.
+        """
+        if not self._highlight_due:
+            return
+        self._highlight_due = False
+        self.client.flush()
+
+        def draw() -> None:
+            with self._lock:
+                if not self.closed:
+                    self._show_highlight(self.chosen if self.chosen is not None else self.current)
+
+        threading.Timer(HIGHLIGHT_AFTER_S, draw).start()
+
+    def frame_segment(self) -> None:
+        """Move the camera to see the highlighted segment's path and objects (says so when none is)."""
+        with self._lock:
+            points = self.scene.highlights.points(self.t)
+        with self.client.atomic():
+            framed = self.camera.frame(self.client.camera, points)
+        if not framed:
+            self.client.add_notification(
+                "Nothing to frame", "choose a segment, or play to one", color="yellow"
+            )
 
     # ----------------------------------------------------------------- voice
     def say(self, text: str) -> None:
-        """Speak ``text`` in this page: synthesized on the server, played by the browser."""
-        self._speech_request = text
-        threading.Thread(target=self._synthesize, args=(text,), name="review-app-speech", daemon=True).start()
-
-    def _synthesize(self, text: str) -> None:
-        from review_app.voice import speech_data_url
-
-        audio = self.panels.audio
-        try:
-            url = speech_data_url(text)
-        except ReviewAppError as exc:
-            audio.content = f"<p>no speech: {html_text(exc)}</p>"
+        """Speak ``text`` in this page after what it is reading (synthesized here, played there)."""
+        if self.closed:
             return
-        if self._speech_request != text or self.closed:
-            return  # a newer sentence is already on its way, or the tab has gone
         self.spoken.append(text)
-        audio.content = f'<audio autoplay src="{html_text(url)}" data-text="{html_text(text)}"></audio>'
+        self.speech.say(text)
 
     # ---------------------------------------------------------------- export
     def transcript(self, fmt: str) -> bytes:

@@ -13,6 +13,8 @@
   let queue = [];
   let state = {};
   let lastStateText = "";
+  let lastSpeechText = "";
+  let speechState = null;
   const handled = {}; // one-shot actions done: name -> seq
   const attached = new WeakSet();
   let lastPointer = { x: 0, y: 0 };
@@ -183,6 +185,121 @@
     overlay.style.display = "block";
   }
 
+  // ------------------------------------------------------------------ speech
+  // One <audio> plays the queued sentences one after another, whole; a "spoken" event goes
+  // back as each ends. The player box shows the sentence read, stop and replay-the-last.
+  let player = null;
+  let playing = null; // the item being read, or {replay: true} while the last one is replayed
+  let lastRead = null;
+  let stopSeq = null;
+  const read = new Set(); // ids read (or given up)
+
+  function speechPlayer() {
+    if (player) return player;
+    const box = document.createElement("div");
+    box.id = "review-app-speech";
+    box.setAttribute("role", "region");
+    box.setAttribute("aria-label", "speech player");
+    box.style.cssText =
+      "position:fixed;z-index:999;left:356px;bottom:12px;max-width:30em;padding:6px 10px;border-radius:6px;" +
+      "background:rgba(20,20,20,0.9);color:#fff;font:12px sans-serif;display:none";
+    const line = document.createElement("div");
+    line.id = "review-app-speech-text";
+    const note = document.createElement("div");
+    note.id = "review-app-speech-note";
+    note.style.cssText = "opacity:0.8";
+    const audio = document.createElement("audio");
+    audio.id = "review-app-speech-audio";
+    audio.controls = true;
+    audio.style.cssText = "height:28px;width:100%;margin-top:4px";
+    const buttons = document.createElement("div");
+    const stop = document.createElement("button");
+    stop.textContent = "■ stop";
+    stop.addEventListener("click", function () {
+      stopReading();
+      send({ type: "speech", action: "stop" });
+    });
+    const replay = document.createElement("button");
+    replay.textContent = "↻ replay last sentence";
+    replay.addEventListener("click", function () {
+      if (!lastRead || playing) return;
+      playing = { replay: true };
+      start(lastRead);
+    });
+    for (const b of [stop, replay]) {
+      b.style.cssText = "margin:4px 6px 0 0;font:12px sans-serif;cursor:pointer";
+      buttons.appendChild(b);
+    }
+    audio.addEventListener("ended", function () {
+      finished(true);
+    });
+    audio.addEventListener("error", function () {
+      if (playing) finished(false);
+    });
+    box.append(line, audio, note, buttons);
+    document.body.appendChild(box);
+    player = { box: box, line: line, note: note, audio: audio };
+    return player;
+  }
+
+  function start(item) {
+    const p = speechPlayer();
+    p.audio.src = item.src;
+    p.audio.dataset.text = item.text;
+    p.audio.dataset.id = String(item.id);
+    p.line.textContent = "🔊 " + item.text;
+    const promise = p.audio.play();
+    if (promise) {
+      promise.catch(function (err) {
+        if (err && err.name === "AbortError") return; // replaced by the next sentence or stopped
+        p.note.textContent = "the browser did not play the sound (" + (err && err.name) + "): press play";
+        finished(false);
+      });
+    }
+  }
+
+  function finished(ok) {
+    const item = playing;
+    playing = null;
+    if (item && !item.replay) {
+      read.add(item.id);
+      lastRead = item;
+      send({ type: "spoken", id: item.id, ok: ok });
+    }
+    readNext();
+  }
+
+  function stopReading() {
+    const p = speechPlayer();
+    for (const item of (state.speech && state.speech.items) || []) read.add(item.id);
+    if (playing && !playing.replay) lastRead = playing;
+    playing = null;
+    p.audio.pause();
+    p.line.textContent = "stopped";
+  }
+
+  function readNext() {
+    const s = state.speech;
+    if (!s) return;
+    const p = speechPlayer();
+    p.box.style.display = "block";
+    if (stopSeq !== null && s.stop !== stopSeq) stopReading();
+    stopSeq = s.stop;
+    if (!playing) {
+      const next = (s.items || []).find(function (item) {
+        return !read.has(item.id);
+      });
+      if (next) {
+        playing = next;
+        start(next);
+      }
+    }
+    const behind = Math.max((s.reading || []).length - (playing ? 1 : 0), 0);
+    p.note.textContent =
+      (s.waiting ? "playback waits for the reader" : "") +
+      (behind ? (s.waiting ? " · " : "") + behind + " more to read" : "");
+  }
+
   // ------------------------------------------------------------ server state
   function once(name, action) {
     const a = state[name];
@@ -220,6 +337,20 @@
   }
 
   function poll() {
+    const speechEl = document.getElementById("review-app-state-speech");
+    if (speechEl) {
+      const text = speechEl.getAttribute("data-state") || "{}";
+      if (text !== lastSpeechText) {
+        lastSpeechText = text;
+        try {
+          speechState = JSON.parse(text).speech || null;
+        } catch (err) {
+          speechState = null;
+        }
+        state.speech = speechState;
+        readNext();
+      }
+    }
     const el = stateElement();
     if (el) {
       const text = el.getAttribute("data-state") || "{}";
@@ -230,6 +361,7 @@
         } catch (err) {
           state = {};
         }
+        state.speech = speechState;
         applyState();
       }
     }
