@@ -714,3 +714,28 @@ def test_first_and_last_at_a_place_or_of_a_kind_of_step(world) -> None:
 def test_what_you_did_when_something_happened_is_no_day_summary(world) -> None:
     text = _ask(world, "What were you doing when the alarm went off?")
     assert not text.startswith("On Monday"), text
+
+
+def test_distinct_places_and_objects_are_counted_once_each(world) -> None:
+    _, truth = world
+    thursday = truth.window(truth.days()[3])
+    places = set(truth.visits(thursday))
+    text = _ask(world, "How many places did you visit on Thursday?")
+    assert text.startswith(f"I went to {len(places)} different places"), text
+    tuesday = truth.window(truth.days()[1])
+    objects = set(truth.grasps(tuesday))
+    text = _ask(world, "How many distinct objects did you grab on Tuesday?")
+    assert text.startswith(f"I picked up {len(objects)} different objects"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "action", "unit"),
+    [
+        ("How many times did the fridge get opened on Monday?", "open", "step"),
+        ("How many steps did you take on Tuesday?", "", "step"),
+        ("How many times did something go wrong this week?", "", "step"),
+    ],
+)
+def test_auxiliary_and_idiom_verbs_are_no_action(world, question: str, action: str, unit: str) -> None:
+    q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and (q.action, q.unit) == (action, unit), (question, q)

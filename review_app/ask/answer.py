@@ -382,6 +382,12 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
         )
+    elif query.kind == "count":  # distinct places or objects, else the recall's counts
+        from .spans import distinct
+
+        fact = distinct(ctx.memory, query, at=ctx.at, tz=ctx.tz) or answer_query(
+            ctx.memory, query, at=ctx.at, tz=ctx.tz
+        )
     elif query.kind == "yesno" and query.activity in ("following", "alarm"):
         from .spans import followed
 

@@ -218,7 +218,8 @@ _LEVEL_CUES = (
 
 #: Words after which a verb's form is a noun ("the place", "your shift").
 _DETERMINERS = frozenset(
-    "the a an this that which what first last final most every each your my favourite same other".split()
+    "the a an this that which what first last final most every each your my favourite same other many few "
+    "several all different distinct".split()
 )
 
 
@@ -228,11 +229,16 @@ def _action(text: str, lexicon: Lexicon, mentions: list[Mention]) -> str:
     named = {j for m in mentions for j in range(m.start, m.end)}
     nouns = load_wording().noun_senses
     rest = " ".join(
-        "_" if j in named or (w in nouns and j and words[j - 1] in _DETERMINERS) else w
+        "_"
+        if j in named
+        or (w in nouns and j and words[j - 1] in _DETERMINERS)
+        or (w in ("get", "got", "gets", "getting") and words[j + 1 : j + 2] and words[j + 1] in lexicon.verbs)
+        else w
         for j, w in enumerate(words)
-    )  # "the first place you went to": a noun, not the verb place
+    )  # "the first place you went to": a noun, not the verb place; "did the fridge get opened": opened
     rest = re.sub(
-        r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b",
+        r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b|"
+        r"\b(?<=steps )(did you |you )?take\b|\b(?<=actions )(did you |you )?take\b|\b(go|goes|went|gone|going) wrong\b",
         "_",
         rest,
     )

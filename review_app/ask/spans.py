@@ -30,7 +30,7 @@ from .recall import (
     _steps,
 )
 
-__all__ = ["followed", "time_at_place", "time_holding", "where_when"]
+__all__ = ["distinct", "followed", "time_at_place", "time_holding", "where_when"]
 
 
 def _episode_steps(memory: MemoryReader, r: ActionRecord) -> list[ActionRecord]:
@@ -155,3 +155,30 @@ def followed(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> Fac
     t = float(starts[0].t)
     more = f", and {len(starts) - 1} more time{'s' if len(starts) != 2 else ''}" if len(starts) > 1 else ""
     return FactAnswer(f"Yes: I {did} at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(starts[0].event), ())
+
+
+_DISTINCT = (
+    r"\bhow many (?:(different|distinct|unique|separate|various) )?(places|spots|locations|facilities)\b|"
+    r"\bhow many (different|distinct|unique|separate|various) (objects|things|items)\b"
+)
+
+
+def distinct(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "How many places did you visit", "how many different objects did you pick up": the distinct ones."""
+    words = q.words or q.text.lower()
+    m = re.search(_DISTINCT, words)
+    if q.kind != "count" or m is None:
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    steps = [r for r in _steps(ctx, lo, hi) if r.outcome == "success"]
+    if m.group(2):  # places: where it arrived
+        names = [r.parameter("to") or "" for r in steps if r.name == "move"]
+        what, verb = "places", "went to"
+    else:
+        action = q.action if q.action not in ("", "move") else "grasp"
+        names = [r.parameter("object") or "" for r in steps if r.name == action]
+        what, verb = "objects", {"grasp": "picked up", "put-down": "put down"}.get(action, "used")
+    found = list(dict.fromkeys(n for n in names if n))
+    listed = ", ".join(f"the {_said(n)}" for n in found)
+    return _fact(f"I {verb} {len(found)} different {what}{_span(q)}{': ' + listed if found else ''}.", steps)
