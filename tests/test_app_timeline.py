@@ -194,6 +194,11 @@ def test_every_keyboard_shortcut_moves_the_clock_as_its_help_says(browser, day):
         assert words in text
     press("?", lambda: not session.keys.help_shown, "the help hidden")
     _wait_for(lambda: not overlay.is_visible(), "the overlay gone")
+    page.get_by_role("button", name="Keyboard shortcuts (?)").click()  # the same help from a button
+    _wait_for(lambda: overlay.is_visible(), "the overlay from the button")
+    page.mouse.click(700, 450)  # the button keeps no focus that takes keys
+    press("Escape", lambda: not session.keys.help_shown, "Esc hides the help")
+    _wait_for(lambda: not overlay.is_visible(), "the overlay gone again")
     # Space plays and pauses; while playing the window follows the playhead out of it
     tl.set_window(tl.window.around(r.t_start + 10.0, 20.0))
     session.seek(r.t_start + 19.0)

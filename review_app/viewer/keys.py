@@ -128,4 +128,5 @@ def session_keys(session: KeySession) -> KeyMap:
     keys.bind(("0",), "0", "the whole episode on the timeline", lambda: s.timeline.whole())
     keys.bind(("?",), "?", "show / hide this help", lambda: keys.toggle_help())
     keys.bind(("Escape",), "Esc", "hide this help", lambda: keys.toggle_help(False))
+    s.timeline.controls.help.on_click(lambda _: keys.toggle_help())
     return keys

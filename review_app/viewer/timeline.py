@@ -89,6 +89,8 @@ class TimelineControls:
     zoom_to_selection: viser.GuiButtonHandle
     use_as_query: viser.GuiButtonHandle
     clear_selection: viser.GuiButtonHandle
+    #: Shows the keyboard shortcuts' help overlay (as "?" does).
+    help: viser.GuiButtonHandle
 
 
 ZOOM_LABELS = ("− out", "+ in", "1 min", "all")
@@ -104,12 +106,14 @@ def add_timeline_controls(
     zoom = gui.add_button_group("zoom", ZOOM_LABELS)
     pan = gui.add_button_group("pan", PAN_LABELS)
     chart = add_lanes_chart(gui, replay, lanes)
+    help_button = gui.add_button("Keyboard shortcuts (?)", icon=viser.Icon.KEYBOARD)
     with gui.add_folder("Selection", visible=False) as folder:
         selection_md = gui.add_markdown("")
         zoom_to = gui.add_button("Zoom to selection", icon=viser.Icon.ZOOM_IN)
         use = gui.add_button("Use as query range", icon=viser.Icon.FILTER)
         clear = gui.add_button("Clear selection", icon=viser.Icon.X)
-    return TimelineControls(window_md, zoom, pan, folder, selection_md, zoom_to, use, clear), chart
+    controls = TimelineControls(window_md, zoom, pan, folder, selection_md, zoom_to, use, clear, help_button)
+    return controls, chart
 
 
 def lanes_scales(lanes: Lanes, window: Window) -> dict[str, viser.uplot.Scale]:
