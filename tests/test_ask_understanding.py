@@ -739,3 +739,10 @@ def test_distinct_places_and_objects_are_counted_once_each(world) -> None:
 def test_auxiliary_and_idiom_verbs_are_no_action(world, question: str, action: str, unit: str) -> None:
     q = understand(question, lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
     assert q is not None and (q.action, q.unit) == (action, unit), (question, q)
+
+
+def test_a_yes_no_about_putting_a_thing_somewhere_checks_the_place(world) -> None:
+    text = _ask(world, "Did you put the red cup in the fridge on Monday?")
+    assert text.startswith("No: I searched") and "at the fridge" in text, text
+    text = _ask(world, "Was the milk put in the fridge on Tuesday?")
+    assert text.startswith("Yes: I put the milk down on the fridge"), text

@@ -1,11 +1,10 @@
 """Answers to a :class:`~review_app.ask.intent.MemoryQuery`, computed from the memory alone.
 
-Units are the ones people count in: a *task* is a run of plan steps the robot
-did without an idle pause (a generated day's tasks follow each other with the
-robot idling in between; a scenario episode is its one named task), a *visit*
-is an arrival (a move that reached its destination), a *grasp* a grasp step
-that held its object. A yes/no answer says "no" only after searching its
-window, and says what it searched.
+Units are the ones people count in: a *task* is a run of plan steps the robot did without an
+idle pause (a generated day's tasks follow each other with the robot idling in between; a
+scenario episode is its one named task), a *visit* is an arrival (a move that reached its
+destination), a *grasp* a grasp step that held its object. A yes/no answer says "no" only
+after searching its window, and says what it searched.
 """
 
 from __future__ import annotations
@@ -92,9 +91,6 @@ def _task_groups_in(ctx: _Ctx, lo: float, hi: float) -> list[list[ActionRecord]]
         for t in tasks_of(ctx.memory, [r for r in every if isinstance(r, ActionRecord)])
         if any(r.id in ids for r in t)
     ]
-
-
-# --------------------------------------------------------------------------- words
 
 
 def _clock(t: float, ctx: _Ctx) -> str:
@@ -569,7 +565,8 @@ def _yesno(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
     names = q.object_names
     if names:
         action = q.action if q.action not in ("", "move") else "grasp"
-        hits = [r for r in steps if r.name == action and r.outcome == "success" and _involves(r, names)]
+        done = [r for r in steps if r.name == action and r.outcome == "success"]
+        hits = [r for r in done if _involves(r, names) and _involves(r, q.places)]  # "put in the fridge"
         said = " or ".join(_said(n) for n in names)
         if hits:
             return _fact(
@@ -578,6 +575,7 @@ def _yesno(q: MemoryQuery, ctx: _Ctx) -> FactAnswer:
                 + ".",
                 hits,
             )
+        said += f" at the {_said(q.places[0])}" if q.places else ""
         return _fact(f"No: {searched} and did not {action.replace('-', ' ')} the {said}.", steps)
     if q.places:
         hits = [r for r in steps if _place_of(r) in q.places and (not q.action or r.name == q.action)]
