@@ -746,3 +746,22 @@ def test_a_yes_no_about_putting_a_thing_somewhere_checks_the_place(world) -> Non
     assert text.startswith("No: I searched") and "at the fridge" in text, text
     text = _ask(world, "Was the milk put in the fridge on Tuesday?")
     assert text.startswith("Yes: I put the milk down on the fridge"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "starts"),
+    [
+        ("Tell me whether you opened the fridge on Monday", "Yes: I opened the fridge"),
+        ("You grabbed the jam on Wednesday, didn't you?", "No: I searched"),
+        ("Why couldn't you grab the red cup on Wednesday?", "My grasp at 14:20"),
+        ("How come the red cup was not picked up the first time on Monday?", "My grasp at 16:40"),
+    ],
+)
+def test_whether_tags_and_negated_why_questions(world, question: str, starts: str) -> None:
+    text = _ask(world, question)
+    assert text.startswith(starts), (question, text)
+
+
+def test_why_you_did_not_keep_following_stays_a_why_question(world) -> None:
+    q = understand("Why didn't you keep following me?", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == "why", q

@@ -314,6 +314,18 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         s,
     ):
         return "why_failure", w
+    if (
+        (w := hit(r"^(why|how come)\b"))
+        and re.search(
+            r"\b(couldn t|could not|wasn t|was not|weren t|didn t|did not|not manage\w*|unable|can t|cannot)\b",
+            s,
+        )
+        and re.search(_GRASP_WORDS, s)
+    ):
+        return (
+            "why_failure",
+            w,
+        )  # "why couldn't you pick up the red cup": the failed grasp, not why it grasped
     if w := hit(r"^(why|how come|what (made|caused|led)( to)?)\b|\bwhat for\b|\bfor what reason\b"):
         return "why", w
     if w := hit(r"\bwhat did you \w+ (the )?[\w ]+ for\b"):

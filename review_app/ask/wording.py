@@ -176,7 +176,25 @@ def reword(
             fixed.append(word)
         else:
             fixed.append(slip_of(word, targets, w.vowel_slips) or word)
-    return _replace(fixed, w.synonyms)
+    return _tag_question(_replace(fixed, w.synonyms))
+
+
+_TAGS = (
+    ("didn", "t", "you"),
+    ("did", "you", "not"),
+    ("weren", "t", "you"),
+    ("wasn", "t", "it"),
+    ("haven", "t", "you"),
+)
+
+
+def _tag_question(words: list[str]) -> list[str]:
+    """ "You picked up the milk on Tuesday, didn't you?" as "did you picked up the milk on Tuesday"."""
+    for tag in _TAGS:
+        if len(words) > len(tag) + 1 and tuple(words[-len(tag) :]) == tag and words[0] in ("you", "i", "it"):
+            aux = {"weren": "were", "wasn": "was", "haven": "have"}.get(tag[0], "did")
+            return [aux, *words[: -len(tag)]]
+    return words
 
 
 def question_start(
