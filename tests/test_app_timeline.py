@@ -75,6 +75,12 @@ def test_zoom_click_hover_and_drag_on_the_timeline_of_a_2_hour_day(browser, day)
     page.get_by_role("button", name="1 min").click()
     _wait_for(lambda: _shows_window(page, r.t_start + 3570.0, r.t_start + 3630.0), "a one-minute window")
     page.get_by_text("1 min 0 s", exact=False).first.wait_for()  # the window's length in words
+    plot_x = """() => Object.values(window.__viserTestpoints?.uplots || {})
+        .filter(tp => tp.chart.series[1].label === 'base m/s').map(tp => [tp.chart.scales.x.min, tp.chart.scales.x.max])[0]"""
+    _wait_for(
+        lambda: page.evaluate(plot_x) == pytest.approx([r.t_start + 3570.0, r.t_start + 3630.0]),
+        "the plot showing the same minute",
+    )
     page.get_by_role("button", name="all").click()
     _wait_for(lambda: _shows_window(page, r.t_start, r.t_stop), "the whole day again")
     # the wheel zooms in about the pointer: the time under it stays under it

@@ -160,6 +160,17 @@ def test_a_tab_zooms_clicks_hovers_and_drags_on_its_lanes(tab):
     assert s.panels.lanes.scales["x"]["range"] == (tl.window.x0, tl.window.x1)
     assert s.bridge.state["plots"]["lanes"]["x0"] == tl.window.x0
     assert s.panels.lanes.data[0][0] == tl.window.x0 and s.panels.lanes.data[0][-1] == tl.window.x1
+    # the plot shows the same window, from the path's own samples there (at least 10 s: all of them)
+    assert s.panels.plot.scales["x"]["range"] == (tl.window.x0, tl.window.x1)
+    x, base = np.asarray(s.panels.plot.data[0]), np.asarray(s.panels.plot.data[1])
+    inside = (r.path_t >= tl.window.x0) & (r.path_t <= tl.window.x1)
+    assert set(r.path_t[inside].tolist()) <= set(x.tolist())
+    assert x.min() >= r.path_t[inside].min() - 0.5 and x.max() <= r.path_t[inside].max() + 0.5
+    k = int(np.flatnonzero(inside)[len(np.flatnonzero(inside)) // 2])
+    step = np.linalg.norm(r.base_path[k, :2] - r.base_path[k - 1, :2]) / (r.path_t[k] - r.path_t[k - 1])
+    assert base[np.flatnonzero(x == r.path_t[k])[0]] == pytest.approx(step)
+    tl.clicked({"type": "click", "plot": "plot", "t": r.t_start + 7.25, "row": 0.5})
+    _wait_for(lambda: s.t == r.t_start + 7.25, "a click on the plot seeking there")
     # a click near a plan step of the top lane seeks to it
     step = next(m for m in r.timeline_marks() if m.kind == "action" and tl.window.holds(m.t))
     tl.clicked({"type": "click", "plot": "lanes", "t": step.t + 2 * tl.window.seconds_per_px(), "row": 0.05})

@@ -17,7 +17,7 @@ from review_app.clock import has_wall_clock, shown_time
 from review_app.viewer.markup import md
 from review_app.viewer.plots import Lanes, PlotSeries, plot_series
 from review_app.viewer.replay import Replay
-from review_app.viewer.timeline import TimelineControls, add_timeline_controls
+from review_app.viewer.timeline import PLOTS_TITLE, TimelineControls, add_timeline_controls
 from review_app.viewer.timeline_lanes import OVERLAYS
 
 __all__ = [
@@ -187,13 +187,14 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
     with plots_panel.add_tab("Plots", viser.Icon.CHART_LINE):
         lanes_data = dataclasses.replace(Lanes.of(r), overlays=len(OVERLAYS))
         timeline, lanes = add_timeline_controls(gui, r, lanes_data)
-        plot_data = plot_series(r)
+        plot_data = plot_series(r, t_from=r.t_start, t_to=r.t_stop)  # the timeline's window
         plot = gui.add_uplot(
             plot_data.data(r.t_start),
             series=plot_data.uplot_series(),
             scales=plot_data.uplot_scales(),
             axes=plot_data.uplot_axes(),
-            cursor={"sync": {"key": "review-timeline"}},
+            title=PLOTS_TITLE,
+            cursor={"drag": {"x": False, "y": False, "setScale": False}, "sync": {"key": "review-timeline"}},
             aspect=1.5,
         )
     plots_panel.dock_below(main)

@@ -52,6 +52,8 @@ class PlotSeries:
     series: tuple[tuple[str, np.ndarray, str, str], ...]
     #: Whether ``t`` is wall-clock time (a time axis); else a log's own seconds (simulation time).
     wall_clock: bool = True
+    #: The x range the chart shows (the timeline's window), or None: the data's.
+    x_range: tuple[float, float] | None = None
 
     @cached_property
     def _top(self) -> float:
@@ -68,7 +70,9 @@ class PlotSeries:
     def uplot_scales(self) -> dict[str, viser.uplot.Scale]:
         """A time x axis, m/s on the left, the 0-1 gripper opening on the right, the fixed playhead."""
         return {
-            "x": viser.uplot.Scale(time=self.wall_clock),
+            "x": viser.uplot.Scale(time=self.wall_clock)
+            if self.x_range is None
+            else viser.uplot.Scale(time=self.wall_clock, auto=False, range=self.x_range),
             "y": viser.uplot.Scale(auto=True),
             "open": viser.uplot.Scale(auto=False, range=(0.0, 1.05)),
             "playhead": viser.uplot.Scale(auto=False, range=(0.0, 1.0)),
@@ -97,22 +101,36 @@ class PlotSeries:
         return tuple(out)
 
 
-def plot_series(replay: Replay, *, max_points: int = MAX_POINTS) -> PlotSeries:
-    """Base speed, each hand's TCP speed and gripper opening, on the replay's path grid (thinned)."""
+def plot_series(
+    replay: Replay,
+    *,
+    max_points: int = MAX_POINTS,
+    t_from: float | None = None,
+    t_to: float | None = None,
+) -> PlotSeries:
+    """Base speed, each hand's TCP speed and gripper opening, on the replay's path grid (thinned).
+
+    With ``t_from`` and ``t_to`` (the timeline's window), only the samples from one before
+    ``t_from`` to one after ``t_to``, thinned to ``max_points``, and the chart's x range is the window.
+    """
     r = replay
     speeds = r.speed_series()
-    stride = max(1, int(np.ceil(r.path_t.size / max_points)))
-    t = np.asarray(r.path_t[::stride], dtype=float)
+    k0, k1 = 0, r.path_t.size
+    if t_from is not None and t_to is not None:
+        k0 = max(int(np.searchsorted(r.path_t, t_from, side="right")) - 1, 0)
+        k1 = min(int(np.searchsorted(r.path_t, t_to, side="left")) + 1, r.path_t.size)
+    picked = slice(k0, k1, max(1, int(np.ceil((k1 - k0) / max_points))))
+    t = np.asarray(r.path_t[picked], dtype=float)
     series: list[tuple[str, np.ndarray, str, str]] = [
-        ("base m/s", _finite(t, speeds["base"][::stride]), _SPEED_COLOURS[0], "y")
+        ("base m/s", _finite(t, speeds["base"][picked]), _SPEED_COLOURS[0], "y")
     ]
     for k, hand in enumerate(r.tcp_paths):
         colour = _SPEED_COLOURS[(k + 1) % len(_SPEED_COLOURS)]
-        series.append((f"TCP {hand} m/s", _finite(t, speeds[f"tcp_{hand}"][::stride]), colour, "y"))
+        series.append((f"TCP {hand} m/s", _finite(t, speeds[f"tcp_{hand}"][picked]), colour, "y"))
     overview = r.overview
     for k, hand in enumerate(r.robot.hands):
         try:
-            opening = r.robot.gripper_opening(overview.joint_names, overview.path_joints[::stride], hand)
+            opening = r.robot.gripper_opening(overview.joint_names, overview.path_joints[picked], hand)
         except ReviewAppError:
             continue  # the log lacks this gripper's joint: nothing to draw for it
         colour = _GRIPPER_COLOURS[k % len(_GRIPPER_COLOURS)]
@@ -120,7 +138,8 @@ def plot_series(replay: Replay, *, max_points: int = MAX_POINTS) -> PlotSeries:
     for _, y, _, _ in series:
         y.setflags(write=False)
     t.setflags(write=False)
-    return PlotSeries(t=t, series=tuple(series), wall_clock=has_wall_clock(r.t_start))
+    x_range = (float(t_from), float(t_to)) if t_from is not None and t_to is not None else None
+    return PlotSeries(t=t, series=tuple(series), wall_clock=has_wall_clock(r.t_start), x_range=x_range)
 
 
 #: The timeline's lanes, top to bottom: (label, kinds of timeline marks drawn in it, colour).

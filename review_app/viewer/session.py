@@ -261,8 +261,7 @@ class Session:
             return
         self._refresh_due = False
         self._last_refresh = now
-        self.panels.plot.data = self.panels.plot_data.data(self.t)
-        self.timeline.show(self.t)  # the lanes' playhead; the window follows it
+        self.timeline.show(self.t)  # the lanes' and plots' playhead; the window follows it
         self._mark_current()
 
     def refresh_pending(self) -> None:

@@ -37,7 +37,7 @@ import viser
 import viser.uplot
 
 from review_app.clock import has_wall_clock, shown_time
-from review_app.viewer.plots import LANES, Lanes
+from review_app.viewer.plots import LANES, Lanes, PlotSeries, plot_series
 from review_app.viewer.replay import Replay
 from review_app.viewer.timeline_lanes import (
     CLUSTER_PX,
@@ -55,6 +55,7 @@ from review_app.viewer.timeline_lanes import (
 
 __all__ = [
     "LANES_TITLE",
+    "PLOTS_TITLE",
     "ONE_MINUTE_S",
     "Timeline",
     "TimelineControls",
@@ -64,6 +65,10 @@ __all__ = [
 
 #: The lanes chart's uPlot title (the page bridge finds the chart by it).
 LANES_TITLE = "Timeline"
+#: The speeds-and-grippers chart's uPlot title; it shows the same window as the lanes.
+PLOTS_TITLE = "Speeds and grippers"
+#: The charts whose pointer events the page sends: the name in events, and the uPlot title.
+_CHARTS = {"lanes": LANES_TITLE, "plot": PLOTS_TITLE}
 ONE_MINUTE_S = 60.0
 #: Zoom factor of a button or key press (and of 200 px of wheel).
 ZOOM_STEP = 2.0
@@ -215,6 +220,8 @@ class Timeline:
         self._clusters: list[list[Cluster]] = [[] for _ in LANES]
         self._clusters_key: tuple | None = None
         self._actions: list[tuple[str, SelectionAction]] = []
+        #: The Plots chart's series over the window (recomputed when the window changes).
+        self.plot_data: PlotSeries = session.panels.plot_data
         c = controls
         c.zoom.on_click(lambda event: self._zoom_pressed(event.target.value))
         c.pan.on_click(lambda event: self.pan(-1 if "earlier" in event.target.value else 1))
@@ -341,10 +348,12 @@ class Timeline:
         return lane, pick(found, t, radius_s=radius)
 
     def clicked(self, event: dict) -> None:
-        """A click on the lanes: seek to the item clicked, else to the time clicked."""
-        if event.get("plot") != "lanes":
+        """A click on the lanes: seek to the item clicked, else to the time clicked (on the plot: that time)."""
+        if event.get("plot") not in _CHARTS:
             return
-        _, item = self.item_at(float(event["t"]), float(event.get("row") or 0.0))
+        item = None
+        if event["plot"] == "lanes":
+            _, item = self.item_at(float(event["t"]), float(event.get("row") or 0.0))
         t = float(event["t"]) if item is None else item.t
         self.session.chosen = None
         self.session.request_seek(t)
@@ -365,12 +374,12 @@ class Timeline:
         self.session.bridge.push(tooltip=text)
 
     def dragged(self, event: dict) -> None:
-        if event.get("plot") == "lanes":
+        if event.get("plot") in _CHARTS:
             self.select((float(event["t0"]), float(event["t1"])))
 
     def wheeled(self, event: dict) -> None:
-        """Scrolling over the lanes zooms about the pointer (down: out)."""
-        if event.get("plot") != "lanes":
+        """Scrolling over the lanes or the plot zooms about the pointer (down: out)."""
+        if event.get("plot") not in _CHARTS:
             return
         dy = float(np.clip(float(event.get("dy", 0.0)), -400.0, 400.0))
         if dy:
@@ -425,13 +434,24 @@ class Timeline:
                 query=None if whole_query else (t_from, t_to),  # drawn once it is narrower
                 selection=self.selection,
             )
+            moved = window != self._drawn_window
+            if moved:
+                self.plot_data = plot_series(s.replay, t_from=window.x0, t_to=window.x1)
+            plot = self.plot_data.data(s.t)
             with s.client.atomic():
-                if window != self._drawn_window:
+                if moved:
                     self._drawn_window = window
                     p.lanes.scales = lanes_scales(p.lanes_data, window)
-                    s.bridge.push(plots={"lanes": {"title": LANES_TITLE, "x0": window.x0, "x1": window.x1}})
+                    p.plot.scales = self.plot_data.uplot_scales()
+                    s.bridge.push(
+                        plots={
+                            name: {"title": title, "x0": window.x0, "x1": window.x1}
+                            for name, title in _CHARTS.items()
+                        }
+                    )
                     self.controls.window_md.content = self._window_text(window)
                 p.lanes.data = data
+                p.plot.data = plot
 
     def _clock(self, t: float) -> str:
         r = self.session.replay
