@@ -765,3 +765,18 @@ def test_whether_tags_and_negated_why_questions(world, question: str, starts: st
 def test_why_you_did_not_keep_following_stays_a_why_question(world) -> None:
     q = understand("Why didn't you keep following me?", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
     assert q is not None and q.kind == "why", q
+
+
+@pytest.mark.parametrize(
+    ("request_", "levels"),
+    [
+        ("Sum up Monday in a single sentence", {"semantic": 1, "specificity": 1}),
+        ("Give me the highlights of Tuesday", {"semantic": 1, "specificity": 1}),
+        ("Describe Wednesday at the level of tasks", {"semantic": 1}),
+        ("Describe every motion of your gripper on Thursday", {"semantic": 3}),
+    ],
+)
+def test_more_level_words(world, request_, levels) -> None:
+    answer = ask(world[0], request_, at=AT)
+    lv = answer.levels
+    assert lv is not None and {k: getattr(lv, k) for k in levels} == levels, (request_, answer.text[-200:])

@@ -212,7 +212,8 @@ _LEVEL_CUES = (
     r"\bdetailed\b|\bprecise(ly)?\b|\bexact(ly)?\b|\brough(ly)?\b|\bcoordinates?\b|\bbrief(ly)?\b|"
     r"\bin general\b|\bvaguely\b|\bbig picture\b|\bgist\b|\bin a nutshell\b|\bkeep it short\b|"
     r"\bblow by blow\b|\bblow-by-blow\b|\bmovements?\b|\bxyz\b|^(narrate|recount|retell)\b|"
-    r"\bshort\b|\bconcise(ly)?\b|\bsuccinct(ly)?\b"
+    r"\bshort\b|\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bmotions?\b|\b(your|my) (arm|hand|base|platform|gripper)s?\b|"
+    r"\bhighlights\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b|\blevel of\b|\btask level\b"
 )
 
 

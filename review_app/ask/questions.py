@@ -178,12 +178,14 @@ def narration_levels(text: str) -> LevelChoice:
 
     if w := hit(
         r"\bsumm?ari[sz]e\w*|\boverview\b|\bstory\b|\bmy day\b|\bsummary\b|\bbig picture\b|\bgist\b|"
-        r"\bin a nutshell\b|\bhigh level\b|\bmain points\b|\boutline\b"
+        r"\bin a nutshell\b|\bhigh level\b|\bmain points\b|\boutline\b|\bhighlights\b|\bkey events\b|"
+        r"\btasks? level\b|\blevel of (the |my )?tasks?\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b"
     ):
         semantic = 1
     elif w := hit(
         r"\bhow (did )?you moved?\b|\bmov(ed|ing) your\b|\bmotions?\b|\bhand\b|\barm\b|\bbase\b|\bplatform\b|"
-        r"\bwhere you went\b|\bmoves\b|\bmovements?\b|\bblow by blow\b|\bevery (single )?move\b"
+        r"\bwhere you went\b|\bmoves\b|\bmovements?\b|\bblow by blow\b|\bevery (single )?move\b|"
+        r"\blevel of (the )?(motions?|movements?)\b"
     ):
         semantic = 3
     else:
@@ -204,7 +206,7 @@ def narration_levels(text: str) -> LevelChoice:
 
     if w := hit(
         r"\bbrief(ly)?\b|\bshort\b|\bquick(ly)?\b|\bsumm?ar\w+|\boverview\b|\bin a nutshell\b|\bgist\b|"
-        r"\bconcise(ly)?\b|\bsuccinct(ly)?\b"
+        r"\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bhighlights\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b"
     ):
         specificity = 1
     elif w := hit(
