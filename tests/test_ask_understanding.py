@@ -780,3 +780,17 @@ def test_more_level_words(world, request_, levels) -> None:
     answer = ask(world[0], request_, at=AT)
     lv = answer.levels
     assert lv is not None and {k: getattr(lv, k) for k in levels} == levels, (request_, answer.text[-200:])
+
+
+@pytest.mark.parametrize(
+    ("phrase", "clock"),
+    [
+        ("where were you at 9 on Tuesday", "2017-04-04 09:00"),
+        ("where were you at nine on Tuesday", "2017-04-04 09:00"),
+        ("what were you doing at 4 on Monday", "2017-04-03 16:00"),
+    ],
+)
+def test_a_bare_hour_before_its_day_is_a_clock_time(phrase: str, clock: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and w.point is not None and clock in w.label, (phrase, w)
+    assert resolve_time("were you at 2 places on Monday", at=AT, tz=TZ).point is None  # type: ignore[union-attr]

@@ -138,6 +138,11 @@ def _clock_words(s: str) -> str:
         s,
     )
     s = re.sub(rf"\b({hour}) o clock\b", lambda m: f"{_word_number(m.group(1))} o clock", s)
+    s = re.sub(
+        rf"\b(at|about|around) ({hour})(?= (?:on|today|yesterday|this|last|[a-z]+day)\b)",
+        lambda m: f"{m.group(1)} {_word_number(m.group(2))}",
+        s,
+    )
     s = re.sub(r"\b(at|about|around) (\d{1,2})(?:\.|h)(\d{2})\b", r"\1 \2:\3", s)  # "at 9.15", "at 09h15"
     s = re.sub(r"\bmidday\b|\bmid day\b", "noon", re.sub(r"\blunchtime\b|\blunch time\b", "lunch", s))
     s = re.sub(r"\b(at|around|about) lunch\b", r"\1 noon", s)
@@ -354,6 +359,8 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
         or re.search(
             r" (?:at |about |around )?(\d{1,2})(?: o clock)? (?=in the (?:morning|afternoon|evening) )", s
         )
+        # a bare hour before its day ("at 9 on Tuesday", "around 4 yesterday"): a working hour, 1-6 after noon
+        or re.search(r" (?:at|about|around) (\d{1,2}) (?=(?:on|today|yesterday|this|last|[a-z]+day) )", s)
     )
     if m:
         hour = int(m.group(1))
@@ -366,6 +373,8 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
         # "2:30 in the afternoon", "9 in the evening": a twelve-hour clock the part of the day places
         if ampm is None and hour < 12 and re.search(r" (in the )?(afternoon|evening|tonight) ", s):
             hour += 12
+        elif ampm is None and m.lastindex == 1 and 1 <= hour <= 6 and ":" not in m.group(0):
+            hour += 12  # "at 4 on Monday": four in the afternoon, not at night
         if hour < 24 and minute < 60:
             base = day or today
             point = base.replace(hour=hour, minute=minute)
