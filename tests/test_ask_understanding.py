@@ -794,3 +794,15 @@ def test_a_bare_hour_before_its_day_is_a_clock_time(phrase: str, clock: str) -> 
     w = resolve_time(phrase, at=AT, tz=TZ)
     assert w is not None and w.point is not None and clock in w.label, (phrase, w)
     assert resolve_time("were you at 2 places on Monday", at=AT, tz=TZ).point is None  # type: ignore[union-attr]
+
+
+def test_where_is_a_thing_two_objects_share_says_where_each_is(world) -> None:
+    _, truth = world
+    text = _ask(world, "Where is the mug?")
+    assert text.startswith("You may mean one of 2 things"), text
+    for name in ("bluemug", "whitemug"):
+        seen = truth.where_now(name, AT)
+        assert seen is not None and name in text and seen.facility in text.split(name, 1)[1][:60], (
+            name,
+            text,
+        )

@@ -449,6 +449,21 @@ def _answer_where(parsed: ParsedQuestion, ctx: _Context, notes: tuple[str, ...])
         return _dont_know("I do not know which object you mean", parsed, notes)
     mention = parsed.objects[0]
     candidates = [n for n in mention]
+    if len(candidates) > 1:  # "the cup" with a red and a green one: where each is, not a guess
+        each = [where_from_memory(ctx.memory, [n], at=ctx.at, tz=ctx.tz) for n in candidates]
+        seen = [f for f in each if f.provenance]
+        if len(seen) > 1:
+            return Answer(
+                f"You may mean one of {len(seen)} things: " + " ".join(f.text for f in seen),
+                "; ".join(f.raw for f in seen),
+                "where",
+                parsed.role,
+                "where",
+                tuple(p for f in seen for p in f.provenance),
+                None,
+                "template (memory)",
+                notes,
+            )
     fact = where_from_memory(ctx.memory, candidates, at=ctx.at, tz=ctx.tz)
     text = fact.text
     how = "memory"
