@@ -806,3 +806,16 @@ def test_where_is_a_thing_two_objects_share_says_where_each_is(world) -> None:
             name,
             text,
         )
+
+
+@pytest.mark.parametrize(
+    ("question", "starts"),
+    [
+        ("Any grasps go wrong on Tuesday?", "No: I searched"),
+        ("Anything fail on Thursday?", "No, nothing went wrong"),
+        ("You went to the basin on Thursday?", "Yes: I went to the basin"),
+    ],
+)
+def test_a_yes_no_question_without_its_auxiliary(world, question: str, starts: str) -> None:
+    text = _ask(world, question)
+    assert text.startswith(starts), (question, text)

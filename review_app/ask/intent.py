@@ -470,6 +470,8 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         ),
     )
     core = " ".join(words[start:])
+    if original.rstrip().endswith("?") and re.match(r"(you|any|anything|something|anyone) ", core):
+        core = "did " + core  # "Any grasps fail on Tuesday?", "You went to the sink?": a yes/no question
     kind, cue = _kind(core, window is not None and window.point is not None, window is not None)
     if not kind:
         return None
