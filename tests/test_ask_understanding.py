@@ -819,3 +819,16 @@ def test_where_is_a_thing_two_objects_share_says_where_each_is(world) -> None:
 def test_a_yes_no_question_without_its_auxiliary(world, question: str, starts: str) -> None:
     text = _ask(world, question)
     assert text.startswith(starts), (question, text)
+
+
+@pytest.mark.parametrize(
+    "question",
+    [
+        "What was the point of opening the fridge at 9:13 on Tuesday?",
+        "For what purpose did you open the fridge on Tuesday at 9:13?",
+        "What was opening the fridge at 9:13 on Tuesday for?",
+    ],
+)
+def test_a_purpose_asked_at_a_clock_time_is_a_why_question(world, question: str) -> None:
+    text = _ask(world, question)
+    assert text.startswith("I opened the fridge because"), (question, text)

@@ -329,7 +329,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         )  # "why couldn't you pick up the red cup": the failed grasp, not why it grasped
     if w := hit(r"^(why|how come|what (made|caused|led)( to)?)\b|\bwhat for\b|\bfor what reason\b"):
         return "why", w
-    if w := hit(r"\bwhat did you \w+ (the )?[\w ]+ for\b"):
+    if w := hit(r"\bwhat did you \w+ (the )?[\w ]+ for\b|^what (was|is) (\w+ing) [\w ]+ for$"):
         return "why", w
     if w := hit(
         r"^where( \w+){0,4}? (were you|was the robot|did you stand|have you been)\b|"
@@ -397,7 +397,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         return "last", w
     if w := hit(_LEVEL_CUES):
         return "narrate", w
-    if has_point and (w := hit(r"^(what|which)\b")) and not re.search(r"\b(where|why)\b", s):
+    if has_point and (w := hit(r"^(what|which)\b")) and not re.search(r"\b(where|why|reason|purpose)\b", s):
         return "at_time", w  # "what was going on at 10:15": the step at that time
     described = hit(
         r"^describe\b|\bwhat did you do\b|\btell me about\b|\brundown\b|\bhow did (your|the) day go\b|"
