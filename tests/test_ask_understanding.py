@@ -832,3 +832,21 @@ def test_a_yes_no_question_without_its_auxiliary(world, question: str, starts: s
 def test_a_purpose_asked_at_a_clock_time_is_a_why_question(world, question: str) -> None:
     text = _ask(world, question)
     assert text.startswith("I opened the fridge because"), (question, text)
+
+
+def test_least_often_and_most_time_rank_the_other_way(world) -> None:
+    _, truth = world
+    monday = truth.window(truth.days()[0])
+    visits = truth.visits(monday)
+    fewest = min(visits.values())
+    text = _ask(world, "Which place did you go to least often on Monday?")
+    assert "least often" in text and f"{fewest} time" in text, text
+    assert all(p in text.replace(" ", "") for p, n in visits.items() if n == fewest), text
+    assert visits.most_common(1)[0][0] not in text.replace(" ", ""), text
+    text = _ask(world, "Where did you spend the most time on Thursday?")
+    assert text.startswith("I spent the most time"), text
+
+
+def test_least_is_no_slip_of_last(world) -> None:
+    q = understand("What was the least used thing on Monday?", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
+    assert q is not None and q.kind == "rank", q

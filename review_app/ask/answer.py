@@ -382,6 +382,12 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
         )
+    elif query.kind == "rank":  # least often, most time at; else the recall's most often
+        from .spans import ranked_otherwise
+
+        fact = ranked_otherwise(ctx.memory, query, at=ctx.at, tz=ctx.tz) or answer_query(
+            ctx.memory, query, at=ctx.at, tz=ctx.tz
+        )
     elif query.kind == "count":  # distinct places or objects, else the recall's counts
         from .spans import distinct
 

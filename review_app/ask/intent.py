@@ -358,7 +358,9 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         return "duration", w
     if w := hit(r"\bhow (many|often)\b|\bnumber of\b|\bhow much\b(?! time)|^(count|total|tally)\b"):
         return "count", w
-    if w := hit(r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)|\btop\b"):
+    if w := hit(
+        r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)|\btop\b|\b(the )?(least|fewest|rarest)\b"
+    ):
         if re.search(r"^(which|what|where|most|top)\b|\b(which|what) \w+ did you\b", s):
             return "rank", w
     if w := hit(

@@ -30,7 +30,7 @@ from .recall import (
     _steps,
 )
 
-__all__ = ["distinct", "followed", "time_at_place", "time_holding", "where_when"]
+__all__ = ["distinct", "followed", "ranked_otherwise", "time_at_place", "time_holding", "where_when"]
 
 
 def _episode_steps(memory: MemoryReader, r: ActionRecord) -> list[ActionRecord]:
@@ -182,3 +182,59 @@ def distinct(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> Fac
     found = list(dict.fromkeys(n for n in names if n))
     listed = ", ".join(f"the {_said(n)}" for n in found)
     return _fact(f"I {verb} {len(found)} different {what}{_span(q)}{': ' + listed if found else ''}.", steps)
+
+
+def ranked_otherwise(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """Rankings the recall's most-often does not give: the least visited place or least picked-up object
+    ("least", "fewest"), and the place the robot spent the most time at; None for a most-often ranking."""
+    words = q.words or q.text.lower()
+    least = bool(re.search(r"\b(least|fewest|rarest|less often)\b", words))
+    by_time = q.unit == "place" and bool(re.search(r"\b(most|longest) time\b|\bthe longest\b", words))
+    if q.kind != "rank" or not (least or by_time):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    steps = [r for r in _steps(ctx, lo, hi) if r.outcome == "success"]
+    if by_time:
+        stays: dict[str, float] = {}
+        for r in steps:
+            if r.name != "move" or not r.parameter("to"):
+                continue
+            later = [x for x in _episode_steps(memory, r) if float(x.t_start) >= float(r.t_stop)]
+            leave = next((x for x in later if x.name == "move"), None)
+            end = (
+                float(leave.t_start)
+                if leave is not None
+                else max([float(r.t_stop), *(float(x.t_stop) for x in later)])
+            )
+            place = str(r.parameter("to"))
+            stays[place] = stays.get(place, 0.0) + max(0.0, min(end, hi) - float(r.t_stop))
+        if not stays:
+            return _fact(f"I went nowhere{_span(q) or ' before now'}: my memory has no arrivals there.")
+        order = sorted(stays.items(), key=lambda kv: -kv[1])
+        rest = ", ".join(f"the {_said(p)} ({_duration(t)})" for p, t in order[1:4])
+        return _fact(
+            f"I spent the most time{_span(q)} at the {_said(order[0][0])}: {_duration(order[0][1])} "
+            f"(from each arrival to my next move){'; then ' + rest if rest else ''}.",
+            steps,
+        )
+    if q.unit == "place":
+        names = [str(r.parameter("to") or "") for r in steps if r.name == "move"]
+        what, verb = "place", "went to"
+    else:
+        names = [str(r.parameter("object") or "") for r in steps if r.name == "grasp"]
+        what, verb = "object", "picked up"
+    counts: dict[str, int] = {}
+    for n in names:
+        if n:
+            counts[n] = counts.get(n, 0) + 1
+    if not counts:
+        return _fact(f"I don't know: my memory has no steps{_span(q) or ' before now'}.")
+    fewest = min(counts.values())
+    low = [n for n, c in counts.items() if c == fewest]
+    lead = " and ".join(f"the {_said(n)}" for n in low)
+    return _fact(
+        f"The {what}{'s' if len(low) > 1 else ''} I {verb} least often{_span(q)} (of those I {verb} at all): "
+        f"{lead}, {fewest} time{'s' if fewest != 1 else ''}{' each' if len(low) > 1 else ''}.",
+        steps,
+    )
