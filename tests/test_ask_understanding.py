@@ -850,3 +850,24 @@ def test_least_often_and_most_time_rank_the_other_way(world) -> None:
 def test_least_is_no_slip_of_last(world) -> None:
     q = understand("What was the least used thing on Monday?", lexicon=memory_lexicon(world[0]), at=AT, tz=TZ)
     assert q is not None and q.kind == "rank", q
+
+
+@pytest.mark.parametrize(
+    ("typed", "read"),
+    [("waht", "what"), ("wher", "where"), ("grabed", "grabbed"), ("opend", "opened"), ("wipped", "wiped")],
+)
+def test_slips_are_read_as_the_word_meant(typed: str, read: str) -> None:
+    from review_app.ask.wording import reword
+
+    assert reword([typed], verbs=frozenset({"grabbed", "opened", "wiped", "close", "shut", "taking"})) == [
+        read
+    ]
+
+
+@pytest.mark.parametrize(
+    "word", ["here", "along", "asks", "lose", "shout", "talking", "doesn", "sent", "root"]
+)
+def test_real_words_are_no_slips(word: str) -> None:
+    from review_app.ask.wording import reword
+
+    assert reword([word], verbs=frozenset({"close", "shut", "taking", "spent"})) == [word]

@@ -130,10 +130,11 @@ def _one_slip(typed: str, word: str) -> bool:
             and typed[diff[0]] == word[diff[1]]
             and typed[diff[1]] == word[diff[0]]
         )
+    # a letter left out or added, never the first ("here" is no slip of "where", "along" of "long")
     if len(typed) == len(word) - 1 and len(word) >= 5:
-        return any(word[:i] + word[i + 1 :] == typed for i in range(len(word)))
+        return any(word[:i] + word[i + 1 :] == typed for i in range(1, len(word)))
     if len(typed) == len(word) + 1 and len(word) >= 4:
-        return any(typed[:i] + typed[i + 1 :] == word for i in range(len(typed)))
+        return any(typed[:i] + typed[i + 1 :] == word for i in range(1, len(typed)))
     return False
 
 
@@ -145,10 +146,30 @@ def _vowel_slip(typed: str, word: str) -> bool:
     return len(diff) == 1 and diff[0][0] in "aeiou" and diff[0][1] in "aeiou"
 
 
-def slip_of(typed: str, vocabulary: Iterable[str], vowel_slips: Iterable[str] = ()) -> str | None:
-    """The one word of ``vocabulary`` that ``typed`` is a typing slip of, else None (none, or several);
-    a word of ``vowel_slips`` may also have one vowel written as another."""
+def _verb_slip(typed: str, word: str) -> bool:
+    """Whether ``typed`` is the verb form ``word`` misspelt the way verb forms are: two neighbouring
+    letters swapped, a doubled letter written once or a single one twice ("grabed", "wipped"), or
+    "-ed" as "-d" ("opend"); a real word one letter away ("lose", "shout", "talking") is none."""
+    if typed == word or typed in (word + "s", word + "es", word + "ed", word + "d"):
+        return False
+    if len(typed) == len(word):
+        return _one_slip(typed, word)
+    short, long_ = sorted((typed, word), key=len)
+    if len(long_) - len(short) != 1 or len(short) < 3:
+        return False
+    doubled = any(
+        long_[:i] + long_[i + 1 :] == short and long_[i] == long_[i - 1] for i in range(1, len(long_))
+    )
+    return doubled or (word.endswith("ed") and typed == word[:-2] + "d")
+
+
+def slip_of(
+    typed: str, vocabulary: Iterable[str], vowel_slips: Iterable[str] = (), verbs: Iterable[str] = ()
+) -> str | None:
+    """The one word of ``vocabulary`` or ``verbs`` that ``typed`` is a typing slip of, else None (none, or
+    several); a word of ``vowel_slips`` may also have one vowel written as another."""
     hits = {w for w in vocabulary if _one_slip(typed, w)} | {w for w in vowel_slips if _vowel_slip(typed, w)}
+    hits |= {v for v in verbs if _verb_slip(typed, v)}
     return hits.pop() if len(hits) == 1 else None
 
 
@@ -168,14 +189,14 @@ def reword(
     """
     w = wording or load_wording()
     out = _replace(list(words), w.contractions)
-    targets = w.vocabulary | {v for v in verbs if v.isalpha()}
-    known = targets | protected | w.keep
+    verb_forms = {v for v in verbs if v.isalpha()}
+    known = w.vocabulary | verb_forms | protected | w.keep
     fixed = []
     for word in out:
         if word in known or len(word) < 3 or not word.isalpha():
             fixed.append(word)
         else:
-            fixed.append(slip_of(word, targets, w.vowel_slips) or word)
+            fixed.append(slip_of(word, w.vocabulary, w.vowel_slips, verb_forms) or word)
     return _tag_question(_replace(fixed, w.synonyms))
 
 
