@@ -103,6 +103,7 @@ def test_zoom_click_hover_and_drag_on_the_timeline_of_a_2_hour_day(browser, day)
         lambda: tip.count() and step.label in (tip.text_content() or ""), "the step's sentence on hover"
     )
     assert tip.is_visible()
+    assert tl.chart_px == pytest.approx(shown["box"]["width"], rel=0.11)  # the page told its width
     page.mouse.click(*_at(shown, step.t, 0))
     _wait_for(lambda: session.t == step.t, f"the seek to the plan step at {step.t}")
     _clock_shows(page, session)

@@ -179,6 +179,13 @@ def test_a_tab_zooms_clicks_hovers_and_drags_on_its_lanes(tab):
     assert step.label in s.bridge.state["tooltip"]
     tl.hovered({"type": "hover", "plot": "lanes", "t": None, "row": None})
     assert s.bridge.state["tooltip"] == ""
+    # the page says how wide the chart is: "a few px" are the page's
+    tl.whole()
+    coarse = sum(len(c) for c in tl.lane_clusters(tl.window))
+    tl.hovered({"type": "hover", "plot": "lanes", "t": r.t_start + 1.0, "row": 0.05, "width": 1280.0})
+    assert tl.chart_px == 1280.0
+    assert sum(len(c) for c in tl.lane_clusters(tl.window)) > coarse  # finer clusters on a wider chart
+    tl.set_window(tl.window.spanning(r.t_start + 5.0, r.t_start + 15.0))
     # a drag selects; "use as query range" narrates over it
     tl.dragged({"type": "drag", "plot": "lanes", "t0": r.t_start + 6.0, "t1": r.t_start + 12.0})
     assert tl.selection == (r.t_start + 6.0, r.t_start + 12.0) and s.panels.timeline.selection_folder.visible

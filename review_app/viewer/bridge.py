@@ -19,6 +19,8 @@ Events (page -> server), each a dict with ``type``:
 ``drag``   ``plot``, ``t0`` <= ``t1``
 ``wheel``  ``plot``, ``t``, ``dy`` (positive: scrolled down)
 ``hover``  ``plot``, ``t`` and ``row`` (both None when the pointer left)
+
+Pointer events also carry ``width``: the plot's drawing area in CSS px (for "within a few px").
 ``url``    ``path``, ``search``, ``hash`` of the page, once when it loads
 ``copied`` ``seq`` of the ``copy`` action done
 ``spoken`` ``id`` of a ``speech`` item the page has finished reading, ``ok`` (False: it could not play)

@@ -40,6 +40,7 @@ from review_app.clock import has_wall_clock, shown_time
 from review_app.viewer.plots import LANES, Lanes, PlotSeries, plot_series
 from review_app.viewer.replay import Replay
 from review_app.viewer.timeline_lanes import (
+    CHART_PX,
     CLUSTER_PX,
     OVERLAYS,
     PICK_PX,
@@ -220,6 +221,8 @@ class Timeline:
         self._clusters: list[list[Cluster]] = [[] for _ in LANES]
         self._clusters_key: tuple | None = None
         self._actions: list[tuple[str, SelectionAction]] = []
+        #: The lanes chart's width in CSS px, as the page's last pointer event gave it.
+        self.chart_px = CHART_PX
         #: The Plots chart's series over the window (recomputed when the window changes).
         self.plot_data: PlotSeries = session.panels.plot_data
         c = controls
@@ -335,7 +338,18 @@ class Timeline:
 
     # ----------------------------------------------------------- page events
     def _radius_s(self, px: float) -> float:
-        return px * self.window.seconds_per_px()
+        return px * self.window.seconds_per_px(self.chart_px)
+
+    def _measured(self, event: dict) -> None:
+        """Take the lanes chart's width from a pointer event; re-cluster when it changed by a tenth."""
+        width = event.get("width")
+        if event.get("plot") != "lanes" or not isinstance(width, (int, float)) or not 50 <= width <= 20_000:
+            return
+        if abs(width - self.chart_px) > 0.1 * self.chart_px:
+            with self._lock:
+                self.chart_px = float(width)
+                self._clusters_key = None
+            self.redraw()
 
     def item_at(self, t: float, row: float) -> tuple[int, Cluster | LaneItem | None]:
         """The lane under ``row`` and its item nearest ``t`` within :data:`PICK_PX`, if any."""
@@ -351,6 +365,7 @@ class Timeline:
         """A click on the lanes: seek to the item clicked, else to the time clicked (on the plot: that time)."""
         if event.get("plot") not in _CHARTS:
             return
+        self._measured(event)
         item = None
         if event["plot"] == "lanes":
             _, item = self.item_at(float(event["t"]), float(event.get("row") or 0.0))
@@ -365,6 +380,7 @@ class Timeline:
         if event.get("t") is None:
             self.session.bridge.push(tooltip="")
             return
+        self._measured(event)
         t = float(event["t"])
         lane, item = self.item_at(t, float(event.get("row") or 0.0))
         if item is None:
@@ -396,7 +412,8 @@ class Timeline:
             for b in marks
         ]
 
-    def _lane_clusters(self, window: Window) -> list[list[Cluster]]:
+    def lane_clusters(self, window: Window) -> list[list[Cluster]]:
+        """Each lane's items inside ``window``, clustered at the chart's width (cached per window and narration)."""
         s = self.session
         narrated = getattr(s, "_narrated", None)
         if (
@@ -405,7 +422,7 @@ class Timeline:
             and self._clusters_key[1] is narrated
         ):
             return self._clusters
-        radius = window.seconds_per_px() * CLUSTER_PX
+        radius = window.seconds_per_px(self.chart_px) * CLUSTER_PX
         out = []
         for k, (times, texts) in enumerate(self._marks):
             if LANES[k][0] == "narration" and narrated is not None:
@@ -424,7 +441,7 @@ class Timeline:
         whole_query = t_from <= s.replay.t_start + 1e-6 and t_to >= s.replay.t_stop - 1e-6
         with self._lock:
             window = self.window
-            found = self._lane_clusters(window)
+            found = self.lane_clusters(window)
             data = chart_data(
                 found,
                 window,

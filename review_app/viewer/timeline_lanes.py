@@ -34,7 +34,7 @@ __all__ = [
 
 #: The shortest window (s).
 MIN_SPAN_S = 1.0
-#: The lanes chart's width in CSS px as the server assumes it (the page does not say):
+#: The lanes chart's width in CSS px until the page says (each pointer event carries it):
 #: the docked Plots panel is about this wide. Cluster and pick radii are in these px.
 CHART_PX = 320.0
 #: Items closer than this (px) are drawn as one point.
@@ -112,8 +112,9 @@ class Window:
         x0 = t - FOLLOW_AT * self.span
         return self.spanning(x0, x0 + self.span)
 
-    def seconds_per_px(self) -> float:
-        return self.span / CHART_PX
+    def seconds_per_px(self, chart_px: float = CHART_PX) -> float:
+        """Seconds per CSS px on a chart ``chart_px`` wide showing this window."""
+        return self.span / max(chart_px, 1.0)
 
 
 @dataclass(frozen=True)

@@ -91,6 +91,10 @@
     return Math.min(Math.max((clientY - rect.top) / Math.max(rect.height, 1), 0), 1);
   }
 
+  function widthOf(over) {
+    return over.getBoundingClientRect().width; // CSS px: what the server's "a few pixels" are
+  }
+
   function attachPlot(name, over) {
     if (attached.has(over)) return;
     attached.add(over);
@@ -105,9 +109,9 @@
       if (!down || !spec()) return;
       const t = timeAt(spec(), over, e.clientX);
       if (Math.abs(e.clientX - down.x) < 4) {
-        send({ type: "click", plot: name, t: t, row: rowAt(over, e.clientY) });
+        send({ type: "click", plot: name, t: t, row: rowAt(over, e.clientY), width: widthOf(over) });
       } else {
-        send({ type: "drag", plot: name, t0: Math.min(down.t, t), t1: Math.max(down.t, t) });
+        send({ type: "drag", plot: name, t0: Math.min(down.t, t), t1: Math.max(down.t, t), width: widthOf(over) });
       }
       down = null;
     });
@@ -116,7 +120,7 @@
       function (e) {
         if (!spec()) return;
         e.preventDefault();
-        send({ type: "wheel", plot: name, t: timeAt(spec(), over, e.clientX), dy: e.deltaY });
+        send({ type: "wheel", plot: name, t: timeAt(spec(), over, e.clientX), dy: e.deltaY, width: widthOf(over) });
       },
       { passive: false },
     );
@@ -125,7 +129,13 @@
       const now = Date.now();
       if (!spec() || now - hoverSent < 120) return;
       hoverSent = now;
-      send({ type: "hover", plot: name, t: timeAt(spec(), over, e.clientX), row: rowAt(over, e.clientY) });
+      send({
+        type: "hover",
+        plot: name,
+        t: timeAt(spec(), over, e.clientX),
+        row: rowAt(over, e.clientY),
+        width: widthOf(over),
+      });
     });
     over.addEventListener("mouseleave", function () {
       send({ type: "hover", plot: name, t: null, row: null });
