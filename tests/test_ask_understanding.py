@@ -871,3 +871,18 @@ def test_real_words_are_no_slips(word: str) -> None:
     from review_app.ask.wording import reword
 
     assert reword([word], verbs=frozenset({"close", "shut", "taking", "spent"})) == [word]
+
+
+@pytest.mark.parametrize(
+    ("phrase", "label"),
+    [
+        ("how many tasks before 9:10 on Tuesday", "2017-04-04 00:00-09:10"),
+        ("what did you do after 10:15 on Thursday", "2017-04-06 10:15-24:00"),
+        ("since 2 pm on Wednesday", "2017-04-05 14:00-24:00"),
+    ],
+)
+def test_before_or_after_a_clock_time_bounds_the_day(phrase: str, label: str) -> None:
+    w = resolve_time(phrase, at=AT, tz=TZ)
+    assert w is not None and w.point is None and label in w.label, (phrase, w)
+    w = resolve_time("did you stop after 5 minutes on Monday", at=AT, tz=TZ)
+    assert w is not None and "2017-04-03 00:00-24:00" in w.label, w

@@ -418,6 +418,29 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
                 words.append(name)
                 break
 
+    bound = re.search(
+        r" (before|after|until|till|since|from) (\d{1,2})(?::(\d{2}))? ?(am|pm)? (?!and |to |till |until |minutes? |hours? |seconds? |days? |times? |steps? |tasks? )",
+        s,
+    )
+    if (
+        point is None
+        and bound
+        and not re.search(r" (?:between|from) \d{1,2} ?(?:am|pm)? (?:and|to|till|until) ", s)
+    ):
+        # "after 10:15 on Thursday", "before 9 am": from or up to that time, within the day
+        hour, minute = int(bound.group(2)), int(bound.group(3) or 0)
+        hour += 12 if bound.group(4) == "pm" and hour < 12 else 0
+        hour = 0 if bound.group(4) == "am" and hour == 12 else hour
+        hour += 12 if not bound.group(4) and not bound.group(3) and 1 <= hour <= 6 else 0  # "after 5": 17:00
+        if hour < 24 and minute < 60:
+            base = day or today
+            edge = base.replace(hour=hour, minute=minute)
+            upto = bound.group(1) in ("before", "until", "till")
+            lo, hi = (base, edge) if upto else (edge, base + timedelta(days=1))
+            words.append(bound.group(0).strip())
+            shown = "24:00" if hi.date() > lo.date() else f"{hi:%H:%M}"
+            label = " ".join(words) + f" ({lo:%Y-%m-%d %H:%M}-{shown} {tz})"
+            return TimeWindow(lo.timestamp(), min(hi.timestamp(), at), label, day_known=day is not None)
     if point is not None:
         width = timedelta(minutes=1) if ":" in " ".join(words) else timedelta(hours=1)
         t0 = point.timestamp()
