@@ -886,3 +886,11 @@ def test_before_or_after_a_clock_time_bounds_the_day(phrase: str, label: str) ->
     assert w is not None and w.point is None and label in w.label, (phrase, w)
     w = resolve_time("did you stop after 5 minutes on Monday", at=AT, tz=TZ)
     assert w is not None and "2017-04-03 00:00-24:00" in w.label, w
+
+
+def test_a_slip_reaches_the_older_answer_paths_too(world) -> None:
+    # "befor": no rule of the parser fits the question, the facts' "what before" reads the parser's words
+    text = _ask(world, "waht did you do befor you wiped the island on thursday")
+    assert text.startswith("Before that step"), text
+    text = _ask(world, "why did the red cup grasp fial on monday")  # a swap wins over a letter short (final)
+    assert text.startswith("My grasp at 16:40"), text

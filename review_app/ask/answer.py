@@ -8,6 +8,7 @@ never the language model), a location, or a narration.
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass, replace
 from typing import Any
@@ -20,7 +21,7 @@ from review_app.memory import ActionRecord, MemoryReader
 from .classifiers import load_examples
 from .explanation import Provenance, RawExplanation, explain_event
 from .facts import answer_fact, where_from_memory
-from .intent import MemoryQuery, understand
+from .intent import MemoryQuery, reworded, understand
 from .plan import explain_step, steps_from_records
 from .prompt import Refiner, refine, template_answer
 from .questions import Lexicon, ParsedQuestion, narration_levels, parse_question
@@ -279,11 +280,17 @@ def ask(
         if answered is not None:
             return answered
     parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+    words = reworded(question, lexicon=ctx.lexicon)
+    if query is None and words != " ".join(re.sub(r"[^\w\- ]+", " ", question.lower()).split()):
+        # a slip or a synonym ("befor you wiped"): the older paths read the parser's words, the clock the question's
+        again = parse_question(words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        if again.kind != "unknown":
+            parsed = replace(again, text=question, window=parsed.window)
     if query is not None and query.kind == "why" and parsed.kind != "why" and query.words:
         # "for what reason did you wipe the island": the classifier reads the parser's words ("why ...")
-        reworded = parse_question(query.words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
-        if reworded.kind == "why":
-            parsed = replace(reworded, text=question, window=parsed.window)
+        why_parsed = parse_question(query.words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        if why_parsed.kind == "why":
+            parsed = replace(why_parsed, text=question, window=parsed.window)
     if query is not None and query.kind == "narrate":
         parsed = replace(parsed, kind="narrate", event="narrate")
     notes = [

@@ -21,7 +21,7 @@ from .questions import Lexicon
 from .time_expressions import TimeWindow, normalize_time_words, resolve_time
 from .wording import load_wording, question_start, reword
 
-__all__ = ["Mention", "MemoryQuery", "find_mentions", "understand"]
+__all__ = ["Mention", "MemoryQuery", "find_mentions", "reworded", "understand"]
 
 #: Kinds a :class:`MemoryQuery` can have.
 KINDS = (
@@ -449,6 +449,11 @@ def _unit(s: str, kind: str, action: str, mentions: list[Mention]) -> str:
     if action == "grasp" or re.search(_GRASP_WORDS, s):
         return "grasp"
     return "step"
+
+
+def reworded(text: str, *, lexicon: Lexicon) -> str:
+    """``text`` as the parser reads its words (lower case, no punctuation, slips and synonyms replaced)."""
+    return " ".join(reword(_words(text), protected=_protected(lexicon), verbs=frozenset(lexicon.verbs)))
 
 
 def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> MemoryQuery | None:

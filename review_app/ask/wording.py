@@ -170,6 +170,10 @@ def slip_of(
     several); a word of ``vowel_slips`` may also have one vowel written as another."""
     hits = {w for w in vocabulary if _one_slip(typed, w)} | {w for w in vowel_slips if _vowel_slip(typed, w)}
     hits |= {v for v in verbs if _verb_slip(typed, v)}
+    same_length = {
+        h for h in hits if len(h) == len(typed)
+    }  # "fial": fail (swapped), not final (a letter short)
+    hits = same_length or hits
     return hits.pop() if len(hits) == 1 else None
 
 
