@@ -894,3 +894,23 @@ def test_a_slip_reaches_the_older_answer_paths_too(world) -> None:
     assert text.startswith("Before that step"), text
     text = _ask(world, "why did the red cup grasp fial on monday")  # a swap wins over a letter short (final)
     assert text.startswith("My grasp at 16:40"), text
+
+
+@pytest.mark.parametrize(
+    ("question", "starts", "has"),
+    [
+        ("What did you open on Tuesday?", "I opened the fridge", "times"),
+        ("Which things did you stir on Thursday?", "I stirred the", "with the spoon"),
+        ("What did you carry over to the dining table on Thursday?", "I put the", "diningtable"),
+    ],
+)
+def test_what_did_you_do_to_what_lists_that_actions_steps(
+    world, question: str, starts: str, has: str
+) -> None:
+    text = _ask(world, question)
+    assert text.startswith(starts) and has in text and len(text) < 1500, (question, text)
+
+
+def test_a_span_between_two_clock_times() -> None:
+    w = resolve_time("what happened between 10:05 and 10:20 on Thursday", at=AT, tz=TZ)
+    assert w is not None and "2017-04-06 10:05-10:20" in w.label, w

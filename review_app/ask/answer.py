@@ -389,6 +389,10 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
         )
+    elif query.kind == "what":  # "what did you open on Tuesday": that action's steps
+        from .spans import what_steps
+
+        fact = what_steps(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     elif query.kind == "rank":  # least often, most time at; else the recall's most often
         from .spans import ranked_otherwise
 

@@ -26,7 +26,7 @@ __all__ = ["Mention", "MemoryQuery", "find_mentions", "reworded", "understand"]
 #: Kinds a :class:`MemoryQuery` can have.
 KINDS = (
     "describe", "first", "last", "where_object", "where_robot", "count", "rank", "duration",
-    "before", "after", "failure", "why_failure", "yesno", "narrate", "at_time",
+    "before", "after", "failure", "why_failure", "yesno", "narrate", "at_time", "what",
 )  # fmt: skip
 
 
@@ -480,6 +480,14 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     if original.rstrip().endswith("?") and re.match(r"(you|any|anything|something|anyone) ", core):
         core = "did " + core  # "Any grasps fail on Tuesday?", "You went to the sink?": a yes/no question
     kind, cue = _kind(core, window is not None and window.point is not None, window is not None)
+    if not kind and (
+        m := re.match(r"(what|which)( (objects?|things?|items?|stuff|places?))? (did|have|had) you \w+", core)
+    ):
+        # "what did you open on Tuesday", "which objects did you pick up": the steps of that action
+        if _action(core, lexicon, find_mentions(core, lexicon)) not in ("", "move") and not re.search(
+            r"\b(before|after|when|while|first|last|most|why)\b", core
+        ):
+            kind, cue = "what", m.group(0)
     if not kind:
         return None
     mentions = find_mentions(text, lexicon)

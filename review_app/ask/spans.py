@@ -30,7 +30,15 @@ from .recall import (
     _steps,
 )
 
-__all__ = ["distinct", "followed", "ranked_otherwise", "time_at_place", "time_holding", "where_when"]
+__all__ = [
+    "distinct",
+    "followed",
+    "ranked_otherwise",
+    "time_at_place",
+    "time_holding",
+    "what_steps",
+    "where_when",
+]
 
 
 def _episode_steps(memory: MemoryReader, r: ActionRecord) -> list[ActionRecord]:
@@ -238,3 +246,33 @@ def ranked_otherwise(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str
         f"{lead}, {fewest} time{'s' if fewest != 1 else ''}{' each' if len(low) > 1 else ''}.",
         steps,
     )
+
+
+def what_steps(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "What did you open on Tuesday", "which objects did you pick up": that action's steps, grouped."""
+    if q.kind != "what" or not q.action:
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    names, places = set(q.object_names), set(q.places)
+    hits = [
+        r
+        for r in _steps(ctx, lo, hi)
+        if r.name == q.action
+        and r.outcome == "success"
+        and (not names or names & set(r.parameters))
+        and (not places or places & set(r.parameters))
+    ]
+    if not hits:
+        return _fact(
+            f"I did not {q.action.replace('-', ' ')} anything{_span(q) or ' before now'}: I searched my memory."
+        )
+    groups: dict[str, list[ActionRecord]] = {}
+    for r in hits:
+        groups.setdefault(_say(r), []).append(r)
+    parts = [
+        f"{said} {len(rs)} time{'s' if len(rs) != 1 else ''} (first at {_clock(float(rs[0].t_start), ctx)})"
+        for said, rs in list(groups.items())[:8]
+    ]
+    more = f"; and {len(groups) - 8} more" if len(groups) > 8 else ""
+    return _fact("; ".join(parts) + more + f"{_span(q)}.", hits)

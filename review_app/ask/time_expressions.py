@@ -386,16 +386,20 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
         words.append("at noon")
 
     # A part of the day.
-    part: tuple[int, int] | None = None
-    span = re.search(r" (?:between|from) (\d{1,2}) ?(am|pm)? (?:and|to|till|until) (\d{1,2}) ?(am|pm)? ", s)
-    if span and point is None:  # "between 9 and 10": those hours
-        h0, h1 = int(span.group(1)), int(span.group(3))
-        h0 += 12 if span.group(2) == "pm" and h0 < 12 else 0
-        h1 += 12 if (span.group(4) or span.group(2)) == "pm" and h1 < 12 else 0
-        if span.group(2) is None and span.group(4) == "pm" and h0 + 12 < h1:
+    part: tuple[float, float] | None = None
+    span = re.search(
+        r" (?:between|from) (\d{1,2})(?::(\d{2}))? ?(am|pm)? (?:and|to|till|until) (\d{1,2})(?::(\d{2}))? ?(am|pm)? ",
+        s,
+    )
+    if span and point is None:  # "between 9 and 10", "from 9 to 9:30": that span of the day
+        h0, h1 = int(span.group(1)), int(span.group(4))
+        h0 += 12 if span.group(3) == "pm" and h0 < 12 else 0
+        h1 += 12 if (span.group(6) or span.group(3)) == "pm" and h1 < 12 else 0
+        if span.group(3) is None and span.group(6) == "pm" and h0 + 12 < h1:
             h0 += 12  # "from 2 to 3 pm": both in the afternoon
-        if 0 <= h0 < h1 <= 24:
-            part = (h0, h1)
+        f0, f1 = h0 + int(span.group(2) or 0) / 60, h1 + int(span.group(5) or 0) / 60
+        if 0 <= f0 < f1 <= 24:
+            part = (f0, f1)
             words.append(span.group(0).strip())
     if part is not None:
         pass
