@@ -13,6 +13,7 @@ import ctypes
 import gc
 import socket
 import threading
+import time
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -38,7 +39,10 @@ __all__ = [
 ]
 
 #: Narrations kept for reuse by every tab (the default query is the same for all).
-NARRATION_CACHE = 8
+NARRATION_CACHE = 16
+#: Seconds after a tab is built before the other levels of its query are narrated ahead
+#: (the page's first frame and first narration come first).
+NARRATE_AHEAD_AFTER_S = 2.0
 
 
 def check_port(host: str, port: int) -> None:
@@ -135,6 +139,9 @@ class ReviewApp:
     _sessions_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     _narrated: OrderedDict[tuple, Narrated] = field(default_factory=OrderedDict, repr=False)
     _narrate_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+    _narrating_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+    #: Queries whose levels are being (or have been) narrated ahead.
+    _ahead: set[tuple] = field(default_factory=set, repr=False)
     _collect_timer: threading.Timer | None = field(default=None, repr=False)
 
     def start(self) -> None:
@@ -228,6 +235,10 @@ class ReviewApp:
     def narrated(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> Narrated:
         """The narration of ``query``, computed once and shared by every tab that asks for it.
 
+        Narrating runs outside the cache's lock (one narration at a time), so that a tab
+        asking for a narration already made never waits behind one being made (by another
+        tab, or ahead).
+
         Raises:
             ReviewAppError: the narrator's error (not kept, so a retry narrates again).
         """
@@ -236,14 +247,45 @@ class ReviewApp:
             if hit is not None:
                 self._narrated.move_to_end(query)
                 return hit
-            t_from, t_to, objects, levels = query
-            narrated = Narrated.of(
-                self.narration.narrate(t_from, t_to, objects, levels), levels, self.replay.t_start
-            )
+        t_from, t_to, objects, levels = query
+        with self._narrating_lock:  # one narration at a time (they share the memory's reader)
+            with self._narrate_lock:
+                hit = self._narrated.get(query)  # made while this one waited for its turn
+            if hit is not None:
+                return hit
+            segments = self.narration.narrate(t_from, t_to, objects, levels)
+        narrated = Narrated.of(segments, levels, self.replay.t_start)
+        with self._narrate_lock:
             self._narrated[query] = narrated
             while len(self._narrated) > NARRATION_CACHE:
                 self._narrated.popitem(last=False)
-            return narrated
+        return narrated
+
+    def narrate_ahead(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> None:
+        """Narrate the other E levels of ``query`` (same range, objects, A and S) on a background
+        thread, nearest level first, from :data:`NARRATE_AHEAD_AFTER_S` on: moving the E slider
+        then finds its narration made. It waits while any tab plays, so playback keeps its rate.
+        """
+        t_from, t_to, objects, (e, a, s) = query
+        key = (t_from, t_to, objects, a, s)
+        with self._narrate_lock:
+            if key in self._ahead:
+                return
+            self._ahead.add(key)
+        order = sorted((level for level in (1, 2, 3) if level != e), key=lambda level: abs(level - e))
+
+        def run() -> None:
+            time.sleep(NARRATE_AHEAD_AFTER_S)
+            for level in order:
+                while any(session.playing for session in list(self.sessions.values())):
+                    if self._stop.wait(0.2):
+                        return
+                if self._stop.is_set():
+                    return
+                with contextlib.suppress(ReviewAppError):
+                    self.narrated((t_from, t_to, objects, (level, a, s)))
+
+        threading.Thread(target=run, name="review-app-narrate-ahead", daemon=True).start()
 
     def _tick(self, dt: float) -> None:
         # A function of its own, so that no loop variable outlives the tick and keeps a closed

@@ -20,6 +20,7 @@ browser then shows it without waiting for a 3D frame).
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -45,6 +46,8 @@ LABEL_STEP_M = 0.1
 LABEL_NEIGHBOUR_M = 0.5
 #: A followed robot is looked at this high above its base (metres).
 FOLLOW_HEIGHT_M = 0.6
+#: A framed segment is seen as a sphere at least this large (metres): the robot's arm's reach.
+FRAME_MIN_RADIUS_M = 1.0
 
 
 @dataclass(frozen=True)
@@ -158,11 +161,13 @@ class SegmentHighlight:
         self._heights = heights
 
     def points(self, t: float) -> np.ndarray:
-        """The points the highlight covers at ``t`` (path spans and the involved objects), (N, 3)."""
+        """The points to frame at ``t``: the highlight's path spans, its objects and the robot's base
+        (at waist height), (N, 3); none when nothing is highlighted."""
         hl = self.shown
         if hl is None:
             return np.zeros((0, 3))
-        parts = [np.zeros((0, 3))]
+        x, y, _ = self.replay.frame_at(t)[1]
+        parts = [np.array([[x, y, FOLLOW_HEIGHT_M]])]
         if hl.base_span is not None:
             parts.append(self.replay.base_span(*hl.base_span))
         if hl.tcp_span is not None and hl.hand in self.replay.tcp_paths:
@@ -184,12 +189,12 @@ def framing(
         return None
     lo, hi = points.min(axis=0), points.max(axis=0)
     center = (lo + hi) / 2
-    radius = max(float(np.linalg.norm(hi - lo)) / 2, 0.4)
+    radius = max(float(np.linalg.norm(hi - lo)) / 2, FRAME_MIN_RADIUS_M)
     away = np.asarray(position, dtype=float) - np.asarray(look_at, dtype=float)
     azimuth = float(np.arctan2(away[1], away[0])) if np.linalg.norm(away[:2]) > 1e-6 else -np.pi / 2
     horizontal = float(np.linalg.norm(away[:2]))
     elevation = float(np.clip(np.arctan2(away[2], max(horizontal, 1e-6)), np.radians(35), np.radians(70)))
-    distance = 1.15 * radius / np.sin(max(fov_rad, 0.2) / 2)
+    distance = 1.3 * radius / np.sin(max(fov_rad, 0.2) / 2)
     direction = np.array(
         [np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)]
     )
@@ -209,29 +214,42 @@ class CameraMover:
 
     #: The base must move this far (metres) before a followed camera moves again.
     FOLLOW_STEP_M = 0.01
+    #: Seconds before a follow the page has not applied is sent again.
+    RESEND_S = 0.5
 
     def __init__(self) -> None:
         self._followed_xy: np.ndarray | None = None
+        self._sent_at = 0.0
 
     def frame(self, camera: viser.CameraHandle, points: np.ndarray) -> bool:
         """Point ``camera`` at ``points`` from its own side; False when there is nothing to frame."""
         view = framing(points, position=camera.position, look_at=camera.look_at, fov_rad=camera.fov)
         if view is None:
             return False
+        camera.position = view.position  # (viser moves look_at along with the position)
         camera.look_at = view.look_at
-        camera.position = view.position
         self._followed_xy = None
         return True
 
     def follow(self, camera: viser.CameraHandle, base_xy: np.ndarray) -> None:
-        """Keep ``camera`` on the base at ``base_xy`` (sent only once it has moved a centimetre)."""
+        """Keep ``camera`` on the base at ``base_xy``.
+
+        Sent when the base has moved a centimetre, or when the camera the page reports looks
+        elsewhere (the reviewer turned it, or the page had not applied the last move yet:
+        then at most every :attr:`RESEND_S`).
+        """
         xy = np.asarray(base_xy, dtype=float)[:2]
-        if self._followed_xy is not None and np.linalg.norm(xy - self._followed_xy) < self.FOLLOW_STEP_M:
+        now = time.monotonic()
+        moved = self._followed_xy is None or np.linalg.norm(xy - self._followed_xy) >= self.FOLLOW_STEP_M
+        look = np.asarray(camera.look_at, dtype=float)
+        off = np.linalg.norm(look[:2] - xy) >= self.FOLLOW_STEP_M or abs(look[2] - FOLLOW_HEIGHT_M) >= 0.05
+        if not moved and not (off and now - self._sent_at >= self.RESEND_S):
             return
         view = followed(xy, position=camera.position, look_at=camera.look_at)
+        camera.position = view.position  # (viser moves look_at along with the position)
         camera.look_at = view.look_at
-        camera.position = view.position
         self._followed_xy = xy
+        self._sent_at = now
 
     def let_go(self) -> None:
         """Following stopped: the next follow starts from where the camera is then."""

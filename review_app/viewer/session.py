@@ -41,8 +41,9 @@ from review_app.world import Kitchen
 
 __all__ = ["Session", "SessionHost"]
 
-#: Seconds between a re-narration's GUI batch and its highlight's batch.
-HIGHLIGHT_AFTER_S = 0.04
+#: Seconds between a re-narration's GUI batch and its highlight's batch: long enough for the
+#: page to show the narration before it renders the 3D frame the highlight asks for.
+HIGHLIGHT_AFTER_S = 0.3
 
 
 def _level(value: float) -> int:
@@ -65,6 +66,10 @@ class SessionHost(Protocol):
 
     def narrated(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> Narrated:
         """The shared narration of ``query``."""
+        ...
+
+    def narrate_ahead(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> None:
+        """Narrate the query's other levels in the background (returns at once)."""
         ...
 
 
@@ -377,6 +382,8 @@ class Session:
         self._draw_highlight_soon()
         self.narrated_query = (t_from, t_to, objects, levels)
         self.last_narrate_s = time.perf_counter() - started
+        if narrated is not NOTHING_NARRATED:
+            self.app.narrate_ahead(query)  # the E slider's other levels, made before they are asked for
 
     def find(self, words: str) -> None:
         """Show only the segments whose text holds ``words`` (all of them when blank)."""
