@@ -914,3 +914,25 @@ def test_what_did_you_do_to_what_lists_that_actions_steps(
 def test_a_span_between_two_clock_times() -> None:
     w = resolve_time("what happened between 10:05 and 10:20 on Thursday", at=AT, tz=TZ)
     assert w is not None and "2017-04-06 10:05-10:20" in w.label, w
+
+
+@pytest.mark.parametrize(
+    "question",
+    [
+        "When did you open the microwave on Tuesday?",
+        "How long did you stay in the garage on Monday?",
+        "What did you open in the garage on Tuesday?",
+        "Where were you when you grabbed the toaster?",
+    ],
+)
+def test_an_unknown_name_is_refused_by_the_new_kinds_too(world, question: str) -> None:
+    text = _ask(world, question)
+    assert text.startswith("I don't know which object or place you mean by '"), (question, text)
+
+
+def test_verb_forms_after_the_are_no_unknown_names(world) -> None:
+    assert _ask(world, "How long did the follow last?").startswith("I was following for")
+    text = _ask(world, "How long did the whole day take on Monday?")
+    assert text.startswith("From my first action"), text
+    text = _ask(world, "When did you grab the cup on Monday?")
+    assert "I grasped the redcup" in text and "I grasped the greencup" in text, text

@@ -164,8 +164,9 @@ def find_mentions(text: str, lexicon: Lexicon) -> list[Mention]:
     return sorted(found, key=lambda m: m.start)
 
 
-def _unknown_names(text: str, mentions: list[Mention]) -> tuple[str, ...]:
-    """Words after "the" that name nothing known ("the gizmo"), leaving out time and question words."""
+def _unknown_names(text: str, mentions: list[Mention], lexicon: Lexicon | None = None) -> tuple[str, ...]:
+    """Words after "the" that name nothing known ("the gizmo"), leaving out time and question words
+    and the domain's verb forms ("the pouring", "the follow")."""
     words = _words(text)
     named = {j for m in mentions for j in range(m.start, m.end)}
     out = []
@@ -174,6 +175,8 @@ def _unknown_names(text: str, mentions: list[Mention]) -> tuple[str, ...]:
             continue
         nxt = words[i + 1]
         if nxt in _NOT_NAMES or nxt.isdigit() or nxt in _STOP or re.fullmatch(r"\d+(st|nd|rd|th)", nxt):
+            continue
+        if lexicon is not None and (nxt in lexicon.verbs or _verb(nxt, lexicon)):
             continue
         out.append(nxt)
     return tuple(out)
@@ -186,6 +189,7 @@ _NOT_NAMES = frozenset(
     "total general big nearby exact precise area jobs job chores chore errands trips trip visits visit "
     "times grasps grasp items item stuff work day days shift failed missed unsuccessful successful second "
     "very only first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth "
+    "follow person therapist patient resident user alarm session job whole rest kitchen loft "
     "destination location".split()
 )
 
@@ -238,7 +242,8 @@ def _action(text: str, lexicon: Lexicon, mentions: list[Mention]) -> str:
         for j, w in enumerate(words)
     )  # "the first place you went to": a noun, not the verb place; "did the fridge get opened": opened
     rest = re.sub(
-        r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b|"
+        r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|"
+        r"\b(did|does|will|would) (the|your|my|all the) (\w+ ){0,3}?take\b|\btake (you|me)\b|\b(it|that) took\b|"
         r"\b(?<=steps )(did you |you )?take\b|\b(?<=actions )(did you |you )?take\b|\b(go|goes|went|gone|going) wrong\b",
         "_",
         rest,
@@ -521,8 +526,11 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     objects = tuple(m.names for m in head_mentions if m.kind == "object")
     places = tuple(dict.fromkeys(m.names[0] for m in head_mentions if m.kind == "place"))
     confidence = min([1.0, *(m.score for m in mentions)])
-    unknown = _unknown_names(text, mentions)
-    if unknown and kind in ("where_object", "why_failure", "yesno", "count", "before", "after"):
+    unknown = _unknown_names(text, mentions, lexicon)
+    if unknown and kind in (
+        "where_object", "why_failure", "yesno", "count", "before", "after", "when", "what", "duration",
+        "where_robot", "first", "last", "rank",
+    ):  # fmt: skip
         confidence = min(confidence, 0.3)
     return MemoryQuery(
         text=original,

@@ -105,13 +105,19 @@ def answer_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
         several = f" (the {order} of {len(hits)} times)" if len(hits) > 1 else ""
         t = float(r.t_start)
         return _fact(f"At {_clock(t, ctx)} on {_day(t, ctx)}: {_say(r)}{several}.", [r])
-    times = [_clock(float(r.t_start), ctx) for r in hits]
-    if len(times) <= MAX_TIMES:
-        listed = ", ".join(times[:-1]) + f" and {times[-1]}"
-    else:
-        listed = ", ".join(times[: MAX_TIMES - 1]) + f" ... and last at {times[-1]}"
+    groups: dict[str, list[str]] = {}  # "the cup": the red cup's grasps and the green cup's apart
+    for r in hits:
+        groups.setdefault(_say(r), []).append(_clock(float(r.t_start), ctx))
+    parts = []
+    for said, times in groups.items():
+        if len(times) == 1:
+            listed = times[0]
+        elif len(times) <= MAX_TIMES:
+            listed = ", ".join(times[:-1]) + f" and {times[-1]}"
+        else:
+            listed = ", ".join(times[: MAX_TIMES - 1]) + f" ... and last at {times[-1]}"
+        parts.append(f"{said} {len(times)} time{'s' if len(times) != 1 else ''}: at {listed}")
     return _fact(
-        f"{_say(hits[0])} {len(hits)} times{_span(q)}: at {listed}, the first on "
-        f"{_day(float(hits[0].t_start), ctx)}.",
+        "; ".join(parts) + f"{_span(q)}; the first on {_day(float(hits[0].t_start), ctx)}.",
         hits,
     )
