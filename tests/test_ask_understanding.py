@@ -936,3 +936,10 @@ def test_verb_forms_after_the_are_no_unknown_names(world) -> None:
     assert text.startswith("From my first action"), text
     text = _ask(world, "When did you grab the cup on Monday?")
     assert "I grasped the redcup" in text and "I grasped the greencup" in text, text
+
+
+def test_a_polite_why_is_explained_and_a_distance_is_no_narration(world) -> None:
+    text = _ask(world, "Could you tell me why you stopped following?")
+    assert text.startswith("I stopped following because"), text
+    text = _ask(world, "How far did your base move on Monday?")
+    assert text.startswith("I moved") and " m" in text and len(text) < 300, text

@@ -288,7 +288,7 @@ def ask(
             parsed = replace(again, text=question, window=parsed.window)
     if query is not None and query.kind == "why" and parsed.kind != "why" and query.words:
         # "for what reason did you wipe the island": the classifier reads the parser's words ("why ...")
-        why_parsed = parse_question(query.words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
+        why_parsed = parse_question(query.core or query.words, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
         if why_parsed.kind == "why":
             parsed = replace(why_parsed, text=question, window=parsed.window)
     if query is not None and query.kind == "narrate":

@@ -76,6 +76,8 @@ class MemoryQuery:
     words: str = ""
     #: "ok" when a failure question asks whether all went well ("did everything go smoothly?"), else "".
     polarity: str = ""
+    #: The question proper: :attr:`words` after a leading time phrase or polite opener ("why you stopped").
+    core: str = ""
 
     @property
     def object_names(self) -> tuple[str, ...]:
@@ -216,7 +218,7 @@ _LEVEL_CUES = (
     r"\bdetailed\b|\bprecise(ly)?\b|\bexact(ly)?\b|\brough(ly)?\b|\bcoordinates?\b|\bbrief(ly)?\b|"
     r"\bin general\b|\bvaguely\b|\bbig picture\b|\bgist\b|\bin a nutshell\b|\bkeep it short\b|"
     r"\bblow by blow\b|\bblow-by-blow\b|\bmovements?\b|\bxyz\b|^(narrate|recount|retell)\b|"
-    r"\bshort\b|\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bmotions?\b|\b(your|my) (arm|hand|base|platform|gripper)s?\b|"
+    r"\bshort\b|\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bmotions?\b|"
     r"\bhighlights\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b|\blevel of\b|\btask level\b"
 )
 
@@ -551,4 +553,5 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         cue=cue,
         words=text,
         polarity="ok" if kind == "failure" and re.search(_ALL_WELL, s) else "",
+        core=core,
     )
