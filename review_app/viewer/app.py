@@ -261,6 +261,11 @@ class ReviewApp:
                 self._narrated.popitem(last=False)
         return narrated
 
+    def has_narrated(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> bool:
+        """Whether the narration of ``query`` is made and kept (asking for it then costs nothing)."""
+        with self._narrate_lock:
+            return query in self._narrated
+
     def narrate_ahead(self, query: tuple[float, float, tuple[str, ...], tuple[int, int, int]]) -> None:
         """Narrate the other E levels of ``query`` (same range, objects, A and S) on a background
         thread, nearest level first, from :data:`NARRATE_AHEAD_AFTER_S` on: moving the E slider
