@@ -943,3 +943,22 @@ def test_a_polite_why_is_explained_and_a_distance_is_no_narration(world) -> None
     assert text.startswith("I stopped following because"), text
     text = _ask(world, "How far did your base move on Monday?")
     assert text.startswith("I moved") and " m" in text and len(text) < 300, text
+
+
+def test_words_near_a_question_word_do_not_change_its_meaning(world) -> None:
+    lexicon = memory_lexicon(world[0])
+    q = understand("What's your favourite colour?", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is None or q.kind != "rank", q
+    q = understand("Which error code did the arm controller return?", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is None or q.kind != "failure", q
+    q = understand("What was your favourite place on Thursday?", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and (q.kind, q.unit) == ("rank", "place"), q
+
+
+def test_how_long_the_move_took_is_the_move_and_when_without_a_day_the_last_time(world) -> None:
+    text = _ask(world, "How long did the move to the sink take on Monday?")
+    assert "spent" not in text and "move" in text, text
+    text = _ask(world, "When did you open the fridge?")
+    assert text.startswith("The last time: I opened the fridge"), text
+    text = _ask(world, "How many seconds did the grasp take?")
+    assert "grasp" in text and "task" not in text, text

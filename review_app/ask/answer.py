@@ -440,7 +440,7 @@ def _part_of_a_day(query: MemoryQuery, memory: MemoryReader) -> bool:
     w = query.window
     if w is None or w.t_to - w.t_from >= 20 * 3600:
         return False
-    return len(memory.query(types=["action"], t_from=w.t_from, t_to=w.t_to)) <= MAX_LISTED_STEPS
+    return 0 < len(memory.query(types=["action"], t_from=w.t_from, t_to=w.t_to)) <= MAX_LISTED_STEPS
 
 
 def _known_objects(ctx: _Context) -> str:

@@ -218,7 +218,7 @@ _LEVEL_CUES = (
     r"\bdetailed\b|\bprecise(ly)?\b|\bexact(ly)?\b|\brough(ly)?\b|\bcoordinates?\b|\bbrief(ly)?\b|"
     r"\bin general\b|\bvaguely\b|\bbig picture\b|\bgist\b|\bin a nutshell\b|\bkeep it short\b|"
     r"\bblow by blow\b|\bblow-by-blow\b|\bmovements?\b|\bxyz\b|^(narrate|recount|retell)\b|"
-    r"\bshort\b|\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bmotions?\b|"
+    r"\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bmotions?\b|"
     r"\bhighlights\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b|\blevel of\b|\btask level\b"
 )
 
@@ -245,7 +245,8 @@ def _action(text: str, lexicon: Lexicon, mentions: list[Mention]) -> str:
     )  # "the first place you went to": a noun, not the verb place; "did the fridge get opened": opened
     rest = re.sub(
         r"\bhow come\b|\b(did|does|will|would) (it|that|this) take\b|"
-        r"\b(did|does|will|would) (the|your|my|all the) (\w+ ){0,3}?take\b|\btake (you|me)\b|\b(it|that) took\b|"
+        r"(?<=\bdid the )(\w+ ){0,3}?take\b|(?<=\bdid your )(\w+ ){0,3}?take\b|\b(did|do|does) (you|i) take to\b|"
+        r"\btake (you|me)\b|\b(it|that) took\b|"
         r"\b(?<=steps )(did you |you )?take\b|\b(?<=actions )(did you |you )?take\b|\b(go|goes|went|gone|going) wrong\b",
         "_",
         rest,
@@ -357,7 +358,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         w := hit(
             r"\bwhat went wrong\b|\bwhich problems?\b|\bwhat (failed|problems?)\b|"
             r"\b(any|the|what|which) (failures?|problems?|errors?|issues?|mistakes?|hiccups?|glitches?|mishaps?|"
-            r"troubles?|faults?)\b"
+            r"troubles?|faults?)\b(?! (code|message|log|rate|number|type)s?\b)"
         )
     ) or (yesno and (w := hit(r"\b(anything|something) (go wrong|went wrong|gone wrong|fail\w*)\b"))):
         return "failure", w
@@ -413,7 +414,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         r"\bhow was your day\b|\bwhat have you (done|been doing)\b|\bwhat happened\b(?! at)|\brecap\b|"
         r"^summ?ari[sz]e\b|\bsumm?ary of\b|\bwhat you did\b|\bwhat were you (up to|doing)\b"
     )
-    if re.search(r"\b(when|while) (you|i|it|the)\b", s):
+    if re.search(r"\b(when|while) (you|it|the)\b", s):
         described = ""  # "what were you doing when the alarm went off": a moment, no day summary
     day_went = (
         hit(

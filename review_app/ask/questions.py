@@ -322,10 +322,13 @@ def parse_question(
     head = s[: m.start()] if m and anchor else s
     # "how long did it take", "it took me": not the action take (grasp).
     head = re.sub(
-        r"\b(did|does|will|would|should) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b",
+        r"\b(did|does|will|would|should) (it|that|this) take\b|\btake (you|me)\b|\b(it|that) took\b|"
+        r"\b(did|do|does) (you|i) take to\b",
         " ",
         head,
     )
+    # "how long did the whole day take": no grasp; the words between stay ("did the grasp take": a grasp)
+    head = re.sub(r"\b((?:did|does|will|would) (?:the|your|my|all the) (?:\w+ ){0,3}?)take\b", r"\1", head)
     return ParsedQuestion(
         text=text,
         event=event,

@@ -48,8 +48,10 @@ def _episode_steps(memory: MemoryReader, r: ActionRecord) -> list[ActionRecord]:
 
 def time_at_place(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
     """ "How long were you at the sink": from each arrival there to the next move; None if no place."""
-    if not q.places or q.action not in ("", "move") or q.objects:
-        return None
+    words = q.words or q.text.lower()
+    stay = r"\b(spen[dt]|stay\w*|stood|standing|wait\w*|were you|was the robot|been|remain\w*|park\w*)\b"
+    if not q.places or q.action not in ("", "move") or q.objects or not re.search(stay, words):
+        return None  # "how long did the move to the sink take": the move, not the stay
     ctx = _Ctx(memory, at, tz)
     lo, hi = _bounds(q, ctx)
     place = q.places[0]

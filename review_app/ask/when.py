@@ -80,6 +80,8 @@ def answer_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
         order and (q.action not in ("", "move") or names) and not visit
     ):
         return None  # a sighting, or the first/last time of a step: the facts' when says it
+    if q.window is None and not visit:
+        return None  # "when did you open the fridge": the last time, the facts' when
     hits = []
     for r in steps:
         if visit:
@@ -97,8 +99,8 @@ def answer_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
     hits = failed if q.outcome == "failure" else [r for r in hits if r.outcome == "success"] or hits
     if not hits:
         return _fact(
-            f"I don't know when: I searched{_span(q) or ' my whole memory'} ({len(steps)} steps) and found "
-            f"no step that matches {q.text.strip()!r}."
+            f"I did not do that{_span(q) or ' before now'}: I searched ({len(steps)} steps) and found no step "
+            f"that matches {q.text.strip()!r}."
         )
     if order or len(hits) == 1:
         r = hits[0] if order != "last" else hits[-1]
