@@ -179,6 +179,12 @@ def test_the_panda_memory_holds_its_hand_moves_and_grasp_and_narrates_them(impor
     said = "I moved my right hand from ({:.0f}, {:.0f}, {:.0f}) mm to ".format(*first)
     assert said in out, out
     assert "with my right hand." in out and "1970" not in out
+    # no known object was near the fingers: said with its article, in both languages
+    assert "I grasped an unknown object at (" in out, out
+    de = _cli(
+        "narrate", "--memory", str(memory), "--semantic", "3", "--abstraction", "3", "--lang", "de"
+    ).stdout
+    assert "Ich griff ein unbekanntes Objekt mit meiner rechten Hand." in de, de
     # the paper's log format: elapsed time on a simulation clock, said once, and read back as it was
     log = _cli("records", "--memory", str(memory), "--format", "log").stdout
     assert "1970" not in log and "/70 " not in log
