@@ -962,3 +962,15 @@ def test_how_long_the_move_took_is_the_move_and_when_without_a_day_the_last_time
     assert text.startswith("The last time: I opened the fridge"), text
     text = _ask(world, "How many seconds did the grasp take?")
     assert "grasp" in text and "task" not in text, text
+
+
+def test_when_the_alarm_went_off_is_the_alarms_time(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    alarm = truth.event_times("Robot.task = alarm")[0]
+    hhmm = datetime.fromtimestamp(alarm, truth.zone).strftime("%H:%M")
+    text = _ask(world, "Where were you when the alarm sounded?")
+    assert text.startswith(f"At {hhmm} on Tuesday"), text
+    text = _ask(world, "What were you doing when the alarm went off?")
+    assert "when the alarm went off" in text and len(text) < 600, text

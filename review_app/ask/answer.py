@@ -27,7 +27,7 @@ from .prompt import Refiner, refine, template_answer
 from .questions import Lexicon, ParsedQuestion, narration_levels, parse_question
 from .recall import answer_query
 from .semantic_memory import SemanticMemory, load_semantic_memory
-from .time_expressions import unclear_day_phrase
+from .time_expressions import TimeWindow, unclear_day_phrase
 
 __all__ = ["Answer", "ask", "memory_lexicon"]
 
@@ -260,9 +260,11 @@ def ask(
         parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
         parsed = replace(parsed, kind="where", event="where", objects=query.objects)
         return _answer_where(parsed, ctx, (f"query where_object ('{query.cue}')",))
+    if query is not None and "alarm" in query.cue and query.kind in ("at_time", "where_robot"):
+        query = _at_the_alarm(query, ctx)  # "when the alarm went off": the alarm's time from the causal log
     if query is not None and query.kind == "at_time":  # the step at a clock time: the facts' what
         parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
-        parsed = replace(parsed, kind="fact", event="fact.what")
+        parsed = replace(parsed, kind="fact", event="fact.what", window=query.window or parsed.window)
         at_time = answer_fact(memory, parsed, at=at, tz=tz)
         return Answer(
             at_time.text,
@@ -434,6 +436,22 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
 
 #: A part of a day with more steps than this is described as a summary, not listed step by step.
 MAX_LISTED_STEPS = 12
+
+
+def _at_the_alarm(query: MemoryQuery, ctx: _Context) -> MemoryQuery:
+    """``query`` at the first alarm of its window (the causal log's), a clock point; unchanged if none."""
+    lo = query.window.t_from if query.window else float("-inf")
+    hi = query.window.t_to if query.window else ctx.at
+    alarms = [
+        float(e.t)
+        for e in ctx.memory.causal_events()
+        if lo <= float(e.t) < hi and "alarm" in str(e.event).lower()
+    ]
+    if not alarms:
+        return query
+    t = alarms[0]
+    label = f"when the alarm went off ({clock_text(t, ctx.tz)} {ctx.tz})"
+    return replace(query, window=TimeWindow(t, min(t + 60.0, ctx.at), label, point=t, day_known=True))
 
 
 def _part_of_a_day(query: MemoryQuery, memory: MemoryReader) -> bool:

@@ -488,6 +488,11 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     if original.rstrip().endswith("?") and re.match(r"(you|any|anything|something|anyone) ", core):
         core = "did " + core  # "Any grasps fail on Tuesday?", "You went to the sink?": a yes/no question
     kind, cue = _kind(core, window is not None and window.point is not None, window is not None)
+    if kind in ("", "where_robot", "describe") and (
+        m := re.search(r"\b(when|while|as) (the |an )?alarm\w*\b", s)
+    ):
+        # "where were you when the alarm went off", "what were you doing when ...": at the alarm's time
+        kind, cue = ("where_robot" if kind == "where_robot" else "at_time"), m.group(0)
     if not kind and (
         m := re.match(r"(what|which)( (objects?|things?|items?|stuff|places?))? (did|have|had) you \w+", core)
     ):
