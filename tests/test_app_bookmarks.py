@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 from app_clients import free_port
-from test_app import _field, _open, _wait_for, browser  # noqa: F401 - browser: a fixture
+from test_app import _field, _open, _set_number, _wait_for, browser  # noqa: F401 - browser: a fixture
 
 from review_app.paths import demo_episode_path
 from review_app.viewer import load_review, serve
@@ -132,3 +132,75 @@ def test_a_bookmark_from_the_cli_appears_and_clips_to_a_download(browser, app, m
     page.get_by_text("30 frames, 1.5 s", exact=False).wait_for()
     assert time.time() - started < 300
     page.close()
+
+
+def test_drag_a_bookmark_on_the_timeline_reload_find_it_and_open_its_link(browser, app):  # noqa: F811
+    """Issue 18's done-when: a bookmark made by dragging on the timeline, found after a reload,
+    its link opened in a new tab lands on its time with the same levels."""
+    from test_app_timeline import _at, _lanes
+
+    for b in app.bookmarks.memory.bookmarks():
+        app.bookmarks.memory.remove_bookmark(b.id)
+    app.bookmarks.refresh()
+    page, tab = _open(browser, app)
+    r = tab.replay
+    for label, value in (("semantic E", 3), ("abstraction A", 1), ("specificity S", 3)):
+        _set_number(page, label, value)
+    _wait_for(lambda: tab.query()[3] == (3, 1, 3), "levels 3 1 3")
+    _type(page, "bookmark name", "dragged span")
+    _wait_for(lambda: tab.bookmarks.name.value == "dragged span", "the name on the server")
+    _wait_for(lambda: _lanes(page) is not None, "the lanes chart")
+    shown = _lanes(page)
+    x_from, y = _at(shown, r.t_start + 10.0, 2)
+    x_to, _ = _at(shown, r.t_start + 16.0, 2)
+    page.mouse.move(x_from, y)
+    page.mouse.down()
+    page.mouse.move(x_to, y, steps=6)
+    page.mouse.up()
+    _wait_for(lambda: tab.timeline.selection is not None, "the selection")
+    page.get_by_role("button", name="bookmark this range").click()
+    _wait_for(lambda: len(tab.bookmarks.marks) == 1, "the dragged bookmark")
+    (made,) = tab.bookmarks.marks
+    assert made.name == "dragged span"
+    assert made.t_from == pytest.approx(r.t_start + 10.0, abs=0.3)
+    assert made.t_to == pytest.approx(r.t_start + 16.0, abs=0.3)
+
+    # reload: the page is new, its bookmark is still there; choose it, copy its link
+    before = set(app.sessions)
+    page.reload()
+    _wait_for(lambda: set(app.sessions) - before, "the reloaded tab's session")
+    (cid,) = set(app.sessions) - before
+    tab = app.sessions[cid]
+    button = page.get_by_role(
+        "button", name=f"{made.t_from - r.t_start:.1f}–{made.t_to - r.t_start:.1f} s · dragged span"
+    )
+    button.click()
+    _wait_for(lambda: tab.bookmarks.chosen == made.id, "the bookmark chosen after the reload")
+    for label, value in (("abstraction A", 1), ("specificity S", 3)):  # the reloaded page's own levels
+        _set_number(page, label, value)
+    _wait_for(lambda: tab.query()[3] == (3, 1, 3), "levels 3 1 3 again")
+    page.get_by_role("button", name="Copy the bookmark's link").click()
+    said = page.locator("p").filter(has_text="Copied the link of").first
+    said.wait_for()
+    url = said.inner_text().replace("\u2060", "").split(": ", 1)[1].strip()
+    assert url.endswith(f"levels=3-1-3&bookmark={made.id}") and url.startswith("http://127.0.0.1:")
+
+    # the link in a new tab: on the bookmark's time, with the same levels, the bookmark chosen
+    before = set(app.sessions)
+    other = browser.new_page(viewport={"width": 1400, "height": 900})
+    other.goto(url)
+    _wait_for(lambda: set(app.sessions) - before, "the new tab's session")
+    (cid,) = set(app.sessions) - before
+    opened = app.sessions[cid]
+    _wait_for(lambda: opened.links.opened.is_set(), "the link applied")
+    _wait_for(lambda: abs(opened.t - made.t_from) < 1e-3, "the new tab on the bookmark's time")
+    assert opened.query()[3] == (3, 1, 3) and opened.bookmarks.chosen == made.id
+    expected = made.t_from - r.t_start
+    _wait_for(
+        lambda: abs(float(_field(other, "time (s)").input_value() or "nan") - expected) < 0.02,
+        "the new page's timeline at the bookmark",
+    )
+    _wait_for(lambda: float(_field(other, "abstraction A").input_value() or 0) == 1, "A = 1 in the page")
+    assert other.evaluate("location.search").endswith(f"bookmark={made.id}")
+    page.close()
+    other.close()

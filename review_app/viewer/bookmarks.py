@@ -229,6 +229,7 @@ class BookmarksPanel:
             self.list_folder = gui.add_folder("go to a bookmark", expand_by_default=True)
             self.chosen_md = gui.add_markdown("_Choose a bookmark in the list to edit, delete or clip it._")
             self.save = gui.add_button("Save name and note", icon=viser.Icon.DEVICE_FLOPPY, disabled=True)
+            self.copy_link = gui.add_button("Copy the bookmark's link", icon=viser.Icon.LINK, disabled=True)
             self.delete = gui.add_button(
                 "Delete the bookmark", icon=viser.Icon.TRASH, color="red", disabled=True
             )
@@ -241,6 +242,7 @@ class BookmarksPanel:
         self.add_segment.on_click(_clicked(self.bookmark_segment))
         self.save.on_click(_clicked(self.save_chosen))
         self.delete.on_click(_clicked(self.delete_chosen))
+        self.copy_link.on_click(_clicked(self.copy_chosen_link))
         self.clip_button.on_click(_clicked(self.start_clip))
         self.download.on_click(_clicked(self.send_clip))
         hub.subscribe(self.changed)
@@ -303,7 +305,7 @@ class BookmarksPanel:
 
     def _choose(self, bookmark_id: int | None) -> None:
         self.chosen = bookmark_id
-        self.save.disabled = self.delete.disabled = bookmark_id is None
+        self.save.disabled = self.delete.disabled = self.copy_link.disabled = bookmark_id is None
         self._show_chosen()
 
     def _show_chosen(self) -> None:
@@ -336,6 +338,27 @@ class BookmarksPanel:
         with self._lock:
             self._choose(made.id)
         return made
+
+    def tab_built(self) -> None:
+        """The tab is built: offer "bookmark this range" on its timeline's selection, where it has one."""
+        timeline = getattr(self.session, "timeline", None)
+        if timeline is not None:
+            timeline.add_selection_action("bookmark this range", self.bookmark_span)
+
+    def bookmark_span(self, t_from: float, t_to: float) -> Bookmark | None:
+        """Bookmark a span (a drag on the timeline), named from the name field, else after the span."""
+        t0 = self.session.replay.t_start
+        return self._make(t_from, t_to, f"{t_from - t0:.1f} to {t_to - t0:.1f} s")
+
+    def copy_chosen_link(self) -> str | None:
+        """Copy the chosen bookmark's link (its start, this tab's levels and filter); the URL."""
+        b = None if self.chosen is None else self.hub.get(self.chosen)
+        links = getattr(self.session, "links", None)
+        if b is None or links is None:
+            return None
+        url: str = links.copy(links.current(bookmark=b))
+        self._say(f"Copied the link of {b.name!r}: {url}")
+        return url
 
     def bookmark_range(self) -> Bookmark | None:
         """Bookmark the query's from/to range (named from the name field, else after the range)."""

@@ -21,6 +21,7 @@ from review_app.viewer.bookmarks import BookmarksPanel, attach_bookmarks, lanes_
 from review_app.viewer.bridge import PageBridge
 from review_app.viewer.highlights import CameraMover
 from review_app.viewer.keys import KeyMap, session_keys
+from review_app.viewer.links import PageLinks
 from review_app.viewer.markup import html_text, md
 from review_app.viewer.narrated import CHOOSE, MAX_OPTIONS, NOTHING_NARRATED, Narrated
 from review_app.viewer.narration_bridge import NarrationSource
@@ -129,12 +130,16 @@ class Session:
         self.seek_latencies_s: deque[float] = deque(maxlen=10_000)
         #: The Bookmarks folder (None when the app keeps no bookmarks).
         self.bookmarks: BookmarksPanel | None = None
+        #: The tab's link (its URL query), restored on opening, kept in the address bar.
+        self.links: PageLinks | None = None
         # Building takes a while on a long day; stop early if the tab has already left.
         for stage in (self._build_scene, self._build_gui, self.renarrate):
             if self.app.departed(client.client_id):
                 return
             stage()
         self.seek(self.replay.t_start)
+        if self.bookmarks is not None:
+            self.bookmarks.tab_built()  # "bookmark this range" on the timeline's selection
 
     def close(self) -> None:
         """The tab has gone: stop its work and let go of what only it holds.
@@ -186,6 +191,7 @@ class Session:
         #: Keys, pointer events on the plots, the page's URL (see :mod:`review_app.viewer.bridge`).
         self.bridge = PageBridge(self.client.gui)
         self.bridge.on("key", self._key_pressed)
+        self.links = PageLinks(self)
         #: Sentences read whole, in order, by the page's player (review_app/viewer/speech.py).
         self.speech = SpeechQueue(self.bridge, on_error=lambda m: setattr(p.audio, "content", html_text(m)))
         p.speak_checkbox.on_update(lambda _: None if p.speak_checkbox.value else self.speech.stop())
@@ -450,6 +456,8 @@ class Session:
         return self._narrated.segment_at(self.t)
 
     def _mark_current(self, *, force: bool = False) -> None:
+        if self.links is not None:
+            self.links.follow()  # the address bar on the tab's state
         current = self.segment_under_playhead()
         left = self.chosen is not None and not self._narrated.holds(self.chosen, self.t)
         if left:
