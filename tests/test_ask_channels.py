@@ -209,11 +209,6 @@ def _seconds_at_places(path: Path) -> dict[str, float]:
     return spent
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="'where did you spend most time' is ranked by visits (review_app/ask/recall.py _rank, "
-    "intent.py's rank unit: H3a's files); remove this mark when it ranks by time",
-)
 def test_where_the_robot_spent_most_time_is_ranked_by_time_there(scenarios_memory: tuple[Path, str]) -> None:
     from collections import Counter
 

@@ -199,7 +199,9 @@ def ranked_otherwise(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str
     ("least", "fewest"), and the place the robot spent the most time at; None for a most-often ranking."""
     words = q.words or q.text.lower()
     least = bool(re.search(r"\b(least|fewest|rarest|less often)\b", words))
-    by_time = q.unit == "place" and bool(re.search(r"\b(most|longest) time\b|\bthe longest\b", words))
+    by_time = q.unit == "place" and bool(
+        re.search(r"\b(most|longest)( of (your|my|the|its))? time\b|\bthe longest\b", words)
+    )
     if q.kind != "rank" or not (least or by_time):
         return None
     ctx = _Ctx(memory, at, tz)
