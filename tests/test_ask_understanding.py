@@ -974,3 +974,21 @@ def test_when_the_alarm_went_off_is_the_alarms_time(world) -> None:
     assert text.startswith(f"At {hhmm} on Tuesday"), text
     text = _ask(world, "What were you doing when the alarm went off?")
     assert "when the alarm went off" in text and len(text) < 600, text
+
+
+@pytest.mark.parametrize(
+    "question",
+    [
+        "At roughly what time did you open the cupboard on Thursday?",
+        "Do you remember when you opened the cupboard on Thursday?",
+        "At what hour did you open the cupboard on Thursday?",
+    ],
+)
+def test_asking_for_a_time_in_other_words(world, question: str) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    opened = [s for s in truth.actions(truth.window(truth.days()[3]), "open") if s.place == "cupboard"]
+    hhmm = datetime.fromtimestamp(opened[0].t_start, truth.zone).strftime("%H:%M")
+    text = _ask(world, question)
+    assert text.startswith(f"At {hhmm}") and "cupboard" in text, (question, text)
