@@ -992,3 +992,11 @@ def test_asking_for_a_time_in_other_words(world, question: str) -> None:
     hhmm = datetime.fromtimestamp(opened[0].t_start, truth.zone).strftime("%H:%M")
     text = _ask(world, question)
     assert text.startswith(f"At {hhmm}") and "cupboard" in text, (question, text)
+
+
+def test_up_to_now_is_the_whole_memory_not_today(world) -> None:
+    assert resolve_time("how many jobs have you done up to now", at=AT, tz=TZ) is None
+    _, truth = world
+    opened = sum(1 for s in truth.steps if s.action == "open" and s.place == "fridge")
+    assert f"{opened} times" in _ask(world, "Up to now, how many times have you opened the fridge?")
+    assert _ask(world, "What did you get done today?").startswith("On Thursday")

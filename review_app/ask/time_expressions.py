@@ -346,7 +346,10 @@ def resolve_time(text: str, *, at: float, tz: str = "UTC") -> TimeWindow | None:
         back = (today.weekday() - _WEEKDAYS.index(m.group(1))) % 7
         day = today - timedelta(days=back or (7 if " last " in m.group(0) else 0))
         words.append(m.group(1))
-    elif re.search(r" (today|this (morning|afternoon|evening)|tonight|now) ", s):
+    elif re.search(
+        r" (today|this (morning|afternoon|evening)|tonight|now) ",
+        re.sub(r" (up to|until|till|by) now ", " ", s),
+    ):
         day = today
         words.append("today")
 
