@@ -15,6 +15,7 @@ from review_app.paths import demo_episode_path
 from review_app.viewer import load_review, serve
 from review_app.viewer.plots import LANES
 from review_app.viewer.timeline_lanes import (
+    BAR_OFF,
     CHART_PX,
     CLUSTER_PX,
     MIN_SPAN_S,
@@ -116,8 +117,23 @@ def test_bookmark_bars_run_through_every_x_inside_them_cut_to_the_window():
     lanes = [[Cluster(0, (LaneItem(2100.0, "x"),))], [], [], [], []]
     x, *rows = chart_data(lanes, window, bars=[LaneItem(1900.0, "b", 2150.0)], bar_lane=4)
     bar = rows[4]
-    assert x[~np.isnan(bar)].tolist() == [2000.0, 2000.0, 2100.0, 2150.0]
-    assert set(bar[~np.isnan(bar)]) == {0.0}
+    assert x[bar == 0.0].tolist() == [2000.0, 2000.0, 2100.0, 2150.0]
+    # the line drops off the chart at each end (a NaN would be skipped, joining it to the next bar)
+    assert x[bar == BAR_OFF].tolist() == [2000.0, 2150.0]
+    assert np.flatnonzero(bar == BAR_OFF).tolist() == [1, 5]  # before the bar's first point, after its last
+    assert bar[0] == 0.0 and np.isnan(bar[6])  # the window's start is inside the bar, its end is not
+
+
+def test_two_bookmark_bars_stay_apart():
+    window = DAY.spanning(2000.0, 2600.0)
+    lanes = [[Cluster(0, (LaneItem(2300.0, "x"),))], [], [], [], []]
+    bars = [LaneItem(2100.0, "a", 2200.0), LaneItem(2400.0, "b", 2500.0)]
+    x, *rows = chart_data(lanes, window, bars=bars, bar_lane=4)
+    drawn = [(t, v) for t, v in zip(x.tolist(), rows[4].tolist(), strict=True) if not np.isnan(v)]
+    assert drawn == [
+        (2100.0, BAR_OFF), (2100.0, 0.0), (2200.0, 0.0), (2200.0, BAR_OFF),
+        (2400.0, BAR_OFF), (2400.0, 0.0), (2500.0, 0.0), (2500.0, BAR_OFF),
+    ]  # fmt: skip
 
 
 # ------------------------------------------------------------------ a tab, without a browser

@@ -180,6 +180,10 @@ def pick_span(spans: Sequence[LaneItem], t: float, *, radius_s: float) -> LaneIt
     return min(hits, key=lambda s: (s.t_to or s.t) - s.t, default=None)
 
 
+#: Where a bar's line goes at each of its ends: far below the lanes' fixed scale, off the chart.
+BAR_OFF = -1.0e3
+
+
 def chart_data(
     lanes: Sequence[Sequence[Cluster]],
     window: Window,
@@ -194,7 +198,9 @@ def chart_data(
     then the :data:`OVERLAYS` on a 0-1 scale.
 
     Lane ``k`` of ``n`` sits at ``n - 1 - k`` (the first on top). ``bars`` (spans, e.g. bookmarks)
-    are drawn in ``bar_lane`` as a line through every x inside them. The playhead is a
+    are drawn in ``bar_lane`` as a line through every x inside them, dropping off the chart
+    (:data:`BAR_OFF`) at each end: the browser skips a NaN, so the line would otherwise run on
+    from one bar to the next. The playhead is a
     vertical stroke; the query range and the selection are filled bands, each cut to the window.
     The window's ends are always in x, so uPlot's x range is exactly the window.
     """
@@ -210,8 +216,10 @@ def chart_data(
             if a0 <= a1:
                 cut_bars.append((a0, a1))
                 entries += [
+                    (a0, -(bar_lane + 1), BAR_OFF),  # (sorted before the bar's first point)
                     (a0, bar_lane + 1, float(n - 1 - bar_lane)),
                     (a1, bar_lane + 1, float(n - 1 - bar_lane)),
+                    (a1, -(bar_lane + 1), BAR_OFF),
                 ]
     if playhead is not None and window.holds(playhead):
         entries += [(playhead, series_playhead, 0.0), (playhead, series_playhead, 1.0)]
@@ -232,6 +240,9 @@ def chart_data(
     if bar_lane is not None:
         for a0, a1 in cut_bars:
             rows[bar_lane, (x >= a0) & (x <= a1)] = float(n - 1 - bar_lane)
+        for column, k in enumerate(order.tolist()):
+            if entries[k][1] < 0:  # each bar's ends: off the chart, so that bars stay apart
+                rows[bar_lane, column] = BAR_OFF
     return (x, *rows)
 
 
