@@ -1000,3 +1000,12 @@ def test_up_to_now_is_the_whole_memory_not_today(world) -> None:
     opened = sum(1 for s in truth.steps if s.action == "open" and s.place == "fridge")
     assert f"{opened} times" in _ask(world, "Up to now, how many times have you opened the fridge?")
     assert _ask(world, "What did you get done today?").startswith("On Thursday")
+
+
+def test_a_yes_no_about_an_order_checks_the_order(world) -> None:
+    text = _ask(world, "Did you open the fridge before you grabbed the milk on Tuesday?")
+    assert text.startswith("Yes: I opened the fridge") and "before I grasped the milk" in text, text
+    text = _ask(world, "Did you close the fridge after you took the milk on Tuesday?")
+    assert text.startswith("Yes: I closed the fridge") and "after I grasped the milk" in text, text
+    text = _ask(world, "Did you put the milk down before you opened the fridge on Tuesday?")
+    assert text.split()[0] in ("Yes:", "No:"), text

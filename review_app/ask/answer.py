@@ -407,6 +407,10 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         fact = distinct(ctx.memory, query, at=ctx.at, tz=ctx.tz) or answer_query(
             ctx.memory, query, at=ctx.at, tz=ctx.tz
         )
+    elif query.kind == "yesno" and query.relation:  # "did you open the fridge before you grabbed the milk"
+        from .spans import yesno_in_order
+
+        fact = yesno_in_order(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     elif query.kind == "yesno" and query.activity in ("following", "alarm"):
         from .spans import followed
 

@@ -56,6 +56,8 @@ class MemoryQuery:
     objects: tuple[tuple[str, ...], ...]
     places: tuple[str, ...]
     window: TimeWindow | None
+    #: "before" or "after" for a yes/no question about an order ("did you open it before you ..."), else "".
+    relation: str = ""
     #: For before/after: the named event's action, objects and places.
     event_action: str = ""
     #: "failure" when the named event is a failed step ("before you missed the cup"), else "".
@@ -506,7 +508,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     mentions = find_mentions(text, lexicon)
     head_mentions, event_mentions = mentions, []
     event_action = event_outcome = ""
-    clause = _event_clause(s) if kind in ("before", "after") else None
+    clause = _event_clause(s) if kind in ("before", "after", "yesno") else None
     if kind == "where_robot" and (m := re.search(r"\b(when|while|as) (?:you|i|the robot) (.+)$", s)):
         clause = (m.group(1), m.group(2))  # "where were you when you grasped the teapot"
     if clause is not None:
@@ -560,4 +562,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         words=text,
         polarity="ok" if kind == "failure" and re.search(_ALL_WELL, s) else "",
         core=core,
+        relation=clause[0]
+        if kind == "yesno" and clause is not None and clause[0] in ("before", "after")
+        else "",
     )

@@ -280,3 +280,46 @@ def what_steps(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> F
     ]
     more = f"; and {len(groups) - 8} more" if len(groups) > 8 else ""
     return _fact("; ".join(parts) + more + f"{_span(q)}.", hits)
+
+
+def yesno_in_order(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Did you open the fridge before you grabbed the milk?": yes only if such a step came before (after)
+    a matching event step in the same episode; None where the question names no order."""
+    if q.kind != "yesno" or not q.relation or not (q.event_action or q.event_objects or q.event_places):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    events = _event_steps(q, ctx)
+    if not events:
+        return _fact(
+            f"I don't know which step you mean: I find none{_span(q) or ' before now'} that matches "
+            f"{q.text.strip()!r}."
+        )
+    names, places = set(q.object_names), set(q.places)
+    action = q.action or ("move" if places and not names else "grasp")
+    heads = [
+        r
+        for r in _steps(ctx, lo, hi)
+        if r.name == action
+        and r.outcome == "success"
+        and (not names or names & set(r.parameters))
+        and (not places or places & set(r.parameters))
+    ]
+    earlier = q.relation == "before"
+    for e in events:
+        for h in heads:
+            if (
+                h.episode_id == e.episode_id
+                and (float(h.t_start) < float(e.t_start)) == earlier
+                and h.id != e.id
+            ):
+                return _fact(
+                    f"Yes: {_say(h)} at {_clock(float(h.t_start), ctx)}, {q.relation} {_say(e)} at "
+                    f"{_clock(float(e.t_start), ctx)} on {_day(float(e.t_start), ctx)}.",
+                    [h, e],
+                )
+    return _fact(
+        f"No: I searched{_span(q) or ' my whole memory'}; {_say(events[0])} at {_clock(float(events[0].t_start), ctx)} "
+        f"had no such step {q.relation} it in its episode.",
+        events,
+    )
