@@ -36,6 +36,7 @@ def test_the_page_tells_the_server_its_url_and_hides_the_bridge(browser, demo): 
     _wait_for(lambda: any(e["type"] == "url" for e in session.bridge.received), "the page's URL")
     (url,) = [e for e in session.bridge.received if e["type"] == "url"]
     assert url["search"] == "?t=12.5&levels=2-1-1"
+    assert url["origin"] == f"http://127.0.0.1:{demo.server.get_port()}"  # what a copied link starts with
     assert not page.get_by_text("review_app bridge", exact=True).is_visible()
     page.close()
 
@@ -56,10 +57,10 @@ def test_space_plays_and_pauses_but_not_while_typing(browser, demo):  # noqa: F8
     page.close()
 
 
-def test_what_the_server_pushes_is_shown_as_text_and_sets_the_address(browser, demo):  # noqa: F811
+def test_what_the_server_pushes_is_shown_as_text(browser, demo):  # noqa: F811
     page, session = _open_at(browser, demo, "")
-    session.bridge.push(url="/?t=5", tooltip='<img src=x onerror="document.title=1"> step 3')
-    _wait_for(lambda: page.evaluate("location.search") == "?t=5", "the address bar to show the pushed URL")
+    # (the address bar is the links' business: tests/test_viewer_links.py, tests/test_app_bookmarks.py)
+    session.bridge.push(tooltip='<img src=x onerror="document.title=1"> step 3')
     tip = page.locator("#review-app-tooltip")
     tip.wait_for()
     assert tip.text_content() == '<img src=x onerror="document.title=1"> step 3'

@@ -21,7 +21,7 @@ Events (page -> server), each a dict with ``type``:
 ``hover``  ``plot``, ``t`` and ``row`` (both None when the pointer left)
 
 Pointer events also carry ``width``: the plot's drawing area in CSS px (for "within a few px").
-``url``    ``path``, ``search``, ``hash`` of the page, once when it loads
+``url``    ``origin``, ``path``, ``search``, ``hash`` of the page, once when it loads
 ``copied`` ``seq`` of the ``copy`` action done
 ``spoken`` ``id`` of a ``speech`` item the page has finished reading, ``ok`` (False: it could not play)
 ``speech`` ``action``: ``"stop"`` (the player's stop button)
@@ -112,7 +112,7 @@ def _valid(event: Any) -> bool:
     if kind == "hover":
         return isinstance(event.get("plot"), str) and (event.get("t") is None or _finite(event.get("t")))
     if kind == "url":
-        return all(isinstance(event.get(k, ""), str) for k in ("path", "search", "hash"))
+        return all(isinstance(event.get(k, ""), str) for k in ("origin", "path", "search", "hash"))
     if kind == "spoken":
         return isinstance(event.get("id"), int) and not isinstance(event["id"], bool)
     if kind == "speech":

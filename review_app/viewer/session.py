@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import threading
 import time
+import weakref
 from collections import deque
 from typing import Protocol
 
@@ -491,12 +492,19 @@ class Session:
         self._highlight_due = False
         self.client.flush()
 
-        def draw() -> None:
-            with self._lock:
-                if not self.closed:
-                    self._show_highlight(self.chosen if self.chosen is not None else self.current)
+        tab = weakref.ref(self)  # the timer must not keep a tab that has gone alive
 
-        threading.Timer(HIGHLIGHT_AFTER_S, draw).start()
+        def draw() -> None:
+            session = tab()
+            if session is None or session.closed or session.app.departed(session.client.client_id):
+                return
+            with session._lock:
+                if not session.closed:
+                    session._show_highlight(session.chosen if session.chosen is not None else session.current)
+
+        timer = threading.Timer(HIGHLIGHT_AFTER_S, draw)
+        timer.daemon = True
+        timer.start()
 
     def frame_segment(self) -> None:
         """Move the camera to see the highlighted segment's path and objects (says so when none is)."""

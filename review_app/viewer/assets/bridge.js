@@ -65,6 +65,7 @@
     "keydown",
     function (e) {
       if (editable(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
+      readState();
       const keys = state.keys || [];
       if (keys.indexOf(e.key) < 0) return;
       e.preventDefault();
@@ -346,6 +347,23 @@
     });
   }
 
+  // The server's state, read again when the attribute has changed (each poll, and before a key
+  // is judged, so a key pressed just after the page learnt its shortcuts is not lost).
+  function readState() {
+    const el = stateElement();
+    if (!el) return;
+    const text = el.getAttribute("data-state") || "{}";
+    if (text === lastStateText) return;
+    lastStateText = text;
+    try {
+      state = JSON.parse(text);
+    } catch (err) {
+      state = {};
+    }
+    state.speech = speechState;
+    applyState();
+  }
+
   function poll() {
     const speechEl = document.getElementById("review-app-state-speech");
     if (speechEl) {
@@ -361,24 +379,11 @@
         readNext();
       }
     }
-    const el = stateElement();
-    if (el) {
-      const text = el.getAttribute("data-state") || "{}";
-      if (text !== lastStateText) {
-        lastStateText = text;
-        try {
-          state = JSON.parse(text);
-        } catch (err) {
-          state = {};
-        }
-        state.speech = speechState;
-        applyState();
-      }
-    }
+    readState();
     findPlots();
     flush();
   }
 
-  send({ type: "url", path: location.pathname, search: location.search, hash: location.hash });
+  send({ type: "url", origin: location.origin, path: location.pathname, search: location.search, hash: location.hash });
   window.setInterval(poll, FLUSH_MS);
 })();
