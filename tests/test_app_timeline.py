@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_app_review import _open, _type, _wait_for, browser, day, day_file  # noqa: F401 - fixtures
+from test_app_review import _open, _type, _wait_for, browser, day, day_file, demo  # noqa: F401 - fixtures
 
 from review_app.clock import shown_time
 from review_app.viewer.plots import LANES
+from review_app.viewer.timeline import STRIP_PAD
 from review_app.viewer.timeline_lanes import CLUSTER_PX
 
 pytestmark = pytest.mark.browser
@@ -220,4 +221,39 @@ def test_every_keyboard_shortcut_moves_the_clock_as_its_help_says(browser, day):
     page.keyboard.press("End")
     page.wait_for_timeout(500)
     assert session.t == t
+    page.close()
+
+
+VIEW_JS = """() => {
+  const box = r => ({left: r.left, right: r.right, top: r.top, bottom: r.bottom, width: r.width});
+  const views = [...document.querySelectorAll('canvas')].filter(c => !c.closest('.uplot'))
+    .map(c => c.getBoundingClientRect()).sort((a, b) => b.width * b.height - a.width * a.height);
+  const tp = Object.values(window.__viserTestpoints?.uplots || {})
+    .find(tp => tp.chart.series[1].label === 'plan steps');
+  return views.length && tp ? {view: box(views[0]), lanes: box(tp.chart.over.getBoundingClientRect())} : null;
+}"""
+
+
+def test_the_timeline_is_a_strip_as_wide_as_the_3d_view_across_its_bottom(browser, demo):  # noqa: F811
+    page, session = _open(browser, demo)
+    tl = session.timeline
+
+    def spans_the_view() -> bool:
+        shown = page.evaluate(VIEW_JS)
+        if shown is None:
+            return False
+        view, lanes = shown["view"], shown["lanes"]
+        return (
+            lanes["width"] > 0.85 * (view["width"] - 2 * STRIP_PAD)
+            and view["left"] <= lanes["left"] < lanes["right"] <= view["right"]
+            and view["top"] + 0.5 * (view["bottom"] - view["top"]) < lanes["top"] < view["bottom"]
+            and abs(tl.chart_px - lanes["width"]) < 0.11 * lanes["width"]  # told without a pointer event
+        )
+
+    _wait_for(spans_the_view, "the lanes across the bottom of the 3D view, as wide as it")
+    narrow = page.evaluate(VIEW_JS)["lanes"]["width"]
+    page.set_viewport_size({"width": 1900, "height": 900})  # a wider window: the strip follows
+    _wait_for(
+        lambda: spans_the_view() and page.evaluate(VIEW_JS)["lanes"]["width"] > narrow + 400, "a wider strip"
+    )
     page.close()

@@ -146,3 +146,19 @@ def test_speech_events_are_checked_and_speech_state_has_an_element_of_its_own(br
     assert 'id="review-app-state-speech"' in gui.htmls[2].content
     assert json.loads(html.unescape(attr))["speech"]["items"][0]["text"] == "I moved."
     assert b.state["speech"]["stop"] == 0
+
+
+def test_viewport_events_need_positive_sizes_and_numeric_plot_widths(bridge):
+    gui, b = bridge
+    seen = []
+    b.on("viewport", seen.append)
+    good = {"type": "viewport", "width": 612.0, "height": 900, "plots": {"lanes": 560}}
+    events = [
+        good,
+        {"type": "viewport", "width": 0, "height": 900},  # no view drawn yet
+        {"type": "viewport", "width": 612, "height": "900"},
+        {"type": "viewport", "width": 612, "height": 900, "plots": {"lanes": "wide"}},
+        {"type": "viewport", "width": 612, "height": 900, "plots": [560]},
+    ]
+    _page_sends(gui, json.dumps({"seq": 1, "events": events}))
+    assert seen == [good]

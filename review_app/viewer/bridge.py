@@ -25,6 +25,8 @@ Pointer events also carry ``width``: the plot's drawing area in CSS px (for "wit
 ``copied`` ``seq`` of the ``copy`` action done
 ``spoken`` ``id`` of a ``speech`` item the page has finished reading, ``ok`` (False: it could not play)
 ``speech`` ``action``: ``"stop"`` (the player's stop button)
+``viewport`` ``width``, ``height`` of the 3D view and ``plots`` (``{name: drawing width}``), all in
+           CSS px: once the page has drawn, then whenever they change by a few px
 
 State (server -> page), keys of :meth:`PageBridge.push`:
 
@@ -64,7 +66,7 @@ __all__ = ["BRIDGE_LABEL", "PageBridge"]
 BRIDGE_LABEL = "review_app bridge"
 #: The most a batch of events may hold (characters); a larger one is dropped.
 MAX_MESSAGE = 65_536
-EVENT_TYPES = ("key", "click", "drag", "wheel", "hover", "url", "copied", "spoken", "speech")
+EVENT_TYPES = ("key", "click", "drag", "wheel", "hover", "url", "copied", "spoken", "speech", "viewport")
 #: State keys kept in an element of their own (large and seldom changed).
 SEPARATE_KEYS = ("speech",)
 
@@ -117,6 +119,13 @@ def _valid(event: Any) -> bool:
         return isinstance(event.get("id"), int) and not isinstance(event["id"], bool)
     if kind == "speech":
         return event.get("action") in ("stop",)
+    if kind == "viewport":
+        plots = event.get("plots", {})
+        return (
+            all(_finite(event.get(k)) and event[k] > 0 for k in ("width", "height"))
+            and isinstance(plots, dict)
+            and all(isinstance(k, str) and _finite(v) for k, v in plots.items())
+        )
     return True
 
 

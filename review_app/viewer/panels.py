@@ -17,7 +17,13 @@ from review_app.clock import has_wall_clock, shown_time
 from review_app.viewer.markup import md
 from review_app.viewer.plots import Lanes, PlotSeries, plot_series
 from review_app.viewer.replay import Replay
-from review_app.viewer.timeline import PLOTS_TITLE, TimelineControls, add_timeline_controls
+from review_app.viewer.timeline import (
+    PLOTS_TITLE,
+    STRIP_PAD,
+    STRIP_WIDTH,
+    TimelineControls,
+    add_timeline_controls,
+)
 from review_app.viewer.timeline_lanes import OVERLAYS
 
 __all__ = [
@@ -96,6 +102,8 @@ class Panels:
     lanes_data: Lanes
     #: The timeline window's controls and the Selection row, above the lanes.
     timeline: TimelineControls
+    #: The strip holding them, floated across the bottom of the 3D view.
+    timeline_panel: viser.PanelHandle
     format_dropdown: viser.GuiDropdownHandle[Any]
     export_button: viser.GuiButtonHandle
     ask: AskPanel
@@ -156,7 +164,8 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         )
     with gui.add_folder("Events"):
         events_md = gui.add_markdown(events_markdown(r))
-    # The narration beside the 3D view, always in sight; the plots under the controls.
+    # The narration beside the 3D view, always in sight; the timeline across the bottom of the
+    # 3D view, as wide as it; the plots under the controls.
     main = gui.main_panel
     main.dock_left()
     main.set_width(CONTROLS_WIDTH)
@@ -183,10 +192,13 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         audio = gui.add_html("")
     narration_panel.dock_right()
     narration_panel.set_width(NARRATION_WIDTH)
-    plots_panel = gui.add_panel()
-    with plots_panel.add_tab("Plots", viser.Icon.CHART_LINE):
+    timeline_panel = gui.add_panel()
+    with timeline_panel.add_tab("Timeline", viser.Icon.CHART_DOTS):
         lanes_data = dataclasses.replace(Lanes.of(r), overlays=len(OVERLAYS))
         timeline, lanes = add_timeline_controls(gui, r, lanes_data)
+    timeline_panel.float(x=STRIP_PAD, y=-STRIP_PAD, width=STRIP_WIDTH)
+    plots_panel = gui.add_panel()
+    with plots_panel.add_tab("Plots", viser.Icon.CHART_LINE):
         plot_data = plot_series(r, t_from=r.t_start, t_to=r.t_stop)  # the timeline's window
         plot = gui.add_uplot(
             plot_data.data(r.t_start),
@@ -229,6 +241,7 @@ def build_panels(gui: viser.GuiApi, replay: Replay, *, title: str) -> Panels:
         lanes=lanes,
         lanes_data=lanes_data,
         timeline=timeline,
+        timeline_panel=timeline_panel,
         format_dropdown=format_dropdown,
         export_button=export_button,
         ask=ask,

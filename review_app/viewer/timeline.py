@@ -58,6 +58,8 @@ __all__ = [
     "LANES_TITLE",
     "PLOTS_TITLE",
     "ONE_MINUTE_S",
+    "STRIP_PAD",
+    "STRIP_WIDTH",
     "Timeline",
     "TimelineControls",
     "add_lanes_chart",
@@ -77,6 +79,12 @@ ZOOM_STEP = 2.0
 PAN_STEP = 0.5
 #: The shortest drag that selects (s); shorter ones are taken as clicks.
 MIN_SELECTION_S = 0.05
+#: The timeline's strip floats across the bottom of the 3D view (viser docks panels to the left
+#: and right edges only), this far (px) from the view's edges, as wide as the view once the page
+#: has told its width (:data:`STRIP_WIDTH` until then), never narrower than :data:`MIN_STRIP_PX`.
+STRIP_PAD = 15
+STRIP_WIDTH = 590
+MIN_STRIP_PX = 320
 _KIND_WORDS = {"action": "plan step", "grasp": "", "release": "", "causal": "event"}
 _BOOKMARK_LANE = next((k for k, (label, _, _) in enumerate(LANES) if label == "bookmarks"), None)
 
@@ -223,6 +231,8 @@ class Timeline:
         self._actions: list[tuple[str, SelectionAction]] = []
         #: The lanes chart's width in CSS px, as the page's last pointer event gave it.
         self.chart_px = CHART_PX
+        #: The strip's width (px) last set from the page's 3D view width (None: not yet).
+        self.strip_px: float | None = None
         #: The Plots chart's series over the window (recomputed when the window changes).
         self.plot_data: PlotSeries = session.panels.plot_data
         c = controls
@@ -236,6 +246,7 @@ class Timeline:
         b.on("hover", self.hovered)
         b.on("drag", self.dragged)
         b.on("wheel", self.wheeled)
+        b.on("viewport", self.viewport_changed)
         panel = getattr(session, "bookmarks", None)
         if panel is not None:  # told after the Bookmarks folder (subscribed first), so its marks are new
             panel.hub.subscribe(self.bookmarks_changed)
@@ -350,6 +361,17 @@ class Timeline:
                 self.chart_px = float(width)
                 self._clusters_key = None
             self.redraw()
+
+    def viewport_changed(self, event: dict) -> None:
+        """The page's 3D view or charts changed size: the strip as wide as the view, the lanes
+        chart re-measured."""
+        strip = max(MIN_STRIP_PX, float(event["width"]) - 2 * STRIP_PAD)
+        if self.strip_px is None or abs(strip - self.strip_px) >= 4:
+            self.strip_px = strip
+            self.session.panels.timeline_panel.set_width(strip)
+        lanes = event.get("plots", {}).get("lanes")
+        if lanes is not None:
+            self._measured({"plot": "lanes", "width": lanes})
 
     def item_at(self, t: float, row: float) -> tuple[int, Cluster | LaneItem | None]:
         """The lane under ``row`` and its item nearest ``t`` within :data:`PICK_PX`, if any."""

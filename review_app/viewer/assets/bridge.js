@@ -347,6 +347,32 @@
     });
   }
 
+  // ---------------------------------------------------------------- viewport
+  // The 3D view's width (CSS px) and each sent plot's drawing width, whenever either changes
+  // by a few px (a window resize, a dock dragged): the server sizes the timeline strip to it.
+  let lastViewport = "";
+  function sendViewport() {
+    let view = null;
+    for (const c of document.querySelectorAll("canvas")) {
+      if (c.closest(".uplot")) continue;
+      const r = c.getBoundingClientRect();
+      if (!view || r.width * r.height > view.width * view.height) view = r;
+    }
+    if (!view || view.width < 1) return;
+    const plots = {};
+    for (const root of document.querySelectorAll(".uplot")) {
+      const title = plotTitle(root);
+      const over = root.querySelector(".u-over");
+      for (const name of Object.keys(state.plots || {})) {
+        if (over && state.plots[name].title === title) plots[name] = Math.round(over.getBoundingClientRect().width);
+      }
+    }
+    const key = JSON.stringify([Math.round(view.width / 4), Math.round(view.height / 4), plots]);
+    if (key === lastViewport) return;
+    lastViewport = key;
+    send({ type: "viewport", width: view.width, height: view.height, plots: plots });
+  }
+
   // The server's state, read again when the attribute has changed (each poll, and before a key
   // is judged, so a key pressed just after the page learnt its shortcuts is not lost).
   function readState() {
@@ -381,6 +407,7 @@
     }
     readState();
     findPlots();
+    sendViewport();
     flush();
   }
 
