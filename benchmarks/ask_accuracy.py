@@ -5,7 +5,9 @@ written as MCAP files and ingested; every question's truth is computed from the 
 (tests/ask_truth/truth.py), never from the parser or the memory. ``--hours`` sets each day's work;
 ``--set heldout`` asks the held-out set (tests/ask_truth/heldout.toml, wording nobody tuned the
 parser for) instead of the tuned one; ``--set blind`` the blind set (tests/ask_truth/blind.toml,
-written apart from the parser, every kind, its figure never fed back into the wording).
+written apart from the parser, every kind, its figure never fed back into the wording); ``--set fresh``
+the fresh set (tests/ask_truth/fresh.toml, written apart from the parser and the other three sets after
+the blind set had been used to tune the parser).
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ import pytest
 
 from tests.ask_truth.blind import build_blind
 from tests.ask_truth.build import AT, TZ, build
+from tests.ask_truth.fresh import build_fresh
 from tests.ask_truth.heldout import build_heldout
 from tests.ask_truth.questions import Expect, Question, build_questions, grade
 from tests.ask_truth.run import KITCHENS, evaluate, report
@@ -110,7 +111,7 @@ def test_the_heldout_set_has_80_questions_of_every_kind_none_from_the_tuned_set(
 
 def test_evaluate_names_the_question_sets_for_an_unknown_one(tmp_path: Path) -> None:
     with pytest.raises(
-        ValueError, match="unknown question set 'held-out'; choose one of tuned, heldout, blind"
+        ValueError, match="unknown question set 'held-out'; choose one of tuned, heldout, blind, fresh"
     ):
         evaluate(tmp_path, question_set="held-out")
 
@@ -165,6 +166,38 @@ def test_the_blind_set_has_250_questions_of_every_kind_none_from_the_other_sets(
     spans = [q.expect.clock_s for q in blind if q.kind == "when"]
     assert all(s is not None and 0 <= s[0] <= s[1] < 86400 for s in spans)
     assert all(q.expect.number is not None for q in blind if q.kind == "count")
+
+
+# -- the fresh set (fresh.toml): written apart from the parser and the other three sets, after the blind set --
+# had been used to tune the parser. Its figure is measured once, by the benchmark (--set fresh), not here.
+def test_the_fresh_set_has_250_questions_of_every_kind_few_from_the_other_sets(built) -> None:
+    _, _, truth = built
+    fresh = build_fresh(truth, AT, KITCHENS)
+    assert len(fresh) >= 250
+    kinds = Counter(q.kind for q in fresh)
+    assert set(kinds) == KINDS | {"when"}, kinds
+    assert min(kinds.values()) >= 8, kinds
+    assert all("{" not in q.text and "}" not in q.text for q in fresh), "an unfilled slot"
+    assert len({q.text for q in fresh}) == len(fresh), "a fresh question repeats"
+    for name, other in (
+        ("tuned", build_questions(truth, AT, KITCHENS)),
+        ("held-out", build_heldout(truth, AT, KITCHENS)),
+        ("blind", build_blind(truth, AT, KITCHENS)),
+    ):
+        texts = {q.text.lower() for q in other}
+        same = [q.text for q in fresh if q.text.lower() in texts]
+        assert len(same) <= 0.05 * len(fresh), f"{len(same)} fresh questions the {name} set also asks"
+    # Truths both ways, strict expectations: yes/no answers, clock spans inside the day, numbers.
+    assert {q.expect.yes for q in fresh if q.kind == "yesno"} == {True, False}
+    spans = [q.expect.clock_s for q in fresh if q.kind == "when"]
+    assert all(s is not None and 0 <= s[0] <= s[1] < 86400 for s in spans)
+    assert all(q.expect.number is not None for q in fresh if q.kind == "count")
+    assert all(q.expect.things for q in fresh if q.kind in ("before", "after", "where_object", "rank"))
+    # Wording of many people: relative days, dates, typed slips; every narration names its three levels.
+    texts = " ".join(q.text.lower() for q in fresh)
+    for phrase in ("yesterday", "the day before yesterday", "2017-04-0", "of april", "wensday", "u "):
+        assert phrase in texts, phrase
+    assert all(len(q.expect.levels) == 3 for q in fresh if q.kind == "narrate")
 
 
 def test_a_when_answer_must_state_a_clock_time_inside_the_action() -> None:

@@ -8,14 +8,17 @@ from typing import Any
 
 from .blind import build_blind
 from .build import AT, TZ, build
+from .fresh import build_fresh
 from .heldout import build_heldout
 from .questions import Question, build_questions, grade, tally
 from .truth import Truth
 
 KITCHENS = ("armar3", "loft")
-#: The question sets: the tuned one (questions.toml), the held-out one (heldout.toml) and the blind
-#: one (blind.toml, written apart from the parser and never changed after seeing its answers).
-SETS = {"tuned": build_questions, "heldout": build_heldout, "blind": build_blind}
+#: The question sets: the tuned one (questions.toml), the held-out one (heldout.toml), the blind
+#: one (blind.toml, written apart from the parser and never changed after seeing its answers), and the
+#: fresh one (fresh.toml, written apart from the parser and the other three after the blind set had
+#: been used to tune it; scored once).
+SETS = {"tuned": build_questions, "heldout": build_heldout, "blind": build_blind, "fresh": build_fresh}
 
 
 def evaluate(
@@ -23,7 +26,8 @@ def evaluate(
 ) -> tuple[dict[str, Any], list[tuple[Question, str, str]]]:
     """Build the memory in ``directory``, ask the set, return (tally, [(question, outcome, answer)]).
 
-    ``question_set`` is ``tuned`` (questions.toml), ``heldout`` (heldout.toml) or ``blind`` (blind.toml).
+    ``question_set`` is ``tuned`` (questions.toml), ``heldout`` (heldout.toml), ``blind`` (blind.toml)
+    or ``fresh`` (fresh.toml).
     """
     from review_app.ask import ask
     from review_app.memory import Memory
