@@ -1009,3 +1009,79 @@ def test_a_yes_no_about_an_order_checks_the_order(world) -> None:
     assert text.startswith("Yes: I closed the fridge") and "after I grasped the milk" in text, text
     text = _ask(world, "Did you put the milk down before you opened the fridge on Tuesday?")
     assert text.split()[0] in ("Yes:", "No:"), text
+
+
+# --- round 2 of the blind set's lessons: slips of names and days, the work as a whole ----------
+
+
+def test_a_typing_slip_in_a_kitchen_name_is_still_that_name(world) -> None:
+    lexicon = memory_lexicon(world[0])
+    swapped = find_mentions("did you open the firdge", lexicon)
+    assert [m.names for m in swapped] == [("fridge",)] and swapped[0].score < 1.0
+    vowel = find_mentions("when did you grab the plete", lexicon)
+    assert vowel and "plate" in vowel[0].names, vowel
+    _, truth = world
+    wednesday = truth.window(truth.days()[2])
+    opened = sum(1 for s in truth.actions(wednesday, "open") if s.place == "fridge")
+    assert f"{opened} times" in _ask(world, "How many times did you open the firdge on Wednesday?")
+
+
+def test_a_typing_slip_in_a_day_name_keeps_the_day(world) -> None:
+    _, truth = world
+    lexicon = memory_lexicon(world[0])
+    for typed, day in (("Tusday", 1), ("Wendesday", 2)):
+        q = understand(f"how many things did you pick up on {typed}", lexicon=lexicon, at=AT, tz=TZ)
+        assert q is not None and q.window is not None, typed
+        assert (q.window.t_from, q.window.t_to) == truth.window(truth.days()[day]), (typed, q.window.label)
+
+
+def test_whether_the_robot_worked_at_all_in_a_window(world) -> None:
+    _, truth = world
+    for question, day, h0, h1 in (
+        ("Was there any activity on Tuesday evening?", 1, 18, 24),
+        ("Were you active before noon on Wednesday?", 2, 0, 12),
+        ("Did you get anything done Monday night?", 0, 18, 24),
+    ):
+        busy = bool(truth.in_window(truth.window(truth.days()[day], h0, h1)))
+        text = _ask(world, question)
+        assert text.startswith("Yes:" if busy else "No:"), (question, text)
+
+
+def test_whether_the_battery_ran_low_comes_from_the_causal_log(world) -> None:
+    _, truth = world
+    for question, day in (
+        ("Did the battery get low on Tuesday?", 1),
+        ("Was the battery ever low on Thursday?", 3),
+    ):
+        lo, hi = truth.window(truth.days()[day])
+        low = any(lo <= e.t < hi for e in truth.events if e.event == "Robot.battery = low")
+        text = _ask(world, question)
+        assert text.startswith("Yes: my battery ran low" if low else "No:"), (question, text)
+
+
+def test_how_long_the_work_took_from_beginning_to_end(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    work = truth.in_window(truth.window(truth.days()[2]))
+    first = datetime.fromtimestamp(work[0].t_start, truth.zone).strftime("%H:%M:%S")
+    text = _ask(world, "How long did Wednesday's work take from beginning to end?")
+    assert text.startswith(f"From my first action at {first}"), text
+    text = _ask(world, "On Wednesday, how much time passed between when you began and when you stopped?")
+    assert text.startswith(f"From my first action at {first}"), text
+
+
+def test_a_ranking_over_every_day_with_have_you(world) -> None:
+    _, truth = world
+    everything = (float("-inf"), AT)
+    top = truth.visits(everything).most_common(1)[0][0]
+    text = _ask(world, "Across all the days, which place have you been to the most?")
+    assert text.startswith("The place I went to most often was the " + top), text
+
+
+def test_whereabouts_and_sum_up_are_understood(world) -> None:
+    lexicon = memory_lexicon(world[0])
+    q = understand("What were your whereabouts at 8:25 on Monday?", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and q.kind == "where_robot", q
+    q = understand("Can you sum up Wednesday for me?", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and q.kind == "describe", q

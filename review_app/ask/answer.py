@@ -20,7 +20,7 @@ from review_app.memory import ActionRecord, MemoryReader
 
 from .classifiers import load_examples
 from .explanation import Provenance, RawExplanation, explain_event
-from .facts import answer_fact, where_from_memory
+from .facts import FactAnswer, answer_fact, where_from_memory
 from .intent import MemoryQuery, reworded, understand
 from .plan import explain_step, steps_from_records
 from .prompt import Refiner, refine, template_answer
@@ -384,10 +384,12 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
 
         fact = answer_when(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     elif query.kind == "duration":  # at a place, holding a thing, else the recall's durations
+        from .activity import work_span
         from .spans import time_at_place, time_holding
 
         fact = (
-            time_at_place(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            work_span(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            or time_at_place(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
         )
@@ -407,6 +409,10 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         fact = distinct(ctx.memory, query, at=ctx.at, tz=ctx.tz) or answer_query(
             ctx.memory, query, at=ctx.at, tz=ctx.tz
         )
+    elif query.kind == "yesno" and (
+        fact := _activity_yesno(query, ctx)
+    ):  # "were you busy this morning", "was your battery low"
+        pass
     elif query.kind == "yesno" and query.relation:  # "did you open the fridge before you grabbed the milk"
         from .spans import yesno_in_order
 
@@ -435,6 +441,14 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         None,
         "template",
         notes,
+    )
+
+
+def _activity_yesno(query: MemoryQuery, ctx: _Context) -> FactAnswer | None:
+    from .activity import battery_low, worked_at_all
+
+    return battery_low(ctx.memory, query, at=ctx.at, tz=ctx.tz) or worked_at_all(
+        ctx.memory, query, at=ctx.at, tz=ctx.tz
     )
 
 

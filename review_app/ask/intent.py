@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from .questions import Lexicon
 from .time_expressions import TimeWindow, normalize_time_words, resolve_time
-from .wording import load_wording, question_start, reword
+from .wording import load_wording, mend_calendar_slips, question_start, reword, slip_of
 
 __all__ = ["Mention", "MemoryQuery", "find_mentions", "reworded", "understand"]
 
@@ -160,7 +160,10 @@ def find_mentions(text: str, lexicon: Lexicon) -> list[Mention]:
     for i, w in enumerate(words):  # misspellings: "the fridgee", "the spunge"
         if taken[i] or len(w) < 5 or i == 0 or words[i - 1] != "the":
             continue
-        close = difflib.get_close_matches(w, [k for k in keys if " " not in k], n=1, cutoff=0.85)
+        single = [k for k in keys if " " not in k]
+        close = difflib.get_close_matches(w, single, n=1, cutoff=0.85)
+        if not close and (slip := slip_of(w, (k for k in single if len(k) >= 5), single)):
+            close = [slip]  # a typing slip: letters swapped ("frigde"), a vowel for another ("cerial")
         if close:
             kind, names = keys[close[0]]
             found.append(Mention(w, kind, names, i, i + 1, score=0.8))
@@ -311,6 +314,12 @@ _TIME_TOKEN = (
 )
 
 
+#: "take" as the time something took, not a grasp: "how long did the work take (from start to finish)".
+_TAKE_AS_LAST = (
+    r"\b(take|took|taken)\b(?! (the|a|an|your|my|it|them|up|out|off|hold|\w+ (from|off|out of)\b))"
+)
+
+
 def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
     """(kind, cue) from the question's words, or ("", "") when no rule fits."""
 
@@ -371,7 +380,10 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
     if w := hit(
         r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)|\btop\b|\b(the )?(least|fewest|rarest)\b"
     ):
-        if re.search(r"^(which|what|where|most|top)\b|\b(which|what) \w+ did you\b", s):
+        if re.search(
+            r"^(which|what|where|most|top)\b|\b(which|what) \w+ (did|have|had) you\b|\bwhere (did|have) you\b",
+            s,
+        ):
             return "rank", w
     if w := hit(
         r"\bhow long\b|\bhow much time\b|\bfor how long\b|\bwhat was the duration\b|\btotal( \w+)? time\b|"
@@ -478,7 +490,7 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
     words = reword(_words(text), protected=_protected(lexicon), verbs=frozenset(lexicon.verbs))
     text = " ".join(words)
     s = text
-    window = resolve_time(original, at=at, tz=tz)
+    window = resolve_time(mend_calendar_slips(original), at=at, tz=tz)
     start = question_start(
         words,
         is_time=lambda p: (
@@ -518,6 +530,9 @@ def understand(text: str, *, lexicon: Lexicon, at: float, tz: str = "UTC") -> Me
         event_action = _action(clause[1], lexicon, find_mentions(clause[1], lexicon))
         event_outcome = "failure" if re.search(_FAIL_WORDS, clause[1]) else ""
     action = _action(text, lexicon, mentions)
+    if kind == "duration" and action == "grasp" and re.search(_TAKE_AS_LAST, s):
+        # "how long did the morning's work take": the time taken, no grasp
+        action = _action(re.sub(_TAKE_AS_LAST, "", s), lexicon, mentions)
     if kind in ("first", "last") and not action:
         # "which place did you visit first", "your last stop": a move; "the last object you handled": a grasp
         if re.search(r"\b(place|spot|location|where|stop|destination)s?\b|" + _VISIT_WORDS, s):

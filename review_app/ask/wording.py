@@ -11,6 +11,7 @@ time phrase, fillers or a polite opener ("can you tell me ...").
 
 from __future__ import annotations
 
+import re
 import tomllib
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -20,7 +21,7 @@ from pathlib import Path
 from review_app.errors import DataFileError
 from review_app.paths import data_dir
 
-__all__ = ["Wording", "load_wording", "question_start", "reword", "slip_of"]
+__all__ = ["Wording", "load_wording", "mend_calendar_slips", "question_start", "reword", "slip_of"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,8 @@ class Wording:
     vowel_slips: frozenset[str] = frozenset()
     #: Verb forms that are nouns after "the", "your", "first" ... ("the first place").
     noun_senses: frozenset[str] = frozenset()
+    #: Day and month names a slip may misspell ("mondya", "arpil"); the time parser reads them mended.
+    calendar: frozenset[str] = frozenset()
     path: Path | None = None
 
 
@@ -93,6 +96,7 @@ def _wording(path: Path) -> Wording:
         keep=frozenset(strings("vocabulary", "keep")),
         vowel_slips=frozenset(strings("vocabulary", "vowel_slips")),
         noun_senses=frozenset(strings("vocabulary", "noun_senses")),
+        calendar=frozenset(strings("vocabulary", "calendar")),
         path=path,
     )
 
@@ -177,6 +181,21 @@ def slip_of(
     return hits.pop() if len(hits) == 1 else None
 
 
+def mend_calendar_slips(text: str, wording: Wording | None = None) -> str:
+    """``text`` with each word one typing slip from exactly one day or month name spelt as that name
+    ("on Mondya at 08:20" -> "on monday at 08:20"); every other character is kept as typed."""
+    w = wording or load_wording()
+    known = w.calendar | w.vocabulary | w.keep
+
+    def mend(m: re.Match[str]) -> str:
+        word = m.group(0).lower()
+        if word in known or len(word) < 5:
+            return m.group(0)
+        return slip_of(word, w.calendar, w.calendar) or m.group(0)
+
+    return re.sub(r"[A-Za-z]+", mend, text)
+
+
 def reword(
     words: Sequence[str],
     *,
@@ -194,13 +213,14 @@ def reword(
     w = wording or load_wording()
     out = _replace(list(words), w.contractions)
     verb_forms = {v for v in verbs if v.isalpha()}
-    known = w.vocabulary | verb_forms | protected | w.keep
+    vocabulary = w.vocabulary | w.calendar
+    known = vocabulary | verb_forms | protected | w.keep
     fixed = []
     for word in out:
         if word in known or len(word) < 3 or not word.isalpha():
             fixed.append(word)
         else:
-            fixed.append(slip_of(word, w.vocabulary, w.vowel_slips, verb_forms) or word)
+            fixed.append(slip_of(word, vocabulary, w.vowel_slips, verb_forms) or word)
     return _tag_question(_replace(fixed, w.synonyms))
 
 

@@ -1,0 +1,95 @@
+"""Whether the robot worked at all in a window, how long its work ran, and its battery.
+
+Answers to a :class:`~review_app.ask.intent.MemoryQuery` computed from the memory alone:
+"were you busy on Monday morning", "did you do anything in the evening" search the plan steps
+of the window (yes with how many and when, no after searching); "how long did the morning's
+work take from start to finish" runs from the first step's start to the last step's end;
+"was your battery low on Tuesday" searches the causal log for the battery's state.
+"""
+
+from __future__ import annotations
+
+import re
+
+from review_app.memory import MemoryReader
+
+from .facts import FactAnswer
+from .intent import MemoryQuery
+from .recall import _bounds, _clock, _Ctx, _day, _duration, _fact, _span, _steps
+
+__all__ = ["battery_low", "worked_at_all", "work_span"]
+
+#: Words asking whether the robot did any work at all ("busy", "do anything", "any work").
+_ANY_WORK = (
+    r"\b(busy|active|occupied|working|at work|on duty)\b|"
+    r"\b(do|did|done|doing) (anything|something|any work|some work|any tasks?|any jobs?|any chores?)\b|"
+    r"\b(any|some) (work|activity|tasks?|jobs?|chores?)\b|\b(work|worked)\b"
+)
+
+#: Words asking for the span of the work: from its start to its end.
+_START_TO_END = (
+    r"\b(start\w*|began|begin\w*|first)\b.*\b(finish\w*|end\w*|stop\w*|last|done)\b|"
+    r"\b(beginning|start) to (the )?(end|finish)\b"
+)
+
+
+def _plain(q: MemoryQuery) -> bool:
+    """The question names no action, object, place or activity: it is about the work as a whole."""
+    return not (q.action or q.objects or q.places or q.activity or q.outcome or q.relation)
+
+
+def worked_at_all(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Were you busy on Monday morning?": yes with the number of steps and when; no after searching."""
+    words = q.words or q.text.lower()
+    if q.kind != "yesno" or not _plain(q) or q.window is None or not re.search(_ANY_WORK, words):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    steps = _steps(ctx, lo, hi)
+    if not steps:
+        return _fact(f"No: I searched my memory{_span(q)} and found no steps; I did nothing then.")
+    t0, t1 = float(steps[0].t_start), max(float(r.t_stop) for r in steps)
+    n = len(steps)
+    return _fact(
+        f"Yes: I did {n} step{'s' if n != 1 else ''}{_span(q)}, from {_clock(t0, ctx)} to {_clock(t1, ctx)} "
+        f"on {_day(t0, ctx)}.",
+        [steps[0], steps[-1]],
+    )
+
+
+def work_span(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "How long did the work take from start to finish?": the first step's start to the last's end."""
+    words = q.words or q.text.lower()
+    if q.kind != "duration" or not _plain(q) or not re.search(_START_TO_END, words):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    steps = _steps(ctx, lo, hi)
+    if not steps:
+        return _fact(f"I don't know: my memory has no steps{_span(q) or ' before now'}.")
+    t0, t1 = float(steps[0].t_start), max(float(r.t_stop) for r in steps)
+    return _fact(
+        f"From my first action at {_clock(t0, ctx)} to the end of my last at {_clock(t1, ctx)}{_span(q)}: "
+        f"{_duration(t1 - t0)}.",
+        [steps[0], steps[-1]],
+    )
+
+
+def battery_low(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Was your battery low on Tuesday?": yes with when, from the causal log; no after searching it."""
+    words = q.words or q.text.lower()
+    if q.kind != "yesno" or not re.search(r"\bbatter(y|ies)\b", words):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    events = [e for e in memory.causal_events() if lo <= float(e.t) < hi]
+    low = [e for e in events if re.search(r"battery\b.*\blow\b", str(e.event).lower())]
+    if not low:
+        return _fact(
+            f"No: I searched my causal log{_span(q) or ''} ({len(events)} events) and my battery never ran low."
+        )
+    t = float(low[0].t)
+    more = f", and {len(low) - 1} more time{'s' if len(low) != 2 else ''}" if len(low) > 1 else ""
+    return FactAnswer(
+        f"Yes: my battery ran low at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(low[0].event), ()
+    )
