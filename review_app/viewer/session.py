@@ -379,13 +379,18 @@ class Session:
             self.current = None
             self._status = status
             self._apply_find(p.find_text.value)
-            p.lanes.data = lanes_data(self)  # the narration's segments and the bookmarks
-            self.timeline.redraw()  # the lanes in the timeline's window
             self._highlight_later = True
             try:
                 self._mark_current(force=True)
             finally:
                 self._highlight_later = False
+        # The lanes in a batch of their own after the narration's: redrawing the wide chart
+        # would hold the new narration back in the browser.
+        self.client.flush()
+        with self._lock:
+            if not self.closed:
+                p.lanes.data = lanes_data(self)  # the narration's segments and the bookmarks
+                self.timeline.redraw()  # the lanes in the timeline's window
         self._draw_highlight_soon()
         self.narrated_query = (t_from, t_to, objects, levels)
         self.last_narrate_s = time.perf_counter() - started
