@@ -1085,3 +1085,81 @@ def test_whereabouts_and_sum_up_are_understood(world) -> None:
     assert q is not None and q.kind == "where_robot", q
     q = understand("Can you sum up Wednesday for me?", lexicon=lexicon, at=AT, tz=TZ)
     assert q is not None and q.kind == "describe", q
+
+
+def test_reaching_for_a_thing_twice_asks_why_the_grasp_was_repeated(world) -> None:
+    text = _ask(world, "Why did you have to reach for the red cup twice on Wednesday?")
+    assert "closed empty" in text and "tried again" in text, text
+
+
+def test_a_time_question_with_a_day_between_and_two_things_named(world) -> None:
+    from datetime import datetime
+
+    _, truth = world
+    tuesday = truth.window(truth.days()[1])
+    pours = [
+        s for s in truth.actions(tuesday, "pour") if s.obj == "milk" and s.fields.get("target") == "bowl"
+    ]
+    hhmm = datetime.fromtimestamp(pours[0].t_start, truth.zone).strftime("%H:%M:%S")
+    text = _ask(world, "Around what time on Tuesday did you pour the milk into the bowl?")
+    assert text.startswith(f"At {hhmm} on Tuesday"), text
+    assert "greencup" not in text and "redcup" not in text, text
+
+
+def test_where_a_thing_was_last_put_down_is_that_step_s_place(world) -> None:
+    _, truth = world
+    puts = [s for s in truth.steps if s.action == "put-down" and s.obj == "sponge"]
+    for question in (
+        "Where did you last leave the sponge?",
+        "Where did you set the sponge down most recently?",
+    ):
+        text = _ask(world, question)
+        assert text.startswith("The last time I put the sponge down") and text.endswith(
+            f"on the {puts[-1].place}."
+        ), (question, text)
+    # the bowl was poured into, never put down: said so, not its place now
+    assert _ask(world, "Where did you last put the bowl down?").startswith("I did not put the bowl down")
+
+
+def test_a_short_part_of_a_day_lists_its_steps_and_its_following(world) -> None:
+    text = _ask(world, "What did you do on Tuesday afternoon?")
+    assert "2017-04-04" in text and "I was following someone" in text, text
+    text = _ask(world, "Please sum up Wednesday afternoon for me.")
+    assert "2017-04-05" in text and "redcup" in text and "following" not in text, text
+
+
+def test_a_brief_request_to_be_told_about_a_day_is_a_summary(world) -> None:
+    text = _ask(world, "Tell me concisely about Wednesday.")
+    assert text.startswith("On Wednesday, April 5 (2017-04-05)") and len(text) < 1500, text
+
+
+def test_each_day_in_turn_is_a_summary_per_day(world) -> None:
+    text = _ask(world, "Describe each day of this week for me.")
+    for day in ("Monday", "Tuesday", "Wednesday", "Thursday"):
+        assert f"On {day}," in text, (day, text[:300])
+
+
+def test_narration_levels_from_landmarks_specific_and_only_durations() -> None:
+    from review_app.ask import narration_levels
+
+    levels = narration_levels(
+        "Recount Monday motion by motion near the landmarks, facing direction too, be specific"
+    )
+    assert (levels.semantic, levels.abstraction, levels.specificity) == (3, 2, 3), levels
+    levels = narration_levels("Narrate what you did on Tuesday in full detail with coordinates")
+    assert (levels.semantic, levels.abstraction, levels.specificity) == (3, 1, 3), levels
+    levels = narration_levels("Narrate your moves this morning, only say how long each one took")
+    assert levels.specificity == 1, levels
+
+
+def test_one_step_at_a_time_is_a_narration_request(world) -> None:
+    lexicon = memory_lexicon(world[0])
+    q = understand("Go over Monday morning one step at a time.", lexicon=lexicon, at=AT, tz=TZ)
+    assert q is not None and q.kind == "narrate", q
+    q = understand(
+        "Narrate this morning with each primitive motion and the landmarks by it",
+        lexicon=lexicon,
+        at=AT,
+        tz=TZ,
+    )
+    assert q is not None and q.kind == "narrate" and not q.unknown, q

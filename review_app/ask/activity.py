@@ -4,7 +4,8 @@ Answers to a :class:`~review_app.ask.intent.MemoryQuery` computed from the memor
 "were you busy on Monday morning", "did you do anything in the evening" search the plan steps
 of the window (yes with how many and when, no after searching); "how long did the morning's
 work take from start to finish" runs from the first step's start to the last step's end;
-"was your battery low on Tuesday" searches the causal log for the battery's state.
+"was your battery low on Tuesday" searches the causal log for the battery's state; "where did you
+put the cup the last time" is the place of the last step that put it down.
 """
 
 from __future__ import annotations
@@ -15,9 +16,10 @@ from review_app.memory import MemoryReader
 
 from .facts import FactAnswer
 from .intent import MemoryQuery
+from .plan import _said
 from .recall import _bounds, _clock, _Ctx, _day, _duration, _fact, _span, _steps
 
-__all__ = ["battery_low", "worked_at_all", "work_span"]
+__all__ = ["battery_low", "following_in", "last_put_down", "worked_at_all", "work_span"]
 
 #: Words asking whether the robot did any work at all ("busy", "do anything", "any work").
 _ANY_WORK = (
@@ -92,4 +94,51 @@ def battery_low(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
     more = f", and {len(low) - 1} more time{'s' if len(low) != 2 else ''}" if len(low) > 1 else ""
     return FactAnswer(
         f"Yes: my battery ran low at {_clock(t, ctx)} on {_day(t, ctx)}{more}.", str(low[0].event), ()
+    )
+
+
+def following_in(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> str:
+    """A sentence saying when the robot started following someone in ``q``'s window (the causal
+    log), or "" where it did not: a listing of a short part of a day names its following too."""
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    starts = [
+        float(e.t)
+        for e in memory.causal_events()
+        if lo <= float(e.t) < hi and str(e.event) == "Robot.task = following"
+    ]
+    if not starts:
+        return ""
+    times = ", ".join(_clock(t, ctx) for t in starts)
+    return f" I was following someone (following mode), starting at {times}."
+
+
+#: "the last time you set it down", "where did you most recently put ...": the last put-down step.
+_LAST_PUT = r"\b(last|latest|most recent\w*)\b"
+
+
+def last_put_down(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "Where did you put the green cup the last time?": where the last step that put it down left
+    it (the world may have moved it since); None where the question asks where it is now."""
+    words = q.words or q.text.lower()
+    if q.kind != "where_object" or q.action != "put-down" or not q.objects or not re.search(_LAST_PUT, words):
+        return None
+    ctx = _Ctx(memory, at, tz)
+    lo, hi = _bounds(q, ctx)
+    names = set(q.object_names)
+    puts = [
+        r
+        for r in _steps(ctx, lo, hi)
+        if r.name == "put-down" and r.outcome == "success" and r.parameter("object") in names
+    ]
+    if not puts:
+        return _fact(
+            f"I did not put the {_said(q.object_names[0])} down{_span(q) or ' before now'}: I searched my memory."
+        )
+    r = puts[-1]
+    t = float(r.t_start)
+    return _fact(
+        f"The last time I put the {_said(r.parameter('object') or '')} down was at {_clock(t, ctx)} on {_day(t, ctx)}: "
+        f"on the {_said(r.parameter('location') or '')}.",
+        [r],
     )

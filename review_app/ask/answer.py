@@ -255,7 +255,19 @@ def ask(
         )
     query = understand(question, lexicon=ctx.lexicon, at=at, tz=tz)
     if query is not None and query.kind == "describe" and _part_of_a_day(query, memory):
-        query = None  # an hour, a short morning: the steps themselves, listed (facts' what)
+        return _listed(question, query, ctx, role)  # an hour, a short morning: the steps themselves, listed
+    if query is not None and query.kind == "where_object" and query.objects and query.action == "put-down":
+        from .activity import last_put_down  # "where did you put it the last time": that step's place
+
+        if put := last_put_down(memory, query, at=at, tz=tz):
+            put_notes = (
+                f"query where_object, last put-down ('{query.cue}')",
+                f"asked at {clock_text(at, tz)} {tz}",
+            )
+            shown = role if role != "auto" else "unknown"
+            return Answer(
+                put.text, put.raw, "where", shown, "where", put.provenance, None, "template", put_notes
+            )
     if query is not None and query.kind == "where_object" and query.objects:
         parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
         parsed = replace(parsed, kind="where", event="where", objects=query.objects)
@@ -263,20 +275,7 @@ def ask(
     if query is not None and "alarm" in query.cue and query.kind in ("at_time", "where_robot"):
         query = _at_the_alarm(query, ctx)  # "when the alarm went off": the alarm's time from the causal log
     if query is not None and query.kind == "at_time":  # the step at a clock time: the facts' what
-        parsed = parse_question(question, at=at, tz=tz, role=role, lexicon=ctx.lexicon)
-        parsed = replace(parsed, kind="fact", event="fact.what", window=query.window or parsed.window)
-        at_time = answer_fact(memory, parsed, at=at, tz=tz)
-        return Answer(
-            at_time.text,
-            at_time.raw,
-            parsed.event,
-            parsed.role,
-            "fact",
-            at_time.provenance,
-            None,
-            "template",
-            (f"query at_time ('{query.cue}')", f"asked at {clock_text(at, tz)} {tz}"),
-        )
+        return _listed(question, query, ctx, role)
     if query is not None and query.kind not in ("why", "narrate"):
         answered = _answer_query(query, ctx, role)
         if answered is not None:
@@ -441,6 +440,28 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
         None,
         "template",
         notes,
+    )
+
+
+def _listed(question: str, query: MemoryQuery, ctx: _Context, role: str) -> Answer:
+    """The steps at a clock time or in a short part of a day, listed (the facts' what), with the
+    following the causal log records in that part ("I was following someone from 15:00:54")."""
+    from .activity import following_in
+
+    parsed = parse_question(question, at=ctx.at, tz=ctx.tz, role=role, lexicon=ctx.lexicon)
+    parsed = replace(parsed, kind="fact", event="fact.what", window=query.window or parsed.window)
+    listed = answer_fact(ctx.memory, parsed, at=ctx.at, tz=ctx.tz)
+    follow = following_in(ctx.memory, query, at=ctx.at, tz=ctx.tz) if query.kind == "describe" else ""
+    return Answer(
+        listed.text + follow,
+        listed.raw + follow,
+        parsed.event,
+        parsed.role,
+        "fact",
+        listed.provenance,
+        None,
+        "template",
+        (f"query {query.kind} ('{query.cue}')", f"asked at {clock_text(ctx.at, ctx.tz)} {ctx.tz}"),
     )
 
 

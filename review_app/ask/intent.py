@@ -197,7 +197,7 @@ _NOT_NAMES = frozenset(
     "times grasps grasp items item stuff work day days shift failed missed unsuccessful successful second "
     "very only first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth "
     "follow person therapist patient resident user alarm session job whole rest kitchen loft "
-    "destination location".split()
+    "destination location landmark landmarks motion motions direction directions".split()
 )
 
 
@@ -314,6 +314,12 @@ _TIME_TOKEN = (
 )
 
 
+#: Level cues that only ask for a short answer ("briefly"): with "tell me about" a summary.
+_BRIEF = r"brief(ly)?|concise(ly)?|succinct(ly)?|in a nutshell|keep it short|in (a )?few words|gist"
+#: Words asking to be told about a period
+#: ("briefly, what did you do with the cereal" stays a narration request: its levels chosen).
+_TOLD = r"\btell me (\w+ )?about\b|\brecap\b|^summ?ari[sz]e\b"
+
 #: "take" as the time something took, not a grasp: "how long did the work take (from start to finish)".
 _TAKE_AS_LAST = (
     r"\b(take|took|taken)\b(?! (the|a|an|your|my|it|them|up|out|off|hold|\w+ (from|off|out of)\b))"
@@ -402,7 +408,8 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         assert relation is not None
         return relation[0], relation[0]
     if w := hit(
-        r"^where (is|are|was|were|did you (leave|put|place)|can i find|would i find)\b(?! (you|your|my|i)\b)|"
+        r"^where (is|are|was|were|did you( last| first| most recently)? (leave|put|place|set|drop)|can i find|"
+        r"would i find)\b(?! (you|your|my|i)\b)|"
         r"\bwhere the \w[\w ]* (is|are)\b|"
         r"\bwhere (you|i) (put|left|placed|set|dropped|stored|kept)\b"
     ):
@@ -412,6 +419,11 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
     if re.match(r"when\b", s):
         return "when", "when"
     if w := hit(
+        r"^(at |around |about |roughly )?(what|which) (time|hour)\b(?=.*\b(did|were|was) (you|i|the robot)\b)"
+    ):
+        return "when", w  # "at what time on Tuesday did you ...": a time phrase between
+
+    if w := hit(
         r"\bfirst\b|\bearliest\b|\bhow did (you|(\w+ ){1,4}?)(start|begin)\b|\bto (start|begin) with\b"
     ):
         return "first", w
@@ -419,6 +431,12 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         r"\blast\b(?! (night|week|hour|minute|day|few))|\bfinal\b|\blatest\b|\bhow did (you|(\w+ ){1,4}?)(end|finish)\b"
     ):
         return "last", w
+    if (w := hit(r"\bday[- ]by[- ]day\b|\b(each|every|per) day\b|\bday after day\b")) and not hit(
+        r"^(narrate|recount|retell)\b"
+    ):
+        return "describe", w  # "an overview of the week, day by day": each day summed up
+    if (w := hit(_LEVEL_CUES)) and re.fullmatch(_BRIEF, w) and (d := hit(_TOLD)):
+        return "describe", d  # "tell me briefly about Monday": a short summary, no narration
     if w := hit(_LEVEL_CUES):
         return "narrate", w
     if has_point and (w := hit(r"^(what|which)\b")) and not re.search(r"\b(where|why|reason|purpose)\b", s):

@@ -198,7 +198,9 @@ def narration_levels(text: str) -> LevelChoice:
         r"\bcoordinates?\b|\bexact(ly)?\b|\bprecise(ly)?\b|\bin (milli|centi)?met\w+|\bxyz\b|\bx y z\b|\bx and y\b"
     ):
         abstraction = 1
-    elif w := hit(r"\brough(ly)?\b|\bgeneral(ly)?\b|\bvaguely\b|\bdirections?\b"):
+    elif w := hit(r"\blandmarks?\b"):
+        abstraction = 2  # "near the landmarks": places, however it is worded around them
+    elif w := hit(r"\brough(ly)?\b|\bgeneral(ly)?\b|\bvaguely\b|\b(?<!facing )(?<!heading )directions?\b"):
         abstraction = 3
     else:
         abstraction = 2
@@ -206,18 +208,22 @@ def narration_levels(text: str) -> LevelChoice:
 
     if w := hit(
         r"\bbrief(ly)?\b|\bshort\b|\bquick(ly)?\b|\bsumm?ar\w+|\boverview\b|\bin a nutshell\b|\bgist\b|"
-        r"\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bhighlights\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b"
+        r"\bconcise(ly)?\b|\bsuccinct(ly)?\b|\bhighlights\b|\bin (one|a single|a) sentence\b|\bin (a )?few words\b|"
+        r"\bonly (say|tell|give|mention|state)\b|\bnothing (but|except)\b"
     ):
         specificity = 1
     elif w := hit(
         r"\bin detail\b|\bdetail(s|ed)?\b|\beverything\b|\bstep by step\b|\bprecise(ly)?\b|\bexact(ly)?\b|"
-        r"\bblow by blow\b|\bevery single\b"
+        r"\bblow by blow\b|\bevery single\b|\bspecific(ally)?\b|\bas (detailed|much detail) as\b"
     ):
         specificity = 3
     else:
         specificity = 2
     reasons.append(f"'{w}' -> specificity {specificity}" if w else "no cue -> specificity 2")
-    if semantic_cue is None and abstraction == 1 and specificity == 3:
+    generic = semantic_cue is None or re.fullmatch(
+        r"what (did|have) you (do|done)|what you did", semantic_cue
+    )
+    if generic and abstraction == 1 and specificity == 3:
         # "in full detail, with coordinates": positions in full detail are the movements themselves
         semantic = 3
         reasons[0] = "coordinates in full detail -> semantic level 3 (movements)"

@@ -95,6 +95,8 @@ def answer_when(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> 
             if places and not (places & set(r.parameters) or _place_of(r) in places):
                 continue
         hits.append(r)
+    if len(q.objects) > 1 and (every := [r for r in hits if all(_involves(r, m) for m in q.objects)]):
+        hits = every  # "pour the milk into the red cup": the steps naming both, not every milk pour
     failed = [r for r in hits if r.outcome != "success"]
     hits = failed if q.outcome == "failure" else [r for r in hits if r.outcome == "success"] or hits
     if not hits:
