@@ -1163,3 +1163,21 @@ def test_one_step_at_a_time_is_a_narration_request(world) -> None:
         tz=TZ,
     )
     assert q is not None and q.kind == "narrate" and not q.unknown, q
+
+
+def test_how_long_one_task_took_is_that_task_s_span(world) -> None:
+    _, truth = world
+    monday = [s for s in truth.in_window(truth.window(truth.days()[0]))]
+    first = [s for s in monday if s.task == monday[0].task]
+    text = _ask(world, "How long did the first task take on Monday?")
+    assert text.startswith("My first task") and "took" in text, text
+    from datetime import datetime
+
+    end = datetime.fromtimestamp(max(s.t_stop for s in first), truth.zone).strftime("%H:%M:%S")
+    assert f"to {end}" in text and f"({len(first)} steps" in text, text
+
+
+def test_a_battery_question_not_about_running_low_is_not_answered_no(world) -> None:
+    text = _ask(world, "Was the battery full on Monday?")
+    assert not text.startswith(("No:", "Yes:")), text
+    assert _ask(world, "Did your battery go flat on Tuesday?").startswith("Yes: my battery ran low"), "flat"

@@ -17,9 +17,9 @@ from review_app.memory import MemoryReader
 from .facts import FactAnswer
 from .intent import MemoryQuery
 from .plan import _said
-from .recall import _bounds, _clock, _Ctx, _day, _duration, _fact, _span, _steps
+from .recall import _bounds, _clock, _Ctx, _day, _duration, _fact, _say, _span, _steps, _task_groups_in
 
-__all__ = ["battery_low", "following_in", "last_put_down", "worked_at_all", "work_span"]
+__all__ = ["battery_low", "following_in", "last_put_down", "task_span", "worked_at_all", "work_span"]
 
 #: Words asking whether the robot did any work at all ("busy", "do anything", "any work").
 _ANY_WORK = (
@@ -77,11 +77,41 @@ def work_span(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> Fa
     )
 
 
+#: Words asking whether the battery ran low (not whether it was full or charged).
+_LOW = r"\b(low|empty|flat|drain\w*|dead|died|(run|ran|running|go|went|get|got) (out|low|down|flat))\b"
+
+
+#: "the first task", "your last job": one task of the window, first or last.
+_NTH_TASK = r"\b(first|earliest|last|final|latest)( \w+)? (task|job|chore|errand)\b"
+
+
+def task_span(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
+    """ "How long did the first task take on Monday?": from that task's first step to its last's end
+    (tasks as the plan grouped them)."""
+    words = q.words or q.text.lower()
+    m = re.search(_NTH_TASK, words)
+    if q.kind != "duration" or m is None or q.objects or q.places or q.activity:
+        return None
+    ctx = _Ctx(memory, at, tz)
+    tasks = _task_groups_in(ctx, *_bounds(q, ctx))
+    if not tasks:
+        return _fact(f"I don't know: my memory has no tasks{_span(q) or ' before now'}.")
+    first = m.group(1) in ("first", "earliest")
+    task = tasks[0] if first else tasks[-1]
+    t0, t1 = float(task[0].t_start), max(float(r.t_stop) for r in task)
+    which = "first" if first else "last"
+    return _fact(
+        f"My {which} task{_span(q)} took {_duration(t1 - t0)}, from {_clock(t0, ctx)} to {_clock(t1, ctx)} on "
+        f"{_day(t0, ctx)} ({len(task)} step{'s' if len(task) != 1 else ''}; the first: {_say(task[0])}).",
+        [task[0], task[-1]],
+    )
+
+
 def battery_low(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
     """ "Was your battery low on Tuesday?": yes with when, from the causal log; no after searching it."""
     words = q.words or q.text.lower()
-    if q.kind != "yesno" or not re.search(r"\bbatter(y|ies)\b", words):
-        return None
+    if q.kind != "yesno" or not re.search(r"\bbatter(y|ies)\b", words) or not re.search(_LOW, words):
+        return None  # "was the battery full": not asked whether it ran low
     ctx = _Ctx(memory, at, tz)
     lo, hi = _bounds(q, ctx)
     events = [e for e in memory.causal_events() if lo <= float(e.t) < hi]

@@ -383,11 +383,12 @@ def _answer_query(query: MemoryQuery, ctx: _Context, role: str) -> Answer | None
 
         fact = answer_when(ctx.memory, query, at=ctx.at, tz=ctx.tz)
     elif query.kind == "duration":  # at a place, holding a thing, else the recall's durations
-        from .activity import work_span
+        from .activity import task_span, work_span
         from .spans import time_at_place, time_holding
 
         fact = (
             work_span(ctx.memory, query, at=ctx.at, tz=ctx.tz)
+            or task_span(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or time_at_place(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or time_holding(ctx.memory, query, at=ctx.at, tz=ctx.tz)
             or answer_query(ctx.memory, query, at=ctx.at, tz=ctx.tz)
