@@ -1181,3 +1181,18 @@ def test_a_battery_question_not_about_running_low_is_not_answered_no(world) -> N
     text = _ask(world, "Was the battery full on Monday?")
     assert not text.startswith(("No:", "Yes:")), text
     assert _ask(world, "Did your battery go flat on Tuesday?").startswith("Yes: my battery ran low"), "flat"
+
+
+def test_a_ranking_after_a_leading_phrase_about_the_whole_memory(world) -> None:
+    _, truth = world
+    top = truth.grasps((float("-inf"), AT)).most_common(1)[0][0]
+    for question in (
+        "Over the entire memory, what did you pick up the most?",
+        "Throughout everything, what have you grabbed most often?",
+    ):
+        text = _ask(world, question)
+        assert text.startswith(f"The object I picked up most often was the {top}"), (question, text)
+
+
+def test_batteries_in_the_plural_is_no_unknown_object(world) -> None:
+    assert _ask(world, "Did the batteries run low on Tuesday?").startswith("Yes: my battery ran low")

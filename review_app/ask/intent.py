@@ -197,7 +197,8 @@ _NOT_NAMES = frozenset(
     "times grasps grasp items item stuff work day days shift failed missed unsuccessful successful second "
     "very only first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth "
     "follow person therapist patient resident user alarm session job whole rest kitchen loft "
-    "destination location landmark landmarks motion motions direction directions".split()
+    "destination location landmark landmarks motion motions direction directions batteries charge entire "
+    "memory history full complete".split()
 )
 
 
@@ -387,7 +388,7 @@ def _kind(s: str, has_point: bool, has_day: bool = False) -> tuple[str, str]:
         r"\bmost (often|visited|used|frequent\w*|times)\b|\b(the )?most\b(?! recent)|\btop\b|\b(the )?(least|fewest|rarest)\b"
     ):
         if re.search(
-            r"^(which|what|where|most|top)\b|\b(which|what) \w+ (did|have|had) you\b|\bwhere (did|have) you\b",
+            r"^(which|what|where|most|top)\b|\b(which|what) (\w+ )?(did|have|had) you\b|\bwhere (did|have) you\b",
             s,
         ):
             return "rank", w
