@@ -1196,3 +1196,17 @@ def test_a_ranking_after_a_leading_phrase_about_the_whole_memory(world) -> None:
 
 def test_batteries_in_the_plural_is_no_unknown_object(world) -> None:
     assert _ask(world, "Did the batteries run low on Tuesday?").startswith("Yes: my battery ran low")
+
+
+@pytest.mark.parametrize(
+    "question",
+    [
+        "Did you do anything strange on Tuesday morning?",
+        "Were you busy cooking for the resident on Wednesday?",
+        "Did you work with the therapist on Tuesday afternoon?",
+    ],
+)
+def test_whether_it_worked_is_not_said_when_more_is_asked(world, question: str) -> None:
+    # the rest of the question is not understood: no "Yes: I did 93 steps" for another question
+    text = _ask(world, question)
+    assert not re.match(r"(Yes|No): I (did|searched my memory)", text), (question, text)

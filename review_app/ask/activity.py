@@ -15,7 +15,7 @@ import re
 from review_app.memory import MemoryReader
 
 from .facts import FactAnswer
-from .intent import MemoryQuery
+from .intent import _TIME_TOKEN, MemoryQuery
 from .plan import _said
 from .recall import _bounds, _clock, _Ctx, _day, _duration, _fact, _say, _span, _steps, _task_groups_in
 
@@ -26,6 +26,12 @@ _ANY_WORK = (
     r"\b(busy|active|occupied|working|at work|on duty)\b|"
     r"\b(do|did|done|doing) (anything|something|any work|some work|any tasks?|any jobs?|any chores?)\b|"
     r"\b(any|some) (work|activity|tasks?|jobs?|chores?)\b|\b(work|worked)\b"
+)
+
+#: Words a question whether the robot worked may have beside its time phrase.
+_AROUND_WORK = frozenset(
+    "did do does were was is are have has had you i there it any ever at all get got go going on "
+    "happen happening happened going robot".split()
 )
 
 #: Words asking for the span of the work: from its start to its end.
@@ -43,8 +49,12 @@ def _plain(q: MemoryQuery) -> bool:
 def worked_at_all(memory: MemoryReader, q: MemoryQuery, *, at: float, tz: str) -> FactAnswer | None:
     """ "Were you busy on Monday morning?": yes with the number of steps and when; no after searching."""
     words = q.words or q.text.lower()
-    if q.kind != "yesno" or not _plain(q) or q.window is None or not re.search(_ANY_WORK, words):
+    m = re.search(_ANY_WORK, words)
+    if q.kind != "yesno" or not _plain(q) or q.window is None or m is None:
         return None
+    rest = (words[: m.start()] + " " + words[m.end() :]).split()
+    if any(w not in _AROUND_WORK and not re.fullmatch(_TIME_TOKEN, w) for w in rest):
+        return None  # "anything unusual", "for the therapist": more is asked than whether it worked
     ctx = _Ctx(memory, at, tz)
     lo, hi = _bounds(q, ctx)
     steps = _steps(ctx, lo, hi)
