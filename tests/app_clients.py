@@ -21,7 +21,7 @@ import msgspec.msgpack
 import websockets.sync.client
 import zstandard
 
-__all__ = ["CHROMIUM_ARGS", "HeadlessClient", "free_port"]
+__all__ = ["CHROMIUM_ARGS", "HeadlessClient", "close_tabs", "free_port", "open_tab", "serve_demo", "wait_for"]
 
 #: Flags for Debian chromium headless on this kind of machine (software WebGL, no network chatter).
 CHROMIUM_ARGS = [
@@ -120,3 +120,38 @@ class HeadlessClient:
         """Close the websocket, as closing the tab does, and wait for the reader to stop."""
         self._ws.close()
         self._reader.join(timeout=30)
+
+
+# ---------------------------------------------------------------- tabs of a served app, without a browser
+def wait_for(predicate, what: str, timeout: float = 120.0) -> None:
+    """Poll ``predicate`` until it holds; fail naming ``what`` after ``timeout`` seconds."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        time.sleep(0.02)
+
+
+def serve_demo():
+    """The review app serving the bundled demo on a free port of 127.0.0.1 (stop it with ``.stop()``)."""
+    from review_app.paths import demo_episode_path
+    from review_app.viewer import load_review, serve
+
+    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
+    return serve(inputs, host="127.0.0.1", port=free_port())
+
+
+def open_tab(app) -> tuple[HeadlessClient, Any]:
+    """A new headless tab of ``app`` and its :class:`~review_app.viewer.Session`, once built."""
+    before = set(app.sessions)
+    client = HeadlessClient(app.server.get_port())
+    wait_for(lambda: set(app.sessions) - before, "the new tab's session")
+    (cid,) = set(app.sessions) - before
+    return client, app.sessions[cid]
+
+
+def close_tabs(app, clients) -> None:
+    """Close ``clients`` and wait until the app has dropped every session."""
+    for client in clients:
+        client.close()
+    wait_for(lambda: not app.sessions, "every session dropped")

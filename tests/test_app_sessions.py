@@ -15,35 +15,16 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from app_clients import HeadlessClient, free_port
+from app_clients import HeadlessClient, close_tabs, open_tab, serve_demo, wait_for
 
-from review_app.paths import demo_episode_path
-from review_app.viewer import Session, load_review, serve
+from review_app.viewer import Session
 
 
 @pytest.fixture(scope="module")
 def app():
-    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    running = serve(inputs, host="127.0.0.1", port=free_port())
+    running = serve_demo()
     yield running
     running.stop()
-
-
-def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.02)
-
-
-def _open(app) -> tuple[HeadlessClient, Session]:
-    """A tab whose session is built."""
-    before = set(app.sessions)
-    client = HeadlessClient(app.server.get_port())
-    _wait_for(lambda: set(app.sessions) - before, "the new tab's session")
-    (cid,) = set(app.sessions) - before
-    return client, app.sessions[cid]
 
 
 def _live_sessions() -> list[Session]:
@@ -51,14 +32,8 @@ def _live_sessions() -> list[Session]:
     return [o for o in gc.get_objects() if isinstance(o, Session)]
 
 
-def _close_all(app, clients: list[HeadlessClient]) -> None:
-    for client in clients:
-        client.close()
-    _wait_for(lambda: not app.sessions, "every session dropped")
-
-
 def test_sessions_are_closed_and_freed_when_tabs_leave_also_mid_build(app):
-    kept = [_open(app) for _ in range(3)]
+    kept = [open_tab(app) for _ in range(3)]
     assert len(app.sessions) == 3
     # Tabs that leave as soon as the page has its first controls (their session still being built).
     for _ in range(4):
@@ -66,32 +41,32 @@ def test_sessions_are_closed_and_freed_when_tabs_leave_also_mid_build(app):
         client.wait_for_input("time (s)")
         client.close()
     sessions = [session for _, session in kept]
-    _close_all(app, [client for client, _ in kept])
+    close_tabs(app, [client for client, _ in kept])
     assert all(session.closed for session in sessions)
     del sessions, kept
     time.sleep(1.0)  # a tab that left mid-build finishes building, sees it, and closes itself
-    _wait_for(lambda: not _live_sessions(), "no Session object left alive", timeout=60)
+    wait_for(lambda: not _live_sessions(), "no Session object left alive", timeout=60)
     assert app.sessions == {}
 
 
 def test_memory_of_many_reconnects_is_given_back(app):
-    _close_all(app, [_open(app)[0]])  # warm up: the shared narration, meshes and caches
+    close_tabs(app, [open_tab(app)[0]])  # warm up: the shared narration, meshes and caches
     gc.collect()
     tracemalloc.start()
     try:
         gc.collect()
         base = tracemalloc.get_traced_memory()[0]
-        client = _open(app)[0]  # keep no reference to its session
+        client = open_tab(app)[0]  # keep no reference to its session
         gc.collect()
         one_tab = tracemalloc.get_traced_memory()[0] - base
-        _close_all(app, [client])
+        close_tabs(app, [client])
         for k in range(12):
             client = HeadlessClient(app.server.get_port())
             client.wait_for_input("time (s)")
             if k % 2 == 0:
-                _wait_for(lambda: app.sessions, "the session built")
-            _close_all(app, [client])
-        _wait_for(lambda: not _live_sessions(), "no Session object left alive", timeout=60)
+                wait_for(lambda: app.sessions, "the session built")
+            close_tabs(app, [client])
+        wait_for(lambda: not _live_sessions(), "no Session object left alive", timeout=60)
         gc.collect()
         growth = tracemalloc.get_traced_memory()[0] - base
     finally:
@@ -104,18 +79,18 @@ def test_memory_of_many_reconnects_is_given_back(app):
 
 
 def test_tabs_showing_the_same_query_share_one_narration(app):
-    (a, session_a), (b, session_b) = _open(app), _open(app)
+    (a, session_a), (b, session_b) = open_tab(app), open_tab(app)
     try:
         assert session_a.segments, "the demo narrates"
         assert session_a.query() == session_b.query()
         assert session_a.segments is session_b.segments
         assert session_a._segment_options is session_b._segment_options
     finally:
-        _close_all(app, [a, b])
+        close_tabs(app, [a, b])
 
 
 def test_a_burst_of_seeks_draws_only_the_newest_and_steps_add_up(app):
-    client, session = _open(app)
+    client, session = open_tab(app)
     try:
         r = session.replay
         drawn = session.frames_drawn
@@ -126,16 +101,16 @@ def test_a_burst_of_seeks_draws_only_the_newest_and_steps_add_up(app):
                 session.request_seek(float(t), from_slider=True)
             for _ in range(3):
                 session.request_seek(delta=0.1)
-        _wait_for(lambda: len(session.seek_latencies_s) == answered + 43, "every request answered")
+        wait_for(lambda: len(session.seek_latencies_s) == answered + 43, "every request answered")
         assert session.frames_drawn - drawn == 1, "one frame for the whole burst"
         assert session.t == pytest.approx(targets[-1] + 0.3)
         assert session.panels.time_slider.value == pytest.approx(round(targets[-1] + 0.3 - r.t_start, 2))
     finally:
-        _close_all(app, [client])
+        close_tabs(app, [client])
 
 
 def test_segment_under_playhead_is_the_last_segment_spanning_it(app):
-    client, session = _open(app)
+    client, session = open_tab(app)
     try:
         segments = session.segments
         r = session.replay
@@ -147,27 +122,28 @@ def test_segment_under_playhead_is_the_last_segment_spanning_it(app):
                     expected = k
             assert session.segment_under_playhead() == expected
     finally:
-        _close_all(app, [client])
+        close_tabs(app, [client])
 
 
 def test_a_question_that_picks_levels_moves_the_three_sliders_and_narrates_once(app):
-    client, session = _open(app)
+    client, session = open_tab(app)
     try:
         assert session.query()[3] == (3, 2, 2), "the default levels"
         before = session.narrations
+        # coordinates are the primitive level's (A = 1 applies at E = 3 only), exactly: S = 3
         session.ask("describe in coordinates exactly what you did")
         lv = session.last_answer.levels
         assert session.last_answer.kind == "narrate"
-        assert (lv.semantic, lv.abstraction, lv.specificity) == (2, 1, 3), "all three sliders move"
-        assert session.query()[3] == (2, 1, 3)
-        assert session.narrated_query[3] == (2, 1, 3), "the narration shown is of the new levels"
-        assert session.panels.narration_status.content.startswith("E=2 A=1 S=3")
+        assert (lv.semantic, lv.abstraction, lv.specificity) == (3, 1, 3), "two sliders move"
+        assert session.query()[3] == (3, 1, 3)
+        assert session.narrated_query[3] == (3, 1, 3), "the narration shown is of the new levels"
+        assert session.panels.narration_status.content.startswith("E=3 A=1 S=3")
         assert session.narrations - before == 1, "one narration for the question, not one per slider"
         session.panels.e_slider.value = 1  # the reviewer's own slider move still re-narrates
         assert session.narrations - before == 2
         assert session.narrated_query[3] == (1, 1, 3)
     finally:
-        _close_all(app, [client])
+        close_tabs(app, [client])
 
 
 def test_the_seek_load_benchmark_runs_and_leaves_no_session_behind(tmp_path, monkeypatch):

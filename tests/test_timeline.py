@@ -3,16 +3,12 @@ timeline and keys driven as the page bridge would, over a headless client (no br
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
-from app_clients import HeadlessClient, free_port
+from app_clients import HeadlessClient, serve_demo, wait_for
 from hypothesis import given
 from hypothesis import strategies as st
 
-from review_app.paths import demo_episode_path
-from review_app.viewer import load_review, serve
 from review_app.viewer.plots import LANES
 from review_app.viewer.timeline_lanes import (
     BAR_OFF,
@@ -139,28 +135,19 @@ def test_two_bookmark_bars_stay_apart():
 # ------------------------------------------------------------------ a tab, without a browser
 @pytest.fixture(scope="module")
 def app():
-    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    running = serve(inputs, host="127.0.0.1", port=free_port())
+    running = serve_demo()
     yield running
     running.stop()
-
-
-def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.02)
 
 
 @pytest.fixture
 def tab(app):
     before = set(app.sessions)
     client = HeadlessClient(app.server.get_port())
-    _wait_for(lambda: set(app.sessions) - before, "the tab's session")
+    wait_for(lambda: set(app.sessions) - before, "the tab's session")
     (cid,) = set(app.sessions) - before
     session = app.sessions[cid]
-    _wait_for(lambda: session.narrated_query is not None, "the first narration")
+    wait_for(lambda: session.narrated_query is not None, "the first narration")
     yield session
     client.close()
 
@@ -186,11 +173,11 @@ def test_a_tab_zooms_clicks_hovers_and_drags_on_its_lanes(tab):
     step = np.linalg.norm(r.base_path[k, :2] - r.base_path[k - 1, :2]) / (r.path_t[k] - r.path_t[k - 1])
     assert base[np.flatnonzero(x == r.path_t[k])[0]] == pytest.approx(step)
     tl.clicked({"type": "click", "plot": "plot", "t": r.t_start + 7.25, "row": 0.5})
-    _wait_for(lambda: s.t == r.t_start + 7.25, "a click on the plot seeking there")
+    wait_for(lambda: s.t == r.t_start + 7.25, "a click on the plot seeking there")
     # a click near a plan step of the top lane seeks to it
     step = next(m for m in r.timeline_marks() if m.kind == "action" and tl.window.holds(m.t))
     tl.clicked({"type": "click", "plot": "lanes", "t": step.t + 2 * tl.window.seconds_per_px(), "row": 0.05})
-    _wait_for(lambda: s.t == step.t, "the seek to the plan step")
+    wait_for(lambda: s.t == step.t, "the seek to the plan step")
     tl.hovered({"type": "hover", "plot": "lanes", "t": step.t, "row": 0.05})
     assert step.label in s.bridge.state["tooltip"]
     tl.hovered({"type": "hover", "plot": "lanes", "t": None, "row": None})
@@ -206,7 +193,7 @@ def test_a_tab_zooms_clicks_hovers_and_drags_on_its_lanes(tab):
     tl.dragged({"type": "drag", "plot": "lanes", "t0": r.t_start + 6.0, "t1": r.t_start + 12.0})
     assert tl.selection == (r.t_start + 6.0, r.t_start + 12.0) and s.panels.timeline.selection_folder.visible
     tl.use_selection_as_query()
-    _wait_for(
+    wait_for(
         lambda: s.narrated_query[:2] == pytest.approx((r.t_start + 6.0, r.t_start + 12.0)), "the query range"
     )
     called = []
@@ -228,15 +215,15 @@ def test_every_shortcut_does_what_the_help_says(tab):
 
     assert {" ", "ArrowLeft", "ArrowRight", "Home", "End", "+", "-", "?"} <= set(s.bridge.state["keys"])
     press("End")
-    _wait_for(lambda: s.t == r.t_stop, "End")
+    wait_for(lambda: s.t == r.t_stop, "End")
     press("Home")
-    _wait_for(lambda: s.t == r.t_start, "Home")
+    wait_for(lambda: s.t == r.t_start, "Home")
     press("ArrowRight")
-    _wait_for(lambda: abs(s.t - (r.t_start + 0.1)) < 1e-6, "a step forward")
+    wait_for(lambda: abs(s.t - (r.t_start + 0.1)) < 1e-6, "a step forward")
     press("ArrowLeft")
-    _wait_for(lambda: abs(s.t - r.t_start) < 1e-6, "a step back")
+    wait_for(lambda: abs(s.t - r.t_start) < 1e-6, "a step back")
     press("ArrowRight", shift=True)
-    _wait_for(lambda: s.t in (s.segments[0].t_start, s.segments[1].t_start), "the next segment")
+    wait_for(lambda: s.t in (s.segments[0].t_start, s.segments[1].t_start), "the next segment")
     press("+")
     assert s.timeline.window.span == pytest.approx((r.t_stop - r.t_start) / 2)
     press("-")

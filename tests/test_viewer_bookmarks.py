@@ -9,49 +9,23 @@ from __future__ import annotations
 
 import gc
 import subprocess
-import time
 
 import imageio_ffmpeg
 import numpy as np
 import pytest
 import srt
-from app_clients import HeadlessClient, free_port
+from app_clients import close_tabs, open_tab, serve_demo, wait_for
 
 from review_app.memory import Memory
-from review_app.paths import demo_episode_path
-from review_app.viewer import Session, load_review, serve
 from review_app.viewer.markup import md
 from review_app.viewer.plots import LANES
 
 
 @pytest.fixture(scope="module")
 def app():
-    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    running = serve(inputs, host="127.0.0.1", port=free_port())
+    running = serve_demo()
     yield running
     running.stop()
-
-
-def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.02)
-
-
-def _open(app) -> tuple[HeadlessClient, Session]:
-    before = set(app.sessions)
-    client = HeadlessClient(app.server.get_port())
-    _wait_for(lambda: set(app.sessions) - before, "the new tab's session")
-    (cid,) = set(app.sessions) - before
-    return client, app.sessions[cid]
-
-
-def _close(app, clients) -> None:
-    for client in clients:
-        client.close()
-    _wait_for(lambda: not app.sessions, "every session dropped")
 
 
 def _clear(app) -> None:
@@ -69,13 +43,13 @@ def _bookmark_row(session) -> tuple[np.ndarray, np.ndarray]:
 
 def test_a_bookmark_made_in_one_tab_shows_in_every_tab_and_its_lane(app):
     _clear(app)
-    (a, tab_a), (b, tab_b) = _open(app), _open(app)
+    (a, tab_a), (b, tab_b) = open_tab(app), open_tab(app)
     try:
         r = tab_a.replay
         panel = tab_a.bookmarks
         assert panel is not None and panel.marks == () and "No bookmarks yet" in panel.list_md.content
         tab_a.panels.range_slider.value = (4.0, 9.5)
-        _wait_for(lambda: tab_a.query()[:2] == (r.t_start + 4.0, r.t_start + 9.5), "the query range")
+        wait_for(lambda: tab_a.query()[:2] == (r.t_start + 4.0, r.t_start + 9.5), "the query range")
         panel.by.value = "ada"
         panel.name.value = "  the grasp  "
         panel.note.value = "slips?"
@@ -96,7 +70,7 @@ def test_a_bookmark_made_in_one_tab_shows_in_every_tab_and_its_lane(app):
 
         # choosing it in the other tab seeks there and fills the fields
         other.go_to(made.id)
-        _wait_for(lambda: abs(tab_b.t - made.t_from) < 1e-6, "tab B at the bookmark")
+        wait_for(lambda: abs(tab_b.t - made.t_from) < 1e-6, "tab B at the bookmark")
         assert (other.name.value, other.note.value, other.chosen) == ("the grasp", "slips?", made.id)
         assert "**the grasp** · 4.00 s to 9.50 s · by ada" in other.chosen_md.content
         other.name.value = "grasp slips"
@@ -106,12 +80,12 @@ def test_a_bookmark_made_in_one_tab_shows_in_every_tab_and_its_lane(app):
         assert panel.marks == () and panel.chosen is None and panel.save.disabled
         assert np.isnan(_bookmark_row(tab_a)[1]).all()
     finally:
-        _close(app, [a, b])
+        close_tabs(app, [a, b])
 
 
 def test_bookmarks_another_process_makes_or_removes_reach_open_tabs(app):
     _clear(app)
-    client, tab = _open(app)
+    client, tab = open_tab(app)
     try:
         t0 = tab.replay.t_start
         with Memory.open(
@@ -120,16 +94,16 @@ def test_bookmarks_another_process_makes_or_removes_reach_open_tabs(app):
             far = elsewhere.add_bookmark(
                 app.bookmarks.episode_id, t_from=t0 + 1, t_to=t0 + 3, name="drive", by="bo"
             )
-            _wait_for(lambda: [m.id for m in tab.bookmarks.marks] == [far.id], "the poll to bring it", 30)
+            wait_for(lambda: [m.id for m in tab.bookmarks.marks] == [far.id], "the poll to bring it", 30)
             elsewhere.remove_bookmark(far.id)
-            _wait_for(lambda: tab.bookmarks.marks == (), "the poll to take it away", 30)
+            wait_for(lambda: tab.bookmarks.marks == (), "the poll to take it away", 30)
     finally:
-        _close(app, [client])
+        close_tabs(app, [client])
 
 
 def test_the_current_segment_is_bookmarked_and_names_are_escaped(app):
     _clear(app)
-    client, tab = _open(app)
+    client, tab = open_tab(app)
     try:
         panel = tab.bookmarks
         index = next(k for k, s in enumerate(tab.segments) if s.t_stop - s.t_start > 0.5)
@@ -152,12 +126,12 @@ def test_the_current_segment_is_bookmarked_and_names_are_escaped(app):
         assert panel.bookmark_segment() is None and "No segment here" in panel.status.content
         panel.name.value = " "
         tab.panels.range_slider.value = (2.0, 2.0)
-        _wait_for(lambda: tab.query()[0] == tab.query()[1], "an empty range")
+        wait_for(lambda: tab.query()[0] == tab.query()[1], "an empty range")
         assert panel.bookmark_range() is None
         assert "Not bookmarked" in panel.status.content and "must be after its start" in panel.status.content
         assert len(panel.marks) == 2
     finally:
-        _close(app, [client])
+        close_tabs(app, [client])
 
 
 def _frames(mp4: bytes, tmp_path) -> int:
@@ -174,7 +148,7 @@ def _frames(mp4: bytes, tmp_path) -> int:
 
 def test_the_clip_button_renders_the_chosen_bookmark_with_progress_and_offers_it(app, tmp_path):
     _clear(app)
-    client, tab = _open(app)
+    client, tab = open_tab(app)
     try:
         panel = tab.bookmarks
         t0 = tab.replay.t_start
@@ -182,7 +156,7 @@ def test_the_clip_button_renders_the_chosen_bookmark_with_progress_and_offers_it
         assert panel.start_clip() is None and "choose a bookmark" in panel.clip_md.content
         panel.name.value = "lift"
         tab.panels.range_slider.value = (6.0, 8.0)
-        _wait_for(lambda: tab.query()[:2] == (t0 + 6.0, t0 + 8.0), "the query range")
+        wait_for(lambda: tab.query()[:2] == (t0 + 6.0, t0 + 8.0), "the query range")
         made = panel.bookmark_range()
         assert made is not None
         worker = panel.start_clip()
@@ -197,14 +171,14 @@ def test_the_clip_button_renders_the_chosen_bookmark_with_progress_and_offers_it
         cues = list(srt.parse(clip.srt.decode()))
         assert cues and all(0 <= c.start.total_seconds() <= 2.0 for c in cues)
     finally:
-        _close(app, [client])
+        close_tabs(app, [client])
 
 
 def test_a_closed_tab_leaves_the_hub_and_the_hub_keeps_no_tab_alive(app):
-    client, tab = _open(app)
+    client, tab = open_tab(app)
     hub = app.bookmarks
     assert tab.bookmarks.changed in hub.listening()
-    _close(app, [client])
+    close_tabs(app, [client])
     assert tab.bookmarks.changed not in hub.listening()
 
     # a tab that left mid-build is never closed: the hub holds its panel only weakly

@@ -10,10 +10,8 @@ import time
 import urllib.parse
 
 import pytest
-from app_clients import HeadlessClient, free_port
+from app_clients import close_tabs, open_tab, serve_demo, wait_for
 
-from review_app.paths import demo_episode_path
-from review_app.viewer import Session, load_review, serve
 from review_app.viewer.links import PageLink, link_query, parse_query
 
 OBJECTS = ("greencup", "vitaliscereal")
@@ -54,32 +52,9 @@ def test_what_a_query_cannot_say_is_said_and_left_out() -> None:
 # ------------------------------------------------------------------ in a tab
 @pytest.fixture(scope="module")
 def app():
-    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    running = serve(inputs, host="127.0.0.1", port=free_port())
+    running = serve_demo()
     yield running
     running.stop()
-
-
-def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.02)
-
-
-def _open(app) -> tuple[HeadlessClient, Session]:
-    before = set(app.sessions)
-    client = HeadlessClient(app.server.get_port())
-    _wait_for(lambda: set(app.sessions) - before, "the new tab's session")
-    (cid,) = set(app.sessions) - before
-    return client, app.sessions[cid]
-
-
-def _close(app, clients) -> None:
-    for client in clients:
-        client.close()
-    _wait_for(lambda: not app.sessions, "every session dropped")
 
 
 def _event(url: str) -> dict:
@@ -88,7 +63,7 @@ def _event(url: str) -> dict:
 
 
 def test_a_tab_opened_with_a_link_lands_on_its_moment_and_keeps_the_address_bar(app):
-    client, tab = _open(app)
+    client, tab = open_tab(app)
     try:
         t0 = tab.replay.t_start
         narrations = tab.narrations
@@ -96,13 +71,13 @@ def test_a_tab_opened_with_a_link_lands_on_its_moment_and_keeps_the_address_bar(
         assert problems == []
         assert tab.query() == (t0 + 2.0, t0 + 20.0, ("vitaliscereal",), (2, 1, 3))
         assert tab.narrations == narrations + 1, "the link's query and levels narrate once"
-        _wait_for(lambda: abs(tab.t - t0 - 12.5) < 1e-6, "the playhead at 12.5 s")
+        wait_for(lambda: abs(tab.t - t0 - 12.5) < 1e-6, "the playhead at 12.5 s")
         assert (
             tab.links.bridge.state["url"] == "/?t=12.500&from=2.00&to=20.00&levels=2-1-3&object=vitaliscereal"
         )
         # the address bar follows the tab (at most once a second)
         tab.request_seek(t0 + 3.0)
-        _wait_for(lambda: "?t=3.000&" in tab.links.bridge.state["url"], "the address bar at 3 s", 10)
+        wait_for(lambda: "?t=3.000&" in tab.links.bridge.state["url"], "the address bar at 3 s", 10)
         # copy link: the tab's link, on the server's address
         url = tab.links.copy()
         server = app.server
@@ -114,11 +89,11 @@ def test_a_tab_opened_with_a_link_lands_on_its_moment_and_keeps_the_address_bar(
         assert tab.links.bridge.state["url"].startswith("/?websocket=ws%3A%2F%2Fh%3A1&t=1.000&from=")
         time.sleep(1.1)  # (the address bar's last update is done before the tab closes)
     finally:
-        _close(app, [client])
+        close_tabs(app, [client])
 
 
 def test_a_bookmarks_link_opens_on_it_with_the_same_levels_in_another_tab(app):
-    (a, tab_a), (b, tab_b) = _open(app), _open(app)
+    (a, tab_a), (b, tab_b) = open_tab(app), open_tab(app)
     try:
         t0 = tab_a.replay.t_start
         tab_a.set_levels(3, 1, 3)
@@ -128,7 +103,7 @@ def test_a_bookmarks_link_opens_on_it_with_the_same_levels_in_another_tab(app):
         url = tab_a.bookmarks.copy_chosen_link()
         assert url is not None and url.endswith(f"&levels=3-1-3&bookmark={made.id}") and "?t=20.000&" in url
         assert tab_b.links.open(_event(url)) == []
-        _wait_for(lambda: abs(tab_b.t - made.t_from) < 1e-6, "tab B at the bookmark")
+        wait_for(lambda: abs(tab_b.t - made.t_from) < 1e-6, "tab B at the bookmark")
         assert tab_b.bookmarks.chosen == made.id and tab_b.query()[3] == (3, 1, 3)
         assert tab_b.bookmarks.name.value == "place"
         assert f"bookmark={made.id}" in tab_b.links.bridge.state["url"]
@@ -137,8 +112,8 @@ def test_a_bookmarks_link_opens_on_it_with_the_same_levels_in_another_tab(app):
         problems = tab_b.links.open(_event(url))
         assert problems == [f"bookmark {made.id} is not a bookmark of this episode (its bookmarks: none)"]
         assert "Part of the link was not used" in tab_b.links.link_md.content
-        _wait_for(lambda: abs(tab_b.t - t0 - 20.0) < 1e-6, "tab B at the link's time")
-        _wait_for(lambda: "?t=20.000&" in tab_b.links.bridge.state["url"], "B's address bar at it", 10)
+        wait_for(lambda: abs(tab_b.t - t0 - 20.0) < 1e-6, "tab B at the link's time")
+        wait_for(lambda: "?t=20.000&" in tab_b.links.bridge.state["url"], "B's address bar at it", 10)
         time.sleep(1.1)  # (the address bar's last update is done before the tabs close)
     finally:
-        _close(app, [a, b])
+        close_tabs(app, [a, b])

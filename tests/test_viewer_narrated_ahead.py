@@ -8,40 +8,26 @@ same one the narrator gives for those levels when asked directly. No timing is a
 
 from __future__ import annotations
 
-import time
-
 import pytest
-from app_clients import HeadlessClient, free_port
-
-from review_app.paths import demo_episode_path
-from review_app.viewer import load_review, serve
+from app_clients import HeadlessClient, serve_demo, wait_for
 
 
 @pytest.fixture(scope="module")
 def app():
-    inputs = load_review(episode_file=demo_episode_path(), memory_path=None, episode_id=None)
-    running = serve(inputs, host="127.0.0.1", port=free_port())
+    running = serve_demo()
     yield running
     running.stop()
-
-
-def _wait_for(predicate, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.05)
 
 
 def test_the_e_sliders_other_levels_are_narrated_ahead_and_shown_as_the_narrator_says(app):
     client = HeadlessClient(app.server.get_port())
     try:
-        _wait_for(lambda: app.sessions, "the tab's session")
+        wait_for(lambda: app.sessions, "the tab's session")
         session = next(iter(app.sessions.values()))
-        _wait_for(lambda: session.narrated_query is not None, "the first narration")
+        wait_for(lambda: session.narrated_query is not None, "the first narration")
         t_from, t_to, objects, (e, a, s) = session.query()
         others = [(t_from, t_to, objects, (level, a, s)) for level in (1, 2, 3) if level != e]
-        _wait_for(lambda: all(app.has_narrated(q) for q in others), "the other E levels narrated ahead")
+        wait_for(lambda: all(app.has_narrated(q) for q in others), "the other E levels narrated ahead")
         # only the E slider's levels: another A is not narrated until asked for
         other_a = 1 if a != 1 else 2
         assert not app.has_narrated((t_from, t_to, objects, (e, other_a, s)))

@@ -195,8 +195,8 @@ class ReviewApp:
         # that _disconnect takes.
         try:
             session = Session(self, client)
-        except Exception:
-            if self.departed(client.client_id):
+        except Exception as exc:
+            if self.departed(client.client_id) or _sent_to_a_closed_tab(exc):
                 return  # what failed was the build writing to a tab that had already gone
             raise
         with self._sessions_lock:
@@ -303,3 +303,10 @@ class ReviewApp:
     def _playback_loop(self) -> None:
         """Advance every playing session, FPS frames a second."""
         run_frames(self._stop, self._tick)
+
+
+def _sent_to_a_closed_tab(exc: BaseException) -> bool:
+    """Whether ``exc`` is viser's warning (raised where warnings are errors) that a message went to a
+    connection already closed: the tab left while its session was being built, before viser
+    forgot its client."""
+    return isinstance(exc, UserWarning) and "on a closed connection" in str(exc)
