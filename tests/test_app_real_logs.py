@@ -146,7 +146,7 @@ def test_a_page_without_a_map_narrates_at_the_levels_its_sliders_set(tmp_path):
             session.set_levels(*levels)
             assert session.narrated_query[3] == levels
             told[levels] = " ".join(s.text for s in session.segments)
-        assert told[(1, 2, 2)] == "I moved my right hand. I picked up unknown object."  # the task level
+        assert told[(1, 2, 2)] == "I moved my right hand. I picked up an unknown object."  # the task level
         assert "I moved. It took 2.7 seconds." in told[(2, 2, 2)]  # the plan level: a drive, no places
         assert "I moved my right hand from (1307, 2000, 487) mm to (1625, 2140, 499) mm" in told[(3, 1, 2)]
         assert told[(3, 2, 2)] == told[(3, 1, 2)]  # no landmarks: the nearest ones are the coordinates

@@ -60,5 +60,11 @@ def test_a_long_episode_of_a_memory_is_served_through_its_chunks_and_shows_the_r
     later = _robot_shot(page, "stream_01_t420")
     changed = np.mean(np.abs(start - later) > 25)
     assert changed > 0.002, f"only {changed:.4%} of the scene's pixels changed: the robot did not move"
-    assert stream.chunks_decoded <= 12, f"{stream.chunks_decoded} of {stream.n_chunks} chunks decoded"
+    # the frame at 420 s, and the base path the highlight draws over the segment under the playhead
+    lit = session.segments[session.current] if session.current is not None else None
+    spanned = stream.chunks_covering(lit.t_start, lit.t_stop) if lit is not None else 0
+    assert stream.chunks_decoded <= 12 + spanned, (
+        f"{stream.chunks_decoded} of {stream.n_chunks} chunks decoded ({spanned} under the lit segment)"
+    )
+    assert stream.chunks_decoded < stream.n_chunks / 2, "the page never reads the file whole"
     page.close()

@@ -391,6 +391,10 @@ class EpisodeStream:
         return _unwrap_steps(steps).astype(np.float64) * YAW_STEP_RAD
 
     # --------------------------------------------------------------- access
+    def chunks_covering(self, t0: float, t1: float) -> int:
+        """How many chunks :meth:`window` decodes (at most) for ``t0 <= t <= t1`` (epoch s)."""
+        return 1 if self._whole is not None else len(self._covering(t0, t1))
+
     def _covering(self, t0: float, t1: float) -> range:
         lo = int(np.floor(t0 * 1e9)) - _MARGIN_NS
         hi = int(np.ceil(t1 * 1e9)) + _MARGIN_NS
