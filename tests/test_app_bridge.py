@@ -37,7 +37,11 @@ def test_the_page_tells_the_server_its_url_and_hides_the_bridge(browser, demo): 
     (url,) = [e for e in session.bridge.received if e["type"] == "url"]
     assert url["search"] == "?t=12.5&levels=2-1-1"
     assert url["origin"] == f"http://127.0.0.1:{demo.server.get_port()}"  # what a copied link starts with
-    assert not page.get_by_text("review_app bridge", exact=True).is_visible()
+    bridge = page.get_by_text("review_app bridge", exact=True)  # its input, and the tab of its own panel
+    _wait_for(
+        lambda: bridge.count() > 0 and not any(bridge.nth(i).is_visible() for i in range(bridge.count())),
+        "the bridge out of sight",
+    )
     page.close()
 
 

@@ -139,7 +139,17 @@ class PageBridge:
         self._last_batch = 0
         #: Events received, oldest first (the last 200), for tests and diagnosis.
         self.received: list[dict[str, Any]] = []
-        self._input = gui.add_text(BRIDGE_LABEL, "", order=1e9)
+        # The input sits in a panel of its own: viser's page sends each container's updates
+        # through one throttle that keeps only the latest message of any 50 ms, so a bridge
+        # message beside a reviewer's typing or click could drop theirs (or they ours).
+        add_panel = getattr(gui, "add_panel", None)
+        self._panel = add_panel() if add_panel is not None else None
+        if self._panel is not None:
+            with self._panel.add_tab(BRIDGE_LABEL):
+                self._input = gui.add_text(BRIDGE_LABEL, "")
+            self._panel.float(x=-1, y=-1, width=120, height=60)
+        else:  # a stand-in GUI without panels (tests)
+            self._input = gui.add_text(BRIDGE_LABEL, "", order=1e9)
         self._input.on_update(lambda _: self._arrived(self._input.value))
         self._state_html = gui.add_html(self._state_markup(), order=1e9 + 1)
         gui.add_html(_loader(), order=1e9 + 2)

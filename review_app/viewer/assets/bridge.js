@@ -31,6 +31,11 @@
         if (input) {
           const box = row.parentElement;
           if (box && box.style.display !== "none") box.style.display = "none";
+          // The bridge's own floating panel (nothing in it but the bridge): out of sight.
+          const win = label.closest(".mantine-Paper-root");
+          if (win && win.style.display !== "none" && win.textContent.split(BRIDGE_LABEL).join("").trim() === "") {
+            win.style.display = "none";
+          }
           return input;
         }
       }
