@@ -51,6 +51,9 @@ def _type(page, label: str, text: str) -> None:
     box = _field(page, label)
     box.fill(text)
     box.press("Tab")
+    # viser's page sends a panel's updates through one 50 ms throttle that keeps only the latest:
+    # three fields filled within 50 ms (no person types that fast) would drop the middle one
+    page.wait_for_timeout(150)
 
 
 def test_a_bookmark_made_in_one_tab_is_seen_in_another_and_by_the_cli(browser, app, memory_path):  # noqa: F811
